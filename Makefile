@@ -1,0 +1,41 @@
+# Thin driver: install missing Debian packages, configure, build, run CTest.
+BUILD ?= build
+JOBS  ?= 2
+CMAKE_ARGS ?= -DCMAKE_BUILD_TYPE=Release
+export FF_LOADPATH ?= /usr/lib/freefem++
+
+.PHONY: all deps configure build test validate bench nightly paper reference clean
+
+all: build
+
+deps:
+	@bash tools/install-deps
+
+configure: deps
+	@cmake -S . -B $(BUILD) $(CMAKE_ARGS) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+# Unit tests and short runs (CTest labels unit and short).
+test: build
+	@cd $(BUILD) && ctest -L 'unit|short' -j $(JOBS) --output-on-failure
+
+# The default validation suite (label quick) and its report.
+validate: build
+	@cd $(BUILD) && ctest -L quick -j $(JOBS) --output-on-failure
+
+bench: build
+	@$(BUILD)/solver/sph_bench
+
+nightly: build
+	@cd $(BUILD) && ctest -L 'quick|nightly' -j $(JOBS) --output-on-failure
+
+reference: build
+	@cmake --build $(BUILD) --target fem_gold
+
+paper: build
+	@cd $(BUILD) && ctest -L paper -j $(JOBS) --output-on-failure
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,17 @@
+add_library(sph STATIC
+  src/sph_error.c src/sph_kernel.c src/sph_correct.c src/sph_cells.c src/sph_lattice.c
+  src/sph_material.c src/sph_model.c src/sph_rk3.c src/sph_case.c src/sph_run.c src/sph_output.c)
+target_include_directories(sph PUBLIC src ${CMAKE_BINARY_DIR})
+target_compile_definitions(sph PUBLIC _POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+target_link_libraries(sph PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::MATHEVAL m)
+if(OpenMP_C_FOUND)
+  target_link_libraries(sph PUBLIC OpenMP::OpenMP_C)
+endif()
+add_dependencies(sph sph_version)
+
+add_executable(sphsolid main.c)
+target_link_libraries(sphsolid PRIVATE sph)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,533 @@
+#include "sph_case.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <matheval.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_error.h"
+
+enum key_type { K_STR, K_REAL, K_INT, K_INTLIST, K_POINT, K_EXPR, K_LIST };
+
+typedef struct {
+  const char *section, *key;
+  enum key_type type;
+  size_t offset;     /* into sph_case */
+  const char *deflt; /* NULL: required */
+  const char *choices; /* K_STR/K_LIST: "a|b|c"; NULL: any */
+  double lo, hi;     /* K_REAL/K_INT: allowed range */
+  int lo_open;       /* 1: lo excluded */
+} case_key;
+
+#define OFF(f) offsetof(sph_case, f)
+#define INF HUGE_VAL
+static const case_key keys[] = {
+  {"case", "name", K_STR, OFF(name), NULL, NULL, 0, 0, 0},
+  {"case", "description", K_STR, OFF(description), "", NULL, 0, 0, 0},
+  {"case", "suites", K_LIST, OFF(suites), "", "quick|nightly|paper", 0, 0, 0},
+  {"geometry", "W", K_REAL, OFF(W), NULL, NULL, 0, INF, 1},
+  {"geometry", "H", K_REAL, OFF(H), NULL, NULL, 0, INF, 1},
+  {"geometry", "clamped", K_LIST, OFF(clamped_str), NULL, "bottom|right|top|left|none", 0, 0, 0},
+  {"material", "model", K_STR, OFF(model_str), NULL, "neo-hooke|maxwell", 0, 0, 0},
+  {"material", "rho0", K_REAL, OFF(rho0), NULL, NULL, 0, INF, 1},
+  {"material", "mu", K_REAL, OFF(mu), NULL, NULL, 0, INF, 1},
+  {"material", "k", K_REAL, OFF(k), NULL, NULL, 0, INF, 1},
+  {"material", "eta", K_REAL, OFF(eta), "inf", NULL, 0, INF, 1},
+  {"initial", "ux", K_EXPR, OFF(ux), "0", NULL, 0, 0, 0},
+  {"initial", "uy", K_EXPR, OFF(uy), "0", NULL, 0, 0, 0},
+  {"initial", "vx", K_EXPR, OFF(vx), NULL, NULL, 0, 0, 0},
+  {"initial", "vy", K_EXPR, OFF(vy), NULL, NULL, 0, 0, 0},
+  {"time", "end", K_REAL, OFF(t_end), NULL, NULL, 0, INF, 1},
+  {"time", "output", K_REAL, OFF(dt_out), NULL, NULL, 0, INF, 1},
+  {"time", "cfl", K_REAL, OFF(cfl), "0.2", NULL, 0, 1, 1},
+  {"time", "dt", K_REAL, OFF(dt_fixed), "0", NULL, 0, INF, 0},
+  {"probes", "displacement", K_POINT, OFF(probe_u), NULL, NULL, 0, 0, 0},
+  {"probes", "stress", K_POINT, OFF(probe_s), NULL, NULL, 0, 0, 0},
+  {"sph", "particles", K_INTLIST, OFF(particles), NULL, NULL, 4, INF, 0},
+  {"sph", "kernels", K_LIST, OFF(kernels), "corrected", "standard|corrected|corrected-fd", 0, 0, 0},
+  {"sph", "kernel", K_STR, OFF(kernel_str), "corrected", "standard|corrected|corrected-fd", 0, 0, 0},
+  {"sph", "kh", K_REAL, OFF(kh), "1.3", NULL, 1, 2, 0},
+  {"sph", "fd_dh", K_REAL, OFF(fd_dh), "1e-6", NULL, 0, 0.1, 1},
+  {"sph", "hourglass", K_STR, OFF(hourglass_str), "force", "off|force|penalty", 0, 0, 0},
+  {"sph", "hg_coeff", K_REAL, OFF(hg_coeff), "1", NULL, 0, INF, 0},
+  {"sph", "clamp_layers", K_INT, OFF(clamp_layers), "0", NULL, 0, 8, 0},
+  {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0},
+  {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0},
+  {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0},
+  {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark", 0, 0, 0},
+  {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0},
+  {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1},
+  {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0},
+};
+#define NKEYS (sizeof keys / sizeof keys[0])
+
+/* Threshold keys <metric>[.<particles>] (read by the comparator; validated here too). */
+static const char *const threshold_metrics[] = {"e_u", "e_u_rms", "e_sigma", "drift", "balance", "hg"};
+
+typedef struct {
+  sph_case *c;
+  const char *file;
+  int line;
+  int seen[NKEYS];
+  int rc;
+} parse_ctx;
+
+static int in_choices(const char *choices, const char *word, size_t len)
+{
+  const char *p = choices;
+  while (*p) {
+    const char *q = strchr(p, '|');
+    size_t n = q ? (size_t)(q - p) : strlen(p);
+    if (n == len && strncmp(p, word, len) == 0)
+      return 1;
+    if (!q)
+      break;
+    p = q + 1;
+  }
+  return 0;
+}
+
+static const char *trim(char *s)
+{
+  while (isspace((unsigned char)*s))
+    s++;
+  char *e = s + strlen(s);
+  while (e > s && isspace((unsigned char)e[-1]))
+    *--e = '\0';
+  return s;
+}
+
+static int parse_real(const char *v, double *out)
+{
+  char *end;
+  errno = 0;
+  double x = strtod(v, &end);
+  while (isspace((unsigned char)*end))
+    end++;
+  if (end == v || *end || errno == ERANGE || isnan(x))
+    return -1;
+  *out = x;
+  return 0;
+}
+
+static int parse_int(const char *v, int *out)
+{
+  char *end;
+  errno = 0;
+  long x = strtol(v, &end, 10);
+  while (isspace((unsigned char)*end))
+    end++;
+  if (end == v || *end || errno == ERANGE || x < -2147483647L || x > 2147483647L)
+    return -1;
+  *out = (int)x;
+  return 0;
+}
+
+static int check_expr(const char *v)
+{
+  void *ev = evaluator_create((char *)v);
+  if (!ev)
+    return -1;
+  char **names;
+  int n, bad = 0;
+  evaluator_get_variables(ev, &names, &n);
+  for (int i = 0; i < n; i++)
+    if (strcmp(names[i], "X") && strcmp(names[i], "Y"))
+      bad = 1;
+  evaluator_destroy(ev);
+  return bad ? -2 : 0;
+}
+
+#define WHERE(ctx) (ctx)->file, (ctx)->line
+
+static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
+{
+  char buf[SPH_CASE_STR];
+  if (strlen(value) >= sizeof buf)
+    return sph_error(SPH_EINVAL, "%s:%d: [%s] %s: value longer than %d characters", WHERE(ctx),
+                     k->section, k->key, SPH_CASE_STR - 1);
+  strcpy(buf, value);
+  const char *v = trim(buf);
+  char *dst = (char *)ctx->c + k->offset;
+  switch (k->type) {
+  case K_STR:
+    if (k->choices && !in_choices(k->choices, v, strlen(v)))
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected one of %s", WHERE(ctx), k->section,
+                       k->key, v, k->choices);
+    if (!k->choices && !*v)
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s is empty", WHERE(ctx), k->section, k->key);
+    strcpy(dst, v);
+    return SPH_OK;
+  case K_LIST: {
+    const char *p = v;
+    while (*p) {
+      while (*p == ' ' || *p == ',')
+        p++;
+      size_t n = strcspn(p, ", ");
+      if (n && !in_choices(k->choices, p, n))
+        return sph_error(SPH_EINVAL, "%s:%d: [%s] %s: '%.*s' is not one of %s", WHERE(ctx), k->section,
+                         k->key, (int)n, p, k->choices);
+      p += n;
+    }
+    strcpy(dst, v);
+    return SPH_OK;
+  }
+  case K_EXPR: {
+    int e = check_expr(v);
+    if (e == -1)
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': not a valid expression", WHERE(ctx), k->section,
+                       k->key, v);
+    if (e == -2)
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': only the variables X and Y are allowed",
+                       WHERE(ctx), k->section, k->key, v);
+    strcpy(dst, v);
+    return SPH_OK;
+  }
+  case K_REAL: {
+    double x;
+    if (parse_real(v, &x))
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': not a number", WHERE(ctx), k->section, k->key, v);
+    if ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi))
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = %g: must lie in %c%g, %g]", WHERE(ctx), k->section,
+                       k->key, x, k->lo_open ? '(' : '[', k->lo, k->hi);
+    *(double *)dst = x;
+    return SPH_OK;
+  }
+  case K_INT: {
+    int x;
+    if (parse_int(v, &x) || x < k->lo || x > k->hi)
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected an integer in [%g, %g]", WHERE(ctx),
+                       k->section, k->key, v, k->lo, k->hi);
+    *(int *)dst = x;
+    return SPH_OK;
+  }
+  case K_INTLIST:
+  case K_POINT: {
+    char tmp[SPH_CASE_STR];
+    strcpy(tmp, v);
+    int n = 0;
+    for (char *tok = strtok(tmp, ", "); tok; tok = strtok(NULL, ", ")) {
+      if (k->type == K_POINT) {
+        double x;
+        if (n >= 2 || parse_real(tok, &x))
+          return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
+                           k->section, k->key, v);
+        ((double *)dst)[n++] = x;
+      } else {
+        int x;
+        if (n >= SPH_CASE_LIST || parse_int(tok, &x) || x < k->lo)
+          return sph_error(SPH_EINVAL, "%s:%d: [%s] %s: '%s' is not an integer >= %g (at most %d values)",
+                           WHERE(ctx), k->section, k->key, tok, k->lo, SPH_CASE_LIST);
+        ((int *)dst)[n++] = x;
+      }
+    }
+    if (k->type == K_POINT && n != 2)
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
+                       k->section, k->key, v);
+    if (n == 0)
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s is empty", WHERE(ctx), k->section, k->key);
+    if (k->type == K_INTLIST)
+      *(int *)((char *)ctx->c + (k->offset == OFF(particles) ? OFF(n_particles) : OFF(n_meshes))) = n;
+    return SPH_OK;
+  }
+  }
+  return SPH_EINVAL;
+}
+
+static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
+{
+  char buf[SPH_CASE_STR];
+  snprintf(buf, sizeof buf, "%s", value);
+  const char *v = trim(buf);
+  if (strcmp(key, "expect_fail") == 0) {
+    const case_key kk = {"thresholds", "expect_fail", K_LIST, 0, NULL, "standard|corrected|corrected-fd", 0, 0, 0};
+    const char *p = v;
+    while (*p) {
+      while (*p == ' ' || *p == ',')
+        p++;
+      size_t n = strcspn(p, ", ");
+      if (n && !in_choices(kk.choices, p, n))
+        return sph_error(SPH_EINVAL, "%s:%d: [thresholds] expect_fail: '%.*s' is not a kernel mode",
+                         WHERE(ctx), (int)n, p);
+      p += n;
+    }
+    return SPH_OK;
+  }
+  size_t n = strcspn(key, ".");
+  int known = 0;
+  for (size_t i = 0; i < sizeof threshold_metrics / sizeof threshold_metrics[0]; i++)
+    if (strlen(threshold_metrics[i]) == n && strncmp(key, threshold_metrics[i], n) == 0)
+      known = 1;
+  int res;
+  if (!known || (key[n] == '.' && (parse_int(key + n + 1, &res) || res < 4)))
+    return sph_error(SPH_EINVAL,
+                     "%s:%d: [thresholds] unknown key '%s' (expected <metric>[.<particles>], metric one of "
+                     "e_u, e_u_rms, e_sigma, drift, balance, hg; or expect_fail)",
+                     WHERE(ctx), key);
+  double x;
+  if (parse_real(v, &x) || !(x > 0))
+    return sph_error(SPH_EINVAL, "%s:%d: [thresholds] %s = '%s': expected a positive number", WHERE(ctx), key, v);
+  return SPH_OK;
+}
+
+static int apply(parse_ctx *ctx, const char *section, const char *key, const char *value)
+{
+  if (strcmp(section, "thresholds") == 0)
+    return set_threshold(ctx, key, value);
+  int known_section = 0;
+  for (size_t i = 0; i < NKEYS; i++) {
+    if (strcmp(keys[i].section, section))
+      continue;
+    known_section = 1;
+    if (strcmp(keys[i].key, key))
+      continue;
+    if (ctx->seen[i] > 0 && ctx->line > 0)
+      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s set twice (first at line %d)", WHERE(ctx), section, key,
+                       ctx->seen[i]);
+    int rc = set_value(ctx, &keys[i], value);
+    if (!rc)
+      ctx->seen[i] = ctx->line > 0 ? ctx->line : -1;
+    return rc;
+  }
+  if (!known_section)
+    return sph_error(SPH_EINVAL, "%s:%d: unknown section [%s]", WHERE(ctx), section);
+  return sph_error(SPH_EINVAL, "%s:%d: unknown key '%s' in section [%s]", WHERE(ctx), key, section);
+}
+
+static int ini_cb(void *user, const char *section, const char *key, const char *value)
+{
+  parse_ctx *ctx = user;
+  if (ctx->rc)
+    return 0;
+  ctx->rc = apply(ctx, section, key, value);
+  return ctx->rc == SPH_OK;
+}
+
+typedef struct {
+  FILE *f;
+  parse_ctx *ctx;
+} reader_ctx;
+
+static char *ini_read_line(char *str, int num, void *stream)
+{
+  reader_ctx *r = stream;
+  char *s = fgets(str, num, r->f);
+  if (s)
+    r->ctx->line++;
+  return s;
+}
+
+static int key_line(const parse_ctx *ctx, const char *section, const char *key)
+{
+  for (size_t i = 0; i < NKEYS; i++)
+    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key))
+      return ctx->seen[i];
+  return 0;
+}
+
+/* Cross-key checks: geometry, probes and grids (SPEC section 2). */
+static int check_case(parse_ctx *ctx)
+{
+  sph_case *c = ctx->c;
+  for (int e = 0; e < 4; e++)
+    c->clamped[e] = 0;
+  static const char *const edge[] = {"bottom", "right", "top", "left"};
+  for (int e = 0; e < 4; e++)
+    c->clamped[e] = strstr(c->clamped_str, edge[e]) != NULL;
+  c->model = strcmp(c->model_str, "maxwell") == 0 ? SPH_MODEL_MAXWELL : SPH_MODEL_NEOHOOKE;
+  c->kernel = !strcmp(c->kernel_str, "standard")    ? SPH_KERNEL_STANDARD
+              : !strcmp(c->kernel_str, "corrected") ? SPH_KERNEL_CORRECTED
+                                                    : SPH_KERNEL_CORRECTED_FD;
+  c->hourglass = !strcmp(c->hourglass_str, "off") ? SPH_HG_OFF
+                 : !strcmp(c->hourglass_str, "force") ? SPH_HG_FORCE
+                                                      : SPH_HG_PENALTY;
+  const double *pr[2] = {c->probe_u, c->probe_s};
+  const char *pk[2] = {"displacement", "stress"};
+  for (int i = 0; i < 2; i++) {
+    const double tol = 1e-12 * (c->W + c->H);
+    if (pr[i][0] < -tol || pr[i][0] > c->W + tol || pr[i][1] < -tol || pr[i][1] > c->H + tol)
+      return sph_error(SPH_EINVAL, "%s:%d: [probes] %s = %g, %g lies outside the body [0, %g] x [0, %g]",
+                       ctx->file, key_line(ctx, "probes", pk[i]), pk[i], pr[i][0], pr[i][1], c->W, c->H);
+  }
+  for (int i = 0; i < c->n_particles; i++) {
+    int nx, ny;
+    if (sph_case_grid(c, c->particles[i], &nx, &ny))
+      return sph_error(SPH_EINVAL, "%s:%d: [sph] particles: %s", ctx->file, key_line(ctx, "sph", "particles"),
+                       sph_error_message());
+  }
+  const double r = c->t_end / c->dt_out;
+  if (fabs(r - nearbyint(r)) > 1e-9 * r)
+    return sph_error(SPH_EINVAL, "%s:%d: [time] end = %g is not a whole number of output intervals (%g)",
+                     ctx->file, key_line(ctx, "time", "end"), c->t_end, c->dt_out);
+  return SPH_OK;
+}
+
+int sph_case_load(sph_case *c, const char *path, int n_set, char *const *set)
+{
+  memset(c, 0, sizeof *c);
+  snprintf(c->path, sizeof c->path, "%s", path);
+  parse_ctx ctx = {.c = c, .file = path};
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return sph_error(SPH_EIO, "%s: cannot open case file: %s", path, strerror(errno));
+  reader_ctx rd = {f, &ctx};
+  int rc = ini_parse_stream(ini_read_line, &rd, ini_cb, &ctx);
+  fclose(f);
+  if (ctx.rc)
+    return ctx.rc;
+  if (rc)
+    return sph_error(SPH_EINVAL, "%s:%d: syntax error (expected [section] or key = value)", path, rc);
+  for (int i = 0; i < n_set; i++) {
+    char sec[64], key[64];
+    const char *dot = strchr(set[i], '.'), *eq = strchr(set[i], '=');
+    ctx.file = "command line (--set)";
+    ctx.line = 0;
+    if (!dot || !eq || dot > eq || (size_t)(dot - set[i]) >= sizeof sec || (size_t)(eq - dot - 1) >= sizeof key)
+      return sph_error(SPH_EINVAL, "--set '%s': expected section.key=value", set[i]);
+    snprintf(sec, sizeof sec, "%.*s", (int)(dot - set[i]), set[i]);
+    snprintf(key, sizeof key, "%.*s", (int)(eq - dot - 1), dot + 1);
+    rc = apply(&ctx, trim(sec), trim(key), eq + 1);
+    if (rc)
+      return rc;
+  }
+  ctx.file = path;
+  parse_ctx dflt = ctx;
+  dflt.file = "built-in default";
+  for (size_t i = 0; i < NKEYS; i++) {
+    if (ctx.seen[i])
+      continue;
+    if (!keys[i].deflt)
+      return sph_error(SPH_EINVAL, "%s: missing required key '%s' in section [%s]", path, keys[i].key,
+                       keys[i].section);
+    dflt.line = 0;
+    rc = set_value(&dflt, &keys[i], keys[i].deflt);
+    if (rc)
+      return rc;
+  }
+  return check_case(&ctx);
+}
+
+int sph_case_grid(const sph_case *c, int n, int *nx, int *ny)
+{
+  for (int x = 2; x <= n / 2; x++) {
+    if (n % x)
+      continue;
+    const int y = n / x;
+    const double dx = c->W / (x - 1), dy = c->H / (y - 1);
+    if (fabs(dx - dy) <= 1e-10 * dx) {
+      *nx = x;
+      *ny = y;
+      return SPH_OK;
+    }
+  }
+  return sph_error(SPH_EINVAL, "%d particles do not form a grid of at least 2 x 2 with equal spacing on %g x %g",
+                   n, c->W, c->H);
+}
+
+void sph_case_print(const sph_case *c, void *file)
+{
+  FILE *f = file;
+  fprintf(f, "# case: %s\n# case_file: %s\n", c->name, c->path);
+  fprintf(f, "# W: %.17g\n# H: %.17g\n# clamped: %s\n", c->W, c->H, c->clamped_str);
+  fprintf(f, "# material: %s\n# rho0: %.17g\n# mu: %.17g\n# k: %.17g\n# eta: %.17g\n", c->model_str, c->rho0,
+          c->mu, c->k, c->eta);
+  fprintf(f, "# init_ux: %s\n# init_uy: %s\n# init_vx: %s\n# init_vy: %s\n", c->ux, c->uy, c->vx, c->vy);
+  fprintf(f, "# t_end: %.17g\n# dt_out: %.17g\n# cfl: %.17g\n# dt_fixed: %.17g\n", c->t_end, c->dt_out, c->cfl,
+          c->dt_fixed);
+  fprintf(f, "# probe_displacement: %.17g, %.17g\n# probe_stress: %.17g, %.17g\n", c->probe_u[0], c->probe_u[1],
+          c->probe_s[0], c->probe_s[1]);
+  fprintf(f, "# kernel: %s\n# kh: %.17g\n# fd_dh: %.17g\n# hourglass: %s\n# hg_coeff: %.17g\n# clamp_layers: %d\n",
+          c->kernel_str, c->kh, c->fd_dh, c->hourglass_str, c->hg_coeff, c->clamp_layers);
+}
+
+/* Rewrites a libmatheval expression for FreeFEM: integer literals become reals (1/2 is 0 there). */
+static int write_ff_expr(FILE *f, const char *text)
+{
+  void *ev = evaluator_create((char *)text);
+  if (!ev)
+    return sph_error(SPH_EINVAL, "expression '%s' is not valid", text);
+  const char *s = evaluator_get_string(ev);
+  fputc('(', f);
+  for (size_t i = 0; s[i];) {
+    if (isdigit((unsigned char)s[i]) && (i == 0 || !(isalnum((unsigned char)s[i - 1]) || s[i - 1] == '_' || s[i - 1] == '.'))) {
+      size_t j = i, real = 0;
+      while (isdigit((unsigned char)s[j]) || s[j] == '.' || s[j] == 'e' || s[j] == 'E' ||
+             ((s[j] == '-' || s[j] == '+') && (s[j - 1] == 'e' || s[j - 1] == 'E'))) {
+        real |= s[j] == '.' || s[j] == 'e' || s[j] == 'E';
+        j++;
+      }
+      fwrite(s + i, 1, j - i, f);
+      if (!real)
+        fputc('.', f);
+      i = j;
+    } else {
+      fputc(s[i++], f);
+    }
+  }
+  fputc(')', f);
+  evaluator_destroy(ev);
+  return SPH_OK;
+}
+
+int sph_case_write_freefem(const sph_case *c, void *file)
+{
+  FILE *f = file;
+  fprintf(f, "string caseName = \"%s\";\n", c->name);
+  fprintf(f, "real caseW = %.17g, caseH = %.17g;\n", c->W, c->H);
+  fprintf(f, "int clampBottom = %d, clampRight = %d, clampTop = %d, clampLeft = %d;\n", c->clamped[SPH_EDGE_BOTTOM],
+          c->clamped[SPH_EDGE_RIGHT], c->clamped[SPH_EDGE_TOP], c->clamped[SPH_EDGE_LEFT]);
+  fprintf(f, "int materialMaxwell = %d;\n", c->model == SPH_MODEL_MAXWELL);
+  fprintf(f, "real rho0 = %.17g, mu = %.17g, kappa = %.17g, eta = %.17g;   // eta = 0: no viscosity\n", c->rho0,
+          c->mu, c->k, isinf(c->eta) ? 0.0 : c->eta);
+  fprintf(f, "real tEnd = %.17g, dtOut = %.17g;\n", c->t_end, c->dt_out);
+  fprintf(f, "real probeUX = %.17g, probeUY = %.17g, probeSX = %.17g, probeSY = %.17g;\n", c->probe_u[0],
+          c->probe_u[1], c->probe_s[0], c->probe_s[1]);
+  const char *names[4] = {"initUx", "initUy", "initVx", "initVy"};
+  const char *exprs[4] = {c->ux, c->uy, c->vx, c->vy};
+  for (int i = 0; i < 4; i++) {
+    fprintf(f, "macro %s(X, Y) ", names[i]);
+    int rc = write_ff_expr(f, exprs[i]);
+    if (rc)
+      return rc;
+    fprintf(f, " //\n");
+  }
+  fprintf(f, "int femSteps = %d;  string femScheme = \"%s\";  real newtonTol = %.17g;  int newtonMax = %d;\n",
+          c->steps, c->scheme, c->newton_tol, c->newton_max);
+  return ferror(f) ? sph_error(SPH_EIO, "write error in the FreeFEM include") : SPH_OK;
+}
+
+struct sph_expr {
+  void *ev;
+};
+
+sph_expr *sph_expr_alloc(const char *text)
+{
+  sph_expr *e = malloc(sizeof *e);
+  if (!e)
+    return NULL;
+  e->ev = evaluator_create((char *)text);
+  if (!e->ev) {
+    free(e);
+    return NULL;
+  }
+  return e;
+}
+
+double sph_expr_eval(const sph_expr *e, double X, double Y)
+{
+  char *names[2] = {"X", "Y"};
+  double vals[2] = {X, Y};
+  return evaluator_evaluate(e->ev, 2, names, vals);
+}
+
+void sph_expr_free(sph_expr *e)
+{
+  if (!e)
+    return;
+  evaluator_destroy(e->ev);
+  free(e);
+}

@@ -1,0 +1,149 @@
+#include "sph_correct.h"
+
+#include <math.h>
+
+#include "sph_error.h"
+#include "sph_kernel.h"
+
+/* Moment sums at x: M = sum V r(x)r W, m = -sum V r W with r = x - x_b (eq. 2); beta = M^-1 m. */
+static int correct_beta(double h, const double x[2], size_t nb, const double *xb, const double *Vb,
+                        double M[3], double beta[2])
+{
+  double m0 = 0, m1 = 0;
+  M[0] = M[1] = M[2] = 0;
+  for (size_t b = 0; b < nb; b++) {
+    const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
+    const double vw = Vb[b] * sph_kernel_w(h, hypot(r0, r1));
+    M[0] += vw * r0 * r0;
+    M[1] += vw * r0 * r1;
+    M[2] += vw * r1 * r1;
+    m0 -= vw * r0;
+    m1 -= vw * r1;
+  }
+  const double det = M[0] * M[2] - M[1] * M[1];
+  if (!(fabs(det) > 1e-14 * (M[0] * M[2] + M[1] * M[1]) && det != 0.0))
+    return sph_error(SPH_ESING, "singular kernel moment matrix at (%g, %g): too few neighbours", x[0], x[1]);
+  beta[0] = (M[2] * m0 - M[1] * m1) / det;
+  beta[1] = (M[0] * m1 - M[1] * m0) / det;
+  return SPH_OK;
+}
+
+/* alpha(x) = 1 / sum V [1 + beta.(x - x_b)] W (eq. 3); W~_b = alpha W_b [1 + beta.r] (eq. 1) */
+static int correct_alpha(double h, const double x[2], size_t nb, const double *xb, const double *Vb,
+                         double beta[2], double *alpha)
+{
+  double M[3], s = 0;
+  int rc = correct_beta(h, x, nb, xb, Vb, M, beta);
+  if (rc)
+    return rc;
+  for (size_t b = 0; b < nb; b++) {
+    const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
+    s += Vb[b] * sph_kernel_w(h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
+  }
+  *alpha = 1.0 / s;
+  return SPH_OK;
+}
+
+static double correct_value(double h, const double x[2], const double xb[2], const double beta[2],
+                            double alpha)
+{
+  const double r0 = x[0] - xb[0], r1 = x[1] - xb[1];
+  return alpha * sph_kernel_w(h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
+}
+
+/* Exact derivative of eqs. (1)-(3): d beta = M^-1 (dm - dM beta), d alpha = -alpha^2 ds. */
+static int correct_analytic(double h, const double x[2], size_t nb, const double *xb,
+                            const double *Vb, double *Wt, double *gWt)
+{
+  double M[3], beta[2];
+  int rc = correct_beta(h, x, nb, xb, Vb, M, beta);
+  if (rc)
+    return rc;
+  double dM[2][3] = {{0}}, dm[2][2] = {{0}};
+  for (size_t b = 0; b < nb; b++) {
+    const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
+    double g[2];
+    const double w = sph_kernel_w(h, hypot(r[0], r[1]));
+    sph_kernel_grad(h, r, g);
+    for (int k = 0; k < 2; k++) {
+      const double e0 = (k == 0), e1 = (k == 1);
+      dM[k][0] += Vb[b] * (2.0 * e0 * r[0] * w + r[0] * r[0] * g[k]);
+      dM[k][1] += Vb[b] * ((e0 * r[1] + r[0] * e1) * w + r[0] * r[1] * g[k]);
+      dM[k][2] += Vb[b] * (2.0 * e1 * r[1] * w + r[1] * r[1] * g[k]);
+      dm[k][0] -= Vb[b] * (e0 * w + r[0] * g[k]);
+      dm[k][1] -= Vb[b] * (e1 * w + r[1] * g[k]);
+    }
+  }
+  const double det = M[0] * M[2] - M[1] * M[1];
+  double dbeta[2][2];
+  for (int k = 0; k < 2; k++) {
+    const double q0 = dm[k][0] - (dM[k][0] * beta[0] + dM[k][1] * beta[1]);
+    const double q1 = dm[k][1] - (dM[k][1] * beta[0] + dM[k][2] * beta[1]);
+    dbeta[k][0] = (M[2] * q0 - M[1] * q1) / det;
+    dbeta[k][1] = (M[0] * q1 - M[1] * q0) / det;
+  }
+  double s = 0, ds[2] = {0, 0};
+  for (size_t b = 0; b < nb; b++) {
+    const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
+    double g[2];
+    const double w = sph_kernel_w(h, hypot(r[0], r[1]));
+    sph_kernel_grad(h, r, g);
+    const double c = 1.0 + beta[0] * r[0] + beta[1] * r[1];
+    s += Vb[b] * c * w;
+    for (int k = 0; k < 2; k++) {
+      const double dc = dbeta[k][0] * r[0] + dbeta[k][1] * r[1] + beta[k];
+      ds[k] += Vb[b] * (dc * w + c * g[k]);
+      gWt[2 * b + k] = dc * w + c * g[k]; /* d(W c), alpha applied below */
+    }
+    Wt[b] = c * w;
+  }
+  const double alpha = 1.0 / s;
+  for (size_t b = 0; b < nb; b++) {
+    for (int k = 0; k < 2; k++)
+      gWt[2 * b + k] = alpha * gWt[2 * b + k] - alpha * alpha * ds[k] * Wt[b];
+    Wt[b] *= alpha;
+  }
+  return SPH_OK;
+}
+
+/* Forward difference of eq. (4): (W~_b(x + dh e_k) - W~_b(x)) / dh, dh = fd_dh h. */
+static int correct_fd(double h, double fd_dh, const double x[2], size_t nb, const double *xb,
+                      const double *Vb, double *Wt, double *gWt)
+{
+  const double dh = fd_dh * h;
+  double beta[2], alpha;
+  int rc = correct_alpha(h, x, nb, xb, Vb, beta, &alpha);
+  if (rc)
+    return rc;
+  for (size_t b = 0; b < nb; b++)
+    Wt[b] = correct_value(h, x, xb + 2 * b, beta, alpha);
+  for (int k = 0; k < 2; k++) {
+    double xs[2] = {x[0], x[1]}, bs[2], as;
+    xs[k] += dh;
+    rc = correct_alpha(h, xs, nb, xb, Vb, bs, &as);
+    if (rc)
+      return rc;
+    for (size_t b = 0; b < nb; b++)
+      gWt[2 * b + k] = (correct_value(h, xs, xb + 2 * b, bs, as) - Wt[b]) / dh;
+  }
+  return SPH_OK;
+}
+
+int sph_correct_eval(enum sph_kernel_mode mode, double h, double fd_dh, const double x[2],
+                     size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt)
+{
+  switch (mode) {
+  case SPH_KERNEL_STANDARD:
+    for (size_t b = 0; b < nb; b++) {
+      const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
+      Wt[b] = sph_kernel_w(h, hypot(r[0], r[1]));
+      sph_kernel_grad(h, r, gWt + 2 * b);
+    }
+    return SPH_OK;
+  case SPH_KERNEL_CORRECTED:
+    return correct_analytic(h, x, nb, xb, Vb, Wt, gWt);
+  case SPH_KERNEL_CORRECTED_FD:
+    return correct_fd(h, fd_dh, x, nb, xb, Vb, Wt, gWt);
+  }
+  return sph_error(SPH_EINVAL, "unknown kernel mode %d", (int)mode);
+}

@@ -1,0 +1,17 @@
+/* Kernel modes at one evaluation point: the plain cubic spline, the fully corrected kernel of
+ * eqs. (1)-(3) with its analytic gradient, or with the forward-difference gradient of eq. (4).
+ * Pure maths: the caller supplies the neighbour set. */
+#ifndef SPH_CORRECT_H
+#define SPH_CORRECT_H
+
+#include <stddef.h>
+
+enum sph_kernel_mode { SPH_KERNEL_STANDARD = 0, SPH_KERNEL_CORRECTED = 1, SPH_KERNEL_CORRECTED_FD = 2 };
+
+/* For each neighbour b (positions xb[2b..2b+1], volumes Vb[b]) the kernel value Wt[b] = W~_b(x)
+ * and its gradient with respect to x, gWt[2b..2b+1]. fd_dh is dh/h for the FD mode.
+ * Returns SPH_ESING if the moment matrix of eq. (2) is singular (too few neighbours). */
+int sph_correct_eval(enum sph_kernel_mode mode, double h, double fd_dh, const double x[2],
+                     size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt);
+
+#endif

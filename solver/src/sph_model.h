@@ -1,0 +1,63 @@
+/* The semi-discrete SPH system (SPEC section 2): referential deformation gradient (eq. 8),
+ * internal force as the adjoint of the gradient operator, hourglass control, energies.
+ * State y = [u (2 nb), v (2 nb), W_hg], nb body particles; fixed particles keep u = v = 0. */
+#ifndef SPH_MODEL_H
+#define SPH_MODEL_H
+
+#include "sph_case.h"
+#include "sph_lattice.h"
+#include "sph_material.h"
+
+typedef struct {
+  double F, stress, force, hg; /* seconds spent per phase of the right-hand side */
+  double step;                 /* seconds in the integrator, right-hand sides included */
+  long rhs_calls;
+} sph_timers;
+
+typedef struct {
+  sph_lattice *lat;
+  int nb;                 /* body particles */
+  double h, rho0;
+  enum sph_kernel_mode kernel;
+  int hourglass;          /* enum sph_hourglass */
+  double hg_coeff, E_young;
+  sph_material mat;
+  double *m;              /* masses rho0 V, nb */
+  /* gradient operator over body particles, self excluded (CSR) */
+  int *start, *idx;
+  double *g;              /* entry a->b: V_b grad W~_b(X_a) */
+  double *gT;             /* entry a->b: V_a grad W~_a(X_b), the transposed operator */
+  double *S;              /* S_a = sum_{b != a} V_b grad W~_b(X_a), layers included */
+  double *kp;             /* g E V_a V_b W_ab / |X_ab|^2, plain reference kernel */
+  /* scratch */
+  double *F, *Pi;         /* F_a and Pi_a = V_a P_a (+ dU_hg/dF_a), 4 nb each */
+  double *psi, *uhg;      /* per-particle energy densities */
+  double *fdir;           /* direct penalty force, 2 nb */
+  int bad_particle;       /* set when J <= 0 */
+  sph_timers timers;
+} sph_model;
+
+sph_model *sph_model_alloc(const sph_case *c, int nx, int ny);
+void sph_model_free(sph_model *m);
+
+size_t sph_model_state_size(const sph_model *m);
+/* y from the case's initial expressions. */
+int sph_model_init_state(const sph_model *m, const sph_case *c, double *y);
+
+/* dy/dt; the rhs callback of the integrator (params = sph_model). */
+int sph_model_rhs(double t, const double *y, double *dydt, void *params);
+
+/* Deformation gradient of eq. (8) at every body particle into m->F. */
+void sph_model_deformation(sph_model *m, const double *u);
+
+typedef struct {
+  double K, U, Uhg, Whg, E; /* E = K + U + Uhg */
+  double hg;                /* hourglass indicator: max over particles of the local-fit residual */
+  double Px, Py, Lz;        /* linear and angular momentum */
+} sph_diag;
+
+int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d);
+/* Kernel-weighted residual of the local linear fit at particle a (a strain). */
+double sph_model_hg_residual(const sph_model *m, const double *u, int a);
+
+#endif

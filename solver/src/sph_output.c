@@ -1,0 +1,123 @@
+#include "sph_output.h"
+
+#include <errno.h>
+#include <gsl/gsl_version.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_error.h"
+#include "sph_version.h"
+
+static int tmp_name(char *buf, size_t len, const char *path)
+{
+  const int n = snprintf(buf, len, "%s.tmp", path);
+  return n < 0 || (size_t)n >= len ? sph_error(SPH_EIO, "%s: path too long", path) : SPH_OK;
+}
+
+FILE *sph_output_open(const char *path)
+{
+  char tmp[4096];
+  if (tmp_name(tmp, sizeof tmp, path))
+    return NULL;
+  FILE *f = fopen(tmp, "w");
+  if (!f)
+    sph_error(SPH_EIO, "%s: cannot write: %s", tmp, strerror(errno));
+  return f;
+}
+
+int sph_output_commit(FILE *f, const char *path, int ok)
+{
+  char tmp[4096];
+  if (tmp_name(tmp, sizeof tmp, path)) {
+    fclose(f);
+    return SPH_EIO;
+  }
+  const int werr = ferror(f);
+  if (fclose(f) || werr) {
+    remove(tmp);
+    return sph_error(SPH_EIO, "%s: write error", tmp);
+  }
+  if (!ok) {
+    remove(tmp);
+    return SPH_OK;
+  }
+  if (rename(tmp, path)) {
+    remove(tmp);
+    return sph_error(SPH_EIO, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
+  }
+  return SPH_OK;
+}
+
+void sph_output_versions(FILE *f)
+{
+  fprintf(f, "# code_version: %s\n", SPH_CODE_VERSION);
+#ifdef __VERSION__
+  fprintf(f, "# compiler: gcc-compatible %s\n", __VERSION__);
+#endif
+  fprintf(f, "# gsl: %s\n# freefem: %s\n# gmsh: %s\n", GSL_VERSION, SPH_FREEFEM_VERSION, SPH_GMSH_VERSION);
+}
+
+/* Legacy VTK polydata with u, v, F, sigma, J per body particle (ParaView reads it). */
+int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *y, double t)
+{
+  char path[4096];
+  snprintf(path, sizeof path, "%s_%04d.vtk", prefix, k);
+  FILE *f = sph_output_open(path);
+  if (!f)
+    return SPH_EIO;
+  const int nb = m->nb;
+  const double *X = m->lat->X, *u = y, *v = y + 2 * nb;
+  fprintf(f, "# vtk DataFile Version 3.0\nsphsolid %s t=%.17g\nASCII\nDATASET POLYDATA\nPOINTS %d double\n",
+          SPH_CODE_VERSION, t, nb);
+  for (int a = 0; a < nb; a++)
+    fprintf(f, "%.17g %.17g 0\n", X[2 * a] + u[2 * a], X[2 * a + 1] + u[2 * a + 1]);
+  fprintf(f, "VERTICES %d %d\n", nb, 2 * nb);
+  for (int a = 0; a < nb; a++)
+    fprintf(f, "1 %d\n", a);
+  fprintf(f, "POINT_DATA %d\nVECTORS u double\n", nb);
+  for (int a = 0; a < nb; a++)
+    fprintf(f, "%.17g %.17g 0\n", u[2 * a], u[2 * a + 1]);
+  fprintf(f, "VECTORS v double\n");
+  for (int a = 0; a < nb; a++)
+    fprintf(f, "%.17g %.17g 0\n", v[2 * a], v[2 * a + 1]);
+  fprintf(f, "TENSORS F double\n");
+  for (int a = 0; a < nb; a++) {
+    const double *F = m->F + 4 * a;
+    fprintf(f, "%.17g %.17g 0\n%.17g %.17g 0\n0 0 1\n", F[0], F[1], F[2], F[3]);
+  }
+  fprintf(f, "TENSORS sigma double\n");
+  for (int a = 0; a < nb; a++) {
+    double s[4];
+    sph_material_neohooke_cauchy(&m->mat, m->F + 4 * a, s);
+    fprintf(f, "%.17g %.17g 0\n%.17g %.17g 0\n0 0 %.17g\n", s[0], s[2], s[2], s[1], s[3]);
+  }
+  fprintf(f, "SCALARS J double 1\nLOOKUP_TABLE default\n");
+  for (int a = 0; a < nb; a++) {
+    const double *F = m->F + 4 * a;
+    fprintf(f, "%.17g\n", F[0] * F[3] - F[1] * F[2]);
+  }
+  return sph_output_commit(f, path, 1);
+}
+
+int sph_output_series(const char *path, const sph_case *c, const sph_series *s, const char *cmdline)
+{
+  FILE *f = sph_output_open(path);
+  if (!f)
+    return SPH_EIO;
+  fprintf(f, "# sphsolid time series (SPEC section 8)\n# method: sph\n");
+  sph_output_versions(f);
+  fprintf(f, "# command: %s\n", cmdline ? cmdline : "");
+  sph_case_print(c, f);
+  fprintf(f, "# particles: %d\n# nx: %d\n# ny: %d\n# dx: %.17g\n", s->nx * s->ny, s->nx, s->ny, c->W / (s->nx - 1));
+  fprintf(f, "# probe_u: %s\n# probe_s: %s\n", s->probe_u, s->probe_s);
+  fprintf(f, "# dt: %.17g\n# dt_min: %.17g\n# dt_max: %.17g\n# steps: %ld\n", s->dt_nominal, s->dt_min, s->dt_max,
+          s->steps);
+  fprintf(f, "# threads: %d\n# wall_time_s: %.3f\n", s->threads, s->wall);
+  for (int j = 0; j < SPH_NCOL; j++)
+    fprintf(f, "%s%s", j ? "," : "", sph_col_names[j]);
+  fputc('\n', f);
+  for (int i = 0; i < s->nrows; i++)
+    for (int j = 0; j < SPH_NCOL; j++)
+      fprintf(f, "%.16e%c", s->rows[(size_t)i * SPH_NCOL + j], j + 1 < SPH_NCOL ? ',' : '\n');
+  return sph_output_commit(f, path, 1);
+}

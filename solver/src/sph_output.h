@@ -1,0 +1,26 @@
+/* Output files (SPEC section 8): the time-series CSV with its metadata, VTK particle snapshots.
+ * Every file is written to a temporary name and renamed when complete. */
+#ifndef SPH_OUTPUT_H
+#define SPH_OUTPUT_H
+
+#include <stdio.h>
+
+#include "sph_case.h"
+#include "sph_model.h"
+#include "sph_run.h"
+
+/* Opens path.tmp for writing; sph_output_commit closes it and renames it to path (removes it on
+ * failure). */
+FILE *sph_output_open(const char *path);
+int sph_output_commit(FILE *f, const char *path, int ok);
+
+/* "# key: value" lines: code version, compiler and library versions. */
+void sph_output_versions(FILE *f);
+
+/* The run's CSV: metadata (versions, every case parameter, resolution, dt, wall time, command
+ * line), the header and one row per output time. */
+int sph_output_series(const char *path, const sph_case *c, const sph_series *s, const char *cmdline);
+
+int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *y, double t);
+
+#endif

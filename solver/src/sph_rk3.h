@@ -1,0 +1,20 @@
+/* Explicit SSP-RK3 (Shu and Osher 1988) for dy/dt = f(t, y). Knows nothing about the physics.
+ * GSL's odeiv2 has no strong-stability-preserving third-order method, hence this small module. */
+#ifndef SPH_RK3_H
+#define SPH_RK3_H
+
+#include <stddef.h>
+
+typedef int (*sph_rhs_fn)(double t, const double *y, double *dydt, void *params);
+
+typedef struct {
+  size_t n;
+  double *k, *y1;
+} sph_rk3_workspace;
+
+sph_rk3_workspace *sph_rk3_alloc(size_t n);
+void sph_rk3_free(sph_rk3_workspace *w);
+/* One step of size dt in place; returns the first non-zero code of f. */
+int sph_rk3_step(sph_rk3_workspace *w, sph_rhs_fn f, void *params, double t, double dt, double *y);
+
+#endif

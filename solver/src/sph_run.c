@@ -1,0 +1,221 @@
+#include "sph_run.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_cells.h"
+#include "sph_clock.h"
+#include "sph_error.h"
+#include "sph_kernel.h"
+#include "sph_output.h"
+#include "sph_rk3.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+const char *const sph_col_names[SPH_NCOL] = {"t", "ux", "uy", "sxx", "syy", "sxy", "szz", "K", "U",
+                                             "D", "Whg", "E", "hg", "Uhg", "Px", "Py", "Lz"};
+
+/* A probe: the particle at the point, or the corrected-kernel interpolant sum_b V_b W~_b(p) f_b. */
+typedef struct {
+  int n;
+  int *idx;
+  double *w;
+} probe;
+
+static int probe_build(const sph_model *m, const double p[2], probe *pr, char *desc, size_t len)
+{
+  const sph_lattice *l = m->lat;
+  const int a = sph_lattice_find(l, p);
+  if (a >= 0) {
+    pr->n = 1;
+    pr->idx = malloc(sizeof *pr->idx);
+    pr->w = malloc(sizeof *pr->w);
+    if (!pr->idx || !pr->w)
+      return sph_error(SPH_ENOMEM, "out of memory");
+    pr->idx[0] = a;
+    pr->w[0] = 1.0;
+    snprintf(desc, len, "particle %d at (%.6g, %.6g)", a, l->X[2 * a], l->X[2 * a + 1]);
+    return SPH_OK;
+  }
+  sph_cells *cells = sph_cells_alloc((size_t)m->nb, l->X, SPH_KERNEL_SUPPORT * m->h);
+  if (!cells)
+    return sph_error(SPH_ENOMEM, "out of memory");
+  size_t k = sph_cells_query(cells, p, 0, NULL);
+  pr->idx = malloc((k + 1) * sizeof *pr->idx);
+  pr->w = malloc((k + 1) * sizeof *pr->w);
+  double *xb = malloc(2 * (k + 1) * sizeof *xb), *Vb = malloc((k + 1) * sizeof *Vb), *g = malloc(2 * (k + 1) * sizeof *g);
+  int rc = (!pr->idx || !pr->w || !xb || !Vb || !g) ? sph_error(SPH_ENOMEM, "out of memory") : SPH_OK;
+  if (!rc) {
+    sph_cells_query(cells, p, k, pr->idx);
+    for (size_t i = 0; i < k; i++) {
+      xb[2 * i] = l->X[2 * pr->idx[i]];
+      xb[2 * i + 1] = l->X[2 * pr->idx[i] + 1];
+      Vb[i] = l->V[pr->idx[i]];
+    }
+    rc = sph_correct_eval(SPH_KERNEL_CORRECTED, m->h, 0.0, p, k, xb, Vb, pr->w, g);
+    for (size_t i = 0; i < k && !rc; i++)
+      pr->w[i] *= Vb[i];
+    pr->n = (int)k;
+    snprintf(desc, len, "corrected-kernel interpolant of %zu particles at (%.6g, %.6g)", k, p[0], p[1]);
+  }
+  free(xb);
+  free(Vb);
+  free(g);
+  sph_cells_free(cells);
+  return rc;
+}
+
+static void probe_free(probe *p)
+{
+  free(p->idx);
+  free(p->w);
+}
+
+static void record(const sph_model *m, const probe *pu, const probe *ps, const double *y, double t,
+                   const sph_diag *d, double *row)
+{
+  const double *u = y;
+  memset(row, 0, SPH_NCOL * sizeof *row);
+  row[SPH_T] = t;
+  for (int i = 0; i < pu->n; i++) {
+    row[SPH_UX] += pu->w[i] * u[2 * pu->idx[i]];
+    row[SPH_UY] += pu->w[i] * u[2 * pu->idx[i] + 1];
+  }
+  for (int i = 0; i < ps->n; i++) {
+    double s[4];
+    sph_material_neohooke_cauchy(&m->mat, m->F + 4 * ps->idx[i], s);
+    row[SPH_SXX] += ps->w[i] * s[0];
+    row[SPH_SYY] += ps->w[i] * s[1];
+    row[SPH_SXY] += ps->w[i] * s[2];
+    row[SPH_SZZ] += ps->w[i] * s[3];
+  }
+  row[SPH_K] = d->K;
+  row[SPH_U] = d->U + d->Uhg; /* the penalty's energy is counted in U */
+  row[SPH_D] = 0.0;
+  row[SPH_WHG] = d->Whg;
+  row[SPH_E] = d->K + d->U + d->Uhg;
+  row[SPH_HGI] = d->hg;
+  row[SPH_UHG] = d->Uhg;
+  row[SPH_PX] = d->Px;
+  row[SPH_PY] = d->Py;
+  row[SPH_LZ] = d->Lz;
+}
+
+/* max |v| over the body and a finiteness check of the whole state */
+static int state_scan(const sph_model *m, const double *y, double *vmax, int *bad)
+{
+  const int nb = m->nb;
+  double v2 = 0.0;
+  int b = -1;
+  for (int a = 0; a < nb; a++) {
+    const double *ua = y + 2 * a, *va = y + 2 * nb + 2 * a;
+    const double s = ua[0] + ua[1] + va[0] + va[1];
+    if (!isfinite(s)) {
+      b = a;
+      break;
+    }
+    v2 = fmax(v2, va[0] * va[0] + va[1] * va[1]);
+  }
+  *vmax = sqrt(v2);
+  *bad = b;
+  return b >= 0 ? SPH_ENAN : SPH_OK;
+}
+
+void sph_series_free(sph_series *s)
+{
+  free(s->rows);
+  s->rows = NULL;
+}
+
+int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series *s)
+{
+  const double t_start = sph_clock();
+  memset(s, 0, sizeof *s);
+  s->nx = nx;
+  s->ny = ny;
+#ifdef _OPENMP
+  s->threads = omp_get_max_threads();
+#else
+  s->threads = 1;
+#endif
+  sph_model *m = sph_model_alloc(c, nx, ny);
+  if (!m)
+    return sph_error(SPH_EINVAL, "%s at %d x %d particles: %s", c->path, nx, ny, sph_error_message());
+  const size_t n = sph_model_state_size(m);
+  double *y = malloc(n * sizeof *y);
+  sph_rk3_workspace *w = sph_rk3_alloc(n);
+  const int nout = (int)lround(c->t_end / c->dt_out) + 1;
+  s->rows = malloc((size_t)nout * SPH_NCOL * sizeof *s->rows);
+  probe pu = {0}, ps = {0};
+  int rc = (!y || !w || !s->rows) ? sph_error(SPH_ENOMEM, "out of memory") : SPH_OK;
+  if (!rc)
+    rc = sph_model_init_state(m, c, y);
+  if (!rc)
+    rc = probe_build(m, c->probe_u, &pu, s->probe_u, sizeof s->probe_u);
+  if (!rc)
+    rc = probe_build(m, c->probe_s, &ps, s->probe_s, sizeof s->probe_s);
+  const double cs = sph_material_wave_speed(&m->mat, c->rho0);
+  s->dt_nominal = c->dt_fixed > 0 ? c->dt_fixed : c->cfl * m->h / cs;
+  s->dt_min = HUGE_VAL;
+  s->dt_max = 0.0;
+  double t = 0.0, last_progress = t_start;
+  for (int k = 0; k < nout && !rc; k++) {
+    const double t_out = k * c->dt_out;
+    while (t < t_out && !rc) {
+      double vmax;
+      int bad;
+      rc = state_scan(m, y, &vmax, &bad);
+      if (rc) {
+        rc = sph_error(SPH_ENAN, "NaN/Inf in the solution at particle %d (%g, %g), step %ld, t = %g", bad,
+                       m->lat->X[2 * bad], m->lat->X[2 * bad + 1], s->steps, t);
+        break;
+      }
+      /* dt = CFL h / max(c, max|v|) (SPEC section 4), shortened onto the output time */
+      double dt = c->dt_fixed > 0 ? c->dt_fixed : c->cfl * m->h / fmax(cs, vmax);
+      if (t + dt >= t_out - 1e-12 * c->dt_out)
+        dt = t_out - t;
+      const double t0 = sph_clock();
+      rc = sph_rk3_step(w, sph_model_rhs, m, t, dt, y);
+      m->timers.step += sph_clock() - t0;
+      if (rc) {
+        rc = sph_error(rc, "step %ld, t = %g: %s", s->steps + 1, t, sph_error_message());
+        break;
+      }
+      t = (t + dt >= t_out - 1e-12 * c->dt_out) ? t_out : t + dt;
+      s->steps++;
+      s->dt_min = fmin(s->dt_min, dt);
+      s->dt_max = fmax(s->dt_max, dt);
+      if (o && o->progress && sph_clock() - last_progress > 2.0) {
+        last_progress = sph_clock();
+        fprintf(stderr, "sphsolid: %s %dx%d t = %.4g / %g (%.0f %%), step %ld, %.1f s\n", c->name, nx, ny, t,
+                c->t_end, 100.0 * t / c->t_end, s->steps, last_progress - t_start);
+      }
+    }
+    if (rc)
+      break;
+    sph_diag d;
+    rc = sph_model_diagnose(m, y, &d);
+    if (rc) {
+      rc = sph_error(rc, "output at t = %g (step %ld): %s", t, s->steps, sph_error_message());
+      break;
+    }
+    record(m, &pu, &ps, y, t_out, &d, s->rows + (size_t)k * SPH_NCOL);
+    s->nrows = k + 1;
+    if (o && o->vtk_prefix && k % (o->vtk_every > 0 ? o->vtk_every : 1) == 0)
+      rc = sph_output_vtk(o->vtk_prefix, k, m, y, t_out);
+  }
+  s->wall = sph_clock() - t_start;
+  s->timers = m->timers;
+  if (o && o->progress && !rc)
+    fprintf(stderr, "sphsolid: %s %dx%d done, %ld steps, %.2f s\n", c->name, nx, ny, s->steps, s->wall);
+  probe_free(&pu);
+  probe_free(&ps);
+  sph_rk3_free(w);
+  free(y);
+  sph_model_free(m);
+  return rc;
+}
