@@ -158,7 +158,7 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     if (k->choices && !in_choices(k->choices, v, strlen(v)))
       return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected one of %s", WHERE(ctx), k->section,
                        k->key, v, k->choices);
-    if (!k->choices && !*v)
+    if (!k->choices && !*v && !(k->deflt && !*k->deflt))
       return sph_error(SPH_EINVAL, "%s:%d: [%s] %s is empty", WHERE(ctx), k->section, k->key);
     strcpy(dst, v);
     return SPH_OK;
@@ -321,12 +321,19 @@ static char *ini_read_line(char *str, int num, void *stream)
   return s;
 }
 
-static int key_line(const parse_ctx *ctx, const char *section, const char *key)
+/* "file:line" of a key, or where else its value came from */
+static const char *key_where(const parse_ctx *ctx, const char *section, const char *key)
 {
+  static _Thread_local char buf[SPH_CASE_STR + 32];
   for (size_t i = 0; i < NKEYS; i++)
-    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key))
-      return ctx->seen[i];
-  return 0;
+    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key)) {
+      if (ctx->seen[i] > 0)
+        snprintf(buf, sizeof buf, "%s:%d", ctx->file, ctx->seen[i]);
+      else
+        snprintf(buf, sizeof buf, "%s (%s)", ctx->file, ctx->seen[i] < 0 ? "set on the command line" : "default");
+      return buf;
+    }
+  return ctx->file;
 }
 
 /* Cross-key checks: geometry, probes and grids (SPEC section 2). */
@@ -350,19 +357,19 @@ static int check_case(parse_ctx *ctx)
   for (int i = 0; i < 2; i++) {
     const double tol = 1e-12 * (c->W + c->H);
     if (pr[i][0] < -tol || pr[i][0] > c->W + tol || pr[i][1] < -tol || pr[i][1] > c->H + tol)
-      return sph_error(SPH_EINVAL, "%s:%d: [probes] %s = %g, %g lies outside the body [0, %g] x [0, %g]",
-                       ctx->file, key_line(ctx, "probes", pk[i]), pk[i], pr[i][0], pr[i][1], c->W, c->H);
+      return sph_error(SPH_EINVAL, "%s: [probes] %s = %g, %g lies outside the body [0, %g] x [0, %g]",
+                       key_where(ctx, "probes", pk[i]), pk[i], pr[i][0], pr[i][1], c->W, c->H);
   }
   for (int i = 0; i < c->n_particles; i++) {
     int nx, ny;
     if (sph_case_grid(c, c->particles[i], &nx, &ny))
-      return sph_error(SPH_EINVAL, "%s:%d: [sph] particles: %s", ctx->file, key_line(ctx, "sph", "particles"),
+      return sph_error(SPH_EINVAL, "%s: [sph] particles: %s", key_where(ctx, "sph", "particles"),
                        sph_error_message());
   }
   const double r = c->t_end / c->dt_out;
   if (fabs(r - nearbyint(r)) > 1e-9 * r)
-    return sph_error(SPH_EINVAL, "%s:%d: [time] end = %g is not a whole number of output intervals (%g)",
-                     ctx->file, key_line(ctx, "time", "end"), c->t_end, c->dt_out);
+    return sph_error(SPH_EINVAL, "%s: [time] end = %g is not a whole number of output intervals (%g)",
+                     key_where(ctx, "time", "end"), c->t_end, c->dt_out);
   return SPH_OK;
 }
 

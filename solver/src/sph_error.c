@@ -2,15 +2,18 @@
 
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 static _Thread_local char sph_last_error[1024];
 
 int sph_error(int code, const char *fmt, ...)
 {
+  char buf[sizeof sph_last_error]; /* the arguments may include the previous message */
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(sph_last_error, sizeof sph_last_error, fmt, ap);
+  vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
+  memcpy(sph_last_error, buf, sizeof buf);
   return code;
 }
 

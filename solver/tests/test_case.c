@@ -1,0 +1,123 @@
+/* Case files: every kind of bad input is rejected with a message naming the place. */
+#include "test_util.h"
+
+#include <math.h>
+
+static void expect_error(const char *text, const char *const *set, const char *fragment)
+{
+  sph_case c;
+  int rc = test_load(&c, text, set);
+  if (rc == 0 || !strstr(sph_error_message(), fragment))
+    fail_msg("expected an error containing '%s', got %d '%s'", fragment, rc, sph_error_message());
+}
+
+static void test_valid_and_overrides(void **state)
+{
+  (void)state;
+  sph_case c;
+  const char *set[] = {"material.mu = 2.5", "sph.kernel=standard", "sph.particles=441,1681", NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  assert_true(c.mu == 2.5 && c.k == 68.0 && c.kernel == SPH_KERNEL_STANDARD);
+  assert_int_equal(c.n_particles, 2);
+  assert_int_equal(c.particles[1], 1681);
+  assert_true(c.clamped[SPH_EDGE_BOTTOM] && !c.clamped[SPH_EDGE_TOP]);
+  assert_true(c.kh == 1.3 && c.cfl == 0.2 && c.hourglass == SPH_HG_FORCE && isinf(c.eta));
+  int nx, ny;
+  assert_int_equal(sph_case_grid(&c, 1681, &nx, &ny), 0);
+  assert_true(nx == 41 && ny == 41);
+}
+
+static void test_rectangle_grid(void **state)
+{
+  (void)state;
+  sph_case c;
+  const char *set[] = {"geometry.W=2", "geometry.H=0.5", "sph.particles=85", "probes.displacement=2,0.5",
+                       "geometry.clamped=left, top", NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  int nx, ny;
+  /* 85 = 17 x 5 with dx = 2/16 = 0.5/4 */
+  assert_int_equal(sph_case_grid(&c, 85, &nx, &ny), 0);
+  assert_true(nx == 17 && ny == 5);
+  assert_int_equal(sph_case_grid(&c, 45, &nx, &ny), SPH_EINVAL);
+  assert_true(c.clamped[SPH_EDGE_LEFT] && c.clamped[SPH_EDGE_TOP] && !c.clamped[SPH_EDGE_BOTTOM]);
+}
+
+static void test_errors(void **state)
+{
+  (void)state;
+  { const char *s[] = {"material.mu=0", NULL}; expect_error(test_base_case, s, "[material] mu = 0: must lie in (0"); }
+  { const char *s[] = {"material.k=-3", NULL}; expect_error(test_base_case, s, "[material] k"); }
+  { const char *s[] = {"time.cfl=1.5", NULL}; expect_error(test_base_case, s, "[time] cfl"); }
+  { const char *s[] = {"time.cfl=0", NULL}; expect_error(test_base_case, s, "[time] cfl"); }
+  { const char *s[] = {"probes.stress=1.5,0.5", NULL}; expect_error(test_base_case, s, "outside the body"); }
+  { const char *s[] = {"sph.particles=3", NULL}; expect_error(test_base_case, s, "particles"); }
+  { const char *s[] = {"sph.particles=442", NULL}; expect_error(test_base_case, s, "do not form a grid"); }
+  { const char *s[] = {"sph.kernel=fancy", NULL}; expect_error(test_base_case, s, "expected one of"); }
+  { const char *s[] = {"sph.bogus=1", NULL}; expect_error(test_base_case, s, "unknown key 'bogus' in section [sph]"); }
+  { const char *s[] = {"initial.vx=0.5*Z", NULL}; expect_error(test_base_case, s, "only the variables X and Y"); }
+  { const char *s[] = {"initial.vx=0.5*(Y", NULL}; expect_error(test_base_case, s, "not a valid expression"); }
+  { const char *s[] = {"time.end=5.01", NULL}; expect_error(test_base_case, s, "whole number of output intervals"); }
+  { const char *s[] = {"nodot=1", NULL}; expect_error(test_base_case, s, "expected section.key=value"); }
+  /* a wrong key in the file is reported with its line number */
+  char text[2048];
+  snprintf(text, sizeof text, "%s[fem]\nmeshes = 10\nschem = euler\n", test_base_case);
+  int line = 1;
+  for (const char *p = text; *p; p++)
+    line += *p == '\n';
+  char want[64];
+  snprintf(want, sizeof want, ":%d: unknown key 'schem'", line - 1);
+  expect_error(text, NULL, want);
+  snprintf(text, sizeof text, "%s[thresholds]\ne_u.441 = 0.06\ne_x = 1\n", test_base_case);
+  expect_error(text, NULL, "[thresholds] unknown key 'e_x'");
+  snprintf(text, sizeof text, "%s[weird]\na = 1\n", test_base_case);
+  expect_error(text, NULL, "unknown section [weird]");
+  /* a required key missing */
+  const char *nomu = "[case]\nname=x\n[geometry]\nW=1\nH=1\nclamped=none\n[material]\nmodel=neo-hooke\nrho0=1\nk=1\n"
+                     "[initial]\nvx=0\nvy=0\n[time]\nend=1\noutput=0.1\n[probes]\ndisplacement=1,1\nstress=0,0\n"
+                     "[sph]\nparticles=441\n";
+  expect_error(nomu, NULL, "missing required key 'mu' in section [material]");
+  /* unreadable file */
+  sph_case c;
+  assert_int_equal(sph_case_load(&c, "/nonexistent/case.ini", 0, NULL), SPH_EIO);
+  assert_non_null(strstr(sph_error_message(), "/nonexistent/case.ini"));
+}
+
+static void test_freefem_export(void **state)
+{
+  (void)state;
+  sph_case c;
+  const char *set[] = {"initial.vx=Y/2 + 3", "initial.uy=1e-3*X^2", NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  assert_int_equal(sph_case_write_freefem(&c, f), 0);
+  fclose(f);
+  /* integer literals become reals: FreeFEM's 1/2 is 0 */
+  assert_non_null(strstr(buf, "macro initVx(X, Y) "));
+  assert_null(strstr(buf, "/2)"));
+  assert_non_null(strstr(buf, "/2.)"));
+  assert_non_null(strstr(buf, "1e-3") ? strstr(buf, "1e-3") : strstr(buf, "0.001"));
+  assert_non_null(strstr(buf, "clampBottom = 1"));
+  assert_non_null(strstr(buf, "eta = 0;"));
+  free(buf);
+}
+
+static void test_expressions(void **state)
+{
+  (void)state;
+  sph_expr *e = sph_expr_alloc("0.5*Y + sin(X)");
+  assert_non_null(e);
+  assert_true(fabs(sph_expr_eval(e, 0.3, 0.8) - (0.4 + sin(0.3))) < 1e-15);
+  sph_expr_free(e);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_valid_and_overrides), cmocka_unit_test(test_rectangle_grid),
+      cmocka_unit_test(test_errors),              cmocka_unit_test(test_freefem_export),
+      cmocka_unit_test(test_expressions),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
