@@ -1,5 +1,6 @@
 #include "sph_model.h"
 
+#include <gsl/gsl_statistics_double.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,6 +31,7 @@ void sph_model_free(sph_model *m)
   free(m->psi);
   free(m->uhg);
   free(m->fdir);
+  free(m->res);
   free(m);
 }
 
@@ -174,7 +176,8 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
   m->psi = malloc(nb * sizeof *m->psi);
   m->uhg = malloc(nb * sizeof *m->uhg);
   m->fdir = malloc(2 * nb * sizeof *m->fdir);
-  if (!m->m || !m->S || !m->F || !m->Pi || !m->psi || !m->uhg || !m->fdir) {
+  m->res = malloc(nb * sizeof *m->res);
+  if (!m->m || !m->S || !m->F || !m->Pi || !m->psi || !m->uhg || !m->fdir || !m->res) {
     sph_error(SPH_ENOMEM, "out of memory for %zu particles", nb);
     sph_model_free(m);
     return NULL;
@@ -413,7 +416,8 @@ int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
     U += m->lat->V[a] * m->psi[a];
     if (m->hourglass == SPH_HG_PENALTY)
       Uhg += m->uhg[a];
-    hg = fmax(hg, sph_model_hg_residual(m, u, a));
+    m->res[a] = sph_model_hg_residual(m, u, a);
+    hg = fmax(hg, m->res[a]);
     px += ma * v[2 * a];
     py += ma * v[2 * a + 1];
     lz += ma * ((X[2 * a] + u[2 * a]) * v[2 * a + 1] - (X[2 * a + 1] + u[2 * a + 1]) * v[2 * a]);
@@ -424,6 +428,7 @@ int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
   d->Whg = y[4 * nb];
   d->E = K + U + Uhg;
   d->hg = hg;
+  d->hg_median = gsl_stats_median(m->res, 1, (size_t)nb);
   d->Px = px;
   d->Py = py;
   d->Lz = lz;

@@ -33,6 +33,7 @@ typedef struct {
   double *F, *Pi;         /* F_a and Pi_a = V_a P_a (+ dU_hg/dF_a), 4 nb each */
   double *psi, *uhg;      /* per-particle energy densities */
   double *fdir;           /* direct penalty force, 2 nb */
+  double *res;            /* hourglass residual per particle (diagnostics) */
   int bad_particle;       /* set when J <= 0 */
   sph_timers timers;
 } sph_model;
@@ -52,7 +53,7 @@ void sph_model_deformation(sph_model *m, const double *u);
 
 typedef struct {
   double K, U, Uhg, Whg, E; /* E = K + U + Uhg */
-  double hg;                /* hourglass indicator: max over particles of the local-fit residual */
+  double hg, hg_median;     /* hourglass indicator: max and median over particles of the local-fit residual */
   double Px, Py, Lz;        /* linear and angular momentum */
 } sph_diag;
 

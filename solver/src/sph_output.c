@@ -96,6 +96,9 @@ int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *
     const double *F = m->F + 4 * a;
     fprintf(f, "%.17g\n", F[0] * F[3] - F[1] * F[2]);
   }
+  fprintf(f, "SCALARS hg double 1\nLOOKUP_TABLE default\n");
+  for (int a = 0; a < nb; a++)
+    fprintf(f, "%.17g\n", sph_model_hg_residual(m, u, a));
   return sph_output_commit(f, path, 1);
 }
 

@@ -17,7 +17,7 @@
 #endif
 
 const char *const sph_col_names[SPH_NCOL] = {"t", "ux", "uy", "sxx", "syy", "sxy", "szz", "K", "U",
-                                             "D", "Whg", "E", "hg", "Uhg", "Px", "Py", "Lz"};
+                                             "D", "Whg", "E", "hg", "hg_median", "Uhg", "Px", "Py", "Lz"};
 
 /* A probe: the particle at the point, or the corrected-kernel interpolant sum_b V_b W~_b(p) f_b. */
 typedef struct {
@@ -99,6 +99,7 @@ static void record(const sph_model *m, const probe *pu, const probe *ps, const d
   row[SPH_WHG] = d->Whg;
   row[SPH_E] = d->K + d->U + d->Uhg;
   row[SPH_HGI] = d->hg;
+  row[SPH_HGMED] = d->hg_median;
   row[SPH_UHG] = d->Uhg;
   row[SPH_PX] = d->Px;
   row[SPH_PY] = d->Py;

@@ -8,7 +8,7 @@
 
 enum sph_col {
   SPH_T, SPH_UX, SPH_UY, SPH_SXX, SPH_SYY, SPH_SXY, SPH_SZZ, SPH_K, SPH_U, SPH_D, SPH_WHG, SPH_E, SPH_HGI,
-  SPH_UHG, SPH_PX, SPH_PY, SPH_LZ, SPH_NCOL
+  SPH_HGMED, SPH_UHG, SPH_PX, SPH_PY, SPH_LZ, SPH_NCOL
 };
 extern const char *const sph_col_names[SPH_NCOL];
 

@@ -199,13 +199,13 @@ static void test_free_body_momentum(void **state)
 {
   (void)state;
   double dP1, dL1, dP2, dL2, ps;
-  spin_run(0.002, 0.4, &dP1, &dL1, &ps);
-  spin_run(0.001, 0.4, &dP2, &dL2, &ps);
+  spin_run(0.001, 0.4, &dP1, &dL1, &ps);
+  spin_run(0.0005, 0.4, &dP2, &dL2, &ps);
   /* linear momentum: RK3 preserves linear invariants, forces sum to zero: rounding, 1e-13 */
   assert_true(dP1 < 1e-13 * ps && dP2 < 1e-13 * ps);
   /* angular momentum is quadratic: RK3 changes it at O(dt^3); halving dt divides the drift by 8
    * (accepted 6..10: higher-order terms at these CFL numbers), and the drift is above rounding */
-  print_message("angular momentum drift %.3e at dt = 0.002, %.3e at 0.001, ratio %.2f\n", dL1, dL2, dL1 / dL2);
+  print_message("angular momentum drift %.3e at dt = 0.001, %.3e at 0.0005, ratio %.2f\n", dL1, dL2, dL1 / dL2);
   assert_true(dL1 > 1e-12);
   assert_true(dL1 / dL2 > 6.0 && dL1 / dL2 < 10.0);
 }
