@@ -26,7 +26,7 @@ validate: build
 	@cd $(BUILD) && ctest -L quick -j $(JOBS) --output-on-failure
 
 bench: build
-	@$(BUILD)/solver/sph_bench
+	@$(BUILD)/solver/sph_bench cases/swing.ini
 
 nightly: build
 	@cd $(BUILD) && ctest -L 'quick|nightly' -j $(JOBS) --output-on-failure

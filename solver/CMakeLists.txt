@@ -15,3 +15,6 @@ target_link_libraries(sphsolid PRIVATE sph)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
 endif()
+
+add_executable(sph_bench bench.c)
+target_link_libraries(sph_bench PRIVATE sph)

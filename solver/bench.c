@@ -1,0 +1,87 @@
+/* sph_bench: particle-steps per second of the SPH right-hand side on a case, per resolution and
+ * thread count, with the time split by phase. Prints figures; never fails on speed. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_case.h"
+#include "sph_error.h"
+#include "sph_run.h"
+#include "sph_version.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+int main(int argc, char **argv)
+{
+  if (argc < 2 || argv[1][0] == '-') {
+    fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--set section.key=value ...]\n"
+                    "Runs each resolution for about 2e7 particle-steps (at least 20 steps), one thread and\n"
+                    "all threads, and prints particle-steps/s and the phase split.\n");
+    return 1;
+  }
+  int res[16], nres = 0;
+  char *set[32];
+  int nset = 0;
+  for (int i = 2; i < argc; i++) {
+    if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 30)
+      set[nset++] = argv[++i];
+    else if (nres < 16)
+      res[nres++] = atoi(argv[i]);
+  }
+  if (!nres) {
+    const int d[4] = {441, 1681, 6561, 25921};
+    memcpy(res, d, sizeof d);
+    nres = 4;
+  }
+  sph_case c;
+  if (sph_case_load(&c, argv[1], nset, set)) {
+    fprintf(stderr, "sph_bench: %s\n", sph_error_message());
+    return 1;
+  }
+  int maxt = 1;
+#ifdef _OPENMP
+  maxt = omp_get_max_threads();
+#endif
+  printf("# sph_bench %s, case %s, kernel %s, hourglass %s\n", SPH_CODE_VERSION, c.name, c.kernel_str, c.hourglass_str);
+  printf("%9s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s\n", "particles", "threads", "steps", "wall_s", "p-steps/s",
+         "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%");
+  for (int r = 0; r < nres; r++) {
+    int nx, ny;
+    if (sph_case_grid(&c, res[r], &nx, &ny)) {
+      fprintf(stderr, "sph_bench: %s\n", sph_error_message());
+      return 1;
+    }
+    for (int t = 1; t <= maxt; t = t == maxt ? maxt + 1 : (t * 2 > maxt ? maxt : t * 2)) {
+#ifdef _OPENMP
+      omp_set_num_threads(t);
+#endif
+      /* a short run of about 2e7 particle-steps from the case's initial state */
+      sph_case cc = c;
+      const double dt = c.cfl * c.kh * c.W / (nx - 1) / 8.0; /* a rough step, only to size the run */
+      long steps = 20000000L / res[r];
+      if (steps < 20)
+        steps = 20;
+      cc.t_end = steps * dt * (8.0 / 8.35);
+      cc.dt_out = cc.t_end;
+      sph_series s;
+      const sph_run_opts o = {0};
+      if (sph_run(&cc, nx, ny, &o, &s)) {
+        fprintf(stderr, "sph_bench: %s\n", sph_error_message());
+        return 2;
+      }
+      const sph_timers *tm = &s.timers;
+      const double rhs = tm->F + tm->stress + tm->force + tm->hg, upd = tm->step - rhs;
+      const double rate = (double)res[r] * (double)s.steps / tm->step;
+      printf("%9d %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f\n", res[r], t, s.steps, tm->step, rate,
+             rate / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step, 100 * tm->force / tm->step,
+             100 * tm->hg / tm->step, 100 * upd / tm->step);
+      fflush(stdout);
+      sph_series_free(&s);
+    }
+  }
+  printf("# p-steps/s = particles x RK3 steps / wall seconds in the integrator (3 right-hand sides a step);\n"
+         "# force%% includes the fused Ganzenmueller hourglass force; hg%% is the penalty pre-pass.\n");
+  return 0;
+}
