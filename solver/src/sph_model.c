@@ -32,6 +32,8 @@ void sph_model_free(sph_model *m)
   free(m->uhg);
   free(m->fdir);
   free(m->res);
+  free(m->x);
+  free(m->Xab);
   free(m);
 }
 
@@ -57,7 +59,8 @@ static int model_build_operator(sph_model *m, double fd_dh)
       m->g = malloc(2 * (total ? total : 1) * sizeof *m->g);
       m->gT = malloc(2 * (total ? total : 1) * sizeof *m->gT);
       m->kp = malloc((total ? total : 1) * sizeof *m->kp);
-      if (!m->idx || !m->g || !m->gT || !m->kp) {
+      m->Xab = malloc(2 * (total ? total : 1) * sizeof *m->Xab);
+      if (!m->idx || !m->g || !m->gT || !m->kp || !m->Xab) {
         rc = SPH_ENOMEM;
         break;
       }
@@ -110,6 +113,8 @@ static int model_build_operator(sph_model *m, double fd_dh)
         const double d0 = xb[2 * i] - l->X[2 * a], d1 = xb[2 * i + 1] - l->X[2 * a + 1];
         const double r2 = d0 * d0 + d1 * d1;
         m->idx[e] = b;
+        m->Xab[2 * e] = d0;
+        m->Xab[2 * e + 1] = d1;
         m->g[2 * e] = g0;
         m->g[2 * e + 1] = g1;
         /* Ganzenmueller (2015) stiffness g E V_a V_b W_ab / |X_ab|^2 */
@@ -177,7 +182,8 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
   m->uhg = malloc(nb * sizeof *m->uhg);
   m->fdir = malloc(2 * nb * sizeof *m->fdir);
   m->res = malloc(nb * sizeof *m->res);
-  if (!m->m || !m->S || !m->F || !m->Pi || !m->psi || !m->uhg || !m->fdir || !m->res) {
+  m->x = malloc(2 * nb * sizeof *m->x);
+  if (!m->m || !m->S || !m->F || !m->Pi || !m->psi || !m->uhg || !m->fdir || !m->res || !m->x) {
     sph_error(SPH_ENOMEM, "out of memory for %zu particles", nb);
     sph_model_free(m);
     return NULL;
@@ -238,6 +244,8 @@ void sph_model_deformation(sph_model *m, const double *u)
       f11 += ub1 * g1;
     }
     const double ua0 = u[2 * a], ua1 = u[2 * a + 1], s0 = m->S[2 * a], s1 = m->S[2 * a + 1];
+    m->x[2 * a] = m->lat->X[2 * a] + ua0;
+    m->x[2 * a + 1] = m->lat->X[2 * a + 1] + ua1;
     m->F[4 * a] = 1.0 + f00 - ua0 * s0;
     m->F[4 * a + 1] = f01 - ua0 * s1;
     m->F[4 * a + 2] = f10 - ua1 * s0;
@@ -309,29 +317,14 @@ static void model_penalty(sph_model *m, const double *u)
   }
 }
 
-int sph_model_rhs(double t, const double *y, double *dydt, void *params)
+/* f_c = -sum_a Pi_a grad^T + Pi_c S_c (the adjoint of eq. 8), fused with the Ganzenmueller force when
+ * ganz (a compile-time constant at each call, so the loop is specialised); writes the accelerations
+ * and returns dW_hg/dt = -sum v . f_hg. */
+static inline double model_force(sph_model *m, const double *v, double *dydt, const int ganz)
 {
-  (void)t;
-  sph_model *m = params;
   const int nb = m->nb;
-  const double *u = y, *v = y + 2 * nb, *X = m->lat->X;
-  double t0 = sph_clock();
-  sph_model_deformation(m, u);
-  double t1 = sph_clock();
-  m->timers.F += t1 - t0;
-  int rc = model_stress(m, NULL);
-  if (rc)
-    return rc;
-  double t2 = sph_clock();
-  m->timers.stress += t2 - t1;
-  const int hg = m->hourglass;
-  if (hg == SPH_HG_PENALTY)
-    model_penalty(m, u);
-  double t3 = sph_clock();
-  m->timers.hg += t3 - t2;
   double whg = 0.0;
-  const double *F = m->F, *Pi = m->Pi;
-  /* f_c = -sum_a Pi_a grad^T + Pi_c S_c (the adjoint of eq. 8), fused with the hourglass force */
+  const double *F = m->F, *Pi = m->Pi, *x = m->x;
 #pragma omp parallel for schedule(static) reduction(+ : whg)
   for (int c = 0; c < nb; c++) {
     double f0 = 0, f1 = 0, h0 = 0, h1 = 0;
@@ -342,11 +335,11 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params)
       const double w0 = m->gT[2 * e], w1 = m->gT[2 * e + 1];
       f0 -= Pa[0] * w0 + Pa[1] * w1;
       f1 -= Pa[2] * w0 + Pa[3] * w1;
-      if (hg == SPH_HG_FORCE) {
+      if (ganz) {
         /* Ganzenmueller (2015): delta = ((F_c + F_a) X_ca - 2 x_ca) . x_ca / |x_ca| */
         const double *Fa = F + 4 * a;
-        const double X0 = X[2 * a] - X[2 * c], X1 = X[2 * a + 1] - X[2 * c + 1];
-        const double x0 = X0 + u[2 * a] - u[2 * c], x1 = X1 + u[2 * a + 1] - u[2 * c + 1];
+        const double X0 = m->Xab[2 * e], X1 = m->Xab[2 * e + 1];
+        const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
         const double p0 = (Fc[0] + Fa[0]) * X0 + (Fc[1] + Fa[1]) * X1 - 2.0 * x0;
         const double p1 = (Fc[2] + Fa[2]) * X0 + (Fc[3] + Fa[3]) * X1 - 2.0 * x1;
         const double r2 = x0 * x0 + x1 * x1;
@@ -358,7 +351,7 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params)
     const double *Pc = Pi + 4 * c, s0 = m->S[2 * c], s1 = m->S[2 * c + 1];
     f0 += Pc[0] * s0 + Pc[1] * s1;
     f1 += Pc[2] * s0 + Pc[3] * s1;
-    if (hg == SPH_HG_PENALTY) {
+    if (m->hourglass == SPH_HG_PENALTY) {
       f0 += m->fdir[2 * c];
       f1 += m->fdir[2 * c + 1];
     }
@@ -373,6 +366,30 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params)
     dydt[2 * nb + 2 * c] = (f0 + h0) / m->m[c];
     dydt[2 * nb + 2 * c + 1] = (f1 + h1) / m->m[c];
   }
+  return whg;
+}
+
+int sph_model_rhs(double t, const double *y, double *dydt, void *params)
+{
+  (void)t;
+  sph_model *m = params;
+  const int nb = m->nb;
+  const double *u = y, *v = y + 2 * nb;
+  double t0 = sph_clock();
+  sph_model_deformation(m, u);
+  double t1 = sph_clock();
+  m->timers.F += t1 - t0;
+  int rc = model_stress(m, NULL);
+  if (rc)
+    return rc;
+  double t2 = sph_clock();
+  m->timers.stress += t2 - t1;
+  const int hg = m->hourglass;
+  if (hg == SPH_HG_PENALTY)
+    model_penalty(m, u);
+  double t3 = sph_clock();
+  m->timers.hg += t3 - t2;
+  const double whg = hg == SPH_HG_FORCE ? model_force(m, v, dydt, 1) : model_force(m, v, dydt, 0);
   dydt[4 * nb] = whg;
   m->timers.force += sph_clock() - t3;
   m->timers.rhs_calls++;

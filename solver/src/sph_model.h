@@ -29,11 +29,13 @@ typedef struct {
   double *gT;             /* entry a->b: V_a grad W~_a(X_b), the transposed operator */
   double *S;              /* S_a = sum_{b != a} V_b grad W~_b(X_a), layers included */
   double *kp;             /* g E V_a V_b W_ab / |X_ab|^2, plain reference kernel */
+  double *Xab;            /* entry a->b: X_b - X_a */
   /* scratch */
   double *F, *Pi;         /* F_a and Pi_a = V_a P_a (+ dU_hg/dF_a), 4 nb each */
   double *psi, *uhg;      /* per-particle energy densities */
   double *fdir;           /* direct penalty force, 2 nb */
   double *res;            /* hourglass residual per particle (diagnostics) */
+  double *x;              /* current positions, 2 nb, set with F */
   int bad_particle;       /* set when J <= 0 */
   sph_timers timers;
 } sph_model;
