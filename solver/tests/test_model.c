@@ -115,6 +115,66 @@ static void test_force_is_energy_gradient(void **state)
   }
 }
 
+static void test_clamp_layers(void **state)
+{
+  (void)state;
+  /* bottom clamped with two fixed rows outside: the rows enter the kernel sums, not the energy.
+   * For u = (a Y, b Y) above the clamp the fixed rows (u = 0) make a kink at Y = 0, so F is exact
+   * only beyond their reach (Y >= 2h); the forces on free particles are still -dU/du */
+  sph_case c;
+  const char *set[] = {"geometry.W=1.5", "sph.particles=176", "probes.displacement=1.5,1", "sph.clamp_layers=2",
+                       "sph.hourglass=penalty", NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  sph_model *m = sph_model_alloc(&c, 16, 11);
+  assert_non_null(m);
+  assert_int_equal(m->lat->n, 176 + 2 * 16);
+  const size_t n = sph_model_state_size(m);
+  double *y = calloc(n, sizeof *y), *dy = malloc(n * sizeof *dy);
+  for (int a = 0; a < m->nb; a++) {
+    y[2 * a] = 0.3 * m->lat->X[2 * a + 1];
+    y[2 * a + 1] = -0.1 * m->lat->X[2 * a + 1];
+  }
+  sph_model_deformation(m, y);
+  /* exact to rounding beyond 2h (see test_patch), visibly not within reach of the fixed rows */
+  double near = 0;
+  for (int a = 0; a < m->nb; a++) {
+    const double e = fmax(fmax(fabs(m->F[4 * a] - 1.0), fabs(m->F[4 * a + 1] - 0.3)),
+                          fmax(fabs(m->F[4 * a + 2]), fabs(m->F[4 * a + 3] - 0.9)));
+    if (m->lat->X[2 * a + 1] >= 2 * m->h)
+      assert_true(e < 1e-12);
+    else if (!m->lat->fixed[a])
+      near = fmax(near, e);
+  }
+  assert_true(near > 1e-3);
+  for (int a = 16; a < m->nb; a++) {
+    y[2 * a] += 0.01 * sin(12.9898 * a);
+    y[2 * a + 1] += 0.01 * cos(78.233 * a);
+  }
+  assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+  double fm = 0;
+  for (int a = 0; a < m->nb; a++)
+    fm = fmax(fm, m->m[a] * fmax(fabs(dy[2 * m->nb + 2 * a]), fabs(dy[2 * m->nb + 2 * a + 1])));
+  const int probe[] = {16 + 0, 16 + 7, 32 + 15, 5 * 16 + 3};
+  for (size_t p = 0; p < sizeof probe / sizeof probe[0]; p++)
+    for (int i = 0; i < 2; i++) {
+      const int j = 2 * probe[p] + i;
+      const double eps = 1e-6, u0 = y[j];
+      y[j] = u0 + eps;
+      const double Up = energy(m, y);
+      y[j] = u0 - eps;
+      const double Um = energy(m, y);
+      y[j] = u0;
+      /* same tolerance argument as test_force_is_energy_gradient */
+      assert_true(fabs(m->m[probe[p]] * dy[2 * m->nb + j] + (Up - Um) / (2 * eps)) < 1e-6 * fm);
+    }
+  /* clamped particles do not move */
+  for (int a = 0; a < 16; a++)
+    assert_true(dy[2 * a] == 0 && dy[2 * m->nb + 2 * a] == 0 && dy[2 * m->nb + 2 * a + 1] == 0);
+  free(y);
+  free(dy);
+  sph_model_free(m);
+}
+
 static void totals(const sph_model *m, const double *y, const double *dy, double *fx, double *fy, double *mz,
                    double *fabs_sum)
 {
@@ -217,6 +277,7 @@ int main(void)
       cmocka_unit_test(test_force_is_energy_gradient),
       cmocka_unit_test(test_free_body_forces_balance),
       cmocka_unit_test(test_free_body_momentum),
+      cmocka_unit_test(test_clamp_layers),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
