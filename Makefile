@@ -1,6 +1,7 @@
 # Thin driver: install missing Debian packages, configure, build, run CTest.
 BUILD ?= build
 JOBS  ?= 2
+BENCH_CASE ?= cases/swing.ini
 CMAKE_ARGS ?= -DCMAKE_BUILD_TYPE=Release
 export FF_LOADPATH ?= /usr/lib/freefem++
 
@@ -26,7 +27,7 @@ validate: build
 	@cd $(BUILD) && ctest -L quick -j $(JOBS) --output-on-failure
 
 bench: build
-	@$(BUILD)/solver/sph_bench cases/swing.ini
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE)
 
 nightly: build
 	@cd $(BUILD) && ctest -L 'quick|nightly' -j $(JOBS) --output-on-failure

@@ -12,3 +12,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_run.c)
   # one thread per test: ctest -j runs tests side by side on the 2 cores
   set_tests_properties(solver.run PROPERTIES LABELS short ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
+
+add_test(NAME solver.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli-test $<TARGET_FILE:sphsolid> ${CMAKE_CURRENT_SOURCE_DIR}/cli-case.ini)
+set_tests_properties(solver.cli PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
