@@ -51,6 +51,88 @@ double sph_material_neohooke_cauchy(const sph_material *m, const double F[4], do
   return 0.5 * m->mu * (3.0 * tr3 - 3.0) + m->k / 50.0 * (pow(J, 5) + pow(J, -5) - 2.0);
 }
 
+/* C^-1 (Cbar Ci^-1)^D = J^(-2/3) [Ci^-1 - tr(C Ci^-1)/3 C^-1] on the in-plane block and the 33 entry */
+size_t sph_material_maxwell_piola(const sph_material *m, size_t n, const double *F, const double *Ci,
+                                  const double *scale, double *P, double *psi)
+{
+  const double mu = m->mu, k10 = 0.1 * m->k;
+  size_t bad = 0;
+  for (size_t i = 0; i < n; i++) {
+    const double a = F[4 * i], b = F[4 * i + 1], c = F[4 * i + 2], d = F[4 * i + 3];
+    const double J = a * d - b * c;
+    if (!(J > 0.0) || !isfinite(J)) {
+      if (!bad)
+        bad = i + 1;
+      P[4 * i] = P[4 * i + 1] = P[4 * i + 2] = P[4 * i + 3] = 0.0;
+      if (psi)
+        psi[i] = 0.0;
+      continue;
+    }
+    const double r = 1.0 / cbrt(J), j23 = r * r;
+    const double C11 = a * a + c * c, C12 = a * b + c * d, C22 = b * b + d * d; /* C = F^T F */
+    const double *q = Ci + SPH_MAXWELL_NSTATE * i;
+    const double dq = q[0] * q[2] - q[1] * q[1];
+    const double i11 = q[2] / dq, i12 = -q[1] / dq, i22 = q[0] / dq, i33 = 1.0 / q[3]; /* Ci^-1 */
+    const double tr3 = (C11 * i11 + 2.0 * C12 * i12 + C22 * i22 + i33) / 3.0;          /* tr(C Ci^-1)/3 */
+    const double J2 = J * J, J5 = J2 * J2 * J, Jm5 = 1.0 / J5;
+    const double p = k10 * (J5 - Jm5), iJ2 = 1.0 / J2;
+    const double c11 = C22 * iJ2, c12 = -C12 * iJ2, c22 = C11 * iJ2; /* C^-1, det C = J^2 */
+    const double s = scale ? scale[i] : 1.0;
+    const double T11 = mu * j23 * (i11 - tr3 * c11) + p * c11;
+    const double T12 = mu * j23 * (i12 - tr3 * c12) + p * c12;
+    const double T22 = mu * j23 * (i22 - tr3 * c22) + p * c22;
+    P[4 * i] = s * (a * T11 + b * T12); /* P = F T~ */
+    P[4 * i + 1] = s * (a * T12 + b * T22);
+    P[4 * i + 2] = s * (c * T11 + d * T12);
+    P[4 * i + 3] = s * (c * T12 + d * T22);
+    if (psi)
+      psi[i] = 0.5 * mu * (3.0 * j23 * tr3 - 3.0) + 0.2 * k10 * (J5 + Jm5 - 2.0);
+  }
+  return bad;
+}
+
+double sph_material_maxwell_cauchy(const sph_material *m, const double F[4], const double Ci[4], double s[4])
+{
+  double P[4], psi;
+  sph_material_maxwell_piola(m, 1, F, Ci, NULL, P, &psi);
+  const double J = F[0] * F[3] - F[1] * F[2];
+  s[0] = (P[0] * F[0] + P[1] * F[1]) / J; /* sigma = P F^T / J */
+  s[1] = (P[2] * F[2] + P[3] * F[3]) / J;
+  s[2] = (P[0] * F[2] + P[1] * F[3]) / J;
+  const double j23 = pow(J, -2.0 / 3.0);
+  const double a = F[0], b = F[1], c = F[2], d = F[3], dq = Ci[0] * Ci[2] - Ci[1] * Ci[1];
+  const double tr3 = ((a * a + c * c) * Ci[2] / dq - 2.0 * (a * b + c * d) * Ci[1] / dq + (b * b + d * d) * Ci[0] / dq +
+                      1.0 / Ci[3]) / 3.0;
+  s[3] = (m->mu * j23 * (1.0 / Ci[3] - tr3) + 0.1 * m->k * (pow(J, 5) - pow(J, -5))) / J; /* T33, F33 = 1 */
+  return psi;
+}
+
+/* eq. (16): Ci(n+1) = det(A)^(-1/3) A, A = Ci(n) + dt mu / eta Cbar(n+1) */
+void sph_material_maxwell_update(const sph_material *m, double dt, const double F[4], double Ci[4])
+{
+  const double a = F[0], b = F[1], c = F[2], d = F[3];
+  const double J = a * d - b * c, w = dt * m->mu / m->eta * pow(J, -2.0 / 3.0);
+  double A[4] = {Ci[0] + w * (a * a + c * c), Ci[1] + w * (a * b + c * d), Ci[2] + w * (b * b + d * d), Ci[3] + w};
+  const double f = 1.0 / cbrt((A[0] * A[2] - A[1] * A[1]) * A[3]);
+  for (int i = 0; i < 4; i++)
+    Ci[i] = f * A[i];
+}
+
+size_t sph_material_piola(const sph_material *m, size_t n, const double *F, const double *state,
+                          const double *scale, double *P, double *psi)
+{
+  return m->kind == SPH_MAT_MAXWELL ? sph_material_maxwell_piola(m, n, F, state, scale, P, psi)
+                                    : sph_material_neohooke_piola(m, n, F, scale, P, psi);
+}
+
+double sph_material_cauchy(const sph_material *m, const double F[4], const double *state, double s[4])
+{
+  return m->kind == SPH_MAT_MAXWELL ? sph_material_maxwell_cauchy(m, F, state, s)
+                                    : sph_material_neohooke_cauchy(m, F, s);
+}
+
+int sph_material_nstate(const sph_material *m) { return m->kind == SPH_MAT_MAXWELL ? SPH_MAXWELL_NSTATE : 0; }
+
 double sph_material_wave_speed(const sph_material *m, double rho0) { return sqrt((m->k + 4.0 * m->mu / 3.0) / rho0); }
 
 double sph_material_young(const sph_material *m) { return 9.0 * m->k * m->mu / (3.0 * m->k + m->mu); }

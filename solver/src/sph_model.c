@@ -33,6 +33,8 @@ void sph_model_free(sph_model *m)
   free(m->fdir);
   free(m->res);
   free(m->x);
+  free(m->state);
+  free(m->psi_new);
   free(m->Xab);
   free(m);
 }
@@ -172,6 +174,7 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
   m->mat.mu = c->mu;
   m->mat.k = c->k;
   m->mat.eta = c->eta;
+  m->mat.kind = c->model == SPH_MODEL_MAXWELL ? SPH_MAT_MAXWELL : SPH_MAT_NEOHOOKE;
   m->E_young = sph_material_young(&m->mat);
   const size_t nb = (size_t)m->nb;
   m->m = malloc(nb * sizeof *m->m);
@@ -183,13 +186,22 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
   m->fdir = malloc(2 * nb * sizeof *m->fdir);
   m->res = malloc(nb * sizeof *m->res);
   m->x = malloc(2 * nb * sizeof *m->x);
-  if (!m->m || !m->S || !m->F || !m->Pi || !m->psi || !m->uhg || !m->fdir || !m->res || !m->x) {
+  m->nstate = sph_material_nstate(&m->mat);
+  m->state = m->nstate ? malloc((size_t)m->nstate * nb * sizeof *m->state) : NULL;
+  m->psi_new = m->nstate ? malloc(nb * sizeof *m->psi_new) : NULL;
+  if (!m->m || !m->S || !m->F || !m->Pi || !m->psi || !m->uhg || !m->fdir || !m->res || !m->x ||
+      (m->nstate && (!m->state || !m->psi_new))) {
     sph_error(SPH_ENOMEM, "out of memory for %zu particles", nb);
     sph_model_free(m);
     return NULL;
   }
   for (size_t a = 0; a < nb; a++)
     m->m[a] = c->rho0 * m->lat->V[a];
+  for (size_t a = 0; a < nb && m->nstate; a++) { /* Ci = 1 at t = 0 */
+    double *q = m->state + (size_t)m->nstate * a;
+    q[0] = q[2] = q[3] = 1.0;
+    q[1] = 0.0;
+  }
   if (model_build_operator(m, c->fd_dh)) {
     sph_model_free(m);
     return NULL;
@@ -266,8 +278,9 @@ static int model_stress(sph_model *m, double *psi)
     const int nt = 1, id = 0;
 #endif
     const int lo = (int)((long)nb * id / nt), hi = (int)((long)nb * (id + 1) / nt);
-    const size_t b = sph_material_neohooke_piola(&m->mat, (size_t)(hi - lo), m->F + 4 * lo, m->lat->V + lo,
-                                                 m->Pi + 4 * lo, psi ? psi + lo : NULL);
+    const double *st = m->nstate ? m->state + (size_t)m->nstate * lo : NULL;
+    const size_t b = sph_material_piola(&m->mat, (size_t)(hi - lo), m->F + 4 * lo, st, m->lat->V + lo,
+                                        m->Pi + 4 * lo, psi ? psi + lo : NULL);
     if (b)
       bad = lo + (int)b;
   }
@@ -449,5 +462,27 @@ int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
   d->Px = px;
   d->Py = py;
   d->Lz = lz;
+  return SPH_OK;
+}
+
+int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD)
+{
+  *dD = 0.0;
+  if (!m->nstate)
+    return SPH_OK;
+  sph_model_deformation(m, y);
+  int rc = model_stress(m, m->psi); /* psi at the new F with Ci(n) */
+  if (rc)
+    return rc;
+  const int nb = m->nb;
+  double d = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : d)
+  for (int a = 0; a < nb; a++) {
+    double P[4], *q = m->state + (size_t)m->nstate * a;
+    sph_material_maxwell_update(&m->mat, dt, m->F + 4 * a, q);
+    sph_material_maxwell_piola(&m->mat, 1, m->F + 4 * a, q, NULL, P, m->psi_new + a);
+    d += m->lat->V[a] * (m->psi[a] - m->psi_new[a]); /* dD = sum V [psi(F, Ci(n)) - psi(F, Ci(n+1))] */
+  }
+  *dD = d;
   return SPH_OK;
 }

@@ -36,6 +36,8 @@ typedef struct {
   double *fdir;           /* direct penalty force, 2 nb */
   double *res;            /* hourglass residual per particle (diagnostics) */
   double *x;              /* current positions, 2 nb, set with F */
+  int nstate;             /* material state numbers per particle (Maxwell: Ci) */
+  double *state, *psi_new;
   int bad_particle;       /* set when J <= 0 */
   sph_timers timers;
 } sph_model;
@@ -52,6 +54,9 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params);
 
 /* Deformation gradient of eq. (8) at every body particle into m->F. */
 void sph_model_deformation(sph_model *m, const double *u);
+
+/* After a step: the material state update (eq. 16) at the new F; dD = the step's dissipation. */
+int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD);
 
 typedef struct {
   double K, U, Uhg, Whg, E; /* E = K + U + Uhg */

@@ -76,7 +76,7 @@ static void probe_free(probe *p)
 }
 
 static void record(const sph_model *m, const probe *pu, const probe *ps, const double *y, double t,
-                   const sph_diag *d, double *row)
+                   const sph_diag *d, double D, double *row)
 {
   const double *u = y;
   memset(row, 0, SPH_NCOL * sizeof *row);
@@ -87,7 +87,7 @@ static void record(const sph_model *m, const probe *pu, const probe *ps, const d
   }
   for (int i = 0; i < ps->n; i++) {
     double s[4];
-    sph_material_neohooke_cauchy(&m->mat, m->F + 4 * ps->idx[i], s);
+    sph_material_cauchy(&m->mat, m->F + 4 * ps->idx[i], m->nstate ? m->state + m->nstate * ps->idx[i] : NULL, s);
     row[SPH_SXX] += ps->w[i] * s[0];
     row[SPH_SYY] += ps->w[i] * s[1];
     row[SPH_SXY] += ps->w[i] * s[2];
@@ -95,7 +95,7 @@ static void record(const sph_model *m, const probe *pu, const probe *ps, const d
   }
   row[SPH_K] = d->K;
   row[SPH_U] = d->U + d->Uhg; /* the penalty's energy is counted in U */
-  row[SPH_D] = 0.0;
+  row[SPH_D] = D;
   row[SPH_WHG] = d->Whg;
   row[SPH_E] = d->K + d->U + d->Uhg;
   row[SPH_HGI] = d->hg;
@@ -163,7 +163,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   s->dt_nominal = c->dt_fixed > 0 ? c->dt_fixed : c->cfl * m->h / cs;
   s->dt_min = HUGE_VAL;
   s->dt_max = 0.0;
-  double t = 0.0, last_progress = t_start;
+  double t = 0.0, D = 0.0, last_progress = t_start;
   for (int k = 0; k < nout && !rc; k++) {
     const double t_out = k * c->dt_out;
     while (t < t_out && !rc) {
@@ -182,6 +182,10 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
       const double t0 = sph_clock();
       rc = sph_rk3_step(w, sph_model_rhs, m, t, dt, y);
       m->timers.step += sph_clock() - t0;
+      double dD = 0.0;
+      if (!rc)
+        rc = sph_model_update_state(m, y, dt, &dD);
+      D += dD;
       if (rc) {
         rc = sph_error(rc, "step %ld, t = %g: %s", s->steps + 1, t, sph_error_message());
         break;
@@ -204,7 +208,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
       rc = sph_error(rc, "output at t = %g (step %ld): %s", t, s->steps, sph_error_message());
       break;
     }
-    record(m, &pu, &ps, y, t_out, &d, s->rows + (size_t)k * SPH_NCOL);
+    record(m, &pu, &ps, y, t_out, &d, D, s->rows + (size_t)k * SPH_NCOL);
     s->nrows = k + 1;
     if (o && o->vtk_prefix && k % (o->vtk_every > 0 ? o->vtk_every : 1) == 0)
       rc = sph_output_vtk(o->vtk_prefix, k, m, y, t_out);

@@ -3,9 +3,15 @@
 
 #include <math.h>
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+
 #include "sph_material.h"
 
-static const sph_material mat = {1.25, 68.0, HUGE_VAL};
+static const sph_material mat = {SPH_MAT_NEOHOOKE, 1.25, 68.0, HUGE_VAL};
+static const sph_material mxw = {SPH_MAT_MAXWELL, 1.25, 68.0, 0.2};
+/* inelastic states with det Ci = 1 (the 33 entry closes the determinant) */
+static const double Cis[][4] = {{1, 0, 1, 1}, {1.2, 0.1, 0.9, 1.0 / (1.2 * 0.9 - 0.01)}, {0.8, -0.2, 1.1, 1.0 / (0.88 - 0.04)}};
 static const double Fs[][4] = {{1.1, 0.3, -0.2, 0.95}, {0.8, -0.4, 0.25, 1.2}, {1.0, 0.7, 0.0, 1.0}, {1.3, 0.0, 0.0, 0.85}};
 
 static double psi_of(const double F[4])
@@ -101,12 +107,148 @@ static void test_bad_jacobian(void **state)
   assert_int_equal(sph_material_neohooke_piola(&mat, 2, F, NULL, P, NULL), 2);
 }
 
+static double mpsi(const double F[4], const double Ci[4])
+{
+  double P[4], psi;
+  sph_material_maxwell_piola(&mxw, 1, F, Ci, NULL, P, &psi);
+  return psi;
+}
+
+static void test_maxwell_piola_is_derivative(void **state)
+{
+  (void)state;
+  /* P = F T~ = dpsi/dF at fixed Ci, i.e. T~ = 2 dpsi/dC; same tolerance argument as neo-Hooke */
+  const double eps = 1e-6;
+  for (size_t q = 0; q < sizeof Cis / sizeof Cis[0]; q++)
+    for (size_t s = 0; s < sizeof Fs / sizeof Fs[0]; s++) {
+      double P[4], psi, pmax = 0;
+      assert_int_equal(sph_material_maxwell_piola(&mxw, 1, Fs[s], Cis[q], NULL, P, &psi), 0);
+      for (int i = 0; i < 4; i++)
+        pmax = fmax(pmax, fabs(P[i]));
+      for (int i = 0; i < 4; i++) {
+        double Fp[4], Fm[4];
+        memcpy(Fp, Fs[s], sizeof Fp);
+        memcpy(Fm, Fs[s], sizeof Fm);
+        Fp[i] += eps;
+        Fm[i] -= eps;
+        assert_true(fabs((mpsi(Fp, Cis[q]) - mpsi(Fm, Cis[q])) / (2 * eps) - P[i]) < 1e-7 * pmax);
+      }
+      /* the Cauchy stress is P F^T / J, symmetric (checked through its use of P) */
+      double sg[4];
+      const double psi2 = sph_material_maxwell_cauchy(&mxw, Fs[s], Cis[q], sg);
+      assert_true(fabs(psi2 - psi) < 1e-14 * fmax(1.0, fabs(psi)));
+    }
+}
+
+static void test_maxwell_elastic_limit(void **state)
+{
+  (void)state;
+  /* Ci = 1 gives neo-Hooke: different formulas, the same tensor, to rounding (1e-13 relative) */
+  const double I[4] = {1, 0, 1, 1};
+  for (size_t s = 0; s < sizeof Fs / sizeof Fs[0]; s++) {
+    double P[4], Q[4], p1, p2, s1[4], s2[4];
+    sph_material_neohooke_piola(&mat, 1, Fs[s], NULL, P, &p1);
+    sph_material_maxwell_piola(&mxw, 1, Fs[s], I, NULL, Q, &p2);
+    sph_material_neohooke_cauchy(&mat, Fs[s], s1);
+    sph_material_maxwell_cauchy(&mxw, Fs[s], I, s2);
+    double sc = 0;
+    for (int i = 0; i < 4; i++)
+      sc = fmax(sc, fabs(P[i]));
+    for (int i = 0; i < 4; i++) {
+      assert_true(fabs(P[i] - Q[i]) < 1e-13 * sc);
+      assert_true(fabs(s1[i] - s2[i]) < 1e-13 * sc);
+    }
+    assert_true(fabs(p1 - p2) < 1e-13 * fabs(p1));
+    /* eta = infinity: the update leaves Ci = 1 exactly */
+    sph_material inf = mxw;
+    inf.eta = HUGE_VAL;
+    double q[4] = {1, 0, 1, 1};
+    sph_material_maxwell_update(&inf, 0.01, Fs[s], q);
+    assert_true(q[0] == 1.0 && q[1] == 0.0 && q[2] == 1.0 && q[3] == 1.0);
+  }
+}
+
+static void test_maxwell_update_unimodular(void **state)
+{
+  (void)state;
+  /* det Ci = 1 after every update, to rounding (1e-14 after 1000 updates: errors do not grow,
+   * since each update renormalises) */
+  double q[4] = {1, 0, 1, 1};
+  for (int k = 0; k < 1000; k++) {
+    sph_material_maxwell_update(&mxw, 0.003, Fs[k % 4], q);
+    assert_true(fabs((q[0] * q[2] - q[1] * q[1]) * q[3] - 1.0) < 1e-14);
+    assert_true(q[0] > 0 && q[2] > 0 && q[3] > 0);
+  }
+}
+
+/* eq. (15) for a fixed F: dCi/dt = mu/eta [Cbar - tr(Cbar Ci^-1)/3 Ci] */
+static int ci_rhs(double t, const double q[], double dq[], void *p)
+{
+  (void)t;
+  const double *F = p;
+  const double J = F[0] * F[3] - F[1] * F[2], j23 = pow(J, -2.0 / 3.0);
+  const double C[4] = {j23 * (F[0] * F[0] + F[2] * F[2]), j23 * (F[0] * F[1] + F[2] * F[3]),
+                       j23 * (F[1] * F[1] + F[3] * F[3]), j23};
+  const double d = q[0] * q[2] - q[1] * q[1];
+  const double tr3 = (C[0] * q[2] / d - 2 * C[1] * q[1] / d + C[2] * q[0] / d + C[3] / q[3]) / 3.0;
+  for (int i = 0; i < 4; i++)
+    dq[i] = mxw.mu / mxw.eta * (C[i] - tr3 * q[i]);
+  return GSL_SUCCESS;
+}
+
+static void relax(double dt, double T, const double F[4], double q[4])
+{
+  q[0] = q[2] = q[3] = 1.0;
+  q[1] = 0.0;
+  const int n = (int)lround(T / dt);
+  for (int k = 0; k < n; k++)
+    sph_material_maxwell_update(&mxw, dt, F, q);
+}
+
+static void test_maxwell_relaxation(void **state)
+{
+  (void)state;
+  /* an isochoric stretch and shear held fixed: J = 1, so only the deviatoric stress, which relaxes */
+  const double F[4] = {1.2, 0.15, 0.0, 1.0 / 1.2};
+  double exact[4] = {1, 0, 1, 1};
+  const double T = 0.1; /* half a relaxation time eta/mu = 0.16 */
+  gsl_odeiv2_system sys = {ci_rhs, NULL, 4, (void *)F};
+  gsl_odeiv2_driver *drv = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-6, 1e-13, 1e-13);
+  double t = 0;
+  assert_int_equal(gsl_odeiv2_driver_apply(drv, &t, T, exact), GSL_SUCCESS);
+  gsl_odeiv2_driver_free(drv);
+  /* the iteration-free update is first order: halving dt halves the error (ratio 2 +- 0.2) */
+  double e[3];
+  for (int k = 0; k < 3; k++) {
+    double q[4];
+    relax(0.01 / (1 << k), T, F, q);
+    e[k] = 0;
+    for (int i = 0; i < 4; i++)
+      e[k] = fmax(e[k], fabs(q[i] - exact[i]));
+  }
+  print_message("Maxwell update vs rk8pd: errors %.3e %.3e %.3e\n", e[0], e[1], e[2]);
+  assert_true(fabs(e[0] / e[1] - 2.0) < 0.2 && fabs(e[1] / e[2] - 2.0) < 0.2);
+  /* long hold (25 relaxation times): Ci -> Cbar, the stress decays to 1e-6 of its start */
+  double q[4], s0[4], s1[4];
+  const double I[4] = {1, 0, 1, 1};
+  relax(0.01, 4.0, F, q);
+  sph_material_maxwell_cauchy(&mxw, F, I, s0);
+  sph_material_maxwell_cauchy(&mxw, F, q, s1);
+  const double n0 = sqrt(s0[0] * s0[0] + s0[1] * s0[1] + 2 * s0[2] * s0[2] + s0[3] * s0[3]);
+  const double n1 = sqrt(s1[0] * s1[0] + s1[1] * s1[1] + 2 * s1[2] * s1[2] + s1[3] * s1[3]);
+  assert_true(n1 < 1e-6 * n0);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_piola_is_derivative), cmocka_unit_test(test_reference_state),
       cmocka_unit_test(test_objectivity),         cmocka_unit_test(test_cauchy_consistent),
       cmocka_unit_test(test_bad_jacobian),
+      cmocka_unit_test(test_maxwell_piola_is_derivative),
+      cmocka_unit_test(test_maxwell_elastic_limit),
+      cmocka_unit_test(test_maxwell_update_unimodular),
+      cmocka_unit_test(test_maxwell_relaxation),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

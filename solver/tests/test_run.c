@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "sph_model.h"
+#include "sph_rk3.h"
 #include "sph_run.h"
 
 static double col(const sph_series *s, int row, int c) { return s->rows[(size_t)row * SPH_NCOL + c]; }
@@ -132,6 +134,53 @@ static void test_failure_reported(void **state)
   sph_series_free(&s);
 }
 
+static void test_maxwell_run(void **state)
+{
+  (void)state;
+  /* swing with eta = 1/5 to T = 1: dD >= 0 on every step (the update moves Ci toward Cbar, which
+   * lowers psi at fixed F), and E + D + W_hg closes like the elastic balance (1e-5) */
+  sph_case c;
+  const char *set[] = {"material.model=maxwell", "material.eta=0.2", "time.end=1", NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  sph_model *m = sph_model_alloc(&c, 21, 21);
+  assert_non_null(m);
+  const size_t n = sph_model_state_size(m);
+  double *y = malloc(n * sizeof *y);
+  sph_rk3_workspace *w = sph_rk3_alloc(n);
+  assert_int_equal(sph_model_init_state(m, &c, y), 0);
+  sph_diag d0, d1;
+  assert_int_equal(sph_model_diagnose(m, y, &d0), 0);
+  const double dt = 0.0015;
+  double D = 0, bal = 0;
+  for (int k = 0; k < 666; k++) {
+    assert_int_equal(sph_rk3_step(w, sph_model_rhs, m, k * dt, dt, y), 0);
+    double dD;
+    assert_int_equal(sph_model_update_state(m, y, dt, &dD), 0);
+    assert_true(dD >= 0.0);
+    D += dD;
+    if (k % 37 == 0) {
+      assert_int_equal(sph_model_diagnose(m, y, &d1), 0);
+      bal = fmax(bal, fabs(d1.E + D + d1.Whg - d0.E) / d0.E);
+    }
+  }
+  print_message("Maxwell eta = 0.2, T = 1: D/E0 = %.3f, balance %.2e\n", D / d0.E, bal);
+  assert_true(D > 0.05 * d0.E);
+  assert_true(bal <= 1e-5);
+  sph_rk3_free(w);
+  free(y);
+  sph_model_free(m);
+  /* eta = infinity reproduces neo-Hooke to rounding: the probe series agree to 1e-10 relative */
+  sph_series a, b;
+  const char *nh[] = {"time.end=1", NULL}, *mi[] = {"time.end=1", "material.model=maxwell", "material.eta=inf", NULL};
+  run(nh, 21, &a);
+  run(mi, 21, &b);
+  for (int i = 0; i < a.nrows; i++)
+    for (int j = SPH_UX; j <= SPH_SZZ; j++)
+      assert_true(fabs(col(&a, i, j) - col(&b, i, j)) <= 1e-10 * (fabs(col(&a, i, j)) + 1e-3));
+  sph_series_free(&a);
+  sph_series_free(&b);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -139,6 +188,7 @@ int main(void)
       cmocka_unit_test(test_rk3_order),
       cmocka_unit_test(test_hourglass_control),
       cmocka_unit_test(test_failure_reported),
+      cmocka_unit_test(test_maxwell_run),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
