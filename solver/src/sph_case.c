@@ -55,6 +55,10 @@ static const case_key keys[] = {
   {"sph", "hourglass", K_STR, OFF(hourglass_str), "force", "off|force|penalty", 0, 0, 0},
   {"sph", "hg_coeff", K_REAL, OFF(hg_coeff), "1", NULL, 0, INF, 0},
   {"sph", "clamp_layers", K_INT, OFF(clamp_layers), "0", NULL, 0, 8, 0},
+  {"sph", "deformation", K_STR, OFF(deformation_str), "referential", "referential|rate", 0, 0, 0},
+  {"sph", "force", K_STR, OFF(force_str), "adjoint", "adjoint|collocation", 0, 0, 0},
+  {"sph", "skin", K_REAL, OFF(skin), "0.3", NULL, 0, 2, 0},
+  {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0},
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0},
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0},
   {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0},
@@ -352,6 +356,9 @@ static int check_case(parse_ctx *ctx)
   c->hourglass = !strcmp(c->hourglass_str, "off") ? SPH_HG_OFF
                  : !strcmp(c->hourglass_str, "force") ? SPH_HG_FORCE
                                                       : SPH_HG_PENALTY;
+  c->deformation = !strcmp(c->deformation_str, "rate") ? SPH_DEFORMATION_RATE : SPH_DEFORMATION_REFERENTIAL;
+  c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
+  c->rate_exp = !strcmp(c->rate_update_str, "exp");
   const double *pr[2] = {c->probe_u, c->probe_s};
   const char *pk[2] = {"displacement", "stress"};
   for (int i = 0; i < 2; i++) {
@@ -449,6 +456,8 @@ void sph_case_print(const sph_case *c, void *file)
           c->probe_s[0], c->probe_s[1]);
   fprintf(f, "# kernel: %s\n# kh: %.17g\n# fd_dh: %.17g\n# hourglass: %s\n# hg_coeff: %.17g\n# clamp_layers: %d\n",
           c->kernel_str, c->kh, c->fd_dh, c->hourglass_str, c->hg_coeff, c->clamp_layers);
+  fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n", c->deformation_str, c->force_str,
+          c->skin, c->rate_update_str);
 }
 
 /* Rewrites a libmatheval expression for FreeFEM: integer literals become reals (1/2 is 0 there). */

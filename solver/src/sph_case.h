@@ -13,6 +13,8 @@
 enum sph_edge { SPH_EDGE_BOTTOM = 0, SPH_EDGE_RIGHT = 1, SPH_EDGE_TOP = 2, SPH_EDGE_LEFT = 3 };
 enum sph_model_kind { SPH_MODEL_NEOHOOKE = 0, SPH_MODEL_MAXWELL = 1 };
 enum sph_hourglass { SPH_HG_OFF = 0, SPH_HG_FORCE = 1, SPH_HG_PENALTY = 2 };
+enum sph_deformation { SPH_DEFORMATION_REFERENTIAL = 0, SPH_DEFORMATION_RATE = 1 };
+enum sph_force_form { SPH_FORCE_ADJOINT = 0, SPH_FORCE_COLLOCATION = 1 };
 
 typedef struct {
   char path[SPH_CASE_STR];
@@ -39,6 +41,11 @@ typedef struct {
   int hourglass;
   double kh, fd_dh, hg_coeff;
   int clamp_layers;
+  char deformation_str[SPH_CASE_STR], force_str[SPH_CASE_STR];
+  int deformation, force; /* enum sph_deformation, enum sph_force_form */
+  double skin;            /* rate form: Verlet skin as a fraction of h */
+  char rate_update_str[SPH_CASE_STR];
+  int rate_exp;           /* rate form: F <- exp(dt L) F in each Euler substep (first order in RK3) */
   /* [fem] */
   int meshes[SPH_CASE_LIST], n_meshes, paper_mesh, paper_steps, steps, newton_max;
   char scheme[SPH_CASE_STR];

@@ -8,7 +8,10 @@
 #include "sph_cells.h"
 #include "sph_clock.h"
 #include "sph_error.h"
+#include "sph_hourglass.h"
 #include "sph_kernel.h"
+#include "sph_rk3.h"
+#include "sph_rate.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -35,6 +38,7 @@ void sph_model_free(sph_model *m)
   free(m->x);
   free(m->state);
   free(m->psi_new);
+  sph_rate_free(m);
   free(m->Xab);
   free(m);
 }
@@ -175,6 +179,18 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
   m->mat.k = c->k;
   m->mat.eta = c->eta;
   m->mat.kind = c->model == SPH_MODEL_MAXWELL ? SPH_MAT_MAXWELL : SPH_MAT_NEOHOOKE;
+  m->deformation = c->deformation;
+  m->force = c->force;
+  m->fd_dh = c->fd_dh;
+  m->rate_exp = c->rate_exp;
+  m->iwhg = (m->deformation == SPH_DEFORMATION_RATE ? 8 : 4) * (size_t)m->nb;
+  if (m->hourglass == SPH_HG_PENALTY && (m->deformation == SPH_DEFORMATION_RATE || m->force == SPH_FORCE_COLLOCATION)) {
+    sph_error(SPH_EINVAL, "%s: [sph] hourglass = penalty needs deformation = referential and force = adjoint "
+              "(the penalty acts through the referential gradient operator)", c->path);
+    sph_lattice_free(m->lat);
+    free(m);
+    return NULL;
+  }
   m->E_young = sph_material_young(&m->mat);
   const size_t nb = (size_t)m->nb;
   m->m = malloc(nb * sizeof *m->m);
@@ -202,14 +218,19 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
     q[0] = q[2] = q[3] = 1.0;
     q[1] = 0.0;
   }
-  if (model_build_operator(m, c->fd_dh)) {
+  if (model_build_operator(m, c->fd_dh) || (m->deformation == SPH_DEFORMATION_RATE && sph_rate_alloc(m, c->skin))) {
     sph_model_free(m);
     return NULL;
   }
   return m;
 }
 
-size_t sph_model_state_size(const sph_model *m) { return 4 * (size_t)m->nb + 1; }
+size_t sph_model_state_size(const sph_model *m) { return m->iwhg + 1; }
+
+sph_model_euler_fn sph_model_euler(const sph_model *m)
+{
+  return m->deformation == SPH_DEFORMATION_RATE && m->rate_exp ? sph_rate_euler : NULL;
+}
 
 int sph_model_init_state(const sph_model *m, const sph_case *c, double *y)
 {
@@ -234,7 +255,9 @@ int sph_model_init_state(const sph_model *m, const sph_case *c, double *y)
       y[(i / 2) * 2 * nb + 2 * a + (i % 2)] = v;
     }
   }
-  y[4 * nb] = 0.0;
+  for (size_t i = 4 * (size_t)nb; i < m->iwhg; i++) /* rate form: F = 1 at t = 0 */
+    y[i] = (i % 4 == 0 || i % 4 == 3) ? 1.0 : 0.0;
+  y[m->iwhg] = 0.0;
   for (int i = 0; i < 4; i++)
     sph_expr_free(e[i]);
   return rc;
@@ -244,7 +267,13 @@ int sph_model_init_state(const sph_model *m, const sph_case *c, double *y)
 void sph_model_deformation(sph_model *m, const double *u)
 {
   const int nb = m->nb;
-#pragma omp parallel for schedule(static)
+  if (m->deformation == SPH_DEFORMATION_RATE) {
+    memcpy(m->F, u + 4 * nb, 4 * (size_t)nb * sizeof *m->F);
+    for (int a = 0; a < 2 * nb; a++)
+      m->x[a] = m->lat->X[a] + u[a];
+    return;
+  }
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
     double f00 = 0, f01 = 0, f10 = 0, f11 = 0;
     for (int e = m->start[a]; e < m->start[a + 1]; e++) {
@@ -270,7 +299,7 @@ static int model_stress(sph_model *m, double *psi)
 {
   const int nb = m->nb;
   int bad = 0;
-#pragma omp parallel reduction(max : bad)
+#pragma omp parallel reduction(max : bad) if (nb >= SPH_OMP_MIN)
   {
 #ifdef _OPENMP
     const int nt = omp_get_num_threads(), id = omp_get_thread_num();
@@ -300,7 +329,7 @@ static void model_penalty(sph_model *m, const double *u)
 {
   const int nb = m->nb;
   const double *X = m->lat->X, *F = m->F;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
     double q00 = 0, q01 = 0, q10 = 0, q11 = 0, f0 = 0, f1 = 0, en = 0;
     const double *Fa = F + 4 * a;
@@ -330,40 +359,48 @@ static void model_penalty(sph_model *m, const double *u)
   }
 }
 
-/* f_c = -sum_a Pi_a grad^T + Pi_c S_c (the adjoint of eq. 8), fused with the Ganzenmueller force when
- * ganz (a compile-time constant at each call, so the loop is specialised); writes the accelerations
- * and returns dW_hg/dt = -sum v . f_hg. */
-static inline double model_force(sph_model *m, const double *v, double *dydt, const int ganz)
+/* f_c = -sum_a Pi_a grad^T + Pi_c S_c (the adjoint of eq. 8), or with coll the collocation form
+ * f_c = V_c sum_a (P_a - P_c) g_ca (V_c Div P at X_c), fused with the Ganzenmueller force when ganz
+ * (compile-time constants at each call, so the loop is specialised); writes the accelerations and
+ * returns dW_hg/dt = -sum v . f_hg. */
+static inline double model_force(sph_model *m, const double *v, double *dydt, const int ganz, const int coll)
 {
   const int nb = m->nb;
   double whg = 0.0;
   const double *F = m->F, *Pi = m->Pi, *x = m->x;
-#pragma omp parallel for schedule(static) reduction(+ : whg)
+#pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++) {
     double f0 = 0, f1 = 0, h0 = 0, h1 = 0;
     const double *Fc = F + 4 * c;
     for (int e = m->start[c]; e < m->start[c + 1]; e++) {
       const int a = m->idx[e];
       const double *Pa = Pi + 4 * a;
-      const double w0 = m->gT[2 * e], w1 = m->gT[2 * e + 1];
-      f0 -= Pa[0] * w0 + Pa[1] * w1;
-      f1 -= Pa[2] * w0 + Pa[3] * w1;
-      if (ganz) {
-        /* Ganzenmueller (2015): delta = ((F_c + F_a) X_ca - 2 x_ca) . x_ca / |x_ca| */
-        const double *Fa = F + 4 * a;
-        const double X0 = m->Xab[2 * e], X1 = m->Xab[2 * e + 1];
-        const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
-        const double p0 = (Fc[0] + Fa[0]) * X0 + (Fc[1] + Fa[1]) * X1 - 2.0 * x0;
-        const double p1 = (Fc[2] + Fa[2]) * X0 + (Fc[3] + Fa[3]) * X1 - 2.0 * x1;
-        const double r2 = x0 * x0 + x1 * x1;
-        const double s = -0.5 * m->kp[e] * (p0 * x0 + p1 * x1) / r2;
-        h0 += s * x0;
-        h1 += s * x1;
+      if (coll) {
+        const double g0 = m->g[2 * e], g1 = m->g[2 * e + 1], r = m->lat->V[c] / m->lat->V[a];
+        f0 += r * (Pa[0] * g0 + Pa[1] * g1);
+        f1 += r * (Pa[2] * g0 + Pa[3] * g1);
+      } else {
+        const double w0 = m->gT[2 * e], w1 = m->gT[2 * e + 1];
+        f0 -= Pa[0] * w0 + Pa[1] * w1;
+        f1 -= Pa[2] * w0 + Pa[3] * w1;
       }
+      if (ganz)
+        sph_hourglass_pair(m->kp[e], Fc, F + 4 * a, m->Xab[2 * e], m->Xab[2 * e + 1], x[2 * a] - x[2 * c],
+                           x[2 * a + 1] - x[2 * c + 1], &h0, &h1);
     }
     const double *Pc = Pi + 4 * c, s0 = m->S[2 * c], s1 = m->S[2 * c + 1];
-    f0 += Pc[0] * s0 + Pc[1] * s1;
-    f1 += Pc[2] * s0 + Pc[3] * s1;
+    if (coll) { /* the -P_c term over body neighbours: S_c less the fixed layers' share */
+      double b0 = 0, b1 = 0;
+      for (int e = m->start[c]; e < m->start[c + 1]; e++) {
+        b0 += m->g[2 * e];
+        b1 += m->g[2 * e + 1];
+      }
+      f0 -= Pc[0] * b0 + Pc[1] * b1;
+      f1 -= Pc[2] * b0 + Pc[3] * b1;
+    } else {
+      f0 += Pc[0] * s0 + Pc[1] * s1;
+      f1 += Pc[2] * s0 + Pc[3] * s1;
+    }
     if (m->hourglass == SPH_HG_PENALTY) {
       f0 += m->fdir[2 * c];
       f1 += m->fdir[2 * c + 1];
@@ -386,6 +423,8 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params)
 {
   (void)t;
   sph_model *m = params;
+  if (m->deformation == SPH_DEFORMATION_RATE)
+    return sph_rate_rhs(m, y, dydt);
   const int nb = m->nb;
   const double *u = y, *v = y + 2 * nb;
   double t0 = sph_clock();
@@ -402,8 +441,10 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params)
     model_penalty(m, u);
   double t3 = sph_clock();
   m->timers.hg += t3 - t2;
-  const double whg = hg == SPH_HG_FORCE ? model_force(m, v, dydt, 1) : model_force(m, v, dydt, 0);
-  dydt[4 * nb] = whg;
+  const int coll = m->force == SPH_FORCE_COLLOCATION;
+  const double whg = hg == SPH_HG_FORCE ? (coll ? model_force(m, v, dydt, 1, 1) : model_force(m, v, dydt, 1, 0))
+                                        : (coll ? model_force(m, v, dydt, 0, 1) : model_force(m, v, dydt, 0, 0));
+  dydt[m->iwhg] = whg;
   m->timers.force += sph_clock() - t3;
   m->timers.rhs_calls++;
   return SPH_OK;
@@ -455,7 +496,7 @@ int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
   d->K = K;
   d->U = U;
   d->Uhg = Uhg;
-  d->Whg = y[4 * nb];
+  d->Whg = y[m->iwhg];
   d->E = K + U + Uhg;
   d->hg = hg;
   d->hg_median = gsl_stats_median(m->res, 1, (size_t)nb);
@@ -476,7 +517,7 @@ int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD)
     return rc;
   const int nb = m->nb;
   double d = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : d)
+#pragma omp parallel for schedule(static) reduction(+ : d) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
     double P[4], *q = m->state + (size_t)m->nstate * a;
     sph_material_maxwell_update(&m->mat, dt, m->F + 4 * a, q);

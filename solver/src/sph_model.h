@@ -38,6 +38,20 @@ typedef struct {
   double *x;              /* current positions, 2 nb, set with F */
   int nstate;             /* material state numbers per particle (Maxwell: Ci) */
   double *state, *psi_new;
+  /* deformation and force forms (enum sph_deformation, enum sph_force_form) */
+  int deformation, force;
+  size_t iwhg;            /* index of W_hg in the state */
+  /* rate form: Verlet list over all lattice points, current kernel gradients, L */
+  double skin;            /* absolute skin distance */
+  int *vl_start, *vl_idx, *vl_tr; /* CSR; vl_tr: index of the reverse entry, -1 for layers */
+  size_t vl_cap;
+  double *vl_g;           /* entry a->b: V_b grad W~_b(x_a) in the current configuration */
+  double *vl_x;           /* positions at the last build, 2 nb */
+  double *Scur, *L, *Vcur, *Sig; /* S_a, L_a, V_a = J V0, V_a sigma_a */
+  double *pos;            /* all lattice positions, 2 n */
+  double fd_dh;
+  int rate_exp;           /* 1: F <- exp(dt L) F in every Euler substep; 0: dF/dt = L F in the RK3 */
+  long rebuilds;
   int bad_particle;       /* set when J <= 0 */
   sph_timers timers;
 } sph_model;
@@ -51,8 +65,12 @@ int sph_model_init_state(const sph_model *m, const sph_case *c, double *y);
 
 /* dy/dt; the rhs callback of the integrator (params = sph_model). */
 int sph_model_rhs(double t, const double *y, double *dydt, void *params);
+/* The integrator's Euler substep for this model (NULL: plain y + dt f). */
+typedef void (*sph_model_euler_fn)(double dt, const double *y, const double *k, double *out, void *params);
+sph_model_euler_fn sph_model_euler(const sph_model *m);
 
-/* Deformation gradient of eq. (8) at every body particle into m->F. */
+/* The deformation gradient into m->F (and current positions into m->x): eq. (8) in the
+ * referential form, the state's F in the rate form. */
 void sph_model_deformation(sph_model *m, const double *u);
 
 /* After a step: the material state update (eq. 16) at the new F; dD = the step's dissipation. */

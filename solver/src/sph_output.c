@@ -115,7 +115,7 @@ int sph_output_series(const char *path, const sph_case *c, const sph_series *s, 
   fprintf(f, "# probe_u: %s\n# probe_s: %s\n", s->probe_u, s->probe_s);
   fprintf(f, "# dt: %.17g\n# dt_min: %.17g\n# dt_max: %.17g\n# steps: %ld\n", s->dt_nominal, s->dt_min, s->dt_max,
           s->steps);
-  fprintf(f, "# threads: %d\n# wall_time_s: %.3f\n", s->threads, s->wall);
+  fprintf(f, "# threads: %d\n# wall_time_s: %.3f\n# neighbour_rebuilds: %ld\n", s->threads, s->wall, s->rebuilds);
   for (int j = 0; j < SPH_NCOL; j++)
     fprintf(f, "%s%s", j ? "," : "", sph_col_names[j]);
   fputc('\n', f);

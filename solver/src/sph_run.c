@@ -180,7 +180,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
       if (t + dt >= t_out - 1e-12 * c->dt_out)
         dt = t_out - t;
       const double t0 = sph_clock();
-      rc = sph_rk3_step(w, sph_model_rhs, m, t, dt, y);
+      rc = sph_rk3_step(w, sph_model_rhs, sph_model_euler(m), m, t, dt, y);
       m->timers.step += sph_clock() - t0;
       double dD = 0.0;
       if (!rc)
@@ -215,6 +215,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   }
   s->wall = sph_clock() - t_start;
   s->timers = m->timers;
+  s->rebuilds = m->rebuilds;
   if (o && o->progress && !rc)
     fprintf(stderr, "sphsolid: %s %dx%d done, %ld steps, %.2f s\n", c->name, nx, ny, s->steps, s->wall);
   probe_free(&pu);

@@ -20,6 +20,7 @@ typedef struct {
   int nx, ny, threads;
   char probe_u[128], probe_s[128]; /* how each probe was evaluated */
   sph_timers timers;
+  long rebuilds; /* rate form: Verlet-list builds */
 } sph_series;
 
 typedef struct {

@@ -244,7 +244,7 @@ static void spin_run(double dt, double T, double *dP, double *dL, double *Pscale
     ps += m->m[a] * hypot(y[2 * m->nb + 2 * a], y[2 * m->nb + 2 * a + 1]);
   *dP = *dL = 0;
   for (int s = 0; s < steps; s++) {
-    assert_int_equal(sph_rk3_step(w, sph_model_rhs, m, s * dt, dt, y), 0);
+    assert_int_equal(sph_rk3_step(w, sph_model_rhs, sph_model_euler(m), m, s * dt, dt, y), 0);
     assert_int_equal(sph_model_diagnose(m, y, &d1), 0);
     *dP = fmax(*dP, hypot(d1.Px - d0.Px, d1.Py - d0.Py));
     *dL = fmax(*dL, fabs(d1.Lz - d0.Lz) / fabs(d0.Lz)); /* max over the run: the drift can change sign */

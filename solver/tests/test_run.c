@@ -153,7 +153,7 @@ static void test_maxwell_run(void **state)
   const double dt = 0.0015;
   double D = 0, bal = 0;
   for (int k = 0; k < 666; k++) {
-    assert_int_equal(sph_rk3_step(w, sph_model_rhs, m, k * dt, dt, y), 0);
+    assert_int_equal(sph_rk3_step(w, sph_model_rhs, sph_model_euler(m), m, k * dt, dt, y), 0);
     double dD;
     assert_int_equal(sph_model_update_state(m, y, dt, &dD), 0);
     assert_true(dD >= 0.0);

@@ -1,0 +1,249 @@
+/* The rate form (eq. 9): closed-form exp against GSL, F along a prescribed affine motion at the
+ * integration order, power balance, Verlet rebuilds, agreement with the referential form. */
+#include "test_util.h"
+
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_matrix.h>
+#include <math.h>
+
+#include "sph_expm.h"
+#include "sph_model.h"
+#include "sph_rate.h"
+#include "sph_rk3.h"
+#include "sph_run.h"
+
+static void test_expm(void **state)
+{
+  (void)state;
+  /* real and complex eigenvalues, a nilpotent part, tiny and large arguments: GSL's Pade-based
+   * exponential is accurate to ~1e-15; 1e-13 relative to |exp(A)| leaves room for both */
+  const double As[][4] = {{0.1, 0.3, -0.2, 0.05}, {0, 1.5, -1.5, 0}, {0.3, 1, 0, 0.3}, {1e-9, 2e-9, -3e-9, 1e-9},
+                          {2.0, -1.0, 0.5, -1.0}, {0, 0, 0, 0}, {-0.7, 0.002, 0.001, 0.4}};
+  for (size_t k = 0; k < sizeof As / sizeof As[0]; k++) {
+    double E[4];
+    sph_expm2(As[k], E);
+    gsl_matrix *A = gsl_matrix_alloc(2, 2), *G = gsl_matrix_alloc(2, 2);
+    for (int i = 0; i < 4; i++)
+      gsl_matrix_set(A, i / 2, i % 2, As[k][i]);
+    gsl_linalg_exponential_ss(A, G, GSL_PREC_DOUBLE);
+    double sc = 0;
+    for (int i = 0; i < 4; i++)
+      sc = fmax(sc, fabs(gsl_matrix_get(G, i / 2, i % 2)));
+    for (int i = 0; i < 4; i++)
+      assert_true(fabs(E[i] - gsl_matrix_get(G, i / 2, i % 2)) < 1e-13 * sc);
+    gsl_matrix_free(A);
+    gsl_matrix_free(G);
+  }
+}
+
+/* A free square moving as x = F(t) X, v = F'(t) X with a non-polynomial F: the rate form's L is
+ * exact (linear fields), so the error in F is the time integrator's alone. */
+static void Fexact(double t, double F[4], double dF[4])
+{
+  F[0] = 1 + 0.2 * sin(t), F[1] = 0.3 * t, F[2] = -0.1 * t * t, F[3] = 1 + 0.1 * t;
+  dF[0] = 0.2 * cos(t), dF[1] = 0.3, dF[2] = -0.2 * t, dF[3] = 0.1;
+}
+static sph_model *affine_model;
+
+static void prescribe(double t, double *y)
+{
+  sph_model *m = affine_model;
+  const int nb = m->nb;
+  double F[4], dF[4];
+  Fexact(t, F, dF);
+  for (int a = 0; a < nb; a++) {
+    const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
+    y[2 * a] = F[0] * X + F[1] * Y - X;
+    y[2 * a + 1] = F[2] * X + F[3] * Y - Y;
+    y[2 * nb + 2 * a] = dF[0] * X + dF[1] * Y;
+    y[2 * nb + 2 * a + 1] = dF[2] * X + dF[3] * Y;
+  }
+}
+
+static int affine_rhs(double t, const double *y, double *dydt, void *params)
+{
+  sph_model *m = params;
+  const size_t n = sph_model_state_size(m);
+  double *z = malloc(n * sizeof *z);
+  memcpy(z, y, n * sizeof *z);
+  prescribe(t, z);
+  int rc = sph_model_rhs(t, z, dydt, m);
+  memset(dydt, 0, 4 * (size_t)m->nb * sizeof *dydt); /* u and v follow the prescription */
+  free(z);
+  return rc;
+}
+
+static double affine_error(const char *update, double dt)
+{
+  sph_case c;
+  char up[64];
+  snprintf(up, sizeof up, "sph.rate_update=%s", update);
+  const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", up, NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  sph_model *m = sph_model_alloc(&c, 11, 11);
+  assert_non_null(m);
+  affine_model = m;
+  const size_t n = sph_model_state_size(m);
+  double *y = calloc(n, sizeof *y);
+  assert_int_equal(sph_model_init_state(m, &c, y), 0);
+  sph_rk3_workspace *w = sph_rk3_alloc(n);
+  const double T = 1.0;
+  const int steps = (int)lround(T / dt);
+  for (int k = 0; k < steps; k++) {
+    prescribe(k * dt, y);
+    assert_int_equal(sph_rk3_step(w, affine_rhs, sph_model_euler(m), m, k * dt, dt, y), 0);
+  }
+  double e = 0, F[4], dF[4];
+  Fexact(T, F, dF);
+  for (int a = 0; a < m->nb; a++)
+    for (int i = 0; i < 4; i++)
+      e = fmax(e, fabs(y[4 * m->nb + 4 * a + i] - F[i]));
+  sph_rk3_free(w);
+  free(y);
+  sph_model_free(m);
+  return e;
+}
+
+static void test_affine_history(void **state)
+{
+  (void)state;
+  /* dF/dt = L F inside the RK3: third order (ratio 8 when dt halves, accepted 7..9);
+   * F <- exp(dt L) F in each Euler substep, as the SPEC literally says: the SSP combination of
+   * exponential substeps matches exp(dt L) only to first order (the dt^2 term is 1, not 1/2),
+   * so the ratio is 2 (accepted 1.8..2.2) */
+  const double l1 = affine_error("linear", 0.1), l2 = affine_error("linear", 0.05);
+  const double x1 = affine_error("exp", 0.1), x2 = affine_error("exp", 0.05);
+  print_message("affine history: linear %.3e %.3e (%.2f), exp %.3e %.3e (%.2f)\n", l1, l2, l1 / l2, x1, x2, x1 / x2);
+  assert_true(l1 / l2 > 7.0 && l1 / l2 < 9.0);
+  assert_true(x1 / x2 > 1.8 && x1 / x2 < 2.2);
+  assert_true(l2 < 1e-5);
+}
+
+static void test_power_balance(void **state)
+{
+  (void)state;
+  /* the adjoint current-configuration force does work -dU/dt = -sum V0 P : (L F) at any state, to
+   * rounding (1e-12 relative); the collocation force does not */
+  const char *cfg[][2] = {{"corrected", "adjoint"}, {"standard", "adjoint"}, {"corrected", "collocation"}};
+  for (int k = 0; k < 3; k++) {
+    sph_case c;
+    char ke[64], fo[64];
+    snprintf(ke, sizeof ke, "sph.kernel=%s", cfg[k][0]);
+    snprintf(fo, sizeof fo, "sph.force=%s", cfg[k][1]);
+    const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", ke, fo, NULL};
+    assert_int_equal(test_load(&c, test_base_case, set), 0);
+    sph_model *m = sph_model_alloc(&c, 11, 11);
+    const int nb = m->nb;
+    const size_t n = sph_model_state_size(m);
+    double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
+    assert_int_equal(sph_model_init_state(m, &c, y), 0);
+    for (int a = 0; a < nb; a++) {
+      const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
+      y[2 * a] = 0.05 * sin(3 * X + Y);
+      y[2 * a + 1] = 0.04 * cos(2 * X - Y);
+      y[2 * nb + 2 * a] = 0.3 * sin(2 * Y + X);
+      y[2 * nb + 2 * a + 1] = 0.2 * cos(X * X);
+      double *F = y + 4 * nb + 4 * a;
+      F[0] = 1.05 + 0.02 * sin(a), F[1] = 0.1, F[2] = -0.03, F[3] = 0.97 + 0.01 * cos(a);
+    }
+    assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+    double pf = 0, du = 0, sc = 0, P[4];
+    for (int a = 0; a < nb; a++) {
+      const double fx = m->m[a] * dy[2 * nb + 2 * a], fy = m->m[a] * dy[2 * nb + 2 * a + 1];
+      pf += fx * y[2 * nb + 2 * a] + fy * y[2 * nb + 2 * a + 1];
+      sc += fabs(fx * y[2 * nb + 2 * a]) + fabs(fy * y[2 * nb + 2 * a + 1]);
+      sph_material_neohooke_piola(&m->mat, 1, y + 4 * nb + 4 * a, NULL, P, NULL);
+      const double *dF = dy + 4 * nb + 4 * a;
+      du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
+    }
+    print_message("rate form %s/%s: power %.6e, dU/dt %.6e\n", cfg[k][0], cfg[k][1], pf, du);
+    if (k < 2)
+      assert_true(fabs(pf + du) < 1e-12 * sc);
+    else
+      assert_true(fabs(pf + du) > 1e-3 * sc);
+    free(y);
+    free(dy);
+    sph_model_free(m);
+  }
+}
+
+static void run(const char *const *set, sph_series *s)
+{
+  sph_case c;
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  const sph_run_opts o = {0};
+  if (sph_run(&c, 21, 21, &o, s))
+    fail_msg("%s", sph_error_message());
+}
+
+static double col(const sph_series *s, int r, int c) { return s->rows[(size_t)r * SPH_NCOL + c]; }
+
+static void test_swing_rate_vs_referential(void **state)
+{
+  (void)state;
+  /* swing at 441 particles to T = 1: the two forms are different semi-discretisations (current vs
+   * reference kernels), so their difference tends, as dt -> 0, to a spatial discretisation error,
+   * not to zero. Asserted: (1) the corner trajectories agree to 3 % of the amplitude, below the
+   * spatial error of either form at 441 particles (about 5 % against FEM); (2) that
+   * difference is independent of dt to 1e-4 of the amplitude (it is not an integration error);
+   * (3) the rate form's energy drift falls at third order with dt (ratio 8, accepted 6.5..9.5) */
+  const char *ref[] = {"time.end=1", "sph.hourglass=off", "time.dt=0.0015", NULL};
+  const char *r1[] = {"time.end=1", "sph.hourglass=off", "time.dt=0.0015", "sph.deformation=rate", NULL};
+  const char *r2[] = {"time.end=1", "sph.hourglass=off", "time.dt=0.00075", "sph.deformation=rate", NULL};
+  const char *ref2[] = {"time.end=1", "sph.hourglass=off", "time.dt=0.00075", NULL};
+  sph_series a, b, c2, a2;
+  run(ref, &a);
+  run(r1, &b);
+  run(r2, &c2);
+  run(ref2, &a2);
+  double amp = 0, d1 = 0, d2 = 0, e1 = 0, e2 = 0;
+  const double E0 = col(&b, 0, SPH_E);
+  for (int i = 0; i < a.nrows; i++) {
+    amp = fmax(amp, hypot(col(&a, i, SPH_UX), col(&a, i, SPH_UY)));
+    const double da = hypot(col(&a, i, SPH_UX) - col(&b, i, SPH_UX), col(&a, i, SPH_UY) - col(&b, i, SPH_UY));
+    const double db = hypot(col(&a2, i, SPH_UX) - col(&c2, i, SPH_UX), col(&a2, i, SPH_UY) - col(&c2, i, SPH_UY));
+    d1 = fmax(d1, da);
+    d2 = fmax(d2, fabs(da - db));
+    e1 = fmax(e1, fabs(col(&b, i, SPH_E) - E0) / E0);
+    e2 = fmax(e2, fabs(col(&c2, i, SPH_E) - E0) / E0);
+  }
+  print_message("rate vs referential: max diff %.3e of amplitude %.3f, dt dependence %.3e, drift %.2e -> %.2e; "
+                "rebuilds %ld\n", d1, amp, d2, e1, e2, b.rebuilds);
+  assert_true(d1 < 0.03 * amp);
+  assert_true(d2 < 1e-4 * amp);
+  assert_true(e1 / e2 > 6.5 && e1 / e2 < 9.5);
+  sph_series_free(&a);
+  sph_series_free(&b);
+  sph_series_free(&c2);
+  sph_series_free(&a2);
+}
+
+static void test_rebuilds(void **state)
+{
+  (void)state;
+  /* the Verlet list holds every pair within 2h + skin and is rebuilt before any particle has
+   * moved half the skin: a larger skin rebuilds less often and changes nothing (the kernel sums
+   * see the same pairs within 2h, in the same order): identical to the last bit */
+  const char *s1[] = {"time.end=0.5", "sph.deformation=rate", "sph.skin=0.1", NULL};
+  const char *s2[] = {"time.end=0.5", "sph.deformation=rate", "sph.skin=0.6", NULL};
+  sph_series a, b;
+  run(s1, &a);
+  run(s2, &b);
+  print_message("rebuilds: skin 0.1 h: %ld, skin 0.6 h: %ld\n", a.rebuilds, b.rebuilds);
+  assert_true(a.rebuilds > b.rebuilds && b.rebuilds >= 1 && a.rebuilds > 2);
+  for (int i = 0; i < a.nrows; i++)
+    for (int j = SPH_UX; j <= SPH_E; j++)
+      assert_true(col(&a, i, j) == col(&b, i, j));
+  sph_series_free(&a);
+  sph_series_free(&b);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_expm),         cmocka_unit_test(test_affine_history),
+      cmocka_unit_test(test_power_balance), cmocka_unit_test(test_swing_rate_vs_referential),
+      cmocka_unit_test(test_rebuilds),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
