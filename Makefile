@@ -28,6 +28,9 @@ validate: build
 
 bench: build
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE)
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate
+	@cd $(BUILD) && t0=$$(date +%s.%N) && ctest -L quick -j $(JOBS) >suite-bench.log 2>&1; rc=$$?; \
+	  t1=$$(date +%s.%N); echo "default suite (ctest -L quick, FEM cache as it is): $$(awk -v a=$$t0 -v b=$$t1 "BEGIN{printf \"%.1f\", b - a}") s wall, exit $$rc"
 
 nightly: build
 	@cd $(BUILD) && ctest -L 'quick|nightly' -j $(JOBS) --output-on-failure

@@ -16,17 +16,20 @@
 int main(int argc, char **argv)
 {
   if (argc < 2 || argv[1][0] == '-') {
-    fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--set section.key=value ...]\n"
-                    "Runs each resolution for about 2e7 particle-steps (at least 20 steps), one thread and\n"
-                    "all threads, and prints particle-steps/s and the phase split.\n");
+    fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--budget PS] [--set section.key=value ...]\n"
+                    "Runs each resolution for about PS particle-steps (default 2e7, at least 20 steps), one\n"
+                    "thread and all threads, and prints particle-steps/s and the phase split.\n");
     return 1;
   }
   int res[16], nres = 0;
+  double budget = 2e7;
   char *set[32];
   int nset = 0;
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 30)
       set[nset++] = argv[++i];
+    else if (!strcmp(argv[i], "--budget") && i + 1 < argc)
+      budget = atof(argv[++i]);
     else if (nres < 16)
       res[nres++] = atoi(argv[i]);
   }
@@ -44,7 +47,8 @@ int main(int argc, char **argv)
 #ifdef _OPENMP
   maxt = omp_get_max_threads();
 #endif
-  printf("# sph_bench %s, case %s, kernel %s, hourglass %s\n", SPH_CODE_VERSION, c.name, c.kernel_str, c.hourglass_str);
+  printf("# sph_bench %s, case %s, kernel %s, hourglass %s, deformation %s\n", SPH_CODE_VERSION, c.name, c.kernel_str,
+         c.hourglass_str, c.deformation_str);
   printf("%9s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s\n", "particles", "threads", "steps", "wall_s", "p-steps/s",
          "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%");
   for (int r = 0; r < nres; r++) {
@@ -57,10 +61,10 @@ int main(int argc, char **argv)
 #ifdef _OPENMP
       omp_set_num_threads(t);
 #endif
-      /* a short run of about 2e7 particle-steps from the case's initial state */
+      /* a short run of about budget particle-steps from the case's initial state */
       sph_case cc = c;
       const double dt = c.cfl * c.kh * c.W / (nx - 1) / 8.0; /* a rough step, only to size the run */
-      long steps = 20000000L / res[r];
+      long steps = (long)(budget / res[r]);
       if (steps < 20)
         steps = 20;
       cc.t_end = steps * dt * (8.0 / 8.35);

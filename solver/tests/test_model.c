@@ -175,6 +175,42 @@ static void test_clamp_layers(void **state)
   sph_model_free(m);
 }
 
+static void test_collocation_not_conservative(void **state)
+{
+  (void)state;
+  /* the paper's literal reading of eq. (5), f_a = V_a Div P(X_a), is not the gradient of U: at the
+   * perturbed state of test_force_is_energy_gradient it misses -dU/du by O(1) of the largest force */
+  sph_case c;
+  const char *set[] = {"geometry.W=1.5", "geometry.clamped=none", "sph.particles=176", "probes.displacement=1.5,1",
+                       "sph.hourglass=off", "sph.force=collocation", NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  sph_model *m = sph_model_alloc(&c, 16, 11);
+  const size_t n = sph_model_state_size(m);
+  double *y = malloc(n * sizeof *y), *dy = malloc(n * sizeof *dy);
+  affine(m, y, 1.0);
+  for (int a = 0; a < m->nb; a++) {
+    y[2 * a] += 0.01 * sin(12.9898 * a);
+    y[2 * a + 1] += 0.01 * cos(78.233 * a);
+  }
+  assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+  double worst = 0, fm = 0;
+  for (int j = 0; j < 2 * m->nb; j++) {
+    const double eps = 1e-6, u0 = y[j];
+    y[j] = u0 + eps;
+    const double Up = energy(m, y);
+    y[j] = u0 - eps;
+    const double Um = energy(m, y);
+    y[j] = u0;
+    const double f = m->m[j / 2] * dy[2 * m->nb + j];
+    worst = fmax(worst, fabs(f + (Up - Um) / (2 * eps)));
+    fm = fmax(fm, fabs(f));
+  }
+  assert_true(worst > 0.1 * fm);
+  free(y);
+  free(dy);
+  sph_model_free(m);
+}
+
 static void totals(const sph_model *m, const double *y, const double *dy, double *fx, double *fy, double *mz,
                    double *fabs_sum)
 {
@@ -278,6 +314,7 @@ int main(void)
       cmocka_unit_test(test_free_body_forces_balance),
       cmocka_unit_test(test_free_body_momentum),
       cmocka_unit_test(test_clamp_layers),
+      cmocka_unit_test(test_collocation_not_conservative),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
