@@ -51,30 +51,36 @@ static double correct_value(double h, const double x[2], const double xb[2], con
   return alpha * sph_kernel_w(h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
 }
 
-/* Exact derivative of eqs. (1)-(3): d beta = M^-1 (dm - dM beta), d alpha = -alpha^2 ds. */
+/* Exact derivative of eqs. (1)-(3): d beta = M^-1 (dm - dM beta), d alpha = -alpha^2 ds. The kernel
+ * and its gradient are evaluated once per neighbour (kept in Wt and gWt until overwritten). */
 static int correct_analytic(double h, const double x[2], size_t nb, const double *xb,
                             const double *Vb, double *Wt, double *gWt)
 {
-  double M[3], beta[2];
-  int rc = correct_beta(h, x, nb, xb, Vb, M, beta);
-  if (rc)
-    return rc;
-  double dM[2][3] = {{0}}, dm[2][2] = {{0}};
+  double M[3] = {0, 0, 0}, mv[2] = {0, 0}, dM[2][3] = {{0}}, dm[2][2] = {{0}};
   for (size_t b = 0; b < nb; b++) {
     const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
-    double g[2];
-    const double w = sph_kernel_w(h, hypot(r[0], r[1]));
+    double *g = gWt + 2 * b;
+    const double w = sph_kernel_w(h, hypot(r[0], r[1])), vw = Vb[b] * w;
     sph_kernel_grad(h, r, g);
+    Wt[b] = w;
+    M[0] += vw * r[0] * r[0];
+    M[1] += vw * r[0] * r[1];
+    M[2] += vw * r[1] * r[1];
+    mv[0] -= vw * r[0];
+    mv[1] -= vw * r[1];
     for (int k = 0; k < 2; k++) {
-      const double e0 = (k == 0), e1 = (k == 1);
-      dM[k][0] += Vb[b] * (2.0 * e0 * r[0] * w + r[0] * r[0] * g[k]);
-      dM[k][1] += Vb[b] * ((e0 * r[1] + r[0] * e1) * w + r[0] * r[1] * g[k]);
-      dM[k][2] += Vb[b] * (2.0 * e1 * r[1] * w + r[1] * r[1] * g[k]);
-      dm[k][0] -= Vb[b] * (e0 * w + r[0] * g[k]);
-      dm[k][1] -= Vb[b] * (e1 * w + r[1] * g[k]);
+      const double e0 = (k == 0), e1 = (k == 1), vg = Vb[b] * g[k];
+      dM[k][0] += 2.0 * e0 * r[0] * vw + r[0] * r[0] * vg;
+      dM[k][1] += (e0 * r[1] + r[0] * e1) * vw + r[0] * r[1] * vg;
+      dM[k][2] += 2.0 * e1 * r[1] * vw + r[1] * r[1] * vg;
+      dm[k][0] -= e0 * vw + r[0] * vg;
+      dm[k][1] -= e1 * vw + r[1] * vg;
     }
   }
   const double det = M[0] * M[2] - M[1] * M[1];
+  if (!(fabs(det) > 1e-14 * (M[0] * M[2] + M[1] * M[1]) && det != 0.0))
+    return sph_error(SPH_ESING, "singular kernel moment matrix at (%g, %g): too few neighbours", x[0], x[1]);
+  const double beta[2] = {(M[2] * mv[0] - M[1] * mv[1]) / det, (M[0] * mv[1] - M[1] * mv[0]) / det};
   double dbeta[2][2];
   for (int k = 0; k < 2; k++) {
     const double q0 = dm[k][0] - (dM[k][0] * beta[0] + dM[k][1] * beta[1]);
@@ -85,15 +91,12 @@ static int correct_analytic(double h, const double x[2], size_t nb, const double
   double s = 0, ds[2] = {0, 0};
   for (size_t b = 0; b < nb; b++) {
     const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
-    double g[2];
-    const double w = sph_kernel_w(h, hypot(r[0], r[1]));
-    sph_kernel_grad(h, r, g);
-    const double c = 1.0 + beta[0] * r[0] + beta[1] * r[1];
+    const double w = Wt[b], c = 1.0 + beta[0] * r[0] + beta[1] * r[1];
     s += Vb[b] * c * w;
     for (int k = 0; k < 2; k++) {
       const double dc = dbeta[k][0] * r[0] + dbeta[k][1] * r[1] + beta[k];
-      ds[k] += Vb[b] * (dc * w + c * g[k]);
-      gWt[2 * b + k] = dc * w + c * g[k]; /* d(W c), alpha applied below */
+      gWt[2 * b + k] = dc * w + c * gWt[2 * b + k]; /* d(W c), alpha applied below */
+      ds[k] += Vb[b] * gWt[2 * b + k];
     }
     Wt[b] = c * w;
   }
