@@ -24,6 +24,7 @@ void sph_model_free(sph_model *m)
   sph_lattice_free(m->lat);
   free(m->m);
   free(m->start);
+  free(m->upper);
   free(m->idx);
   free(m->g);
   free(m->gT);
@@ -40,6 +41,8 @@ void sph_model_free(sph_model *m)
   free(m->psi_new);
   sph_rate_free(m);
   free(m->Xab);
+  free(m->rev);
+  free(m->hs);
   free(m);
 }
 
@@ -57,7 +60,8 @@ static int model_build_operator(sph_model *m, double fd_dh)
   double *xb = malloc(2 * cap * sizeof *xb), *Vb = malloc(cap * sizeof *Vb);
   double *Wt = malloc(cap * sizeof *Wt), *gW = malloc(2 * cap * sizeof *gW);
   m->start = malloc(((size_t)nb + 1) * sizeof *m->start);
-  int rc = (!nbr || !xb || !Vb || !Wt || !gW || !m->start) ? SPH_ENOMEM : SPH_OK;
+  m->upper = malloc(((size_t)nb + 1) * sizeof *m->upper);
+  int rc = (!nbr || !xb || !Vb || !Wt || !gW || !m->start || !m->upper) ? SPH_ENOMEM : SPH_OK;
   size_t total = 0;
   for (int pass = 0; pass < 2 && !rc; pass++) {
     if (pass == 1) {
@@ -66,7 +70,9 @@ static int model_build_operator(sph_model *m, double fd_dh)
       m->gT = malloc(2 * (total ? total : 1) * sizeof *m->gT);
       m->kp = malloc((total ? total : 1) * sizeof *m->kp);
       m->Xab = malloc(2 * (total ? total : 1) * sizeof *m->Xab);
-      if (!m->idx || !m->g || !m->gT || !m->kp || !m->Xab) {
+      m->rev = malloc((total ? total : 1) * sizeof *m->rev);
+      m->hs = malloc((total ? total : 1) * sizeof *m->hs);
+      if (!m->idx || !m->g || !m->gT || !m->kp || !m->Xab || !m->rev || !m->hs) {
         rc = SPH_ENOMEM;
         break;
       }
@@ -90,6 +96,12 @@ static int model_build_operator(sph_model *m, double fd_dh)
         }
         k = sph_cells_query(cells, l->X + 2 * a, cap, nbr);
       }
+      for (size_t i = 1; i < k; i++) /* index order: contiguous memory access, pairs b > a at the end */
+        for (size_t j = i; j > 0 && nbr[j - 1] > nbr[j]; j--) {
+          const int t = nbr[j];
+          nbr[j] = nbr[j - 1];
+          nbr[j - 1] = t;
+        }
       if (pass == 0) {
         m->start[a] = (int)total;
         for (size_t i = 0; i < k; i++)
@@ -133,6 +145,8 @@ static int model_build_operator(sph_model *m, double fd_dh)
   }
   /* transposed operator: gT(a->b) = g(b->a) */
   for (int a = 0; a < nb && !rc; a++)
+    m->upper[a] = m->start[a];
+  for (int a = 0; a < nb && !rc; a++)
     for (int e = m->start[a]; e < m->start[a + 1]; e++) {
       const int b = m->idx[e];
       int f = m->start[b];
@@ -144,6 +158,9 @@ static int model_build_operator(sph_model *m, double fd_dh)
       }
       m->gT[2 * e] = m->g[2 * f];
       m->gT[2 * e + 1] = m->g[2 * f + 1];
+      m->rev[e] = f;
+      if (b < a)
+        m->upper[a] = e + 1; /* first entry with b > a */
     }
   if (rc == SPH_ENOMEM)
     sph_error(rc, "out of memory building the gradient operator");
@@ -359,6 +376,21 @@ static void model_penalty(sph_model *m, const double *u)
   }
 }
 
+/* The Ganzenmueller pair scalars s_ca = s_ac (force on c: s_ca x_ca), each pair computed once. */
+static void model_hourglass_pairs(sph_model *m)
+{
+  const int nb = m->nb;
+  const double *F = m->F, *x = m->x;
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int c = 0; c < nb; c++)
+    for (int e = m->upper[c]; e < m->start[c + 1]; e++) {
+      const int a = m->idx[e];
+      const double s = sph_hourglass_scalar(m->kp[e], F + 4 * c, F + 4 * a, m->Xab[2 * e], m->Xab[2 * e + 1],
+                                            x[2 * a] - x[2 * c], x[2 * a + 1] - x[2 * c + 1]);
+      m->hs[e] = m->hs[m->rev[e]] = s;
+    }
+}
+
 /* f_c = -sum_a Pi_a grad^T + Pi_c S_c (the adjoint of eq. 8), or with coll the collocation form
  * f_c = V_c sum_a (P_a - P_c) g_ca (V_c Div P at X_c), fused with the Ganzenmueller force when ganz
  * (compile-time constants at each call, so the loop is specialised); writes the accelerations and
@@ -367,11 +399,10 @@ static inline double model_force(sph_model *m, const double *v, double *dydt, co
 {
   const int nb = m->nb;
   double whg = 0.0;
-  const double *F = m->F, *Pi = m->Pi, *x = m->x;
+  const double *Pi = m->Pi, *x = m->x;
 #pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++) {
     double f0 = 0, f1 = 0, h0 = 0, h1 = 0;
-    const double *Fc = F + 4 * c;
     for (int e = m->start[c]; e < m->start[c + 1]; e++) {
       const int a = m->idx[e];
       const double *Pa = Pi + 4 * a;
@@ -384,9 +415,10 @@ static inline double model_force(sph_model *m, const double *v, double *dydt, co
         f0 -= Pa[0] * w0 + Pa[1] * w1;
         f1 -= Pa[2] * w0 + Pa[3] * w1;
       }
-      if (ganz)
-        sph_hourglass_pair(m->kp[e], Fc, F + 4 * a, m->Xab[2 * e], m->Xab[2 * e + 1], x[2 * a] - x[2 * c],
-                           x[2 * a + 1] - x[2 * c + 1], &h0, &h1);
+      if (ganz) {
+        h0 += m->hs[e] * (x[2 * a] - x[2 * c]);
+        h1 += m->hs[e] * (x[2 * a + 1] - x[2 * c + 1]);
+      }
     }
     const double *Pc = Pi + 4 * c, s0 = m->S[2 * c], s1 = m->S[2 * c + 1];
     if (coll) { /* the -P_c term over body neighbours: S_c less the fixed layers' share */
@@ -439,6 +471,8 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params)
   const int hg = m->hourglass;
   if (hg == SPH_HG_PENALTY)
     model_penalty(m, u);
+  else if (hg == SPH_HG_FORCE)
+    model_hourglass_pairs(m);
   double t3 = sph_clock();
   m->timers.hg += t3 - t2;
   const int coll = m->force == SPH_FORCE_COLLOCATION;

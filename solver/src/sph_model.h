@@ -25,11 +25,14 @@ typedef struct {
   double *m;              /* masses rho0 V, nb */
   /* gradient operator over body particles, self excluded (CSR) */
   int *start, *idx;
+  int *upper;             /* first entry of a's list with b > a (lists are in index order) */
   double *g;              /* entry a->b: V_b grad W~_b(X_a) */
   double *gT;             /* entry a->b: V_a grad W~_a(X_b), the transposed operator */
   double *S;              /* S_a = sum_{b != a} V_b grad W~_b(X_a), layers included */
   double *kp;             /* g E V_a V_b W_ab / |X_ab|^2, plain reference kernel */
   double *Xab;            /* entry a->b: X_b - X_a */
+  int *rev;               /* entry a->b: the index of entry b->a */
+  double *hs;             /* entry a->b: Ganzenmueller pair scalar (symmetric) */
   /* scratch */
   double *F, *Pi;         /* F_a and Pi_a = V_a P_a (+ dU_hg/dF_a), 4 nb each */
   double *psi, *uhg;      /* per-particle energy densities */

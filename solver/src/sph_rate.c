@@ -268,8 +268,10 @@ int sph_rate_rhs(sph_model *m, const double *y, double *dydt)
     if (ganz)
       for (int e = m->start[c]; e < m->start[c + 1]; e++) {
         const int a = m->idx[e];
-        sph_hourglass_pair(m->kp[e], F + 4 * c, F + 4 * a, m->Xab[2 * e], m->Xab[2 * e + 1], x[2 * a] - x[2 * c],
-                           x[2 * a + 1] - x[2 * c + 1], &h0, &h1);
+        const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
+        const double s = sph_hourglass_scalar(m->kp[e], F + 4 * c, F + 4 * a, m->Xab[2 * e], m->Xab[2 * e + 1], x0, x1);
+        h0 += s * x0;
+        h1 += s * x1;
       }
     const double *Fc = F + 4 * c, *L = m->L + 4 * c;
     double *dF = dydt + 4 * nb + 4 * c; /* dF/dt = L F */
