@@ -1,0 +1,38 @@
+# The validation harness (SPEC sections 6-8): comparator, its unit tests, and the CTest suites
+# quick / nightly / paper generated from cases/*.ini.
+
+add_library(sph_validate STATIC
+  src/sph_error.c src/sph_csv.c src/sph_series.c src/sph_timegrid.c src/sph_metrics.c
+  src/sph_order.c src/sph_case.c src/sph_verdict.c src/sph_rows.c src/sph_compare.c)
+target_include_directories(sph_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(sph_validate PUBLIC PkgConfig::GSL PkgConfig::INIH m)
+
+add_executable(sph_compare src/sph_compare_main.c)
+target_link_libraries(sph_compare PRIVATE sph_validate)
+target_include_directories(sph_compare PRIVATE ${CMAKE_BINARY_DIR})
+add_dependencies(sph_compare sph_version)
+
+add_library(sph_report_lib STATIC
+  src/sph_report_manifest.c src/sph_report_orders.c src/sph_report_tables.c src/sph_report_plots.c)
+target_link_libraries(sph_report_lib PUBLIC sph_validate)
+
+add_executable(sph_report src/sph_report.c)
+target_link_libraries(sph_report PRIVATE sph_report_lib)
+target_include_directories(sph_report PRIVATE ${CMAKE_BINARY_DIR})
+add_dependencies(sph_report sph_version)
+
+set(SPH_VALIDATE_TESTDATA ${CMAKE_CURRENT_BINARY_DIR}/unit-data)
+file(MAKE_DIRECTORY ${SPH_VALIDATE_TESTDATA}/report)
+add_executable(test_sph_compare tests/test_sph_compare.c)
+target_link_libraries(test_sph_compare PRIVATE sph_validate PkgConfig::CMOCKA)
+target_compile_definitions(test_sph_compare PRIVATE
+  SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}")
+add_test(NAME validate_unit_compare COMMAND test_sph_compare)
+
+add_executable(test_sph_report tests/test_sph_report.c)
+target_link_libraries(test_sph_report PRIVATE sph_report_lib PkgConfig::CMOCKA)
+target_compile_definitions(test_sph_report PRIVATE SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}")
+add_test(NAME validate_unit_report COMMAND test_sph_report)
+set_tests_properties(validate_unit_compare validate_unit_report PROPERTIES LABELS unit TIMEOUT 60)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/suites.cmake)

@@ -1,0 +1,234 @@
+#include "sph_csv.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char *sph_csv_trim(char *s)
+{
+    char *e;
+    while (*s == ' ' || *s == '\t')
+        s++;
+    e = s + strlen(s);
+    while (e > s && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r'))
+        *--e = '\0';
+    return s;
+}
+
+static int sph_csv_slurp(const char *path, char **out, sph_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = NULL;
+    size_t len = 0, cap = 0;
+    if (!f)
+        return sph_error_set(err, SPH_EIO, "%s: cannot open: %s", path, strerror(errno));
+    for (;;) {
+        size_t got;
+        if (cap - len < 4096) {
+            char *nb;
+            cap = cap ? 2 * cap : 65536;
+            nb = realloc(buf, cap + 1);
+            if (!nb) {
+                free(buf);
+                fclose(f);
+                return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
+            }
+            buf = nb;
+        }
+        got = fread(buf + len, 1, cap - len, f);
+        len += got;
+        if (got == 0)
+            break;
+    }
+    if (ferror(f)) {
+        free(buf);
+        fclose(f);
+        return sph_error_set(err, SPH_EIO, "%s: read error", path);
+    }
+    fclose(f);
+    buf[len] = '\0';
+    if (memchr(buf, '\0', len)) {
+        free(buf);
+        return sph_error_set(err, SPH_EFORMAT, "%s: binary data (NUL byte) in a CSV file", path);
+    }
+    *out = buf;
+    return SPH_OK;
+}
+
+static size_t sph_csv_split(char *line, char **fields, size_t max)
+{
+    size_t n = 0;
+    char *p = line;
+    for (;;) {
+        char *c = strchr(p, ',');
+        if (c)
+            *c = '\0';
+        if (n < max)
+            fields[n] = sph_csv_trim(p);
+        n++;
+        if (!c)
+            break;
+        p = c + 1;
+    }
+    return n;
+}
+
+static void sph_csv_meta_parse(sph_csv *t, char *line)
+{
+    char *body = line + 1, *colon = strchr(body, ':');
+    char *key;
+    if (!colon)
+        return;
+    *colon = '\0';
+    key = sph_csv_trim(body);
+    if (*key == '\0' || strchr(key, ' '))
+        return;
+    t->meta[t->nmeta].key = key;
+    t->meta[t->nmeta].value = sph_csv_trim(colon + 1);
+    t->nmeta++;
+}
+
+static int sph_csv_count_lines(const char *buf)
+{
+    int n = 1;
+    for (; *buf; buf++)
+        n += *buf == '\n';
+    return n;
+}
+
+int sph_csv_read(const char *path, sph_csv **out, sph_error *err)
+{
+    sph_csv *t;
+    char *p, *line;
+    int lineno = 0, nlines, rc;
+    size_t rowcap;
+
+    *out = NULL;
+    t = calloc(1, sizeof *t);
+    if (!t)
+        return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
+    t->path = malloc(strlen(path) + 1);
+    if (!t->path) {
+        free(t);
+        return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
+    }
+    strcpy(t->path, path);
+    rc = sph_csv_slurp(path, &t->buf, err);
+    if (rc) {
+        sph_csv_free(t);
+        return rc;
+    }
+    nlines = sph_csv_count_lines(t->buf);
+    rowcap = (size_t)nlines;
+    t->meta = calloc((size_t)nlines, sizeof *t->meta);
+    t->lines = calloc(rowcap, sizeof *t->lines);
+    if (!t->meta || !t->lines) {
+        sph_csv_free(t);
+        return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
+    }
+
+    for (p = t->buf; p; ) {
+        char *nl = strchr(p, '\n');
+        if (nl)
+            *nl = '\0';
+        line = sph_csv_trim(p);
+        lineno++;
+        p = nl ? nl + 1 : NULL;
+        if (*line == '\0')
+            continue;
+        if (*line == '#') {
+            if (!t->names)
+                sph_csv_meta_parse(t, line);
+            continue;
+        }
+        if (!t->names) {
+            size_t i, j, n = 1;
+            const char *q;
+            for (q = line; *q; q++)
+                n += *q == ',';
+            t->names = calloc(n, sizeof *t->names);
+            if (!t->names) {
+                sph_csv_free(t);
+                return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
+            }
+            sph_csv_split(line, t->names, n);
+            t->ncols = n;
+            t->header_line = lineno;
+            for (i = 0; i < n; i++) {
+                if (*t->names[i] == '\0') {
+                    rc = sph_error_set(err, SPH_EFORMAT, "%s:%d: empty column name in header (column %zu)",
+                                       path, lineno, i + 1);
+                    sph_csv_free(t);
+                    return rc;
+                }
+                for (j = 0; j < i; j++)
+                    if (strcmp(t->names[i], t->names[j]) == 0) {
+                        rc = sph_error_set(err, SPH_ECOLUMN, "%s:%d: duplicate column '%s' in header",
+                                           path, lineno, t->names[i]);
+                        sph_csv_free(t);
+                        return rc;
+                    }
+            }
+            t->cells = calloc(rowcap * n, sizeof *t->cells);
+            if (!t->cells) {
+                sph_csv_free(t);
+                return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
+            }
+            continue;
+        }
+        {
+            size_t n = sph_csv_split(line, t->cells + t->nrows * t->ncols, t->ncols);
+            if (n != t->ncols) {
+                rc = sph_error_set(err, SPH_EFORMAT, "%s:%d: %zu fields, the header (line %d) has %zu columns",
+                                   path, lineno, n, t->header_line, t->ncols);
+                sph_csv_free(t);
+                return rc;
+            }
+            t->lines[t->nrows++] = lineno;
+        }
+    }
+    if (!t->names) {
+        rc = sph_error_set(err, SPH_EEMPTY, "%s:%d: empty file: no header row", path, lineno);
+        sph_csv_free(t);
+        return rc;
+    }
+    *out = t;
+    return SPH_OK;
+}
+
+void sph_csv_free(sph_csv *t)
+{
+    if (!t)
+        return;
+    free(t->path);
+    free(t->buf);
+    free(t->meta);
+    free(t->names);
+    free(t->cells);
+    free(t->lines);
+    free(t);
+}
+
+int sph_csv_column(const sph_csv *t, const char *name)
+{
+    size_t i;
+    for (i = 0; i < t->ncols; i++)
+        if (strcmp(t->names[i], name) == 0)
+            return (int)i;
+    return -1;
+}
+
+const char *sph_csv_meta_get(const sph_csv *t, const char *key)
+{
+    size_t i;
+    for (i = t->nmeta; i-- > 0;)
+        if (strcmp(t->meta[i].key, key) == 0)
+            return t->meta[i].value;
+    return NULL;
+}
+
+const char *sph_csv_cell(const sph_csv *t, size_t row, size_t col)
+{
+    return t->cells[row * t->ncols + col];
+}

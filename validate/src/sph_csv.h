@@ -1,0 +1,34 @@
+#ifndef SPH_CSV_H
+#define SPH_CSV_H
+
+#include <stddef.h>
+
+#include "sph_error.h"
+
+/* A comma-separated table: "# key: value" metadata lines, one header row, data rows of
+   text cells. Cells point into one buffer holding the file. */
+typedef struct {
+    const char *key;
+    const char *value;
+} sph_csv_meta;
+
+typedef struct {
+    char *path;
+    char *buf;
+    size_t nmeta;
+    sph_csv_meta *meta;
+    size_t ncols;
+    char **names;
+    int header_line;
+    size_t nrows;
+    char **cells;
+    int *lines;
+} sph_csv;
+
+int sph_csv_read(const char *path, sph_csv **out, sph_error *err);
+void sph_csv_free(sph_csv *t);
+int sph_csv_column(const sph_csv *t, const char *name);
+const char *sph_csv_meta_get(const sph_csv *t, const char *key);
+const char *sph_csv_cell(const sph_csv *t, size_t row, size_t col);
+
+#endif

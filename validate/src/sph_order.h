@@ -1,0 +1,19 @@
+#ifndef SPH_ORDER_H
+#define SPH_ORDER_H
+
+#include <stddef.h>
+
+#include "sph_error.h"
+
+typedef struct {
+    double slope;
+    double stderr_slope;
+    double intercept;
+    size_t n;
+} sph_order_fit;
+
+double sph_order_pair(double e_coarse, double e_fine, double dx_coarse, double dx_fine);
+int sph_order_fit_loglog(const double *dx, const double *e, size_t n, sph_order_fit *fit, sph_error *err);
+double sph_order_dx(double w, double h, double particles);
+
+#endif

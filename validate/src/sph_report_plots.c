@@ -1,0 +1,225 @@
+#include "sph_report.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_series.h"
+
+typedef struct {
+    const sph_manifest_entry *m;
+    sph_series *s;
+} sph_report_series;
+
+static int sph_report_series_load(const sph_manifest_entry *m, sph_report_series *out, FILE *note)
+{
+    sph_error err;
+    sph_error_clear(&err);
+    out->m = m;
+    out->s = NULL;
+    if (sph_series_read(m->path, &out->s, &err)) {
+        fprintf(note, "# skipped %s: %s\n", m->path, err.msg);
+        return 0;
+    }
+    return 1;
+}
+
+static void sph_report_title(const sph_manifest_entry *m, char *buf, size_t cap)
+{
+    if (!strcmp(m->kind, "sph"))
+        snprintf(buf, cap, "SPH %s %s", m->a, m->b);
+    else if (!strcmp(m->kind, "fem"))
+        snprintf(buf, cap, "FEM %s", m->a);
+    else
+        snprintf(buf, cap, "gold reference");
+}
+
+static int sph_report_block(FILE *f, const sph_report_series *rs, const char *const *cols, size_t ncols)
+{
+    int c[16];
+    size_t i, k;
+    char title[160];
+    sph_error err;
+    if (sph_series_columns(rs->s, cols, c, ncols, &err)) {
+        fprintf(f, "# skipped %s: %s\n", rs->m->path, err.msg);
+        return 0;
+    }
+    sph_report_title(rs->m, title, sizeof title);
+    fprintf(f, "\"%s\"", title);
+    for (k = 1; k < ncols; k++)
+        fprintf(f, " %s", cols[k]);
+    fputc('\n', f);
+    for (i = 0; i < rs->s->nrows; i++) {
+        for (k = 0; k < ncols; k++)
+            fprintf(f, "%s%.9e", k ? " " : "", sph_series_get(rs->s, i, c[k]));
+        fputc('\n', f);
+    }
+    fputs("\n\n", f);
+    return 1;
+}
+
+static void sph_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat,
+                                 const char *title, int nblocks)
+{
+    fprintf(list, "%s\t%s\tdatafile='%s'; plottitle='%s'; nblocks=%d\n", script, stem, dat, title, nblocks);
+}
+
+static int sph_report_series_plots(const sph_report *rep, const sph_case *c, const char *dir, FILE *list,
+                                   sph_error *err)
+{
+    static const char *const cols[] = {"t", "ux", "uy", "sxx", "syy", "sxy", "szz"};
+    char name[320];
+    FILE *f;
+    size_t i;
+    int nb = 0, pass;
+    snprintf(name, sizeof name, "%s-series.dat", c->name);
+    f = sph_report_open(dir, name, err);
+    if (!f)
+        return err->code;
+    fprintf(f, "# case %s: corner displacement and centre stress; blocks: SPH (kernels not expected to fail), "
+               "FEM, gold\n# columns: title/t ux uy sxx syy sxy szz (the first column of each block's header "
+               "row is its title; data rows start with t)\n", c->name);
+    for (pass = 0; pass < 3; pass++)
+        for (i = 0; i < rep->ne; i++) {
+            const sph_manifest_entry *m = &rep->e[i];
+            const char *kind = pass == 0 ? "sph" : pass == 1 ? "fem" : "gold";
+            sph_report_series rs;
+            if (strcmp(m->kind, kind) || strcmp(m->case_name, c->name))
+                continue;
+            if (pass == 0 && sph_case_expect_fail(c, m->b))
+                continue;
+            if (!sph_report_series_load(m, &rs, f))
+                continue;
+            nb += sph_report_block(f, &rs, cols, 7);
+            sph_series_free(rs.s);
+        }
+    fclose(f);
+    if (nb == 0)
+        return SPH_OK;
+    {
+        char stem[256];
+        snprintf(stem, sizeof stem, "%s-corner", c->name);
+        sph_report_plot_line(list, "corner.gp", stem, name, c->name, nb);
+        snprintf(stem, sizeof stem, "%s-displacement", c->name);
+        sph_report_plot_line(list, "displacement.gp", stem, name, c->name, nb);
+        snprintf(stem, sizeof stem, "%s-stress", c->name);
+        sph_report_plot_line(list, "stress.gp", stem, name, c->name, nb);
+    }
+    return SPH_OK;
+}
+
+static int sph_report_energy_block(FILE *f, const sph_report_series *rs)
+{
+    static const char *const cols[] = {"t", "K", "U", "D", "Whg"};
+    int c[5];
+    size_t i;
+    double e0;
+    sph_error err;
+    if (sph_series_columns(rs->s, cols, c, 5, &err)) {
+        fprintf(f, "# skipped %s: %s\n", rs->m->path, err.msg);
+        return 0;
+    }
+    e0 = sph_series_get(rs->s, 0, c[1]) + sph_series_get(rs->s, 0, c[2]);
+    fprintf(f, "\"%s\" \"K, %s\" \"U, %s\" \"E = K + U, %s\" \"|E+D+Whg-E0|/E0, %s\" \"|E-E0|/E0, %s\"\n",
+            rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b);
+    for (i = 0; i < rs->s->nrows; i++) {
+        double k = sph_series_get(rs->s, i, c[1]), u = sph_series_get(rs->s, i, c[2]);
+        double d = sph_series_get(rs->s, i, c[3]), w = sph_series_get(rs->s, i, c[4]);
+        /* balance residual |E + D + W_hg - E0| / E0 and drift |E - E0| / E0, E = K + U */
+        fprintf(f, "%.9e %.9e %.9e %.9e %.9e %.9e\n", sph_series_time(rs->s, i), k, u, k + u,
+                fabs(k + u + d + w - e0) / e0, fabs(k + u - e0) / e0);
+    }
+    fputs("\n\n", f);
+    return 1;
+}
+
+static int sph_report_energy_plots(const sph_report *rep, const sph_case *c, const char *dir, FILE *list,
+                                   sph_error *err)
+{
+    size_t i, j;
+    for (i = 0; i < rep->ne; i++) {
+        const sph_manifest_entry *m = &rep->e[i];
+        char name[320], stem[256], title[160];
+        FILE *f;
+        int nb = 0, seen = 0;
+        if (strcmp(m->kind, "sph") || strcmp(m->case_name, c->name))
+            continue;
+        for (j = 0; j < i; j++)
+            seen |= !strcmp(rep->e[j].kind, "sph") && !strcmp(rep->e[j].case_name, c->name) &&
+                    !strcmp(rep->e[j].a, m->a);
+        if (seen)
+            continue;
+        snprintf(stem, sizeof stem, "%s-energy-%s", c->name, m->a);
+        snprintf(name, sizeof name, "%s.dat", stem);
+        f = sph_report_open(dir, name, err);
+        if (!f)
+            return err->code;
+        fprintf(f, "# case %s, %s particles: energies per kernel; columns t K U E=K+U "
+                   "|E+D+Whg-E0|/E0 |E-E0|/E0\n", c->name, m->a);
+        for (j = i; j < rep->ne; j++) {
+            const sph_manifest_entry *q = &rep->e[j];
+            sph_report_series rs;
+            if (strcmp(q->kind, "sph") || strcmp(q->case_name, c->name) || strcmp(q->a, m->a))
+                continue;
+            if (!sph_report_series_load(q, &rs, f))
+                continue;
+            nb += sph_report_energy_block(f, &rs);
+            sph_series_free(rs.s);
+        }
+        fclose(f);
+        snprintf(title, sizeof title, "%s, %s particles", c->name, m->a);
+        if (nb)
+            sph_report_plot_line(list, "energy.gp", stem, name, title, nb);
+    }
+    return SPH_OK;
+}
+
+static int sph_report_convergence_plot(const sph_report *rep, const sph_case *c, const char *dir, FILE *list,
+                                       sph_error *err)
+{
+    char name[320], stem[256];
+    FILE *f;
+    size_t i, k;
+    int nb = 0;
+    snprintf(stem, sizeof stem, "%s-convergence", c->name);
+    snprintf(name, sizeof name, "%s.dat", stem);
+    f = sph_report_open(dir, name, err);
+    if (!f)
+        return err->code;
+    fprintf(f, "# case %s: errors against the gold reference; columns dx e e_fit, "
+               "e_fit = exp(c0 + p log dx) the least-squares line (gsl_fit_linear)\n", c->name);
+    for (i = 0; i < rep->norders; i++) {
+        const sph_report_order *o = &rep->orders[i];
+        if (strcmp(o->case_name, c->name) || o->n < 2 || !o->have_fit ||
+            (strcmp(o->metric, "e_u") && strcmp(o->metric, "e_sigma")))
+            continue;
+        fprintf(f, "\"%s %s, p = %.2f\" e e_fit\n", o->kernel, o->metric, o->fit.slope);
+        for (k = 0; k < o->n; k++)
+            fprintf(f, "%.9e %.9e %.9e\n", o->dx[k], o->e[k], exp(o->fit.intercept + o->fit.slope * log(o->dx[k])));
+        fputs("\n\n", f);
+        nb++;
+    }
+    fclose(f);
+    if (nb)
+        sph_report_plot_line(list, "convergence.gp", stem, name, c->name, nb);
+    return SPH_OK;
+}
+
+int sph_report_plots_write(const sph_report *rep, const char *dir, sph_error *err)
+{
+    FILE *list = sph_report_open(dir, "plots.list", err);
+    size_t i;
+    int rc = SPH_OK;
+    if (!list)
+        return err->code;
+    for (i = 0; i < rep->ncases && !rc; i++) {
+        rc = sph_report_series_plots(rep, rep->cases[i], dir, list, err);
+        if (!rc)
+            rc = sph_report_energy_plots(rep, rep->cases[i], dir, list, err);
+        if (!rc)
+            rc = sph_report_convergence_plot(rep, rep->cases[i], dir, list, err);
+    }
+    if (fclose(list) != 0 && !rc)
+        rc = sph_error_set(err, SPH_EIO, "%s/plots.list: write error", dir);
+    return rc;
+}

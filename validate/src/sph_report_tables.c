@@ -1,0 +1,393 @@
+#include "sph_report.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_compare.h"
+#include "sph_csv.h"
+
+FILE *sph_report_open(const char *dir, const char *name, sph_error *err)
+{
+    char path[2048];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    f = fopen(path, "w");
+    if (!f)
+        sph_error_set(err, SPH_EIO, "%s: cannot write", path);
+    return f;
+}
+
+static int sph_report_close(FILE *f, const char *dir, const char *name, sph_error *err)
+{
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad)
+        return sph_error_set(err, SPH_EIO, "%s/%s: write error", dir, name);
+    return SPH_OK;
+}
+
+static const char *sph_report_num(char *buf, size_t cap, double x, const char *none)
+{
+    if (isnan(x))
+        snprintf(buf, cap, "%s", none);
+    else
+        snprintf(buf, cap, "%.3g", x);
+    return buf;
+}
+
+static void sph_report_counts(const sph_report *rep, size_t counts[5])
+{
+    int v;
+    for (v = 0; v < 5; v++)
+        counts[v] = sph_compare_count(rep->rows, rep->nrows, (sph_verdict)v);
+}
+
+static void sph_report_md_gold(FILE *f, const sph_report *rep)
+{
+    static const char *const keys[] = {"mesh", "scheme", "steps", "est_err_u", "est_err_sigma"};
+    size_t i, k;
+    for (i = 0; i < rep->ne; i++) {
+        const sph_manifest_entry *m = &rep->e[i];
+        sph_csv *t;
+        sph_error e2;
+        if (strcmp(m->kind, "gold"))
+            continue;
+        fprintf(f, "- Gold reference of `%s`: `%s`", m->case_name, m->path);
+        if (sph_csv_read(m->path, &t, &e2)) {
+            fprintf(f, " (unreadable: %s)\n", e2.msg);
+            continue;
+        }
+        for (k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+            const char *v = sph_csv_meta_get(t, keys[k]);
+            fprintf(f, "%s %s %s", k ? "," : ":", keys[k], v ? v : "(not stated)");
+        }
+        fputs(".\n", f);
+        sph_csv_free(t);
+    }
+    fputc('\n', f);
+}
+
+static void sph_report_md_rows(FILE *f, const sph_report *rep, int judged_only)
+{
+    size_t i;
+    char b[8][32];
+    fputs("| case | resolution | kernel | metric | value | threshold | reference | reference error | verdict "
+          "| vs matched FEM | matched FEM | its error | vs paper FEM | paper FEM | its error |\n", f);
+    fputs("|---|--:|---|---|--:|--:|---|--:|---|--:|---|--:|--:|---|--:|\n", f);
+    for (i = 0; i < rep->nrows; i++) {
+        const sph_row *r = &rep->rows[i];
+        if (judged_only && r->verdict == SPH_VERDICT_INFO)
+            continue;
+        fprintf(f, "| %s | %ld | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r->case_name,
+                r->particles, r->kernel, r->metric, sph_report_num(b[0], 32, r->value, "n/a"),
+                sph_report_num(b[1], 32, r->threshold, "-"), r->reference,
+                sph_report_num(b[2], 32, r->ref_err, r->reference[0] == 'g' ? "unknown" : "-"),
+                sph_verdict_name(r->verdict), sph_report_num(b[3], 32, r->matched.value, "-"),
+                r->matched.ref[0] ? r->matched.ref : "-", sph_report_num(b[4], 32, r->matched.ref_err, "-"),
+                sph_report_num(b[5], 32, r->paper.value, "-"), r->paper.ref[0] ? r->paper.ref : "-",
+                sph_report_num(b[6], 32, r->paper.ref_err, "-"));
+    }
+}
+
+static int sph_report_md(const sph_report *rep, const char *dir, sph_error *err)
+{
+    FILE *f = sph_report_open(dir, "summary.md", err);
+    size_t i, k, c[5];
+    char b[8][32];
+    if (!f)
+        return err->code;
+    sph_report_counts(rep, c);
+    fputs("# sphsolid validation report\n\n", f);
+    fprintf(f, "Cases: %s. Code version `%s`, generated %s. How to read this table: `docs/harness.md`.\n\n",
+            rep->suite, rep->code_version, rep->generated);
+    fprintf(f, "**%zu rows: %zu PASS, %zu FAIL, %zu inconclusive, %zu expected-fail, %zu info.**%s\n\n",
+            rep->nrows, c[SPH_VERDICT_PASS], c[SPH_VERDICT_FAIL], c[SPH_VERDICT_INCONCLUSIVE],
+            c[SPH_VERDICT_XFAIL], c[SPH_VERDICT_INFO], rep->nmissing ? " **The report is incomplete.**" : "");
+    sph_report_md_gold(f, rep);
+    if (rep->nmissing) {
+        fputs("## Missing comparisons\n\n", f);
+        for (i = 0; i < rep->nmissing; i++)
+            fprintf(f, "- %s\n", rep->missing[i]);
+        fputc('\n', f);
+    }
+    fputs("## Pass/fail table (rows with a threshold)\n\n", f);
+    sph_report_md_rows(f, rep, 1);
+    fputs("\n## All rows\n\n", f);
+    sph_report_md_rows(f, rep, 0);
+    fputs("\n## Observed orders (against the gold reference)\n\n", f);
+    fputs("p = log(e_coarse/e_fine)/log(dx_coarse/dx_fine) for successive resolutions; the least-squares "
+          "slope of log e on log dx (with its standard error) where three or more resolutions exist.\n\n", f);
+    fputs("| case | kernel | metric | resolutions | e | p (pairs) | LS slope | std. error |\n", f);
+    fputs("|---|---|---|---|---|---|--:|--:|\n", f);
+    for (i = 0; i < rep->norders; i++) {
+        const sph_report_order *o = &rep->orders[i];
+        if (o->n < 2)
+            continue;
+        fprintf(f, "| %s | %s | %s | ", o->case_name, o->kernel, o->metric);
+        for (k = 0; k < o->n; k++)
+            fprintf(f, "%s%ld", k ? ", " : "", o->particles[k]);
+        fputs(" | ", f);
+        for (k = 0; k < o->n; k++)
+            fprintf(f, "%s%.3g", k ? ", " : "", o->e[k]);
+        fputs(" | ", f);
+        for (k = 1; k < o->n; k++)
+            fprintf(f, "%s%s", k > 1 ? ", " : "", sph_report_num(b[0], 32, o->pair[k], "n/a"));
+        fprintf(f, " | %s | %s |\n", o->n >= 3 && o->have_fit ? sph_report_num(b[1], 32, o->fit.slope, "n/a") : "-",
+                o->n >= 3 && o->have_fit ? sph_report_num(b[2], 32, o->fit.stderr_slope, "n/a") : "-");
+    }
+    fputs("\n## Plots\n\nPNG and PDF beside this file, each with its `.dat` data file: `<case>-corner`, "
+          "`<case>-displacement`, `<case>-stress`, `<case>-energy-<resolution>`, `<case>-convergence`.\n", f);
+    return sph_report_close(f, dir, "summary.md", err);
+}
+
+static void sph_report_csvnum(FILE *f, double x)
+{
+    if (isnan(x))
+        fputc(',', f);
+    else
+        fprintf(f, ",%.9e", x);
+}
+
+static int sph_report_csv(const sph_report *rep, const char *dir, sph_error *err)
+{
+    FILE *f = sph_report_open(dir, "summary.csv", err);
+    size_t i, k;
+    if (!f)
+        return err->code;
+    fputs("case,resolution,kernel,metric,value,threshold,reference,reference_error,verdict,"
+          "vs_matched,matched_reference,matched_reference_error,vs_paper,paper_reference,paper_reference_error\n", f);
+    for (i = 0; i < rep->nrows; i++) {
+        const sph_row *r = &rep->rows[i];
+        fprintf(f, "%s,%ld,%s,%s", r->case_name, r->particles, r->kernel, r->metric);
+        sph_report_csvnum(f, r->value);
+        sph_report_csvnum(f, r->threshold);
+        fprintf(f, ",%s", r->reference);
+        sph_report_csvnum(f, r->ref_err);
+        fprintf(f, ",%s", sph_verdict_name(r->verdict));
+        sph_report_csvnum(f, r->matched.value);
+        fprintf(f, ",%s", r->matched.ref);
+        sph_report_csvnum(f, r->matched.ref_err);
+        sph_report_csvnum(f, r->paper.value);
+        fprintf(f, ",%s", r->paper.ref);
+        sph_report_csvnum(f, r->paper.ref_err);
+        fputc('\n', f);
+    }
+    if (sph_report_close(f, dir, "summary.csv", err))
+        return err->code;
+    f = sph_report_open(dir, "convergence.csv", err);
+    if (!f)
+        return err->code;
+    fputs("case,kernel,metric,kind,particles_coarse,particles_fine,dx_coarse,dx_fine,p,stderr\n", f);
+    for (i = 0; i < rep->norders; i++) {
+        const sph_report_order *o = &rep->orders[i];
+        for (k = 1; k < o->n; k++) {
+            fprintf(f, "%s,%s,%s,pair,%ld,%ld,%.9e,%.9e", o->case_name, o->kernel, o->metric, o->particles[k - 1],
+                    o->particles[k], o->dx[k - 1], o->dx[k]);
+            sph_report_csvnum(f, o->pair[k]);
+            fputs(",\n", f);
+        }
+        if (o->n >= 3 && o->have_fit) {
+            fprintf(f, "%s,%s,%s,least-squares,%ld,%ld,%.9e,%.9e", o->case_name, o->kernel, o->metric,
+                    o->particles[0], o->particles[o->n - 1], o->dx[0], o->dx[o->n - 1]);
+            sph_report_csvnum(f, o->fit.slope);
+            sph_report_csvnum(f, o->fit.stderr_slope);
+            fputc('\n', f);
+        }
+    }
+    return sph_report_close(f, dir, "convergence.csv", err);
+}
+
+static void sph_report_tex_str(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (strchr("_%&#$", *s))
+            fprintf(f, "\\%c", *s);
+        else
+            fputc(*s, f);
+    }
+}
+
+static void sph_report_tex_num(FILE *f, double x, const char *none)
+{
+    char buf[32], *e;
+    if (isnan(x)) {
+        fputs(none, f);
+        return;
+    }
+    snprintf(buf, sizeof buf, "%.3g", x);
+    e = strchr(buf, 'e');
+    if (!e) {
+        fprintf(f, "%s", buf);
+        return;
+    }
+    *e = '\0';
+    fprintf(f, "$%s\\times10^{%d}$", buf, (int)strtol(e + 1, NULL, 10));
+}
+
+static int sph_report_tex(const sph_report *rep, const char *dir, sph_error *err)
+{
+    FILE *f = sph_report_open(dir, "summary.tex", err);
+    size_t i;
+    if (!f)
+        return err->code;
+    fputs("% sphsolid validation table; needs \\usepackage{booktabs}\n", f);
+    fputs("\\begin{tabular}{llllrrlrlrr}\n\\toprule\n", f);
+    fputs("case & $N$ & kernel & metric & value & threshold & reference & ref.\\ error & verdict & "
+          "vs matched FEM & vs paper FEM \\\\\n\\midrule\n", f);
+    for (i = 0; i < rep->nrows; i++) {
+        const sph_row *r = &rep->rows[i];
+        sph_report_tex_str(f, r->case_name);
+        fprintf(f, " & %ld & ", r->particles);
+        sph_report_tex_str(f, r->kernel);
+        fputs(" & ", f);
+        sph_report_tex_str(f, r->metric);
+        fputs(" & ", f);
+        sph_report_tex_num(f, r->value, "n/a");
+        fputs(" & ", f);
+        sph_report_tex_num(f, r->threshold, "--");
+        fputs(" & ", f);
+        sph_report_tex_str(f, r->reference);
+        fputs(" & ", f);
+        sph_report_tex_num(f, r->ref_err, "--");
+        fprintf(f, " & %s & ", sph_verdict_name(r->verdict));
+        sph_report_tex_num(f, r->matched.value, "--");
+        fputs(" & ", f);
+        sph_report_tex_num(f, r->paper.value, "--");
+        fputs(" \\\\\n", f);
+    }
+    fputs("\\bottomrule\n\\end{tabular}\n", f);
+    return sph_report_close(f, dir, "summary.tex", err);
+}
+
+static void sph_report_json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\')
+            fprintf(f, "\\%c", ch);
+        else if (ch < 0x20)
+            fprintf(f, "\\u%04x", ch);
+        else
+            fputc(ch, f);
+    }
+    fputc('"', f);
+}
+
+static void sph_report_json_num(FILE *f, double x)
+{
+    if (isnan(x) || isinf(x))
+        fputs("null", f);
+    else
+        fprintf(f, "%.9g", x);
+}
+
+static void sph_report_json_against(FILE *f, const char *key, const sph_rows_against *a)
+{
+    fprintf(f, ", \"%s\": ", key);
+    if (!a->ref[0]) {
+        fputs("null", f);
+        return;
+    }
+    fputs("{\"value\": ", f);
+    sph_report_json_num(f, a->value);
+    fputs(", \"reference\": ", f);
+    sph_report_json_str(f, a->ref);
+    fputs(", \"reference_error\": ", f);
+    sph_report_json_num(f, a->ref_err);
+    fputc('}', f);
+}
+
+static int sph_report_json(const sph_report *rep, const char *dir, sph_error *err)
+{
+    FILE *f = sph_report_open(dir, "metrics.json", err);
+    size_t i, k, c[5];
+    if (!f)
+        return err->code;
+    sph_report_counts(rep, c);
+    fputs("{\n  \"cases\": ", f);
+    sph_report_json_str(f, rep->suite);
+    fputs(",\n  \"code_version\": ", f);
+    sph_report_json_str(f, rep->code_version);
+    fputs(",\n  \"generated\": ", f);
+    sph_report_json_str(f, rep->generated);
+    fprintf(f, ",\n  \"complete\": %s,\n  \"counts\": {\"PASS\": %zu, \"FAIL\": %zu, \"inconclusive\": %zu, "
+               "\"expected-fail\": %zu, \"info\": %zu},\n  \"missing\": [",
+            rep->nmissing ? "false" : "true", c[SPH_VERDICT_PASS], c[SPH_VERDICT_FAIL],
+            c[SPH_VERDICT_INCONCLUSIVE], c[SPH_VERDICT_XFAIL], c[SPH_VERDICT_INFO]);
+    for (i = 0; i < rep->nmissing; i++) {
+        fputs(i ? ", " : "", f);
+        sph_report_json_str(f, rep->missing[i]);
+    }
+    fputs("],\n  \"rows\": [\n", f);
+    for (i = 0; i < rep->nrows; i++) {
+        const sph_row *r = &rep->rows[i];
+        fputs("    {\"case\": ", f);
+        sph_report_json_str(f, r->case_name);
+        fprintf(f, ", \"resolution\": %ld, \"kernel\": ", r->particles);
+        sph_report_json_str(f, r->kernel);
+        fputs(", \"metric\": ", f);
+        sph_report_json_str(f, r->metric);
+        fputs(", \"value\": ", f);
+        sph_report_json_num(f, r->value);
+        fputs(", \"threshold\": ", f);
+        sph_report_json_num(f, r->threshold);
+        fputs(", \"reference\": ", f);
+        sph_report_json_str(f, r->reference);
+        fputs(", \"reference_error\": ", f);
+        sph_report_json_num(f, r->ref_err);
+        fputs(", \"verdict\": ", f);
+        sph_report_json_str(f, sph_verdict_name(r->verdict));
+        sph_report_json_against(f, "matched", &r->matched);
+        sph_report_json_against(f, "paper", &r->paper);
+        fprintf(f, "}%s\n", i + 1 < rep->nrows ? "," : "");
+    }
+    fputs("  ],\n  \"orders\": [\n", f);
+    for (i = 0; i < rep->norders; i++) {
+        const sph_report_order *o = &rep->orders[i];
+        fputs("    {\"case\": ", f);
+        sph_report_json_str(f, o->case_name);
+        fputs(", \"kernel\": ", f);
+        sph_report_json_str(f, o->kernel);
+        fputs(", \"metric\": ", f);
+        sph_report_json_str(f, o->metric);
+        fputs(", \"resolutions\": [", f);
+        for (k = 0; k < o->n; k++)
+            fprintf(f, "%s%ld", k ? ", " : "", o->particles[k]);
+        fputs("], \"dx\": [", f);
+        for (k = 0; k < o->n; k++) {
+            fputs(k ? ", " : "", f);
+            sph_report_json_num(f, o->dx[k]);
+        }
+        fputs("], \"e\": [", f);
+        for (k = 0; k < o->n; k++) {
+            fputs(k ? ", " : "", f);
+            sph_report_json_num(f, o->e[k]);
+        }
+        fputs("], \"p_pairs\": [", f);
+        for (k = 1; k < o->n; k++) {
+            fputs(k > 1 ? ", " : "", f);
+            sph_report_json_num(f, o->pair[k]);
+        }
+        fputs("], \"ls_slope\": ", f);
+        sph_report_json_num(f, o->n >= 3 && o->have_fit ? o->fit.slope : NAN);
+        fputs(", \"ls_stderr\": ", f);
+        sph_report_json_num(f, o->n >= 3 && o->have_fit ? o->fit.stderr_slope : NAN);
+        fprintf(f, "}%s\n", i + 1 < rep->norders ? "," : "");
+    }
+    fputs("  ]\n}\n", f);
+    return sph_report_close(f, dir, "metrics.json", err);
+}
+
+int sph_report_tables_write(const sph_report *rep, const char *dir, sph_error *err)
+{
+    int rc = sph_report_md(rep, dir, err);
+    if (!rc)
+        rc = sph_report_csv(rep, dir, err);
+    if (!rc)
+        rc = sph_report_tex(rep, dir, err);
+    if (!rc)
+        rc = sph_report_json(rep, dir, err);
+    return rc;
+}

@@ -1,0 +1,38 @@
+#include "sph_verdict.h"
+
+#include <math.h>
+#include <string.h>
+
+static const char *const sph_verdict_names[] = {"info", "PASS", "FAIL", "inconclusive", "expected-fail"};
+
+const char *sph_verdict_name(sph_verdict v)
+{
+    return sph_verdict_names[v];
+}
+
+int sph_verdict_parse(const char *s, sph_verdict *v)
+{
+    int i;
+    for (i = 0; i < 5; i++)
+        if (strcmp(s, sph_verdict_names[i]) == 0) {
+            *v = (sph_verdict)i;
+            return 1;
+        }
+    return 0;
+}
+
+/* With |e_true - value| <= ref_err: inconclusive if value < ref_err or value - ref_err <= threshold < value + ref_err,
+   PASS if value + ref_err <= threshold, FAIL (expected-fail) if value - ref_err > threshold */
+sph_verdict sph_verdict_decide(double value, double threshold, double ref_err, int ref_err_required, int expect_fail)
+{
+    double r = ref_err_required ? ref_err : 0.0;
+    if (isnan(threshold))
+        return SPH_VERDICT_INFO;
+    if (ref_err_required && (isnan(ref_err) || value < ref_err))
+        return SPH_VERDICT_INCONCLUSIVE;
+    if (value + r <= threshold)
+        return SPH_VERDICT_PASS;
+    if (value - r > threshold)
+        return expect_fail ? SPH_VERDICT_XFAIL : SPH_VERDICT_FAIL;
+    return SPH_VERDICT_INCONCLUSIVE;
+}

@@ -1,0 +1,776 @@
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_case.h"
+#include "sph_compare.h"
+#include "sph_metrics.h"
+#include "sph_order.h"
+#include "sph_rows.h"
+#include "sph_series.h"
+#include "sph_timegrid.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Rounding: values go through "%.17g" text exactly, and each metric is a few dozen flops. */
+#define TOL_ROUND 1e-12
+
+/* cmocka's assert_float_equal compares in single precision: too coarse for these tolerances. */
+#define assert_near(a, b, tol) assert_near_impl((a), (b), (tol), #a, __FILE__, __LINE__)
+static void assert_near_impl(double a, double b, double tol, const char *expr, const char *file, int line)
+{
+    if (!(fabs(a - b) <= tol))
+        fail_msg("%s:%d: %s = %.17g, expected %.17g +- %g", file, line, expr, a, b, tol);
+}
+
+typedef void (*probe_fn)(double t, double *v);
+
+static char *tmp_path(const char *name)
+{
+    static char buf[8][1024];
+    static int k;
+    char *p = buf[k++ % 8];
+    snprintf(p, 1024, "%s/%s", SPH_TEST_TMPDIR, name);
+    return p;
+}
+
+static const char *const cols12 = "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E";
+
+/* Writes rows t = t0 + i dt, i = 0..n-1, skipping time index `skip` (-1: none); v[0..10] from fn. */
+static const char *write_series(const char *name, const char *meta, double t0, double dt, int n, int skip,
+                                probe_fn fn)
+{
+    const char *path = tmp_path(name);
+    FILE *f = fopen(path, "w");
+    int i, k;
+    assert_non_null(f);
+    if (meta)
+        fputs(meta, f);
+    fprintf(f, "%s,hg\n", cols12);
+    for (i = 0; i < n; i++) {
+        double t = t0 + i * dt, v[12];
+        if (i == skip)
+            continue;
+        fn(t, v);
+        fprintf(f, "%.17g", t);
+        for (k = 0; k < 12; k++)
+            fprintf(f, ",%.17g", v[k]);
+        fputc('\n', f);
+    }
+    fclose(f);
+    return path;
+}
+
+static const char *write_text(const char *name, const char *text)
+{
+    const char *path = tmp_path(name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    return path;
+}
+
+static void energy_fill(double t, double *v)
+{
+    v[6] = 0.6 + 0.2 * cos(t);
+    v[7] = 0.4 - 0.2 * cos(t);
+    v[8] = 0.0;
+    v[9] = 0.0;
+    v[10] = v[6] + v[7];
+    v[11] = 0.0;
+}
+
+#define OMEGA (M_PI / 2.0)
+#define PHI (M_PI / 5.0)
+
+static void sine_ref(double t, double *v)
+{
+    memset(v, 0, 12 * sizeof *v);
+    v[0] = sin(OMEGA * t);
+    v[2] = 2.0 * sin(OMEGA * t);
+    energy_fill(t, v);
+}
+
+static void sine_shifted(double t, double *v)
+{
+    memset(v, 0, 12 * sizeof *v);
+    v[0] = sin(OMEGA * t + PHI);
+    v[2] = 2.0 * sin(OMEGA * t + PHI);
+    energy_fill(t, v);
+}
+
+static void smooth_ref(double t, double *v)
+{
+    double w = 2.0 * M_PI / 5.0;
+    v[0] = sin(w * t);
+    v[1] = 0.5 * sin(2.0 * w * t);
+    v[2] = 3.0 * sin(w * t);
+    v[3] = -sin(w * t);
+    v[4] = 0.7 * sin(3.0 * w * t);
+    v[5] = 0.2 * sin(w * t);
+    energy_fill(t, v);
+}
+
+static void smooth_scaled(double t, double *v)
+{
+    int k;
+    smooth_ref(t, v);
+    for (k = 0; k < 6; k++)
+        v[k] *= 1.1;
+}
+
+static sph_series *read_ok(const char *path)
+{
+    sph_series *s = NULL;
+    sph_error err;
+    sph_error_clear(&err);
+    if (sph_series_read(path, &s, &err) != SPH_OK)
+        fail_msg("%s", err.msg);
+    return s;
+}
+
+static void assert_contains(const char *hay, const char *needle)
+{
+    if (!strstr(hay, needle))
+        fail_msg("message \"%s\" does not contain \"%s\"", hay, needle);
+}
+
+/* u = sin(w t + phi) against sin(w t): max |diff| = 2 sin(phi/2), attained on the grid. */
+static void test_shifted_sine_known_max_error(void **state)
+{
+    sph_series *ref, *run;
+    sph_accuracy acc;
+    sph_error err;
+    double n = 160.0, e_rms;
+    (void)state;
+    ref = read_ok(write_series("sine_ref.csv", NULL, 0.0, 0.05, 161, -1, sine_ref));
+    run = read_ok(write_series("sine_run.csv", NULL, 0.0, 0.05, 161, -1, sine_shifted));
+    assert_int_equal(sph_metrics_compare(run, ref, 0.05, 8.0, &acc, &err), SPH_OK);
+    /* the maxima of |sin(wt)| (t = 1) and of |cos(wt + phi/2)| (t = 1.8) are grid points: rounding only */
+    assert_near(acc.e_u, 2.0 * sin(PHI / 2.0), TOL_ROUND);
+    assert_near(acc.e_sigma, 2.0 * sin(PHI / 2.0), TOL_ROUND);
+    assert_near(acc.e_comp[SPH_SXX], 2.0 * sin(PHI / 2.0), TOL_ROUND);
+    /* rows 0..159 span two periods exactly (sums of sin^2 are N/2); row 160 adds sin^2(phi) */
+    e_rms = sqrt((2.0 * n * sin(PHI / 2.0) * sin(PHI / 2.0) + sin(PHI) * sin(PHI)) / (n / 2.0));
+    assert_near(acc.e_u_rms, e_rms, TOL_ROUND);
+    assert_int_equal(acc.interpolated, 0);
+    assert_true(isnan(acc.e_comp[SPH_SYY]));
+    sph_series_free(ref);
+    sph_series_free(run);
+}
+
+/* run = 1.1 ref: every relative error is exactly 0.1; the same series gives exactly 0. */
+static void test_scaled_series(void **state)
+{
+    sph_series *ref, *run;
+    sph_accuracy acc;
+    sph_error err;
+    int k;
+    (void)state;
+    ref = read_ok(write_series("smooth_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
+    run = read_ok(write_series("smooth_scaled.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
+    assert_int_equal(sph_metrics_compare(run, ref, 0.05, 5.0, &acc, &err), SPH_OK);
+    assert_near(acc.e_u, 0.1, TOL_ROUND);
+    assert_near(acc.e_u_rms, 0.1, TOL_ROUND);
+    assert_near(acc.e_sigma, 0.1, TOL_ROUND);
+    for (k = 0; k < SPH_NSIGMA; k++)
+        assert_near(acc.e_comp[k], 0.1, TOL_ROUND);
+    assert_int_equal(sph_metrics_compare(ref, ref, 0.05, 5.0, &acc, &err), SPH_OK);
+    assert_true(acc.e_u == 0.0 && acc.e_sigma == 0.0 && acc.e_u_rms == 0.0);
+    sph_series_free(ref);
+    sph_series_free(run);
+}
+
+/* ||.||_F counts sigma_xy twice and includes sigma_zz: offsets of d give sqrt(2) d and d. */
+static void constant_sigma(double t, double *v)
+{
+    memset(v, 0, 12 * sizeof *v);
+    v[0] = 1.0 + t;
+    v[2] = 1.0;
+    energy_fill(t, v);
+}
+static void constant_sigma_xy(double t, double *v)
+{
+    constant_sigma(t, v);
+    v[4] = 0.01;
+}
+static void constant_sigma_zz(double t, double *v)
+{
+    constant_sigma(t, v);
+    v[5] = 0.01;
+}
+
+static void test_stress_frobenius_xy_twice_zz_included(void **state)
+{
+    sph_series *ref, *xy, *zz;
+    sph_accuracy acc;
+    sph_error err;
+    (void)state;
+    ref = read_ok(write_series("sig_ref.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma));
+    xy = read_ok(write_series("sig_xy.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma_xy));
+    zz = read_ok(write_series("sig_zz.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma_zz));
+    assert_int_equal(sph_metrics_compare(xy, ref, 0.5, 5.0, &acc, &err), SPH_OK);
+    assert_near(acc.e_sigma, sqrt(2.0) * 0.01, TOL_ROUND);
+    assert_near(acc.e_u, 0.0, TOL_ROUND);
+    assert_int_equal(sph_metrics_compare(zz, ref, 0.5, 5.0, &acc, &err), SPH_OK);
+    assert_near(acc.e_sigma, 0.01, TOL_ROUND);
+    sph_series_free(ref);
+    sph_series_free(xy);
+    sph_series_free(zz);
+}
+
+/* A row missing from the run or from the reference is an error naming file and line, not a spline. */
+static void test_missing_time(void **state)
+{
+    sph_series *ref, *gap;
+    sph_accuracy acc;
+    sph_error err;
+    const char *gpath;
+    (void)state;
+    ref = read_ok(write_series("mt_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
+    gpath = write_series("mt_gap.csv", NULL, 0.0, 0.05, 101, 5, smooth_ref);
+    gap = read_ok(gpath);
+    sph_error_clear(&err);
+    assert_int_equal(sph_metrics_compare(gap, ref, 0.05, 5.0, &acc, &err), SPH_ETIME);
+    assert_contains(err.msg, gpath);
+    assert_contains(err.msg, ":7:"); /* header is line 1, t = 0.2 line 6, t = 0.3 line 7 */
+    assert_contains(err.msg, "missing output time");
+    sph_error_clear(&err);
+    assert_int_equal(sph_metrics_compare(ref, gap, 0.05, 5.0, &acc, &err), SPH_ETIME);
+    assert_contains(err.msg, gpath);
+    /* without an output interval a gap is judged against the median step */
+    assert_int_equal(sph_timegrid_check(gap, 0.0, -1.0, &err), SPH_ETIME);
+    sph_series_free(ref);
+    sph_series_free(gap);
+}
+
+static void test_run_must_span_end_time(void **state)
+{
+    sph_series *ref, *run;
+    sph_accuracy acc;
+    sph_error err;
+    (void)state;
+    ref = read_ok(write_series("sp_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
+    run = read_ok(write_series("sp_short.csv", NULL, 0.0, 0.05, 81, -1, smooth_ref));
+    assert_int_equal(sph_metrics_compare(run, ref, 0.05, 5.0, &acc, &err), SPH_ETIME);
+    assert_contains(err.msg, "end time");
+    sph_series_free(ref);
+    sph_series_free(run);
+}
+
+static void expect_read_error(const char *path, int code, const char *needle)
+{
+    sph_series *s = (sph_series *)1;
+    sph_error err;
+    sph_error_clear(&err);
+    assert_int_equal(sph_series_read(path, &s, &err), code);
+    assert_null(s);
+    assert_contains(err.msg, path);
+    if (needle)
+        assert_contains(err.msg, needle);
+}
+
+static void test_nan_is_an_error(void **state)
+{
+    const char *p = write_text("nan.csv", "# method: sph\nt,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E\n"
+                                          "0,0,0,0,0,0,0,1,0,0,0,1\n"
+                                          "0.05,0.1,0,0,0,nan,0,1,0,0,0,1\n");
+    const char *q = write_text("inf.csv", "t,ux\n0,0\n0.05,-inf\n");
+    (void)state;
+    expect_read_error(p, SPH_ENAN, ":4:");
+    expect_read_error(p, SPH_ENAN, "'sxy'");
+    expect_read_error(q, SPH_ENAN, ":3:");
+}
+
+static void test_mismatched_columns(void **state)
+{
+    const char *noxy = write_text("noxy.csv", "t,ux,uy,sxx,syy,szz,K,U,D,Whg,E\n0,0,0,1,0,0,1,0,0,0,1\n"
+                                              "0.05,0,0,1,0,0,1,0,0,0,1\n");
+    const char *extra = write_text("extra.csv", "t,ux,uy\n0,0,0\n0.05,1,2,3\n");
+    const char *shortrow = write_text("short.csv", "t,ux,uy\n0,0,0\n0.05,1\n");
+    const char *dup = write_text("dup.csv", "t,ux,ux\n0,0,0\n");
+    sph_series *ref, *run;
+    sph_accuracy acc;
+    sph_error err;
+    (void)state;
+    ref = read_ok(write_series("mc_ref.csv", NULL, 0.0, 0.05, 2, -1, constant_sigma));
+    run = read_ok(noxy);
+    sph_error_clear(&err);
+    assert_int_equal(sph_metrics_accuracy(run, ref, &acc, &err), SPH_ECOLUMN);
+    assert_contains(err.msg, noxy);
+    assert_contains(err.msg, "'sxy'");
+    sph_error_clear(&err);
+    assert_int_equal(sph_metrics_accuracy(ref, run, &acc, &err), SPH_ECOLUMN);
+    assert_contains(err.msg, "'sxy'");
+    expect_read_error(extra, SPH_EFORMAT, ":3:");
+    expect_read_error(shortrow, SPH_EFORMAT, ":3:");
+    expect_read_error(dup, SPH_ECOLUMN, "'ux'");
+    sph_series_free(ref);
+    sph_series_free(run);
+}
+
+/* Columns are read by name: a permuted header with an extra column gives the same metrics. */
+static void test_columns_read_by_name(void **state)
+{
+    const char *p = tmp_path("permuted.csv");
+    FILE *f = fopen(p, "w");
+    sph_series *ref, *run, *perm;
+    sph_accuracy a, b;
+    sph_error err;
+    int i;
+    (void)state;
+    assert_non_null(f);
+    fputs("# method: sph\nextra,E,Whg,D,U,K,szz,sxy,syy,sxx,uy,ux,t,hg\n", f);
+    for (i = 0; i < 101; i++) {
+        double t = 0.05 * i, v[12];
+        int k;
+        smooth_scaled(t, v);
+        fprintf(f, "42");
+        for (k = 10; k >= 0; k--)
+            fprintf(f, ",%.17g", v[k]);
+        fprintf(f, ",%.17g,0\n", t);
+    }
+    fclose(f);
+    ref = read_ok(write_series("cn_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
+    run = read_ok(write_series("cn_run.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
+    perm = read_ok(p);
+    assert_int_equal(sph_metrics_compare(run, ref, 0.05, 5.0, &a, &err), SPH_OK);
+    assert_int_equal(sph_metrics_compare(perm, ref, 0.05, 5.0, &b, &err), SPH_OK);
+    assert_near(a.e_u, b.e_u, 0.0);
+    assert_near(a.e_sigma, b.e_sigma, 0.0);
+    assert_near(b.e_u, 0.1, TOL_ROUND);
+    sph_series_free(ref);
+    sph_series_free(run);
+    sph_series_free(perm);
+}
+
+static void test_empty_file(void **state)
+{
+    (void)state;
+    expect_read_error(write_text("empty.csv", ""), SPH_EEMPTY, "empty file");
+    expect_read_error(write_text("comments.csv", "# method: fem\n# case: swing\n\n"), SPH_EEMPTY, "no header");
+    expect_read_error(write_text("header_only.csv", "# method: fem\nt,ux,uy\n"), SPH_EEMPTY, ":2:");
+    expect_read_error(tmp_path("does-not-exist.csv"), SPH_EIO, "cannot open");
+}
+
+static void test_metadata_and_time_order(void **state)
+{
+    const char *p = write_text("meta.csv", "# method: sph\n# particles: 441\n# est_err_u: 0.002\n"
+                                           "t,ux\n0,0\n0.05,1\n");
+    const char *back = write_text("back.csv", "t,ux\n0,0\n0.1,1\n0.05,2\n");
+    sph_series *s = read_ok(p);
+    (void)state;
+    assert_string_equal(sph_series_meta(s, "method"), "sph");
+    assert_string_equal(sph_series_meta(s, "particles"), "441");
+    assert_null(sph_series_meta(s, "kernel"));
+    assert_int_equal(sph_series_line(s, 1), 6);
+    sph_series_free(s);
+    expect_read_error(back, SPH_ETIME, ":4:");
+}
+
+/* Reference on a 5x finer grid, run on the output grid: cubic-spline interpolation error of the
+   natural spline is (5/384) h^4 max|f''''| ~ 1e-9 here (f'' = 0 at both ends, so the natural end
+   conditions are exact to leading order); 1e-7 leaves margin. */
+static void test_different_time_grids_spline(void **state)
+{
+    sph_series *fine, *coarse, *scaled, *far, *part;
+    sph_accuracy acc;
+    sph_error err;
+    (void)state;
+    fine = read_ok(write_series("grid_fine.csv", NULL, 0.0, 0.01, 501, -1, smooth_ref));
+    coarse = read_ok(write_series("grid_coarse.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
+    scaled = read_ok(write_series("grid_scaled.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
+    far = read_ok(write_series("grid_far.csv", NULL, 10.0, 0.01, 501, -1, smooth_ref));
+    part = read_ok(write_series("grid_part.csv", NULL, 0.0, 0.01, 401, -1, smooth_ref));
+    assert_int_equal(sph_metrics_compare(coarse, fine, 0.05, 5.0, &acc, &err), SPH_OK);
+    assert_int_equal(acc.interpolated, 1);
+    assert_true(acc.e_u < 1e-7);
+    assert_true(acc.e_sigma < 1e-7);
+    assert_int_equal(sph_metrics_compare(scaled, fine, 0.05, 5.0, &acc, &err), SPH_OK);
+    assert_near(acc.e_u, 0.1, 1e-7);
+    assert_near(acc.e_sigma, 0.1, 1e-7);
+    sph_error_clear(&err);
+    assert_int_equal(sph_metrics_compare(coarse, far, 0.05, 5.0, &acc, &err), SPH_ERANGE);
+    assert_contains(err.msg, "do not overlap");
+    assert_contains(err.msg, sph_series_path(far));
+    sph_error_clear(&err);
+    assert_int_equal(sph_metrics_compare(coarse, part, 0.05, 5.0, &acc, &err), SPH_ERANGE);
+    assert_contains(err.msg, sph_series_path(part));
+    sph_series_free(fine);
+    sph_series_free(coarse);
+    sph_series_free(scaled);
+    sph_series_free(far);
+    sph_series_free(part);
+}
+
+static void energy_leak(double t, double *v)
+{
+    memset(v, 0, 12 * sizeof *v);
+    v[6] = 0.5 * (1.0 - 0.01 * t / 5.0);
+    v[7] = 0.5 * (1.0 - 0.01 * t / 5.0);
+    v[8] = 0.004 * t / 5.0;
+    v[9] = 0.006 * t / 5.0 + (t > 2.49 && t < 2.51 ? 1e-4 : 0.0);
+    v[11] = t > 1.99 && t < 2.01 ? 0.3 : 0.01;
+}
+
+/* E = K + U loses 1 % linearly, D + W_hg takes 1 % back except 1e-4 at t = 2.5; hg peaks at 0.3. */
+static void test_energy_drift_balance_hg(void **state)
+{
+    sph_series *s;
+    sph_energy en;
+    sph_error err;
+    (void)state;
+    s = read_ok(write_series("energy.csv", NULL, 0.0, 0.05, 101, -1, energy_leak));
+    assert_int_equal(sph_metrics_energy(s, &en, &err), SPH_OK);
+    assert_near(en.e0, 1.0, TOL_ROUND);
+    assert_near(en.drift, 0.01, TOL_ROUND);
+    assert_near(en.balance, 1e-4, TOL_ROUND);
+    assert_int_equal(en.has_hg, 1);
+    assert_near(en.hg, 0.3, TOL_ROUND);
+    sph_series_free(s);
+}
+
+/* e = C dx^p: pairwise orders and the least-squares slope recover p to rounding. */
+static void test_order_recovers_p(void **state)
+{
+    double dx[4] = {1.0 / 20, 1.0 / 40, 1.0 / 80, 1.0 / 160}, e[4], p = 1.7, C = 3.0;
+    double d[4] = {0.05, -0.05, 0.05, -0.05}, x[4], y[4], mx = 0, my = 0, sxy = 0, sxx = 0;
+    sph_order_fit fit;
+    sph_error err;
+    int i;
+    (void)state;
+    for (i = 0; i < 4; i++)
+        e[i] = C * pow(dx[i], p);
+    for (i = 0; i < 3; i++)
+        assert_near(sph_order_pair(e[i], e[i + 1], dx[i], dx[i + 1]), p, TOL_ROUND);
+    assert_int_equal(sph_order_fit_loglog(dx, e, 4, &fit, &err), SPH_OK);
+    assert_near(fit.slope, p, TOL_ROUND);
+    /* the intercept is extrapolated to log dx = 0, |log dx| <= 5: rounding grows tenfold at most */
+    assert_near(fit.intercept, log(C), 1e-11);
+    /* exact data: the residuals, hence sqrt(cov11), are rounding */
+    assert_true(fit.stderr_slope < 1e-10);
+    assert_int_equal(sph_order_fit_loglog(dx, e, 2, &fit, &err), SPH_OK);
+    assert_near(fit.slope, p, TOL_ROUND);
+    assert_true(isnan(fit.stderr_slope));
+    /* perturbed data: slope against the closed-form least-squares formula, and a positive stderr */
+    for (i = 0; i < 4; i++) {
+        e[i] = C * pow(dx[i], p) * (1.0 + d[i]);
+        x[i] = log(dx[i]);
+        y[i] = log(e[i]);
+        mx += x[i] / 4;
+        my += y[i] / 4;
+    }
+    for (i = 0; i < 4; i++) {
+        sxy += (x[i] - mx) * (y[i] - my);
+        sxx += (x[i] - mx) * (x[i] - mx);
+    }
+    assert_int_equal(sph_order_fit_loglog(dx, e, 4, &fit, &err), SPH_OK);
+    assert_near(fit.slope, sxy / sxx, TOL_ROUND);
+    /* residuals of +-5 % noise over 4 levels give sqrt(s^2 / Sxx) = 0.0408 (computed independently) */
+    assert_near(fit.stderr_slope, 0.0408396336, 1e-9);
+    e[2] = 0.0;
+    assert_int_equal(sph_order_fit_loglog(dx, e, 4, &fit, &err), SPH_EMATH);
+    assert_true(isnan(sph_order_pair(1.0, 0.0, 0.1, 0.05)));
+}
+
+static void test_order_dx_from_particles(void **state)
+{
+    (void)state;
+    assert_near(sph_order_dx(1.0, 1.0, 441), 1.0 / 20, TOL_ROUND);
+    assert_near(sph_order_dx(1.0, 1.0, 1681), 1.0 / 40, TOL_ROUND);
+    assert_near(sph_order_dx(2.0, 1.0, 41 * 21), 0.05, TOL_ROUND);
+}
+
+static const char *case_text =
+    "[case]\nname = synth\n\n[time]\nend = 5\noutput = 0.05 ; interval\n\n"
+    "[thresholds]\ne_u.441 = 0.06\ne_u.1681 = 0.03\ne_sigma = 0.25\nbalance = 1e-5\n"
+    "expect_fail = standard, corrected-fd\n";
+
+static void test_thresholds_parse(void **state)
+{
+    sph_case *c;
+    sph_error err;
+    (void)state;
+    assert_int_equal(sph_case_read(write_text("synth.ini", case_text), &c, &err), SPH_OK);
+    assert_string_equal(c->name, "synth");
+    assert_near(c->t_end, 5.0, 0.0);
+    assert_near(c->dt_out, 0.05, 0.0);
+    assert_near(sph_case_threshold(c, "e_u", 441), 0.06, 0.0);
+    assert_near(sph_case_threshold(c, "e_u", 1681), 0.03, 0.0);
+    assert_true(isnan(sph_case_threshold(c, "e_u", 6561)));
+    assert_near(sph_case_threshold(c, "e_sigma", 1681), 0.25, 0.0);
+    assert_near(sph_case_threshold(c, "balance", 441), 1e-5, 0.0);
+    assert_true(isnan(sph_case_threshold(c, "drift", 441)));
+    assert_true(sph_case_expect_fail(c, "standard"));
+    assert_true(sph_case_expect_fail(c, "corrected-fd"));
+    assert_false(sph_case_expect_fail(c, "corrected"));
+    sph_case_free(c);
+}
+
+static void expect_case_error(const char *name, const char *text, int code, const char *line, const char *key)
+{
+    sph_case *c = NULL;
+    sph_error err;
+    const char *p = write_text(name, text);
+    sph_error_clear(&err);
+    assert_int_equal(sph_case_read(p, &c, &err), code);
+    assert_null(c);
+    assert_contains(err.msg, p);
+    assert_contains(err.msg, line);
+    assert_contains(err.msg, key);
+}
+
+static void test_thresholds_reject_unknown_key(void **state)
+{
+    (void)state;
+    expect_case_error("bad1.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\ne_u = 0.1\ne_uu = 0.2\n",
+                      SPH_EKEY, ":6:", "e_uu");
+    expect_case_error("bad2.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\ne_u.abc = 0.1\n",
+                      SPH_EKEY, ":5:", "e_u.abc");
+    expect_case_error("bad3.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nbalance = lots\n",
+                      SPH_EFORMAT, ":5:", "balance");
+    expect_case_error("bad4.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nhg = 1\nhg = 2\n",
+                      SPH_EKEY, ":6:", "duplicate");
+    expect_case_error("bad5.ini", "[thresholds]\ne_u = 0.1\n", SPH_EKEY, "bad5.ini", "[time]");
+}
+
+/* Every case file shipped in cases/ (SPH_CASE_FILES, '|'-separated) has valid thresholds. */
+static void test_shipped_cases_parse(void **state)
+{
+    const char *p = SPH_CASE_FILES;
+    int n = 0;
+    (void)state;
+    while (*p) {
+        char path[1024];
+        size_t len = strcspn(p, "|");
+        sph_case *c;
+        sph_error err;
+        assert_true(len < sizeof path);
+        memcpy(path, p, len);
+        path[len] = '\0';
+        sph_error_clear(&err);
+        if (sph_case_read(path, &c, &err) != SPH_OK)
+            fail_msg("%s", err.msg);
+        assert_true(c->t_end > 0.0 && c->dt_out > 0.0);
+        sph_case_free(c);
+        n++;
+        p += len + (p[len] == '|');
+    }
+    assert_true(n > 0);
+}
+
+/* The true error lies within ref_err of the measured one: a verdict is given only where that band
+   does not straddle the threshold, and never PASS below the reference's own error. */
+static void test_verdicts(void **state)
+{
+    (void)state;
+    assert_int_equal(sph_verdict_decide(0.04, 0.06, 0.01, 1, 0), SPH_VERDICT_PASS);
+    assert_int_equal(sph_verdict_decide(0.049, 0.06, 0.01, 1, 0), SPH_VERDICT_PASS);
+    assert_int_equal(sph_verdict_decide(0.055, 0.06, 0.01, 1, 0), SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(sph_verdict_decide(0.065, 0.06, 0.01, 1, 0), SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(sph_verdict_decide(0.071, 0.06, 0.01, 1, 0), SPH_VERDICT_FAIL);
+    assert_int_equal(sph_verdict_decide(0.005, 0.06, 0.01, 1, 0), SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(sph_verdict_decide(0.05, 0.06, NAN, 1, 0), SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(sph_verdict_decide(0.402, 0.25, 0.358, 1, 0), SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(sph_verdict_decide(0.071, 0.06, 0.01, 1, 1), SPH_VERDICT_XFAIL);
+    assert_int_equal(sph_verdict_decide(0.065, 0.06, 0.01, 1, 1), SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(sph_verdict_decide(0.04, 0.06, 0.01, 1, 1), SPH_VERDICT_PASS);
+    assert_int_equal(sph_verdict_decide(0.05, NAN, 0.01, 1, 0), SPH_VERDICT_INFO);
+    assert_int_equal(sph_verdict_decide(2e-5, 1e-5, NAN, 0, 0), SPH_VERDICT_FAIL);
+    assert_int_equal(sph_verdict_decide(1e-5, 1e-5, NAN, 0, 0), SPH_VERDICT_PASS);
+}
+
+static const sph_row *find_row(const sph_row *rows, size_t n, const char *metric)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (strcmp(rows[i].metric, metric) == 0)
+            return &rows[i];
+    fail_msg("no row %s", metric);
+    return NULL;
+}
+
+static void run_compare(const char *gold_meta, const char *kernel, sph_row *rows, size_t *n)
+{
+    sph_case *c;
+    sph_series *run, *gold, *matched;
+    sph_compare_input in;
+    sph_error err;
+    assert_int_equal(sph_case_read(write_text("cmp.ini", case_text), &c, &err), SPH_OK);
+    run = read_ok(write_series("cmp_run.csv", "# method: sph\n# particles: 441\n", 0.0, 0.05, 101, -1,
+                               smooth_scaled));
+    gold = read_ok(write_series("cmp_gold.csv", gold_meta, 0.0, 0.01, 501, -1, smooth_ref));
+    matched = read_ok(write_series("cmp_matched.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
+    in.c = c;
+    in.kernel = kernel;
+    in.particles = 441;
+    in.run = run;
+    in.gold = gold;
+    in.matched = matched;
+    in.matched_label = "fem m=10";
+    in.paper = NULL;
+    in.paper_label = NULL;
+    sph_error_clear(&err);
+    if (sph_compare_rows(&in, rows, n, &err) != SPH_OK)
+        fail_msg("%s", err.msg);
+    sph_series_free(run);
+    sph_series_free(gold);
+    sph_series_free(matched);
+    sph_case_free(c);
+}
+
+/* End to end on one run: the 10 % error fails e_u <= 6 %, passes e_sigma <= 25 %, and turns
+   inconclusive when the gold's own error (20 %) exceeds it. */
+static void test_compare_rows_verdicts(void **state)
+{
+    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    size_t n;
+    const sph_row *r;
+    (void)state;
+    run_compare("# method: fem\n# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "corrected", rows, &n);
+    r = find_row(rows, n, "e_u");
+    assert_near(r->value, 0.1, 1e-7);
+    assert_near(r->threshold, 0.06, 0.0);
+    assert_near(r->ref_err, 1e-4, 0.0);
+    assert_int_equal(r->verdict, SPH_VERDICT_FAIL);
+    assert_near(r->matched.value, 0.1, TOL_ROUND);
+    assert_true(r->matched.ref_err < 1e-7);
+    assert_true(isnan(r->paper.value));
+    assert_int_equal(find_row(rows, n, "e_sigma")->verdict, SPH_VERDICT_PASS);
+    assert_int_equal(find_row(rows, n, "e_u_rms")->verdict, SPH_VERDICT_INFO);
+    assert_int_equal(find_row(rows, n, "balance")->verdict, SPH_VERDICT_PASS);
+    assert_int_equal(find_row(rows, n, "drift")->verdict, SPH_VERDICT_INFO);
+    find_row(rows, n, "hg");
+    assert_int_equal(sph_compare_count(rows, n, SPH_VERDICT_FAIL), 1);
+
+    run_compare("# est_err_u: 0.2\n# est_err_sigma: 0.2\n", "corrected", rows, &n);
+    assert_int_equal(find_row(rows, n, "e_u")->verdict, SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(find_row(rows, n, "e_sigma")->verdict, SPH_VERDICT_INCONCLUSIVE);
+
+    run_compare("# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "standard", rows, &n);
+    assert_int_equal(find_row(rows, n, "e_u")->verdict, SPH_VERDICT_XFAIL);
+    assert_int_equal(sph_compare_count(rows, n, SPH_VERDICT_FAIL), 0);
+}
+
+static void test_rows_roundtrip(void **state)
+{
+    sph_row rows[SPH_COMPARE_MAX_ROWS], *back;
+    size_t n, m, i;
+    sph_error err;
+    const char *p = tmp_path("rows.csv");
+    FILE *f;
+    (void)state;
+    run_compare("# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "corrected", rows, &n);
+    f = fopen(p, "w");
+    assert_non_null(f);
+    assert_int_equal(sph_rows_write(f, rows, n), SPH_OK);
+    fclose(f);
+    assert_int_equal(sph_rows_read(p, &back, &m, &err), SPH_OK);
+    assert_int_equal(m, n);
+    for (i = 0; i < n; i++) {
+        assert_string_equal(back[i].metric, rows[i].metric);
+        assert_int_equal(back[i].verdict, rows[i].verdict);
+        assert_int_equal(back[i].particles, 441);
+        if (!isnan(rows[i].value))
+            assert_near(back[i].value, rows[i].value, 1e-9 * fabs(rows[i].value));
+    }
+    free(back);
+}
+
+/* Free body: dP = |(3e-3, -4e-3)| = 5e-3 and dL = 5e-4 at t = 5; clamped cases get no momentum rows. */
+static void test_momentum_free_body(void **state)
+{
+    const char *p = tmp_path("momentum.csv");
+    FILE *f = fopen(p, "w");
+    sph_series *s;
+    sph_momentum mo;
+    sph_error err;
+    int i;
+    (void)state;
+    assert_non_null(f);
+    fputs("t,Px,Py,Lz\n", f);
+    for (i = 0; i <= 100; i++) {
+        double t = 0.05 * i;
+        fprintf(f, "%.17g,%.17g,%.17g,%.17g\n", t, 0.1 + 3e-3 * t / 5.0, -4e-3 * t / 5.0, 1.0 - 1e-4 * t);
+    }
+    fclose(f);
+    s = read_ok(p);
+    assert_int_equal(sph_metrics_momentum(s, &mo, &err), SPH_OK);
+    assert_near(mo.dp, 5e-3, TOL_ROUND);
+    assert_near(mo.dl, 5e-4, TOL_ROUND);
+    sph_series_free(s);
+    {
+        sph_row rows[SPH_COMPARE_MAX_ROWS];
+        size_t n, i2;
+        run_compare("# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "corrected", rows, &n);
+        for (i2 = 0; i2 < n; i2++)
+            assert_string_not_equal(rows[i2].metric, "momentum");
+    }
+}
+
+static void test_metadata_mismatch_is_an_error(void **state)
+{
+    sph_case *c;
+    sph_series *run, *gold;
+    sph_compare_input in;
+    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    size_t n;
+    sph_error err;
+    (void)state;
+    assert_int_equal(sph_case_read(write_text("mm.ini", case_text), &c, &err), SPH_OK);
+    run = read_ok(write_series("mm_run.csv", "# kernel: standard\n", 0.0, 0.05, 101, -1, smooth_ref));
+    gold = read_ok(write_series("mm_gold.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
+    memset(&in, 0, sizeof in);
+    in.c = c;
+    in.kernel = "corrected";
+    in.particles = 441;
+    in.run = run;
+    in.gold = gold;
+    sph_error_clear(&err);
+    assert_int_equal(sph_compare_rows(&in, rows, &n, &err), SPH_EFORMAT);
+    assert_contains(err.msg, "kernel standard");
+    sph_series_free(run);
+    sph_series_free(gold);
+    sph_case_free(c);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_shifted_sine_known_max_error),
+        cmocka_unit_test(test_scaled_series),
+        cmocka_unit_test(test_stress_frobenius_xy_twice_zz_included),
+        cmocka_unit_test(test_missing_time),
+        cmocka_unit_test(test_run_must_span_end_time),
+        cmocka_unit_test(test_nan_is_an_error),
+        cmocka_unit_test(test_mismatched_columns),
+        cmocka_unit_test(test_columns_read_by_name),
+        cmocka_unit_test(test_empty_file),
+        cmocka_unit_test(test_metadata_and_time_order),
+        cmocka_unit_test(test_different_time_grids_spline),
+        cmocka_unit_test(test_energy_drift_balance_hg),
+        cmocka_unit_test(test_order_recovers_p),
+        cmocka_unit_test(test_order_dx_from_particles),
+        cmocka_unit_test(test_thresholds_parse),
+        cmocka_unit_test(test_thresholds_reject_unknown_key),
+        cmocka_unit_test(test_shipped_cases_parse),
+        cmocka_unit_test(test_verdicts),
+        cmocka_unit_test(test_compare_rows_verdicts),
+        cmocka_unit_test(test_rows_roundtrip),
+        cmocka_unit_test(test_momentum_free_body),
+        cmocka_unit_test(test_metadata_mismatch_is_an_error),
+    };
+    gsl_set_error_handler_off();
+    return cmocka_run_group_tests_name("sph_compare", tests, NULL, NULL);
+}

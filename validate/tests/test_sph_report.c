@@ -1,0 +1,302 @@
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_order.h"
+#include "sph_report.h"
+#include "sph_rows.h"
+
+/* Values pass through "%.9e" text in the rows and data files: 1e-8 relative covers that rounding. */
+#define TOL_TEXT 1e-8
+
+#define assert_near(a, b, tol) assert_near_impl((a), (b), (tol), #a, __FILE__, __LINE__)
+static void assert_near_impl(double a, double b, double tol, const char *expr, const char *file, int line)
+{
+    if (!(fabs(a - b) <= tol))
+        fail_msg("%s:%d: %s = %.17g, expected %.17g +- %g", file, line, expr, a, b, tol);
+}
+
+static char dir[1024];
+
+static const char *path_of(const char *name)
+{
+    static char buf[8][1200];
+    static int k;
+    char *p = buf[k++ % 8];
+    snprintf(p, 1200, "%s/%s", dir, name);
+    return p;
+}
+
+static void write_file(const char *name, const char *text)
+{
+    FILE *f = fopen(path_of(name), "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* K + U = 1 - 0.01 t, D = 0.01 t except 2e-3 missing at t = 0.5: balance 2e-3 there, drift 0.01 t */
+static void write_energy_series(const char *name, double scale)
+{
+    FILE *f = fopen(path_of(name), "w");
+    int i;
+    assert_non_null(f);
+    fputs("# method: sph\nt,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,hg\n", f);
+    for (i = 0; i <= 10; i++) {
+        double t = 0.1 * i, e = 1.0 - 0.01 * t;
+        double d = 0.01 * t - (i == 5 ? 2e-3 : 0.0);
+        fprintf(f, "%.17g,%.17g,%.17g,%.17g,0,%.17g,0,%.17g,%.17g,%.17g,0,%.17g,0\n", t, scale * sin(t),
+                scale * t * t, scale * cos(t), scale * 0.5 * t, 0.5 * e, 0.5 * e, d, e);
+    }
+    fclose(f);
+}
+
+static double dx_of(long n)
+{
+    return sph_order_dx(1.0, 1.0, (double)n);
+}
+
+/* e_u = 2 dx^2 and e_sigma = 3 dx over 441, 1681, 6561 particles, corrected and standard. */
+static void write_rows(const char *name, long n, const char *kernel)
+{
+    sph_row r[2];
+    FILE *f = fopen(path_of(name), "w");
+    double dx = dx_of(n), scale = strcmp(kernel, "standard") == 0 ? 10.0 : 1.0;
+    int k;
+    assert_non_null(f);
+    for (k = 0; k < 2; k++) {
+        sph_rows_init(&r[k]);
+        strcpy(r[k].case_name, "conv");
+        r[k].particles = n;
+        strcpy(r[k].kernel, kernel);
+        strcpy(r[k].reference, "gold");
+        r[k].ref_err = 1e-6;
+    }
+    strcpy(r[0].metric, "e_u");
+    r[0].value = scale * 2.0 * dx * dx;
+    r[0].threshold = 0.004;
+    strcpy(r[1].metric, "e_sigma");
+    r[1].value = scale * 3.0 * dx;
+    for (k = 0; k < 2; k++)
+        r[k].verdict = sph_verdict_decide(r[k].value, r[k].threshold, r[k].ref_err, 1, scale > 1.0);
+    assert_int_equal(sph_rows_write(f, r, 2), SPH_OK);
+    fclose(f);
+}
+
+static int count_prefix(const char *name, const char *prefix)
+{
+    FILE *f = fopen(path_of(name), "r");
+    char line[4096];
+    int n = 0;
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f))
+        n += strncmp(line, prefix, strlen(prefix)) == 0;
+    fclose(f);
+    return n;
+}
+
+/* column col (0-based) of the data rows of block b (0-based) */
+static int read_block(const char *name, int b, int col, double *out, int max)
+{
+    FILE *f = fopen(path_of(name), "r");
+    char line[4096];
+    int block = -1, n = 0;
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f)) {
+        char *p = line;
+        int c;
+        if (line[0] == '"') {
+            block++;
+            continue;
+        }
+        if (line[0] == '#' || line[0] == '\n' || block != b)
+            continue;
+        for (c = 0; c < col; c++)
+            strtod(p, &p);
+        if (n < max)
+            out[n++] = strtod(p, NULL);
+    }
+    fclose(f);
+    return n;
+}
+
+static sph_report rep;
+
+static int setup(void **state)
+{
+    static const long ns[3] = {441, 1681, 6561};
+    char manifest[8192], *m = manifest;
+    int i, k;
+    (void)state;
+    snprintf(dir, sizeof dir, "%s/report", SPH_TEST_TMPDIR);
+    write_file("conv.ini", "[case]\nname = conv\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n"
+                           "[thresholds]\ne_u = 0.004\nexpect_fail = standard\n");
+    write_energy_series("sph-441-corrected.csv", 1.1);
+    write_energy_series("sph-441-standard.csv", 1.5);
+    write_energy_series("gold.csv", 1.0);
+    m += sprintf(m, "suite\tconv\ncase\tconv\t%s\ngold\tconv\t%s\n", path_of("conv.ini"), path_of("gold.csv"));
+    m += sprintf(m, "sph\tconv\t441\tcorrected\t%s\n", path_of("sph-441-corrected.csv"));
+    m += sprintf(m, "sph\tconv\t441\tstandard\t%s\n", path_of("sph-441-standard.csv"));
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 2; k++) {
+            const char *kern = k ? "standard" : "corrected";
+            char name[64];
+            snprintf(name, sizeof name, "rows-%ld-%s.csv", ns[i], kern);
+            write_rows(name, ns[i], kern);
+            m += sprintf(m, "rows\tconv\t%ld\t%s\t%s\n", ns[i], kern, path_of(name));
+        }
+    m += sprintf(m, "missing\tconv\t25921\tcorrected\tSPH run failed: exit status 2\n");
+    write_file("manifest.tsv", manifest);
+    memset(&rep, 0, sizeof rep);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    size_t k;
+    (void)state;
+    for (k = 0; k < rep.ncases; k++)
+        sph_case_free(rep.cases[k]);
+    free(rep.e);
+    free(rep.rows);
+    return 0;
+}
+
+static const sph_report_order *find_order(const char *kernel, const char *metric)
+{
+    size_t i;
+    for (i = 0; i < rep.norders; i++)
+        if (!strcmp(rep.orders[i].kernel, kernel) && !strcmp(rep.orders[i].metric, metric))
+            return &rep.orders[i];
+    fail_msg("no order for %s %s", kernel, metric);
+    return NULL;
+}
+
+static void test_manifest_rows_and_missing(void **state)
+{
+    sph_error err;
+    (void)state;
+    sph_error_clear(&err);
+    if (sph_report_manifest_read(path_of("manifest.tsv"), &rep, &err))
+        fail_msg("%s", err.msg);
+    assert_int_equal(rep.ncases, 1);
+    assert_int_equal(rep.nrows, 12);
+    assert_int_equal(rep.nmissing, 1);
+    assert_non_null(strstr(rep.missing[0], "25921 corrected: SPH run failed"));
+}
+
+/* e = C dx^p exactly: every pairwise order and the least-squares slope are p to rounding of text. */
+static void test_orders_from_rows(void **state)
+{
+    const sph_report_order *o;
+    sph_error err;
+    (void)state;
+    assert_int_equal(sph_report_orders(&rep, &err), SPH_OK);
+    o = find_order("corrected", "e_u");
+    assert_int_equal(o->n, 3);
+    assert_int_equal(o->particles[0], 441);
+    assert_near(o->dx[2], 1.0 / 80, 1e-15);
+    assert_near(o->pair[1], 2.0, TOL_TEXT);
+    assert_near(o->pair[2], 2.0, TOL_TEXT);
+    assert_true(o->have_fit);
+    assert_near(o->fit.slope, 2.0, TOL_TEXT);
+    /* residuals are the 1e-10 relative rounding of "%.9e", over log dx spreads of ~3 */
+    assert_true(o->fit.stderr_slope < 1e-7);
+    o = find_order("standard", "e_sigma");
+    assert_near(o->fit.slope, 1.0, TOL_TEXT);
+}
+
+static void test_tables(void **state)
+{
+    sph_error err;
+    (void)state;
+    sph_error_clear(&err);
+    if (sph_report_tables_write(&rep, dir, &err))
+        fail_msg("%s", err.msg);
+    assert_int_equal(count_prefix("summary.csv", "conv,"), 12);
+    assert_int_equal(count_prefix("summary.csv", "conv,441,corrected,e_u,"), 1);
+    assert_int_equal(count_prefix("convergence.csv", "conv,corrected,e_u,pair,"), 2);
+    assert_int_equal(count_prefix("convergence.csv", "conv,corrected,e_u,least-squares,"), 1);
+    /* judged rows appear in the pass/fail table and in the full table, info rows only in the latter */
+    assert_int_equal(count_prefix("summary.md", "| conv | 441 | standard | e_u |"), 2);
+    assert_int_equal(count_prefix("summary.md", "| conv | 441 | corrected | e_sigma |"), 1);
+    assert_int_equal(count_prefix("summary.md", "- conv 25921 corrected: SPH run failed"), 1);
+    assert_int_equal(count_prefix("summary.tex", "\\toprule"), 1);
+    assert_int_equal(count_prefix("summary.tex", "conv & 1681 & standard & e\\_u"), 1);
+    assert_int_equal(count_prefix("metrics.json", "  \"complete\": false,"), 1);
+    {
+        sph_row *rows;
+        size_t n, i, xfail = 0, pass = 0;
+        assert_int_equal(sph_rows_read(path_of("rows-441-standard.csv"), &rows, &n, &err), SPH_OK);
+        for (i = 0; i < n; i++) {
+            xfail += rows[i].verdict == SPH_VERDICT_XFAIL;
+            pass += rows[i].verdict == SPH_VERDICT_PASS;
+        }
+        assert_int_equal(xfail, 1);
+        assert_int_equal(pass, 0);
+        free(rows);
+    }
+}
+
+/* The plots are checked through their data files. */
+static void test_plot_data(void **state)
+{
+    sph_error err;
+    double x[32], y[32], fit[32];
+    int n, i;
+    (void)state;
+    sph_error_clear(&err);
+    if (sph_report_plots_write(&rep, dir, &err))
+        fail_msg("%s", err.msg);
+    /* series: SPH 441 corrected (standard is expect_fail, left out) and the gold reference */
+    assert_int_equal(count_prefix("conv-series.dat", "\""), 2);
+    assert_int_equal(count_prefix("conv-series.dat", "\"SPH 441 corrected\" ux uy"), 1);
+    n = read_block("conv-series.dat", 0, 1, y, 32);
+    assert_int_equal(n, 11);
+    assert_near(y[10], 1.1 * sin(1.0), TOL_TEXT);
+    /* energy at 441: both kernels; balance = 2e-3 at t = 0.5 only, drift = 0.01 t */
+    assert_int_equal(count_prefix("conv-energy-441.dat", "\""), 2);
+    n = read_block("conv-energy-441.dat", 1, 4, y, 32);
+    assert_int_equal(n, 11);
+    /* K + U + D sums to E0 to rounding (1e-16) except at t = 0.5; "%.9e" keeps 2e-3 to 1e-12 */
+    for (i = 0; i < n; i++)
+        assert_near(y[i], i == 5 ? 2e-3 : 0.0, 1e-12);
+    read_block("conv-energy-441.dat", 1, 5, y, 32);
+    assert_near(y[10], 0.01, 1e-12);
+    /* convergence: e_u and e_sigma per kernel, the fitted line through the exact power law */
+    assert_int_equal(count_prefix("conv-convergence.dat", "\""), 4);
+    assert_int_equal(count_prefix("conv-convergence.dat", "\"corrected e_u, p = 2.00\""), 1);
+    n = read_block("conv-convergence.dat", 0, 0, x, 32);
+    read_block("conv-convergence.dat", 0, 1, y, 32);
+    read_block("conv-convergence.dat", 0, 2, fit, 32);
+    assert_int_equal(n, 3);
+    for (i = 0; i < n; i++) {
+        assert_near(y[i], 2.0 * x[i] * x[i], TOL_TEXT * y[i]);
+        /* the line exp(c0 + p log dx) is rebuilt from text-rounded errors: 1e-7 relative is ample */
+        assert_near(fit[i], y[i], 1e-7 * y[i]);
+    }
+    assert_int_equal(count_prefix("plots.list", "corner.gp\tconv-corner\t"), 1);
+    assert_int_equal(count_prefix("plots.list", "energy.gp\tconv-energy-441\t"), 1);
+    assert_int_equal(count_prefix("plots.list", "convergence.gp\tconv-convergence\t"), 1);
+    assert_int_equal(count_prefix("plots.list", ""), 5);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_manifest_rows_and_missing),
+        cmocka_unit_test(test_orders_from_rows),
+        cmocka_unit_test(test_tables),
+        cmocka_unit_test(test_plot_data),
+    };
+    gsl_set_error_handler_off();
+    return cmocka_run_group_tests_name("sph_report", tests, setup, teardown);
+}
