@@ -2,6 +2,20 @@
 
 #include <math.h>
 
+/* J = det F of gradient i; on J <= 0 or non-finite: zero stress, 0 returned, *bad set once */
+static double material_jacobian(size_t i, const double *F, double *P, double *psi, size_t *bad)
+{
+  const double J = F[4 * i] * F[4 * i + 3] - F[4 * i + 1] * F[4 * i + 2];
+  if (J > 0.0 && isfinite(J))
+    return J;
+  if (!*bad)
+    *bad = i + 1;
+  P[4 * i] = P[4 * i + 1] = P[4 * i + 2] = P[4 * i + 3] = 0.0;
+  if (psi)
+    psi[i] = 0.0;
+  return 0.0;
+}
+
 /* tau = mu dev(Bbar) + k/10 (J^5 - J^-5) 1, P = tau F^-T, psi = mu/2 (tr Bbar - 3) + k/50 (J^5 + J^-5 - 2) */
 size_t sph_material_neohooke_piola(const sph_material *m, size_t n, const double *F, const double *scale,
                                    double *P, double *psi)
@@ -10,15 +24,9 @@ size_t sph_material_neohooke_piola(const sph_material *m, size_t n, const double
   size_t bad = 0;
   for (size_t i = 0; i < n; i++) {
     const double a = F[4 * i], b = F[4 * i + 1], c = F[4 * i + 2], d = F[4 * i + 3];
-    const double J = a * d - b * c;
-    if (!(J > 0.0) || !isfinite(J)) {
-      if (!bad)
-        bad = i + 1;
-      P[4 * i] = P[4 * i + 1] = P[4 * i + 2] = P[4 * i + 3] = 0.0;
-      if (psi)
-        psi[i] = 0.0;
+    const double J = material_jacobian(i, F, P, psi, &bad);
+    if (J == 0.0)
       continue;
-    }
     const double r = 1.0 / cbrt(J), j23 = r * r; /* J^(-2/3) */
     const double B11 = a * a + b * b, B22 = c * c + d * d, B12 = a * c + b * d;
     const double tr3 = j23 * (B11 + B22 + 1.0) / 3.0;
@@ -59,15 +67,9 @@ size_t sph_material_maxwell_piola(const sph_material *m, size_t n, const double 
   size_t bad = 0;
   for (size_t i = 0; i < n; i++) {
     const double a = F[4 * i], b = F[4 * i + 1], c = F[4 * i + 2], d = F[4 * i + 3];
-    const double J = a * d - b * c;
-    if (!(J > 0.0) || !isfinite(J)) {
-      if (!bad)
-        bad = i + 1;
-      P[4 * i] = P[4 * i + 1] = P[4 * i + 2] = P[4 * i + 3] = 0.0;
-      if (psi)
-        psi[i] = 0.0;
+    const double J = material_jacobian(i, F, P, psi, &bad);
+    if (J == 0.0)
       continue;
-    }
     const double r = 1.0 / cbrt(J), j23 = r * r;
     const double C11 = a * a + c * c, C12 = a * b + c * d, C22 = b * b + d * d; /* C = F^T F */
     const double *q = Ci + SPH_MAXWELL_NSTATE * i;

@@ -28,8 +28,13 @@ void sph_rk3_free(sph_rk3_workspace *w)
   free(w);
 }
 
-static void rk3_euler(long n, double dt, const double *y, const double *k, double *out)
+static void rk3_euler(sph_euler_fn euler, void *params, long n, double dt, const double *y, const double *k,
+                      double *out)
 {
+  if (euler) {
+    euler(dt, y, k, out, params);
+    return;
+  }
 #pragma omp parallel for schedule(static) if (n >= 4 * SPH_OMP_MIN)
   for (long i = 0; i < n; i++)
     out[i] = y[i] + dt * k[i];
@@ -43,27 +48,18 @@ int sph_rk3_step(sph_rk3_workspace *w, sph_rhs_fn f, sph_euler_fn euler, void *p
   int rc = f(t, y, k, params);
   if (rc)
     return rc;
-  if (euler)
-    euler(dt, y, k, y1, params);
-  else
-    rk3_euler(n, dt, y, k, y1);
+  rk3_euler(euler, params, n, dt, y, k, y1);
   rc = f(t + dt, y1, k, params);
   if (rc)
     return rc;
-  if (euler)
-    euler(dt, y1, k, e, params);
-  else
-    rk3_euler(n, dt, y1, k, e);
+  rk3_euler(euler, params, n, dt, y1, k, e);
 #pragma omp parallel for schedule(static) if (n >= 4 * SPH_OMP_MIN)
   for (long i = 0; i < n; i++)
     y1[i] = 0.75 * y[i] + 0.25 * e[i];
   rc = f(t + 0.5 * dt, y1, k, params);
   if (rc)
     return rc;
-  if (euler)
-    euler(dt, y1, k, e, params);
-  else
-    rk3_euler(n, dt, y1, k, e);
+  rk3_euler(euler, params, n, dt, y1, k, e);
 #pragma omp parallel for schedule(static) if (n >= 4 * SPH_OMP_MIN)
   for (long i = 0; i < n; i++)
     y[i] = (1.0 / 3.0) * y[i] + (2.0 / 3.0) * e[i];

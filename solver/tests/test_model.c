@@ -73,6 +73,18 @@ static double energy(sph_model *m, const double *y)
   return d.U + d.Uhg;
 }
 
+/* |f_j + dU/du_j| with dU/du_j by central differences (eps = 1e-6) at state y, dy = rhs(y) */
+static double fd_force_mismatch(sph_model *m, double *y, const double *dy, int j)
+{
+  const double eps = 1e-6, u0 = y[j];
+  y[j] = u0 + eps;
+  const double Up = energy(m, y);
+  y[j] = u0 - eps;
+  const double Um = energy(m, y);
+  y[j] = u0;
+  return fabs(m->m[j / 2] * dy[2 * m->nb + j] + (Up - Um) / (2 * eps));
+}
+
 static void test_force_is_energy_gradient(void **state)
 {
   (void)state;
@@ -94,21 +106,12 @@ static void test_force_is_energy_gradient(void **state)
       fmax_ = fmax(fmax_, m->m[a] * fmax(fabs(dy[2 * m->nb + 2 * a]), fabs(dy[2 * m->nb + 2 * a + 1])));
     /* interior, edge, corner and near-edge particles */
     const int probe[] = {5 * 16 + 7, 3, 0, 175, 16 + 1, 10 * 16 + 8};
+    /* central differences: O(eps^2) truncation ~ 1e-12, rounding 1e-16 U / eps ~ 1e-13 against
+     * forces ~ 1e-3: 1e-6 relative to the largest force is generous yet sharp (an error in one
+     * pairing term is O(1) relative) */
     for (size_t p = 0; p < sizeof probe / sizeof probe[0]; p++)
-      for (int i = 0; i < 2; i++) {
-        const int j = 2 * probe[p] + i;
-        const double eps = 1e-6, u0 = y[j];
-        y[j] = u0 + eps;
-        const double Up = energy(m, y);
-        y[j] = u0 - eps;
-        const double Um = energy(m, y);
-        y[j] = u0;
-        const double f = m->m[probe[p]] * dy[2 * m->nb + j];
-        /* central differences: O(eps^2) truncation ~ 1e-12, rounding 1e-16 U / eps ~ 1e-13
-         * against forces ~ 1e-3: 1e-6 relative to the largest force is generous yet sharp (an
-         * error in one pairing term is O(1) relative) */
-        assert_true(fabs(f + (Up - Um) / (2 * eps)) < 1e-6 * fmax_);
-      }
+      for (int i = 0; i < 2; i++)
+        assert_true(fd_force_mismatch(m, y, dy, 2 * probe[p] + i) < 1e-6 * fmax_);
     free(y);
     free(dy);
     sph_model_free(m);
@@ -155,18 +158,9 @@ static void test_clamp_layers(void **state)
   for (int a = 0; a < m->nb; a++)
     fm = fmax(fm, m->m[a] * fmax(fabs(dy[2 * m->nb + 2 * a]), fabs(dy[2 * m->nb + 2 * a + 1])));
   const int probe[] = {16 + 0, 16 + 7, 32 + 15, 5 * 16 + 3};
-  for (size_t p = 0; p < sizeof probe / sizeof probe[0]; p++)
-    for (int i = 0; i < 2; i++) {
-      const int j = 2 * probe[p] + i;
-      const double eps = 1e-6, u0 = y[j];
-      y[j] = u0 + eps;
-      const double Up = energy(m, y);
-      y[j] = u0 - eps;
-      const double Um = energy(m, y);
-      y[j] = u0;
-      /* same tolerance argument as test_force_is_energy_gradient */
-      assert_true(fabs(m->m[probe[p]] * dy[2 * m->nb + j] + (Up - Um) / (2 * eps)) < 1e-6 * fm);
-    }
+  for (size_t p = 0; p < sizeof probe / sizeof probe[0]; p++) /* tolerance as in test_force_is_energy_gradient */
+    for (int i = 0; i < 2; i++)
+      assert_true(fd_force_mismatch(m, y, dy, 2 * probe[p] + i) < 1e-6 * fm);
   /* clamped particles do not move */
   for (int a = 0; a < 16; a++)
     assert_true(dy[2 * a] == 0 && dy[2 * m->nb + 2 * a] == 0 && dy[2 * m->nb + 2 * a + 1] == 0);
@@ -195,15 +189,8 @@ static void test_collocation_not_conservative(void **state)
   assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
   double worst = 0, fm = 0;
   for (int j = 0; j < 2 * m->nb; j++) {
-    const double eps = 1e-6, u0 = y[j];
-    y[j] = u0 + eps;
-    const double Up = energy(m, y);
-    y[j] = u0 - eps;
-    const double Um = energy(m, y);
-    y[j] = u0;
-    const double f = m->m[j / 2] * dy[2 * m->nb + j];
-    worst = fmax(worst, fabs(f + (Up - Um) / (2 * eps)));
-    fm = fmax(fm, fabs(f));
+    worst = fmax(worst, fd_force_mismatch(m, y, dy, j));
+    fm = fmax(fm, fabs(m->m[j / 2] * dy[2 * m->nb + j]));
   }
   assert_true(worst > 0.1 * fm);
   free(y);
