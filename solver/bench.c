@@ -86,6 +86,8 @@ int main(int argc, char **argv)
     }
   }
   printf("# p-steps/s = particles x RK3 steps / wall seconds in the integrator (3 right-hand sides a step);\n"
-         "# force%% includes the fused Ganzenmueller hourglass force; hg%% is the penalty pre-pass.\n");
+         "# F%%: deformation gradient (rate form: current kernels, L); force%%: internal force and the\n"
+         "# hourglass force's gather; hg%%: the hourglass pair pass (Ganzenmueller scalars or penalty);\n"
+         "# upd%%: the integrator's vector updates.\n");
   return 0;
 }
