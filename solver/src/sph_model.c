@@ -40,7 +40,6 @@ void sph_model_free(sph_model *m)
   free(m->state);
   free(m->psi_new);
   sph_rate_free(m);
-  free(m->Xab);
   free(m->rev);
   free(m->hs);
   free(m);
@@ -69,10 +68,9 @@ static int model_build_operator(sph_model *m, double fd_dh)
       m->g = malloc(2 * (total ? total : 1) * sizeof *m->g);
       m->gT = malloc(2 * (total ? total : 1) * sizeof *m->gT);
       m->kp = malloc((total ? total : 1) * sizeof *m->kp);
-      m->Xab = malloc(2 * (total ? total : 1) * sizeof *m->Xab);
       m->rev = malloc((total ? total : 1) * sizeof *m->rev);
       m->hs = malloc((total ? total : 1) * sizeof *m->hs);
-      if (!m->idx || !m->g || !m->gT || !m->kp || !m->Xab || !m->rev || !m->hs) {
+      if (!m->idx || !m->g || !m->gT || !m->kp || !m->rev || !m->hs) {
         rc = SPH_ENOMEM;
         break;
       }
@@ -131,8 +129,6 @@ static int model_build_operator(sph_model *m, double fd_dh)
         const double d0 = xb[2 * i] - l->X[2 * a], d1 = xb[2 * i + 1] - l->X[2 * a + 1];
         const double r2 = d0 * d0 + d1 * d1;
         m->idx[e] = b;
-        m->Xab[2 * e] = d0;
-        m->Xab[2 * e + 1] = d1;
         m->g[2 * e] = g0;
         m->g[2 * e + 1] = g1;
         /* Ganzenmueller (2015) stiffness g E V_a V_b W_ab / |X_ab|^2 */
@@ -380,12 +376,12 @@ static void model_penalty(sph_model *m, const double *u)
 static void model_hourglass_pairs(sph_model *m)
 {
   const int nb = m->nb;
-  const double *F = m->F, *x = m->x;
+  const double *F = m->F, *x = m->x, *X = m->lat->X;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++)
     for (int e = m->upper[c]; e < m->start[c + 1]; e++) {
       const int a = m->idx[e];
-      const double s = sph_hourglass_scalar(m->kp[e], F + 4 * c, F + 4 * a, m->Xab[2 * e], m->Xab[2 * e + 1],
+      const double s = sph_hourglass_scalar(m->kp[e], F + 4 * c, F + 4 * a, X[2 * a] - X[2 * c], X[2 * a + 1] - X[2 * c + 1],
                                             x[2 * a] - x[2 * c], x[2 * a + 1] - x[2 * c + 1]);
       m->hs[e] = m->hs[m->rev[e]] = s;
     }

@@ -30,7 +30,6 @@ typedef struct {
   double *gT;             /* entry a->b: V_a grad W~_a(X_b), the transposed operator */
   double *S;              /* S_a = sum_{b != a} V_b grad W~_b(X_a), layers included */
   double *kp;             /* g E V_a V_b W_ab / |X_ab|^2, plain reference kernel */
-  double *Xab;            /* entry a->b: X_b - X_a */
   int *rev;               /* entry a->b: the index of entry b->a */
   double *hs;             /* entry a->b: Ganzenmueller pair scalar (symmetric) */
   /* scratch */

@@ -269,7 +269,9 @@ int sph_rate_rhs(sph_model *m, const double *y, double *dydt)
       for (int e = m->start[c]; e < m->start[c + 1]; e++) {
         const int a = m->idx[e];
         const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
-        const double s = sph_hourglass_scalar(m->kp[e], F + 4 * c, F + 4 * a, m->Xab[2 * e], m->Xab[2 * e + 1], x0, x1);
+        const double *X = m->lat->X;
+        const double s = sph_hourglass_scalar(m->kp[e], F + 4 * c, F + 4 * a, X[2 * a] - X[2 * c],
+                                              X[2 * a + 1] - X[2 * c + 1], x0, x1);
         h0 += s * x0;
         h1 += s * x1;
       }
