@@ -3,7 +3,7 @@
 
 add_library(sph_validate STATIC
   src/sph_error.c src/sph_csv.c src/sph_series.c src/sph_timegrid.c src/sph_metrics.c
-  src/sph_order.c src/sph_case.c src/sph_verdict.c src/sph_rows.c src/sph_compare.c)
+  src/sph_order.c src/sph_case.c src/sph_verdict.c src/sph_rows.c src/sph_compare.c src/sph_variant.c)
 target_include_directories(sph_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sph_validate PUBLIC PkgConfig::GSL PkgConfig::INIH m)
 
@@ -12,8 +12,14 @@ target_link_libraries(sph_compare PRIVATE sph_validate)
 target_include_directories(sph_compare PRIVATE ${CMAKE_BINARY_DIR})
 add_dependencies(sph_compare sph_version)
 
+add_executable(sph_variant src/sph_variant_main.c)
+target_link_libraries(sph_variant PRIVATE sph_validate)
+target_include_directories(sph_variant PRIVATE ${CMAKE_BINARY_DIR})
+add_dependencies(sph_variant sph_version)
+
 add_library(sph_report_lib STATIC
-  src/sph_report_manifest.c src/sph_report_orders.c src/sph_report_tables.c src/sph_report_plots.c)
+  src/sph_report_manifest.c src/sph_report_orders.c src/sph_report_tables.c src/sph_report_plots.c
+  src/sph_report_variants.c)
 target_link_libraries(sph_report_lib PUBLIC sph_validate)
 
 add_executable(sph_report src/sph_report.c)
@@ -33,6 +39,13 @@ add_executable(test_sph_report tests/test_sph_report.c)
 target_link_libraries(test_sph_report PRIVATE sph_report_lib PkgConfig::CMOCKA)
 target_compile_definitions(test_sph_report PRIVATE SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}")
 add_test(NAME validate_unit_report COMMAND test_sph_report)
-set_tests_properties(validate_unit_compare validate_unit_report PROPERTIES LABELS unit TIMEOUT 60)
+
+file(MAKE_DIRECTORY ${SPH_VALIDATE_TESTDATA}/variants)
+add_executable(test_sph_variants tests/test_sph_variants.c)
+target_link_libraries(test_sph_variants PRIVATE sph_report_lib PkgConfig::CMOCKA)
+target_compile_definitions(test_sph_variants PRIVATE SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/variants")
+add_test(NAME validate_unit_variants COMMAND test_sph_variants)
+set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants PROPERTIES
+  LABELS unit TIMEOUT 60)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/suites.cmake)

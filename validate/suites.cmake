@@ -6,6 +6,11 @@
 #   cmp_<case>_<N>_<K>   sph_compare against the gold reference, the matched mesh and the paper run
 #   validate_begin / validate_report   fixture setup / cleanup around all runs and comparisons
 #   validate_unit_*      the comparator's own tests, required by every comparison and the report
+# and, for a case in suite paper, the variants study (labels paper, variants) at each [sph] particles N:
+#   sphvar_<case>_<N>_<K>_<D>_<F>  sphsolid run with kernel K, sph.deformation=D, sph.force=F (cached;
+#                        a breakdown is a result: sph-run --breakdown-status/--breakdown-match)
+#   var_<case>_<N>_<K>_<D>_<F>     sph_variant: that run against the gold reference, or its breakdown
+# The fem_, sph_ and cmp_ tests carry the case's other suites (quick, nightly) only.
 # Nothing here names a case.
 
 set(SPH_VALIDATE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -76,14 +81,17 @@ foreach(ini IN LISTS SPH_CASE_FILES)
   endif()
   sph_ini_list(suites "${${C}_case_suites}")
   set(labels "")
+  set(variants OFF)
   foreach(s IN LISTS suites)
-    if(s IN_LIST SPH_SUITES)
+    if(s STREQUAL "paper")
+      set(variants ON)
+    elseif(s IN_LIST SPH_SUITES)
       list(APPEND labels ${s})
     else()
       message(WARNING "${ini}: [case] suites names unknown suite '${s}' (known: ${SPH_SUITES})")
     endif()
   endforeach()
-  if(NOT labels)
+  if(NOT labels AND NOT variants)
     continue()
   endif()
   sph_ini_list(particles "${${C}_sph_particles}")
@@ -91,6 +99,16 @@ foreach(ini IN LISTS SPH_CASE_FILES)
   sph_ini_list(meshes "${${C}_fem_meshes}")
   if(NOT kernels)
     set(kernels corrected)
+  endif()
+  set(paper_fem OFF)
+  if(DEFINED ${C}_fem_paper_mesh AND DEFINED ${C}_fem_paper_steps)
+    set(paper_fem ON)
+  endif()
+  if(NOT labels)
+    # suite paper only: the variants study, no pass/fail runs and no FEM
+    set(meshes "")
+    set(kernels "")
+    set(paper_fem OFF)
   endif()
   set(scheme euler)
   if(DEFINED ${C}_fem_scheme)
@@ -110,7 +128,7 @@ foreach(ini IN LISTS SPH_CASE_FILES)
   foreach(m IN LISTS meshes)
     list(APPEND fem_runs "m${m}|${m}|${scheme}|${steps}|m=${m} ${scheme} ${steps}")
   endforeach()
-  if(DEFINED ${C}_fem_paper_mesh AND DEFINED ${C}_fem_paper_steps)
+  if(paper_fem)
     list(APPEND fem_runs "paper|${${C}_fem_paper_mesh}|euler|${${C}_fem_paper_steps}|paper m=${${C}_fem_paper_mesh} euler ${${C}_fem_paper_steps}")
   endif()
   foreach(run IN LISTS fem_runs)
@@ -173,6 +191,57 @@ foreach(ini IN LISTS SPH_CASE_FILES)
       string(APPEND manifest "rows\t${case}\t${n}\t${k}\t${rows}\n")
     endforeach()
   endforeach()
+
+  # The variants study: [sph] particles x kernels x deformation forms x force forms. The lists are
+  # every mode the solver offers; [sph] variants_kernels, variants_deformation and variants_force
+  # narrow them once the solver's case parser knows those keys (its key table does not yet).
+  if(variants)
+    set(vkernels standard corrected corrected-fd)
+    set(vdeform referential rate)
+    set(vforce adjoint collocation)
+    foreach(key IN ITEMS kernels deformation force)
+      if(DEFINED ${C}_sph_variants_${key} AND NOT "${${C}_sph_variants_${key}}" STREQUAL "")
+        sph_ini_list(list "${${C}_sph_variants_${key}}")
+        if(key STREQUAL "kernels")
+          set(vkernels ${list})
+        elseif(key STREQUAL "deformation")
+          set(vdeform ${list})
+        else()
+          set(vforce ${list})
+        endif()
+      endif()
+    endforeach()
+    foreach(n IN LISTS particles)
+      foreach(k IN LISTS vkernels)
+        foreach(d IN LISTS vdeform)
+          foreach(fo IN LISTS vforce)
+            set(id ${case}_${n}_${k}_${d}_${fo})
+            set(out ${dir}/var-${n}-${k}-${d}-${fo}.csv)
+            set(vrow ${dir}/var-${n}-${k}-${d}-${fo}.row.csv)
+            # A breakdown: the solver stops at a step with exit 2 (J <= 0, NaN) or 1 (a singular kernel
+            # correction in the rate form) and "step N, t = T" in its message; bad input (also exit 1)
+            # fails before any step and stays a failure.
+            add_test(NAME sphvar_${id}
+              COMMAND ${SPH_VALIDATE_DIR}/sph-run --label "${case} variant ${n} ${k} ${d} ${fo}" --out ${out}
+                      --cache ${SPH_CACHE}/sph --hash-file ${SPH_SOLVER} --hash-file ${ini}
+                      --breakdown-status 1,2 --breakdown-match "step [0-9]+, t = "
+                      -- ${SPH_SOLVER} run ${ini} --particles ${n} --kernel ${k}
+                         --set sph.deformation=${d} --set sph.force=${fo})
+            set_tests_properties(sphvar_${id} PROPERTIES LABELS "paper;variants;sph" FIXTURES_SETUP sphvar_${id}
+              FIXTURES_REQUIRED validate_report TIMEOUT 3600 ENVIRONMENT "OMP_NUM_THREADS=1")
+            add_test(NAME var_${id}
+              COMMAND sph_variant --case ${ini} --run ${out} --gold ${gold} --particles ${n} --kernel ${k}
+                      --deformation ${d} --force ${fo} -o ${vrow})
+            set_tests_properties(var_${id} PROPERTIES LABELS "paper;variants;compare"
+              FIXTURES_REQUIRED "sphvar_${id};validate_report;validate_comparator" TIMEOUT 120)
+            string(APPEND manifest "vsph\t${case}\t${n}\t${k}/${d}/${fo}\t${out}\n")
+            string(APPEND manifest "variant\t${case}\t${n}\t${k}/${d}/${fo}\t${vrow}\n")
+          endforeach()
+        endforeach()
+      endforeach()
+    endforeach()
+    list(APPEND labels paper variants)
+  endif()
   string(APPEND SPH_MANIFEST "${manifest}")
   list(APPEND SPH_ALL_LABELS ${labels})
 endforeach()
@@ -192,6 +261,6 @@ if(SPH_ALL_LABELS)
   set_tests_properties(validate_report PROPERTIES LABELS "${SPH_ALL_LABELS}" FIXTURES_CLEANUP validate_report
     FIXTURES_REQUIRED validate_comparator TIMEOUT 300)
   # No comparison and no report from a comparator that fails its own tests.
-  set_tests_properties(validate_unit_compare validate_unit_report PROPERTIES
+  set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants PROPERTIES
     LABELS "unit;${SPH_ALL_LABELS}" FIXTURES_SETUP validate_comparator)
 endif()

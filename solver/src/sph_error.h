@@ -9,7 +9,8 @@ enum sph_status {
   SPH_EIO = 3,    /* a file could not be read or written */
   SPH_ENAN = 4,   /* NaN or Inf in the solution */
   SPH_EJAC = 5,   /* J <= 0 at a particle */
-  SPH_ESING = 6   /* a singular moment matrix in the kernel correction */
+  SPH_ESING = 6,  /* a singular moment matrix in the kernel correction */
+  SPH_EFAIL = 7   /* the run broke down (any failure after the first step started) */
 };
 
 /* Records a printf-style message; returns code, so that `return sph_error(SPH_EINVAL, ...)` works. */

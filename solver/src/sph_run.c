@@ -187,7 +187,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
         rc = sph_model_update_state(m, y, dt, &dD);
       D += dD;
       if (rc) {
-        rc = sph_error(rc, "step %ld, t = %g: %s", s->steps + 1, t, sph_error_message());
+        rc = sph_error(rc == SPH_ESING ? SPH_EFAIL : rc, "step %ld, t = %g: %s", s->steps + 1, t, sph_error_message());
         break;
       }
       t = (t + dt >= t_out - 1e-12 * c->dt_out) ? t_out : t + dt;

@@ -52,13 +52,14 @@ int main(int argc, char **argv)
     for (k = 0; k < rep.ncases; k++)
         sph_case_free(rep.cases[k]);
     free(rep.e);
+    free(rep.variants);
     if (rc) {
         fprintf(stderr, "sph_report: error (%s): %s\n", sph_error_name(rc), err.msg);
         free(rep.rows);
         return 2;
     }
-    printf("sph_report: %zu rows, %zu FAIL, %zu missing comparisons -> %s\n", rep.nrows,
-           sph_compare_count(rep.rows, rep.nrows, SPH_VERDICT_FAIL), rep.nmissing, out);
+    printf("sph_report: %zu rows, %zu FAIL, %zu variants, %zu missing comparisons -> %s\n", rep.nrows,
+           sph_compare_count(rep.rows, rep.nrows, SPH_VERDICT_FAIL), rep.nvariants, rep.nmissing, out);
     for (k = 0; k < rep.nmissing; k++)
         printf("sph_report: missing: %s\n", rep.missing[k]);
     free(rep.rows);

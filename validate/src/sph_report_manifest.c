@@ -26,7 +26,8 @@ static int sph_report_entry(char *line, int lineno, sph_manifest_entry *m)
     if (strcmp(m->kind, "fem") == 0)
         return sph_report_field(&p, m->a, sizeof m->a) && sph_report_field(&p, m->path, sizeof m->path) &&
                m->path[0];
-    if (strcmp(m->kind, "sph") == 0 || strcmp(m->kind, "rows") == 0 || strcmp(m->kind, "missing") == 0)
+    if (strcmp(m->kind, "sph") == 0 || strcmp(m->kind, "rows") == 0 || strcmp(m->kind, "missing") == 0 ||
+        strcmp(m->kind, "variant") == 0 || strcmp(m->kind, "vsph") == 0)
         return sph_report_field(&p, m->a, sizeof m->a) && sph_report_field(&p, m->b, sizeof m->b) &&
                sph_report_field(&p, m->path, sizeof m->path) && m->path[0];
     return 0;
@@ -73,6 +74,24 @@ static int sph_report_load(sph_report *rep, const sph_manifest_entry *m, sph_err
         memcpy(rep->rows + rep->nrows, rows, n * sizeof *rows);
         rep->nrows += n;
         free(rows);
+    } else if (strcmp(m->kind, "variant") == 0) {
+        sph_variant *v, *grown;
+        size_t n;
+        if (sph_variant_read(m->path, &v, &n, &e2)) {
+            char msg[1400];
+            snprintf(msg, sizeof msg, "%s %s %s: no variant row (%s)", m->case_name, m->a, m->b, e2.msg);
+            sph_report_missing(rep, msg);
+            return SPH_OK;
+        }
+        grown = realloc(rep->variants, (rep->nvariants + n + 1) * sizeof *grown);
+        if (!grown) {
+            free(v);
+            return sph_error_set(err, SPH_ENOMEM, "out of memory");
+        }
+        rep->variants = grown;
+        memcpy(rep->variants + rep->nvariants, v, n * sizeof *v);
+        rep->nvariants += n;
+        free(v);
     }
     return SPH_OK;
 }
@@ -119,7 +138,8 @@ int sph_report_manifest_read(const char *path, sph_report *rep, sph_error *err)
             if (strcmp(rep->e[i].kind, "case") == 0 && sph_report_load(rep, &rep->e[i], err))
                 return err->code;
         for (i = 0; i < rep->ne; i++)
-            if ((strcmp(rep->e[i].kind, "rows") == 0 || strcmp(rep->e[i].kind, "missing") == 0) &&
+            if ((strcmp(rep->e[i].kind, "rows") == 0 || strcmp(rep->e[i].kind, "missing") == 0 ||
+                 strcmp(rep->e[i].kind, "variant") == 0) &&
                 sph_report_load(rep, &rep->e[i], err))
                 return err->code;
     }

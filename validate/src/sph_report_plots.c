@@ -58,6 +58,19 @@ static int sph_report_block(FILE *f, const sph_report_series *rs, const char *co
     return 1;
 }
 
+/* Only runs whose comparison rows are in this report are drawn (never a stale CSV of a run that was
+   not selected in this invocation). */
+static int sph_report_has_rows(const sph_report *rep, const sph_manifest_entry *m)
+{
+    size_t i;
+    long n = strtol(m->a, NULL, 10);
+    for (i = 0; i < rep->nrows; i++)
+        if (!strcmp(rep->rows[i].case_name, m->case_name) && rep->rows[i].particles == n &&
+            !strcmp(rep->rows[i].kernel, m->b))
+            return 1;
+    return 0;
+}
+
 static void sph_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat,
                                  const char *title, int nblocks)
 {
@@ -71,7 +84,12 @@ static int sph_report_series_plots(const sph_report *rep, const sph_case *c, con
     char name[320];
     FILE *f;
     size_t i;
-    int nb = 0, pass;
+    int nb = 0, nsph = 0, pass;
+    for (i = 0; i < rep->ne; i++)
+        nsph += !strcmp(rep->e[i].kind, "sph") && !strcmp(rep->e[i].case_name, c->name) &&
+                sph_report_has_rows(rep, &rep->e[i]);
+    if (nsph == 0)
+        return SPH_OK;
     snprintf(name, sizeof name, "%s-series.dat", c->name);
     f = sph_report_open(dir, name, err);
     if (!f)
@@ -86,7 +104,7 @@ static int sph_report_series_plots(const sph_report *rep, const sph_case *c, con
             sph_report_series rs;
             if (strcmp(m->kind, kind) || strcmp(m->case_name, c->name))
                 continue;
-            if (pass == 0 && sph_case_expect_fail(c, m->b))
+            if (pass == 0 && (sph_case_expect_fail(c, m->b) || !sph_report_has_rows(rep, m)))
                 continue;
             if (!sph_report_series_load(m, &rs, f))
                 continue;
@@ -142,11 +160,11 @@ static int sph_report_energy_plots(const sph_report *rep, const sph_case *c, con
         char name[320], stem[256], title[160];
         FILE *f;
         int nb = 0, seen = 0;
-        if (strcmp(m->kind, "sph") || strcmp(m->case_name, c->name))
+        if (strcmp(m->kind, "sph") || strcmp(m->case_name, c->name) || !sph_report_has_rows(rep, m))
             continue;
         for (j = 0; j < i; j++)
             seen |= !strcmp(rep->e[j].kind, "sph") && !strcmp(rep->e[j].case_name, c->name) &&
-                    !strcmp(rep->e[j].a, m->a);
+                    !strcmp(rep->e[j].a, m->a) && sph_report_has_rows(rep, &rep->e[j]);
         if (seen)
             continue;
         snprintf(stem, sizeof stem, "%s-energy-%s", c->name, m->a);
@@ -159,7 +177,8 @@ static int sph_report_energy_plots(const sph_report *rep, const sph_case *c, con
         for (j = i; j < rep->ne; j++) {
             const sph_manifest_entry *q = &rep->e[j];
             sph_report_series rs;
-            if (strcmp(q->kind, "sph") || strcmp(q->case_name, c->name) || strcmp(q->a, m->a))
+            if (strcmp(q->kind, "sph") || strcmp(q->case_name, c->name) || strcmp(q->a, m->a) ||
+                !sph_report_has_rows(rep, q))
                 continue;
             if (!sph_report_series_load(q, &rs, f))
                 continue;
@@ -180,7 +199,11 @@ static int sph_report_convergence_plot(const sph_report *rep, const sph_case *c,
     char name[320], stem[256];
     FILE *f;
     size_t i, k;
-    int nb = 0;
+    int nb = 0, any = 0;
+    for (i = 0; i < rep->norders; i++)
+        any |= !strcmp(rep->orders[i].case_name, c->name) && rep->orders[i].n >= 2 && rep->orders[i].have_fit;
+    if (!any)
+        return SPH_OK;
     snprintf(stem, sizeof stem, "%s-convergence", c->name);
     snprintf(name, sizeof name, "%s.dat", stem);
     f = sph_report_open(dir, name, err);
@@ -218,6 +241,8 @@ int sph_report_plots_write(const sph_report *rep, const char *dir, sph_error *er
             rc = sph_report_energy_plots(rep, rep->cases[i], dir, list, err);
         if (!rc)
             rc = sph_report_convergence_plot(rep, rep->cases[i], dir, list, err);
+        if (!rc)
+            rc = sph_report_variants_plots(rep, rep->cases[i], dir, list, err);
     }
     if (fclose(list) != 0 && !rc)
         rc = sph_error_set(err, SPH_EIO, "%s/plots.list: write error", dir);

@@ -19,7 +19,7 @@ FILE *sph_report_open(const char *dir, const char *name, sph_error *err)
     return f;
 }
 
-static int sph_report_close(FILE *f, const char *dir, const char *name, sph_error *err)
+int sph_report_close(FILE *f, const char *dir, const char *name, sph_error *err)
 {
     int bad = ferror(f);
     if (fclose(f) != 0 || bad)
@@ -27,7 +27,7 @@ static int sph_report_close(FILE *f, const char *dir, const char *name, sph_erro
     return SPH_OK;
 }
 
-static const char *sph_report_num(char *buf, size_t cap, double x, const char *none)
+const char *sph_report_num(char *buf, size_t cap, double x, const char *none)
 {
     if (isnan(x))
         snprintf(buf, cap, "%s", none);
@@ -104,12 +104,27 @@ static int sph_report_md(const sph_report *rep, const char *dir, sph_error *err)
     fprintf(f, "**%zu rows: %zu PASS, %zu FAIL, %zu inconclusive, %zu expected-fail, %zu info.**%s\n\n",
             rep->nrows, c[SPH_VERDICT_PASS], c[SPH_VERDICT_FAIL], c[SPH_VERDICT_INCONCLUSIVE],
             c[SPH_VERDICT_XFAIL], c[SPH_VERDICT_INFO], rep->nmissing ? " **The report is incomplete.**" : "");
+    if (rep->nvariants) {
+        size_t nb = 0;
+        for (i = 0; i < rep->nvariants; i++)
+            nb += rep->variants[i].status == SPH_VARIANT_BROKE;
+        fprintf(f, "Variants study: %zu variants, %zu broke down before the end time (section \"Variants\").\n\n",
+                rep->nvariants, nb);
+    }
     sph_report_md_gold(f, rep);
     if (rep->nmissing) {
         fputs("## Missing comparisons\n\n", f);
         for (i = 0; i < rep->nmissing; i++)
             fprintf(f, "- %s\n", rep->missing[i]);
         fputc('\n', f);
+    }
+    if (rep->nrows == 0) {
+        fputs("No pass/fail comparison ran in this invocation.\n", f);
+        if (rep->nvariants)
+            sph_report_variants_md(f, rep);
+        fputs("\n## Plots\n\nPNG and PDF beside this file, each with its `.dat` data file", f);
+        fputs(rep->nvariants ? ": `<case>-variants-energy-<resolution>`.\n" : " (none).\n", f);
+        return sph_report_close(f, dir, "summary.md", err);
     }
     fputs("## Pass/fail table (rows with a threshold)\n\n", f);
     sph_report_md_rows(f, rep, 1);
@@ -136,8 +151,11 @@ static int sph_report_md(const sph_report *rep, const char *dir, sph_error *err)
         fprintf(f, " | %s | %s |\n", o->n >= 3 && o->have_fit ? sph_report_num(b[1], 32, o->fit.slope, "n/a") : "-",
                 o->n >= 3 && o->have_fit ? sph_report_num(b[2], 32, o->fit.stderr_slope, "n/a") : "-");
     }
+    if (rep->nvariants)
+        sph_report_variants_md(f, rep);
     fputs("\n## Plots\n\nPNG and PDF beside this file, each with its `.dat` data file: `<case>-corner`, "
-          "`<case>-displacement`, `<case>-stress`, `<case>-energy-<resolution>`, `<case>-convergence`.\n", f);
+          "`<case>-displacement`, `<case>-stress`, `<case>-energy-<resolution>`, `<case>-convergence`", f);
+    fputs(rep->nvariants ? ", `<case>-variants-energy-<resolution>`.\n" : ".\n", f);
     return sph_report_close(f, dir, "summary.md", err);
 }
 
@@ -198,7 +216,7 @@ static int sph_report_csv(const sph_report *rep, const char *dir, sph_error *err
     return sph_report_close(f, dir, "convergence.csv", err);
 }
 
-static void sph_report_tex_str(FILE *f, const char *s)
+void sph_report_tex_str(FILE *f, const char *s)
 {
     for (; *s; s++) {
         if (strchr("_%&#$", *s))
@@ -208,7 +226,7 @@ static void sph_report_tex_str(FILE *f, const char *s)
     }
 }
 
-static void sph_report_tex_num(FILE *f, double x, const char *none)
+void sph_report_tex_num(FILE *f, double x, const char *none)
 {
     char buf[32], *e;
     if (isnan(x)) {
@@ -260,7 +278,7 @@ static int sph_report_tex(const sph_report *rep, const char *dir, sph_error *err
     return sph_report_close(f, dir, "summary.tex", err);
 }
 
-static void sph_report_json_str(FILE *f, const char *s)
+void sph_report_json_str(FILE *f, const char *s)
 {
     fputc('"', f);
     for (; *s; s++) {
@@ -275,7 +293,7 @@ static void sph_report_json_str(FILE *f, const char *s)
     fputc('"', f);
 }
 
-static void sph_report_json_num(FILE *f, double x)
+void sph_report_json_num(FILE *f, double x)
 {
     if (isnan(x) || isinf(x))
         fputs("null", f);
@@ -376,7 +394,9 @@ static int sph_report_json(const sph_report *rep, const char *dir, sph_error *er
         sph_report_json_num(f, o->n >= 3 && o->have_fit ? o->fit.stderr_slope : NAN);
         fprintf(f, "}%s\n", i + 1 < rep->norders ? "," : "");
     }
-    fputs("  ]\n}\n", f);
+    fputs("  ]", f);
+    sph_report_variants_json(f, rep);
+    fputs("\n}\n", f);
     return sph_report_close(f, dir, "metrics.json", err);
 }
 
@@ -389,5 +409,7 @@ int sph_report_tables_write(const sph_report *rep, const char *dir, sph_error *e
         rc = sph_report_tex(rep, dir, err);
     if (!rc)
         rc = sph_report_json(rep, dir, err);
+    if (!rc && rep->nvariants)
+        rc = sph_report_variants_write(rep, dir, err);
     return rc;
 }

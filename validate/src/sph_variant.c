@@ -1,0 +1,356 @@
+#include "sph_variant.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_csv.h"
+#include "sph_metrics.h"
+
+static const char *const sph_variant_cols[] = {
+    "case", "particles", "kernel", "deformation", "force", "status", "e_u", "e_sigma", "drift", "balance", "hg",
+    "wall_time_s", "steps", "neighbour_rebuilds", "t_break", "step_break", "reason"};
+#define SPH_VARIANT_NCOLS 17
+
+static const char *const sph_variant_status_names[] = {"ok", "broke-down"};
+
+void sph_variant_init(sph_variant *v, const sph_case *c, const sph_variant_key *key)
+{
+    memset(v, 0, sizeof *v);
+    sph_error_copy(v->case_name, sizeof v->case_name, c->name);
+    v->particles = key->particles;
+    sph_error_copy(v->kernel, sizeof v->kernel, key->kernel);
+    sph_error_copy(v->deformation, sizeof v->deformation, key->deformation);
+    sph_error_copy(v->force, sizeof v->force, key->force);
+    v->status = SPH_VARIANT_OK;
+    v->e_u = v->e_sigma = v->drift = v->balance = v->hg = NAN;
+    v->wall_s = v->steps = v->rebuilds = v->t_break = NAN;
+}
+
+/* "# key: value" as a number; NaN if absent; an error if present and not a number */
+static int sph_variant_meta_number(const sph_series *s, const char *key, double *x, sph_error *err)
+{
+    const char *m = sph_series_meta(s, key);
+    char *end;
+    *x = NAN;
+    if (!m)
+        return SPH_OK;
+    errno = 0;
+    *x = strtod(m, &end);
+    if (end == m || *end != '\0' || errno || !isfinite(*x))
+        return sph_error_set(err, SPH_EFORMAT, "%s: metadata '# %s: %s' is not a number", sph_series_path(s), key, m);
+    return SPH_OK;
+}
+
+static int sph_variant_meta_is(const sph_series *s, const char *key, const char *want, sph_error *err)
+{
+    const char *m = sph_series_meta(s, key);
+    if (m && strcmp(m, want) != 0)
+        return sph_error_set(err, SPH_EFORMAT, "%s: metadata says %s %s, the variant expects %s", sph_series_path(s),
+                             key, m, want);
+    return SPH_OK;
+}
+
+static int sph_variant_check_meta(const sph_case *c, const sph_variant_key *key, const sph_series *run,
+                                  const sph_series *gold, sph_error *err)
+{
+    const char *p = sph_series_meta(run, "particles");
+    int rc = sph_variant_meta_is(run, "case", c->name, err);
+    if (!rc)
+        rc = sph_variant_meta_is(gold, "case", c->name, err);
+    if (!rc)
+        rc = sph_variant_meta_is(run, "kernel", key->kernel, err);
+    if (!rc)
+        rc = sph_variant_meta_is(run, "deformation", key->deformation, err);
+    if (!rc)
+        rc = sph_variant_meta_is(run, "force", key->force, err);
+    if (!rc && p && strtol(p, NULL, 10) != key->particles)
+        rc = sph_error_set(err, SPH_EFORMAT, "%s: metadata says particles %s, the variant expects %ld",
+                           sph_series_path(run), p, key->particles);
+    return rc;
+}
+
+int sph_variant_measure(const sph_case *c, const sph_variant_key *key, const sph_series *run,
+                        const sph_series *gold, sph_variant *v, sph_error *err)
+{
+    sph_accuracy acc;
+    sph_energy en;
+    int rc;
+
+    sph_variant_init(v, c, key);
+    rc = sph_variant_check_meta(c, key, run, gold, err);
+    if (!rc)
+        rc = sph_metrics_compare(run, gold, c->dt_out, c->t_end, &acc, err);
+    if (!rc)
+        rc = sph_metrics_energy(run, &en, err);
+    if (!rc)
+        rc = sph_variant_meta_number(run, "wall_time_s", &v->wall_s, err);
+    if (!rc)
+        rc = sph_variant_meta_number(run, "steps", &v->steps, err);
+    if (!rc)
+        rc = sph_variant_meta_number(run, "neighbour_rebuilds", &v->rebuilds, err);
+    if (rc)
+        return rc;
+    /* the definitions of SPEC section 7, shared with the pass/fail rows (sph_metrics.c) */
+    v->e_u = acc.e_u;
+    v->e_sigma = acc.e_sigma;
+    v->drift = en.drift;
+    v->balance = en.balance;
+    v->hg = en.has_hg ? en.hg : NAN;
+    return SPH_OK;
+}
+
+/* The marker written by validate/sph-run --breakdown-status: "reason: ...", "wall_time_s: ...".
+   The solver's reason reads "step N, t = T: why" (or names "step N, t = T" inside, as the NaN
+   message does); the step and time are taken out, the rest kept as the reason. */
+int sph_variant_breakdown(const char *marker, sph_variant *v, sph_error *err)
+{
+    const char *line = marker;
+    int have_reason = 0;
+    v->status = SPH_VARIANT_BROKE;
+    v->e_u = v->e_sigma = v->drift = v->balance = v->hg = NAN;
+    v->steps = v->rebuilds = NAN;
+    while (line && *line) {
+        const char *eol = strchr(line, '\n');
+        size_t n = eol ? (size_t)(eol - line) : strlen(line);
+        char buf[sizeof v->reason];
+        if (n >= sizeof buf)
+            n = sizeof buf - 1;
+        memcpy(buf, line, n);
+        buf[n] = '\0';
+        if (strncmp(buf, "reason:", 7) == 0) {
+            const char *r = buf + 7, *st = NULL, *tt;
+            while (*r == ' ')
+                r++;
+            have_reason = 1;
+            st = strstr(r, "step ");
+            tt = strstr(r, "t = ");
+            if (st)
+                v->step_break = strtol(st + 5, NULL, 10);
+            if (tt)
+                v->t_break = strtod(tt + 4, NULL);
+            /* "step N, t = T: why" -> "why" */
+            if (st == r && tt) {
+                const char *colon = strchr(tt, ':');
+                if (colon) {
+                    r = colon + 1;
+                    while (*r == ' ')
+                        r++;
+                }
+            }
+            sph_error_copy(v->reason, sizeof v->reason, *r ? r : "no reason given");
+        } else if (strncmp(buf, "wall_time_s:", 12) == 0) {
+            char *end;
+            double x = strtod(buf + 12, &end);
+            v->wall_s = end != buf + 12 && isfinite(x) ? x : NAN;
+        }
+        line = eol ? eol + 1 : NULL;
+    }
+    if (!have_reason)
+        return sph_error_set(err, SPH_EFORMAT, "breakdown marker without a 'reason:' line");
+    return SPH_OK;
+}
+
+static int sph_variant_slurp(const char *path, char *buf, size_t cap, sph_error *err)
+{
+    FILE *f = fopen(path, "r");
+    size_t n;
+    if (!f)
+        return sph_error_set(err, SPH_EIO, "%s: cannot open: %s", path, strerror(errno));
+    n = fread(buf, 1, cap - 1, f);
+    buf[n] = '\0';
+    if (ferror(f)) {
+        fclose(f);
+        return sph_error_set(err, SPH_EIO, "%s: read error", path);
+    }
+    fclose(f);
+    return SPH_OK;
+}
+
+int sph_variant_from_files(const sph_case *c, const sph_variant_key *key, const char *run_path,
+                           const char *gold_path, sph_variant *v, sph_error *err)
+{
+    char marker[1100], text[4096];
+    sph_series *run = NULL, *gold = NULL;
+    FILE *f;
+    int rc;
+
+    sph_variant_init(v, c, key);
+    if (snprintf(marker, sizeof marker, "%s.broken", run_path) >= (int)sizeof marker)
+        return sph_error_set(err, SPH_EUSAGE, "%s: path too long", run_path);
+    f = fopen(marker, "r");
+    if (f) {
+        fclose(f);
+        rc = sph_variant_slurp(marker, text, sizeof text, err);
+        if (!rc && sph_variant_breakdown(text, v, err))
+            rc = sph_error_set(err, SPH_EFORMAT, "%s: breakdown marker without a 'reason:' line", marker);
+        return rc;
+    }
+    f = fopen(run_path, "r");
+    if (!f)
+        return sph_error_set(err, SPH_EIO, "%s: the run wrote neither its CSV nor a breakdown marker (%s)",
+                             run_path, marker);
+    fclose(f);
+    rc = sph_series_read(run_path, &run, err);
+    if (!rc)
+        rc = sph_series_read(gold_path, &gold, err);
+    if (!rc)
+        rc = sph_variant_measure(c, key, run, gold, v, err);
+    sph_series_free(run);
+    sph_series_free(gold);
+    return rc;
+}
+
+static void sph_variant_num(FILE *f, double x)
+{
+    if (isnan(x))
+        fputs(",", f);
+    else
+        fprintf(f, ",%.9e", x);
+}
+
+/* The reason is the last column; its commas become ';' (the CSV reader does not quote). */
+static void sph_variant_text(FILE *f, const char *s)
+{
+    fputc(',', f);
+    for (; *s; s++)
+        fputc(*s == ',' ? ';' : (*s == '\n' || *s == '\r') ? ' ' : *s, f);
+}
+
+int sph_variant_write(FILE *f, const sph_variant *v, size_t n)
+{
+    size_t i, k;
+    for (k = 0; k < SPH_VARIANT_NCOLS; k++)
+        fprintf(f, "%s%s", k ? "," : "", sph_variant_cols[k]);
+    fputc('\n', f);
+    for (i = 0; i < n; i++) {
+        const sph_variant *r = &v[i];
+        fprintf(f, "%s,%ld,%s,%s,%s,%s", r->case_name, r->particles, r->kernel, r->deformation, r->force,
+                sph_variant_status_names[r->status]);
+        sph_variant_num(f, r->e_u);
+        sph_variant_num(f, r->e_sigma);
+        sph_variant_num(f, r->drift);
+        sph_variant_num(f, r->balance);
+        sph_variant_num(f, r->hg);
+        sph_variant_num(f, r->wall_s);
+        sph_variant_num(f, r->steps);
+        sph_variant_num(f, r->rebuilds);
+        sph_variant_num(f, r->t_break);
+        fprintf(f, ",%ld", r->step_break);
+        sph_variant_text(f, r->status == SPH_VARIANT_BROKE ? r->reason : "");
+        fputc('\n', f);
+    }
+    return ferror(f) ? SPH_EIO : SPH_OK;
+}
+
+static int sph_variant_cell_text(const sph_csv *t, size_t r, int c, char *dst, size_t cap, sph_error *err)
+{
+    const char *s = sph_csv_cell(t, r, (size_t)c);
+    if (strlen(s) >= cap)
+        return sph_error_set(err, SPH_EFORMAT, "%s:%d: column '%s' too long", t->path, t->lines[r], t->names[c]);
+    strcpy(dst, s);
+    return SPH_OK;
+}
+
+static int sph_variant_cell_number(const sph_csv *t, size_t r, int c, double *x, sph_error *err)
+{
+    const char *s = sph_csv_cell(t, r, (size_t)c);
+    char *end;
+    *x = NAN;
+    if (*s == '\0')
+        return SPH_OK;
+    errno = 0;
+    *x = strtod(s, &end);
+    if (*end != '\0' || errno)
+        return sph_error_set(err, SPH_EFORMAT, "%s:%d: column '%s': '%s' is not a number", t->path, t->lines[r],
+                             t->names[c], s);
+    return SPH_OK;
+}
+
+static int sph_variant_row(const sph_csv *t, size_t r, const int *c, sph_variant *w, sph_error *err)
+{
+    double x[11];
+    char status[32];
+    int k, rc;
+    memset(w, 0, sizeof *w);
+    rc = sph_variant_cell_text(t, r, c[0], w->case_name, sizeof w->case_name, err);
+    if (!rc)
+        rc = sph_variant_cell_text(t, r, c[2], w->kernel, sizeof w->kernel, err);
+    if (!rc)
+        rc = sph_variant_cell_text(t, r, c[3], w->deformation, sizeof w->deformation, err);
+    if (!rc)
+        rc = sph_variant_cell_text(t, r, c[4], w->force, sizeof w->force, err);
+    if (!rc)
+        rc = sph_variant_cell_text(t, r, c[5], status, sizeof status, err);
+    if (!rc)
+        rc = sph_variant_cell_text(t, r, c[16], w->reason, sizeof w->reason, err);
+    for (k = 0; k < 11 && !rc; k++)
+        rc = sph_variant_cell_number(t, r, c[k < 1 ? 1 : k + 5], &x[k], err);
+    if (rc)
+        return rc;
+    if (strcmp(status, sph_variant_status_names[0]) == 0)
+        w->status = SPH_VARIANT_OK;
+    else if (strcmp(status, sph_variant_status_names[1]) == 0)
+        w->status = SPH_VARIANT_BROKE;
+    else
+        return sph_error_set(err, SPH_EFORMAT, "%s:%d: unknown status '%s' (ok or broke-down)", t->path, t->lines[r],
+                             status);
+    w->particles = isnan(x[0]) ? 0 : (long)x[0];
+    w->e_u = x[1];
+    w->e_sigma = x[2];
+    w->drift = x[3];
+    w->balance = x[4];
+    w->hg = x[5];
+    w->wall_s = x[6];
+    w->steps = x[7];
+    w->rebuilds = x[8];
+    w->t_break = x[9];
+    w->step_break = isnan(x[10]) ? 0 : (long)x[10];
+    return SPH_OK;
+}
+
+int sph_variant_read(const char *path, sph_variant **v, size_t *n, sph_error *err)
+{
+    sph_csv *t;
+    int c[SPH_VARIANT_NCOLS], rc, k;
+    size_t r;
+    sph_variant *out;
+
+    *v = NULL;
+    *n = 0;
+    rc = sph_csv_read(path, &t, err);
+    if (rc)
+        return rc;
+    for (k = 0; k < SPH_VARIANT_NCOLS; k++) {
+        c[k] = sph_csv_column(t, sph_variant_cols[k]);
+        if (c[k] < 0) {
+            rc = sph_error_set(err, SPH_ECOLUMN, "%s:%d: missing column '%s'", path, t->header_line,
+                               sph_variant_cols[k]);
+            sph_csv_free(t);
+            return rc;
+        }
+    }
+    out = calloc(t->nrows ? t->nrows : 1, sizeof *out);
+    if (!out) {
+        sph_csv_free(t);
+        return sph_error_set(err, SPH_ENOMEM, "out of memory");
+    }
+    for (r = 0; r < t->nrows && !rc; r++)
+        rc = sph_variant_row(t, r, c, &out[r], err);
+    if (rc) {
+        free(out);
+        sph_csv_free(t);
+        return rc;
+    }
+    *v = out;
+    *n = t->nrows;
+    sph_csv_free(t);
+    return SPH_OK;
+}
+
+const char *sph_variant_label(const sph_variant *v, char *buf, size_t cap)
+{
+    snprintf(buf, cap, "%s %s %s", v->kernel, v->deformation, v->force);
+    return buf;
+}

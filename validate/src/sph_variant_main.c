@@ -1,0 +1,145 @@
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_variant.h"
+#include "sph_version.h"
+
+typedef struct {
+    const char *case_path, *run, *gold, *kernel, *deformation, *force, *out;
+    long particles;
+} sph_variant_cli;
+
+static void sph_variant_usage(FILE *f)
+{
+    fputs("usage: sph_variant --case CASE.ini --run RUN.csv --gold GOLD.csv --particles N --kernel K\n"
+          "                   --deformation D --force F -o ROWS.csv\n"
+          "Measures one formulation variant against the gold reference (e_u, e_sigma, drift, balance, hg,\n"
+          "wall time) and writes its row. A run that broke down (RUN.csv.broken from sph-run, no RUN.csv)\n"
+          "gives a row that says when and why: a result, exit 0. Exit 2: an input error (ROWS.csv.error).\n", f);
+}
+
+static int sph_variant_cli_parse(int argc, char **argv, sph_variant_cli *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char **dst = NULL;
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            sph_variant_usage(stdout);
+            exit(0);
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "sph_variant: %s needs a value\n", a);
+            return 0;
+        }
+        if (strcmp(a, "--case") == 0) dst = &o->case_path;
+        else if (strcmp(a, "--run") == 0) dst = &o->run;
+        else if (strcmp(a, "--gold") == 0) dst = &o->gold;
+        else if (strcmp(a, "--kernel") == 0) dst = &o->kernel;
+        else if (strcmp(a, "--deformation") == 0) dst = &o->deformation;
+        else if (strcmp(a, "--force") == 0) dst = &o->force;
+        else if (strcmp(a, "-o") == 0) dst = &o->out;
+        else if (strcmp(a, "--particles") == 0) {
+            char *end;
+            o->particles = strtol(argv[++i], &end, 10);
+            if (*end || o->particles <= 0) {
+                fprintf(stderr, "sph_variant: --particles %s: not a positive integer\n", argv[i]);
+                return 0;
+            }
+            continue;
+        } else {
+            fprintf(stderr, "sph_variant: unknown option %s\n", a);
+            return 0;
+        }
+        *dst = argv[++i];
+    }
+    if (!o->case_path || !o->run || !o->gold || !o->kernel || !o->deformation || !o->force || !o->out ||
+        o->particles <= 0) {
+        fputs("sph_variant: every option is required\n", stderr);
+        return 0;
+    }
+    return 1;
+}
+
+static int sph_variant_cli_write(const sph_variant_cli *o, const sph_variant *v)
+{
+    char tmp[4096];
+    FILE *f;
+    int rc;
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", o->out) >= (int)sizeof tmp)
+        return SPH_EUSAGE;
+    f = fopen(tmp, "w");
+    if (!f)
+        return SPH_EIO;
+    fprintf(f, "# comparator: sph_variant %s\n# case_file: %s\n# run: %s\n# gold: %s\n", SPH_CODE_VERSION,
+            o->case_path, o->run, o->gold);
+    rc = sph_variant_write(f, v, 1);
+    if (fclose(f) != 0 || rc) {
+        remove(tmp);
+        return SPH_EIO;
+    }
+    return rename(tmp, o->out) == 0 ? SPH_OK : SPH_EIO;
+}
+
+/* ROWS.csv.error holds the message of a measurement that could not be made (read by the report) */
+static void sph_variant_error_file(const char *out, const char *msg)
+{
+    char path[4096];
+    FILE *f;
+    if (snprintf(path, sizeof path, "%s.error", out) >= (int)sizeof path)
+        return;
+    if (!msg) {
+        remove(path);
+        return;
+    }
+    remove(out);
+    f = fopen(path, "w");
+    if (f) {
+        fprintf(f, "%s\n", msg);
+        fclose(f);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    sph_variant_cli o;
+    sph_variant_key key;
+    sph_variant v;
+    sph_error err;
+    sph_case *c = NULL;
+    int rc;
+
+    gsl_set_error_handler_off();
+    sph_error_clear(&err);
+    if (!sph_variant_cli_parse(argc, argv, &o)) {
+        sph_variant_usage(stderr);
+        return 2;
+    }
+    key.particles = o.particles;
+    key.kernel = o.kernel;
+    key.deformation = o.deformation;
+    key.force = o.force;
+    rc = sph_case_read(o.case_path, &c, &err);
+    if (!rc)
+        rc = sph_variant_from_files(c, &key, o.run, o.gold, &v, &err);
+    if (!rc && sph_variant_cli_write(&o, &v) != SPH_OK)
+        rc = sph_error_set(&err, SPH_EIO, "%s: cannot write the rows file", o.out);
+    sph_case_free(c);
+    sph_variant_error_file(o.out, rc ? err.msg : NULL);
+    if (rc) {
+        fprintf(stderr, "sph_variant: error (%s): %s\n", sph_error_name(rc), err.msg);
+        return 2;
+    }
+    if (v.status == SPH_VARIANT_BROKE)
+        printf("%s %ld %s %s %s: broke down at t = %.4g (step %ld): %s\n", v.case_name, v.particles, v.kernel,
+               v.deformation, v.force, v.t_break, v.step_break, v.reason);
+    else
+        printf("%s %ld %s %s %s: e_u %.3e, e_sigma %.3e, drift %.3e, balance %.3e, hg %.3g, wall %.3g s\n",
+               v.case_name, v.particles, v.kernel, v.deformation, v.force, v.e_u, v.e_sigma, v.drift, v.balance,
+               v.hg, v.wall_s);
+    return 0;
+}
