@@ -192,9 +192,8 @@ foreach(ini IN LISTS SPH_CASE_FILES)
     endforeach()
   endforeach()
 
-  # The variants study: [sph] particles x kernels x deformation forms x force forms. The lists are
-  # every mode the solver offers; [sph] variants_kernels, variants_deformation and variants_force
-  # narrow them once the solver's case parser knows those keys (its key table does not yet).
+  # The variants study: [sph] particles x kernels x deformation forms x force forms, the lists from
+  # [sph] variants_kernels, variants_deformation and variants_force (default: every mode).
   if(variants)
     set(vkernels standard corrected corrected-fd)
     set(vdeform referential rate)

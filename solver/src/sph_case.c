@@ -58,6 +58,10 @@ static const case_key keys[] = {
   {"sph", "deformation", K_STR, OFF(deformation_str), "referential", "referential|rate", 0, 0, 0},
   {"sph", "force", K_STR, OFF(force_str), "adjoint", "adjoint|collocation", 0, 0, 0},
   {"sph", "skin", K_REAL, OFF(skin), "0.3", NULL, 0, 2, 0},
+  {"sph", "variants_kernels", K_LIST, OFF(variants_kernels), "standard, corrected, corrected-fd",
+   "standard|corrected|corrected-fd", 0, 0, 0},
+  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate", "referential|rate", 0, 0, 0},
+  {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0},
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0},
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0},
@@ -146,13 +150,23 @@ static int check_expr(const char *v)
   return bad ? -2 : 0;
 }
 
-#define WHERE(ctx) (ctx)->file, (ctx)->line
+/* "file:line" of the value being parsed, or "file" for values from the command line and defaults */
+static const char *ctx_where(const parse_ctx *ctx)
+{
+  static _Thread_local char buf[SPH_CASE_STR + 32];
+  if (ctx->line > 0)
+    snprintf(buf, sizeof buf, "%s:%d", ctx->file, ctx->line);
+  else
+    snprintf(buf, sizeof buf, "%s", ctx->file);
+  return buf;
+}
+#define WHERE(ctx) ctx_where(ctx)
 
 static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
 {
   char buf[SPH_CASE_STR];
   if (strlen(value) >= sizeof buf)
-    return sph_error(SPH_EINVAL, "%s:%d: [%s] %s: value longer than %d characters", WHERE(ctx),
+    return sph_error(SPH_EINVAL, "%s: [%s] %s: value longer than %d characters", WHERE(ctx),
                      k->section, k->key, SPH_CASE_STR - 1);
   strcpy(buf, value);
   const char *v = trim(buf);
@@ -160,10 +174,10 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
   switch (k->type) {
   case K_STR:
     if (k->choices && !in_choices(k->choices, v, strlen(v)))
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected one of %s", WHERE(ctx), k->section,
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected one of %s", WHERE(ctx), k->section,
                        k->key, v, k->choices);
     if (!k->choices && !*v && !(k->deflt && !*k->deflt))
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s is empty", WHERE(ctx), k->section, k->key);
+      return sph_error(SPH_EINVAL, "%s: [%s] %s is empty", WHERE(ctx), k->section, k->key);
     strcpy(dst, v);
     return SPH_OK;
   case K_LIST: {
@@ -173,7 +187,7 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
         p++;
       size_t n = strcspn(p, ", ");
       if (n && !in_choices(k->choices, p, n))
-        return sph_error(SPH_EINVAL, "%s:%d: [%s] %s: '%.*s' is not one of %s", WHERE(ctx), k->section,
+        return sph_error(SPH_EINVAL, "%s: [%s] %s: '%.*s' is not one of %s", WHERE(ctx), k->section,
                          k->key, (int)n, p, k->choices);
       p += n;
     }
@@ -183,10 +197,10 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
   case K_EXPR: {
     int e = check_expr(v);
     if (e == -1)
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': not a valid expression", WHERE(ctx), k->section,
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': not a valid expression", WHERE(ctx), k->section,
                        k->key, v);
     if (e == -2)
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': only the variables X and Y are allowed",
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': only the variables X and Y are allowed",
                        WHERE(ctx), k->section, k->key, v);
     strcpy(dst, v);
     return SPH_OK;
@@ -194,9 +208,9 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
   case K_REAL: {
     double x;
     if (parse_real(v, &x))
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': not a number", WHERE(ctx), k->section, k->key, v);
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': not a number", WHERE(ctx), k->section, k->key, v);
     if ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi))
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = %g: must lie in %c%g, %g]", WHERE(ctx), k->section,
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = %g: must lie in %c%g, %g]", WHERE(ctx), k->section,
                        k->key, x, k->lo_open ? '(' : '[', k->lo, k->hi);
     *(double *)dst = x;
     return SPH_OK;
@@ -204,7 +218,7 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
   case K_INT: {
     int x;
     if (parse_int(v, &x) || x < k->lo || x > k->hi)
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected an integer in [%g, %g]", WHERE(ctx),
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected an integer in [%g, %g]", WHERE(ctx),
                        k->section, k->key, v, k->lo, k->hi);
     *(int *)dst = x;
     return SPH_OK;
@@ -218,22 +232,22 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
       if (k->type == K_POINT) {
         double x;
         if (n >= 2 || parse_real(tok, &x))
-          return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
+          return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
                            k->section, k->key, v);
         ((double *)dst)[n++] = x;
       } else {
         int x;
         if (n >= SPH_CASE_LIST || parse_int(tok, &x) || x < k->lo)
-          return sph_error(SPH_EINVAL, "%s:%d: [%s] %s: '%s' is not an integer >= %g (at most %d values)",
+          return sph_error(SPH_EINVAL, "%s: [%s] %s: '%s' is not an integer >= %g (at most %d values)",
                            WHERE(ctx), k->section, k->key, tok, k->lo, SPH_CASE_LIST);
         ((int *)dst)[n++] = x;
       }
     }
     if (k->type == K_POINT && n != 2)
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
                        k->section, k->key, v);
     if (n == 0)
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s is empty", WHERE(ctx), k->section, k->key);
+      return sph_error(SPH_EINVAL, "%s: [%s] %s is empty", WHERE(ctx), k->section, k->key);
     if (k->type == K_INTLIST)
       *(int *)((char *)ctx->c + (k->offset == OFF(particles) ? OFF(n_particles) : OFF(n_meshes))) = n;
     return SPH_OK;
@@ -255,7 +269,7 @@ static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
         p++;
       size_t n = strcspn(p, ", ");
       if (n && !in_choices(kk.choices, p, n))
-        return sph_error(SPH_EINVAL, "%s:%d: [thresholds] expect_fail: '%.*s' is not a kernel mode",
+        return sph_error(SPH_EINVAL, "%s: [thresholds] expect_fail: '%.*s' is not a kernel mode",
                          WHERE(ctx), (int)n, p);
       p += n;
     }
@@ -269,12 +283,12 @@ static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
   int res;
   if (!known || (key[n] == '.' && (parse_int(key + n + 1, &res) || res < 4)))
     return sph_error(SPH_EINVAL,
-                     "%s:%d: [thresholds] unknown key '%s' (expected <metric>[.<particles>], metric one of "
+                     "%s: [thresholds] unknown key '%s' (expected <metric>[.<particles>], metric one of "
                      "e_u, e_u_rms, e_sigma, drift, balance, hg; or expect_fail)",
                      WHERE(ctx), key);
   double x;
   if (parse_real(v, &x) || !(x > 0))
-    return sph_error(SPH_EINVAL, "%s:%d: [thresholds] %s = '%s': expected a positive number", WHERE(ctx), key, v);
+    return sph_error(SPH_EINVAL, "%s: [thresholds] %s = '%s': expected a positive number", WHERE(ctx), key, v);
   return SPH_OK;
 }
 
@@ -290,7 +304,7 @@ static int apply(parse_ctx *ctx, const char *section, const char *key, const cha
     if (strcmp(keys[i].key, key))
       continue;
     if (ctx->seen[i] > 0 && ctx->line > 0)
-      return sph_error(SPH_EINVAL, "%s:%d: [%s] %s set twice (first at line %d)", WHERE(ctx), section, key,
+      return sph_error(SPH_EINVAL, "%s: [%s] %s set twice (first at line %d)", WHERE(ctx), section, key,
                        ctx->seen[i]);
     int rc = set_value(ctx, &keys[i], value);
     if (!rc)
@@ -298,8 +312,8 @@ static int apply(parse_ctx *ctx, const char *section, const char *key, const cha
     return rc;
   }
   if (!known_section)
-    return sph_error(SPH_EINVAL, "%s:%d: unknown section [%s]", WHERE(ctx), section);
-  return sph_error(SPH_EINVAL, "%s:%d: unknown key '%s' in section [%s]", WHERE(ctx), key, section);
+    return sph_error(SPH_EINVAL, "%s: unknown section [%s]", WHERE(ctx), section);
+  return sph_error(SPH_EINVAL, "%s: unknown key '%s' in section [%s]", WHERE(ctx), key, section);
 }
 
 static int ini_cb(void *user, const char *section, const char *key, const char *value)

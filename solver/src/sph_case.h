@@ -45,6 +45,8 @@ typedef struct {
   int deformation, force; /* enum sph_deformation, enum sph_force_form */
   double skin;            /* rate form: Verlet skin as a fraction of h */
   char rate_update_str[SPH_CASE_STR];
+  /* the variants study (harness, label paper): lists of kernels, deformation and force forms */
+  char variants_kernels[SPH_CASE_STR], variants_deformation[SPH_CASE_STR], variants_force[SPH_CASE_STR];
   int rate_exp;           /* rate form: F <- exp(dt L) F in each Euler substep (first order in RK3) */
   /* [fem] */
   int meshes[SPH_CASE_LIST], n_meshes, paper_mesh, paper_steps, steps, newton_max;
