@@ -1,0 +1,53 @@
+# FEM reference (SPEC section 5): FreeFEM scripts, gmsh geometry, runner, tests, gold target.
+# Uses GMSH_EXE, FREEFEM_EXE and SPH_CASES from the top-level CMakeLists.txt.
+
+set(FEM_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(FEM_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+set(FEM_ENV FF_LOADPATH=/usr/lib/freefem++ GMSH=${GMSH_EXE} FREEFEM=${FREEFEM_EXE})
+
+# --- unit tests (label unit: fast, a few seconds each) --------------------------------
+# first Piola stress = dpsi/dF and tangent = dP/dF by central differences
+add_test(NAME fem_material COMMAND ${FREEFEM_EXE} -nw -ns ${FEM_TESTS}/test-material.edp)
+# assembled tangent = derivative of the residual; residual = gradient of the stored energy
+add_test(NAME fem_tangent
+         COMMAND ${FEM_TESTS}/ff-test test-tangent.edp m=4 grade=2 diag=2 corners=3)
+# gmshload labels 1..4 on the right edges, counts, area (uniform and graded, two patterns)
+add_test(NAME fem_labels_uniform
+         COMMAND ${FEM_TESTS}/ff-test test-labels.edp m=7 -- -m 7)
+add_test(NAME fem_labels_graded
+         COMMAND ${FEM_TESTS}/ff-test test-labels.edp m=6 grade=3 corners=5 diag=2 W=2 H=0.5
+                 -- -m 6 -W 2 -H 0.5)
+# Newmark conserves energy (<= 1e-5 relative), implicit Euler loses it monotonically
+add_test(NAME fem_energy_newmark COMMAND ${FEM_TESTS}/test-energy newmark)
+add_test(NAME fem_energy_euler COMMAND ${FEM_TESTS}/test-energy euler)
+# run-fem failure paths: non-zero exit, message, no output file
+add_test(NAME fem_runfem_errors COMMAND ${FEM_TESTS}/test-runfem-errors)
+# the committed gold file is complete (101 rows, error estimate keys)
+add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
+
+set(fem_unit_tests fem_material fem_tangent fem_labels_uniform fem_labels_graded
+    fem_energy_newmark fem_energy_euler fem_runfem_errors fem_gold_file)
+set_tests_properties(${fem_unit_tests} PROPERTIES LABELS "unit;fem" ENVIRONMENT "${FEM_ENV}"
+                     TIMEOUT 120)
+
+# --- the reference study and the gold file (long: about 30-40 min of one core) ----------
+# `make reference` = cmake --build build --target fem_gold: reruns the study ladder and
+# rewrites reference/gold/swing.csv and the study table in the build tree.
+if(TARGET sphsolid)
+  set(FEM_CASE_ARGS --sphsolid $<TARGET_FILE:sphsolid>)
+  set(FEM_DEPENDS sphsolid)
+else()
+  set(FEM_CASE_ARGS --case-idp ${FEM_TESTS}/swing-case.idp)
+  set(FEM_DEPENDS "")
+endif()
+add_custom_target(fem_gold
+  COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV}
+          nice -n 10 ${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS}
+          --work ${CMAKE_CURRENT_BINARY_DIR}/study --gold ${FEM_DIR}/gold/swing.csv
+          --window 3.5   # swing: the finest level shows an event at t ~ 3.6 (README.md)
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  USES_TERMINAL
+  COMMENT "FEM reference study and gold file (long)")
+if(FEM_DEPENDS)
+  add_dependencies(fem_gold ${FEM_DEPENDS})
+endif()
