@@ -261,6 +261,12 @@ static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
   char buf[SPH_CASE_STR];
   snprintf(buf, sizeof buf, "%s", value);
   const char *v = trim(buf);
+  if (strcmp(key, "window") == 0) { /* compare only over t <= window (where the gold is converged) */
+    double w;
+    if (parse_real(v, &w) || !(w > 0))
+      return sph_error(SPH_EINVAL, "%s: [thresholds] window = '%s': expected a positive time", WHERE(ctx), v);
+    return SPH_OK;
+  }
   if (strcmp(key, "expect_fail") == 0) {
     const case_key kk = {"thresholds", "expect_fail", K_LIST, 0, NULL, "standard|corrected|corrected-fd", 0, 0, 0};
     const char *p = v;
@@ -284,7 +290,7 @@ static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
   if (!known || (key[n] == '.' && (parse_int(key + n + 1, &res) || res < 4)))
     return sph_error(SPH_EINVAL,
                      "%s: [thresholds] unknown key '%s' (expected <metric>[.<particles>], metric one of "
-                     "e_u, e_u_rms, e_sigma, drift, balance, hg; or expect_fail)",
+                     "e_u, e_u_rms, e_sigma, drift, balance, hg; or expect_fail, window)",
                      WHERE(ctx), key);
   double x;
   if (parse_real(v, &x) || !(x > 0))
