@@ -13,7 +13,7 @@ typedef struct {
     sph_case *c;
     int code;
     char why[512];
-    int have_end, have_out;
+    int have_end, have_out, have_window;
 } sph_case_parse;
 
 static int sph_case_fail(sph_case_parse *p, int code, const char *section, const char *name, const char *why)
@@ -77,12 +77,21 @@ static int sph_case_threshold_key(sph_case_parse *p, const char *name, const cha
 
     if (strcmp(name, "expect_fail") == 0)
         return sph_case_kernels(p, value);
+    if (strcmp(name, "window") == 0) {
+        if (p->have_window)
+            return sph_case_fail(p, SPH_EKEY, "thresholds", name, "duplicate threshold key");
+        if (!sph_case_number(value, &x) || !(x > 0.0))
+            return sph_case_fail(p, SPH_EFORMAT, "thresholds", name, "the window must be a positive time");
+        c->window = x;
+        p->have_window = 1;
+        return 1;
+    }
     if (mlen >= sizeof metric)
-        return sph_case_fail(p, SPH_EKEY, "thresholds", name, "unknown threshold key (metrics: e_u, e_u_rms, e_sigma, drift, balance, hg, optionally .<particles>; or expect_fail)");
+        return sph_case_fail(p, SPH_EKEY, "thresholds", name, "unknown threshold key (metrics: e_u, e_u_rms, e_sigma, drift, balance, hg, optionally .<particles>; or expect_fail, window)");
     memcpy(metric, name, mlen);
     metric[mlen] = '\0';
     if (!sph_case_is_metric(metric))
-        return sph_case_fail(p, SPH_EKEY, "thresholds", name, "unknown threshold key (metrics: e_u, e_u_rms, e_sigma, drift, balance, hg, optionally .<particles>; or expect_fail)");
+        return sph_case_fail(p, SPH_EKEY, "thresholds", name, "unknown threshold key (metrics: e_u, e_u_rms, e_sigma, drift, balance, hg, optionally .<particles>; or expect_fail, window)");
     if (dot) {
         char *end;
         errno = 0;
@@ -157,6 +166,7 @@ int sph_case_read(const char *path, sph_case **out, sph_error *err)
         return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
     strcpy(c->path, path);
     c->w = c->h = NAN;
+    c->window = NAN;
     memset(&p, 0, sizeof p);
     p.c = c;
     line = ini_parse(path, sph_case_handler, &p);

@@ -20,6 +20,7 @@ typedef struct {
     double w, h;
     double t_end, dt_out;
     int free_body;
+    double window; /* [thresholds] window: accuracy metrics over t <= window; NaN: the full run */
     size_t nth;
     sph_threshold th[SPH_CASE_MAX_THRESHOLDS];
     size_t nxfail;

@@ -2,6 +2,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -30,10 +31,66 @@ int sph_compare_ref_errors(const sph_series *gold, double *est_u, double *est_si
     return rc;
 }
 
-static int sph_compare_against(const sph_compare_input *in, const sph_series *ref, sph_accuracy *acc,
-                               sph_error *err)
+static int sph_compare_window_key(const sph_series *gold, const sph_case *c, const char *key, double *x,
+                                  sph_error *err)
 {
-    return sph_metrics_compare(in->run, ref, in->c->dt_out, in->c->t_end, acc, err);
+    int rc = sph_compare_meta_number(gold, key, x, err);
+    if (!rc && isnan(*x))
+        return sph_error_set(err, SPH_EKEY,
+                             "%s: no '# %s:' in the gold reference's header, needed by [thresholds] window = %g "
+                             "of %s (the gold's own error over that window)",
+                             sph_series_path(gold), key, c->window, c->path);
+    return rc;
+}
+
+int sph_compare_gold_errors(const sph_series *gold, const sph_case *c, sph_compare_errors *ge, sph_error *err)
+{
+    double tmax;
+    int rc = sph_compare_ref_errors(gold, &ge->est_u_full, &ge->est_sigma_full, err);
+    ge->window = c->window;
+    ge->est_u = ge->est_u_full;
+    ge->est_sigma = ge->est_sigma_full;
+    if (rc || isnan(c->window))
+        return rc;
+    rc = sph_compare_window_key(gold, c, "est_window_tmax", &tmax, err);
+    if (!rc && c->window > tmax)
+        return sph_error_set(err, SPH_EFORMAT,
+                             "%s: [thresholds] window = %g of %s exceeds the gold reference's '# est_window_tmax: %g' "
+                             "(it states no error estimate beyond)",
+                             sph_series_path(gold), c->window, c->path, tmax);
+    if (!rc)
+        rc = sph_compare_window_key(gold, c, "est_err_u_window", &ge->est_u, err);
+    if (!rc)
+        rc = sph_compare_window_key(gold, c, "est_err_sigma_window", &ge->est_sigma, err);
+    return rc;
+}
+
+/* The accuracy metrics against each reference over one window (INFINITY: the full run). */
+typedef struct {
+    sph_accuracy g, m, p, mg, pg;
+} sph_compare_acc;
+
+static int sph_compare_accuracy(const sph_compare_input *in, double tmax, sph_compare_acc *a, sph_error *err)
+{
+    const sph_case *c = in->c;
+    int rc = sph_metrics_compare_window(in->run, in->gold, c->dt_out, c->t_end, tmax, &a->g, err);
+    if (!rc && in->matched) {
+        rc = sph_metrics_compare_window(in->run, in->matched, c->dt_out, c->t_end, tmax, &a->m, err);
+        if (!rc)
+            rc = sph_metrics_compare_window(in->matched, in->gold, c->dt_out, -1.0, tmax, &a->mg, err);
+    }
+    if (!rc && in->paper) {
+        rc = sph_metrics_compare_window(in->run, in->paper, c->dt_out, c->t_end, tmax, &a->p, err);
+        if (!rc)
+            rc = sph_metrics_compare_window(in->paper, in->gold, c->dt_out, -1.0, tmax, &a->pg, err);
+    }
+    return rc;
+}
+
+/* metric k of the accuracy rows: e_u, e_u_rms, e_sigma, then the stress components */
+static double sph_compare_metric(const sph_accuracy *a, int k)
+{
+    return k == 0 ? a->e_u : k == 1 ? a->e_u_rms : k == 2 ? a->e_sigma : a->e_comp[k - 3];
 }
 
 static sph_row *sph_compare_row(const sph_compare_input *in, sph_row *rows, size_t *n, const char *metric)
@@ -82,54 +139,64 @@ static int sph_compare_check_meta(const sph_compare_input *in, sph_error *err)
     return SPH_OK;
 }
 
+/* The accuracy rows over t <= tmax; judged (thresholds applied) or info rows named <metric><suffix>. */
+static void sph_compare_acc_rows(const sph_compare_input *in, const sph_compare_acc *a, int judged,
+                                 const char *suffix, const char *reference, double est_u, double est_s,
+                                 sph_row *rows, size_t *n)
+{
+    static const char *const names[3 + SPH_NSIGMA] = {"e_u",   "e_u_rms", "e_sigma", "e_sxx",
+                                                      "e_syy", "e_sxy",   "e_szz"};
+    int k, xf = sph_case_expect_fail(in->c, in->kernel);
+    for (k = 0; k < 3 + SPH_NSIGMA; k++) {
+        char metric[sizeof rows[0].metric];
+        sph_row *r;
+        snprintf(metric, sizeof metric, "%s%s", names[k], suffix);
+        r = sph_compare_row(in, rows, n, metric);
+        r->value = sph_compare_metric(&a->g, k);
+        r->threshold = judged && k < 3 ? sph_case_threshold(in->c, names[k], in->particles) : NAN;
+        sph_error_copy(r->reference, sizeof r->reference, reference);
+        r->ref_err = k < 2 ? est_u : est_s;
+        r->verdict = sph_verdict_decide(r->value, r->threshold, r->ref_err, 1, xf);
+        if (in->matched) {
+            r->matched.value = sph_compare_metric(&a->m, k);
+            r->matched.ref_err = sph_compare_metric(&a->mg, k);
+            sph_compare_label(r->matched.ref, sizeof r->matched.ref, in->matched_label);
+        }
+        if (in->paper) {
+            r->paper.value = sph_compare_metric(&a->p, k);
+            r->paper.ref_err = sph_compare_metric(&a->pg, k);
+            sph_compare_label(r->paper.ref, sizeof r->paper.ref, in->paper_label);
+        }
+    }
+}
+
 int sph_compare_rows(const sph_compare_input *in, sph_row *rows, size_t *n, sph_error *err)
 {
-    sph_accuracy g, m, p, mg, pg;
+    sph_compare_acc win, full;
+    sph_compare_errors ge;
     sph_energy en;
-    double est_u, est_s;
-    int rc, xf = sph_case_expect_fail(in->c, in->kernel), k;
-    const char *names[3 + SPH_NSIGMA] = {"e_u", "e_u_rms", "e_sigma", "e_sxx", "e_syy", "e_sxy", "e_szz"};
+    int rc, xf = sph_case_expect_fail(in->c, in->kernel), k, windowed = !isnan(in->c->window);
 
     *n = 0;
     rc = sph_compare_check_meta(in, err);
     if (!rc)
-        rc = sph_compare_ref_errors(in->gold, &est_u, &est_s, err);
+        rc = sph_compare_gold_errors(in->gold, in->c, &ge, err);
     if (!rc)
-        rc = sph_compare_against(in, in->gold, &g, err);
-    if (!rc && in->matched) {
-        rc = sph_compare_against(in, in->matched, &m, err);
-        if (!rc)
-            rc = sph_metrics_compare(in->matched, in->gold, in->c->dt_out, -1.0, &mg, err);
-    }
-    if (!rc && in->paper) {
-        rc = sph_compare_against(in, in->paper, &p, err);
-        if (!rc)
-            rc = sph_metrics_compare(in->paper, in->gold, in->c->dt_out, -1.0, &pg, err);
-    }
+        rc = sph_compare_accuracy(in, INFINITY, &full, err);
+    if (!rc && windowed)
+        rc = sph_compare_accuracy(in, in->c->window, &win, err);
     if (!rc)
         rc = sph_metrics_energy(in->run, &en, err);
     if (rc)
         return rc;
 
-    for (k = 0; k < 3 + SPH_NSIGMA; k++) {
-        sph_row *r = sph_compare_row(in, rows, n, names[k]);
-        int is_u = k < 2;
-        double gv = k == 0 ? g.e_u : k == 1 ? g.e_u_rms : k == 2 ? g.e_sigma : g.e_comp[k - 3];
-        r->value = gv;
-        r->threshold = k < 3 ? sph_case_threshold(in->c, names[k], in->particles) : NAN;
-        strcpy(r->reference, "gold");
-        r->ref_err = is_u ? est_u : est_s;
-        r->verdict = sph_verdict_decide(r->value, r->threshold, r->ref_err, 1, xf);
-        if (in->matched) {
-            r->matched.value = k == 0 ? m.e_u : k == 1 ? m.e_u_rms : k == 2 ? m.e_sigma : m.e_comp[k - 3];
-            r->matched.ref_err = k == 0 ? mg.e_u : k == 1 ? mg.e_u_rms : k == 2 ? mg.e_sigma : mg.e_comp[k - 3];
-            sph_compare_label(r->matched.ref, sizeof r->matched.ref, in->matched_label);
-        }
-        if (in->paper) {
-            r->paper.value = k == 0 ? p.e_u : k == 1 ? p.e_u_rms : k == 2 ? p.e_sigma : p.e_comp[k - 3];
-            r->paper.ref_err = k == 0 ? pg.e_u : k == 1 ? pg.e_u_rms : k == 2 ? pg.e_sigma : pg.e_comp[k - 3];
-            sph_compare_label(r->paper.ref, sizeof r->paper.ref, in->paper_label);
-        }
+    if (windowed) {
+        char ref[sizeof rows[0].reference];
+        snprintf(ref, sizeof ref, "gold t<=%g", in->c->window);
+        sph_compare_acc_rows(in, &win, 1, "", ref, ge.est_u, ge.est_sigma, rows, n);
+        sph_compare_acc_rows(in, &full, 0, "_full", "gold", ge.est_u_full, ge.est_sigma_full, rows, n);
+    } else {
+        sph_compare_acc_rows(in, &full, 1, "", "gold", ge.est_u_full, ge.est_sigma_full, rows, n);
     }
     {
         const char *en_names[3] = {"drift", "balance", "hg"};

@@ -18,8 +18,16 @@ static double sph_metrics_frob2(double xx, double yy, double xy, double zz)
 
 int sph_metrics_accuracy(const sph_series *run, const sph_series *ref, sph_accuracy *acc, sph_error *err)
 {
+    return sph_metrics_accuracy_window(run, ref, INFINITY, acc, err);
+}
+
+int sph_metrics_accuracy_window(const sph_series *run, const sph_series *ref, double tmax, sph_accuracy *acc,
+                                sph_error *err)
+{
     int qc[SPH_NPROBE], rc_[SPH_NPROBE], rc;
-    size_t i, k, m = run->nrows;
+    size_t i, k, m = run->nrows, used = 0;
+    /* an output time within the timegrid tolerance of tmax belongs to the window */
+    double t_last = tmax + SPH_TIMEGRID_RTOL * sph_timegrid_median_step(run);
     double *r, du_max = 0, u_max = 0, du2 = 0, u2 = 0, ds_max = 0, s_max = 0;
     double dc_max[SPH_NSIGMA] = {0}, c_max[SPH_NSIGMA] = {0};
 
@@ -38,6 +46,9 @@ int sph_metrics_accuracy(const sph_series *run, const sph_series *ref, sph_accur
     }
     for (i = 0; i < m; i++) {
         double q[SPH_NPROBE], p[SPH_NPROBE], d[SPH_NPROBE], du2_i, u2_i;
+        if (sph_series_time(run, i) > t_last)
+            break;
+        used++;
         for (k = 0; k < SPH_NPROBE; k++) {
             q[k] = sph_series_get(run, i, qc[k]);
             p[k] = r[k * m + i];
@@ -58,13 +69,16 @@ int sph_metrics_accuracy(const sph_series *run, const sph_series *ref, sph_accur
         }
     }
     free(r);
+    if (used == 0)
+        return sph_error_set(err, SPH_EMATH, "%s: no output time at or before the window t <= %g",
+                             sph_series_path(run), tmax);
     if (!(u_max > 0.0))
         return sph_error_set(err, SPH_EMATH, "%s: max_t |u_ref| = 0: the relative trajectory error is undefined",
                              sph_series_path(ref));
     if (!(s_max > 0.0))
         return sph_error_set(err, SPH_EMATH, "%s: max_t ||sigma_ref|| = 0: the relative stress error is undefined",
                              sph_series_path(ref));
-    acc->nrows = m;
+    acc->nrows = used;
     acc->e_u = du_max / u_max;
     /* e_u_rms = sqrt(sum_t |u - u_ref|^2 / sum_t |u_ref|^2) */
     acc->e_u_rms = sqrt(du2 / u2);
@@ -132,10 +146,16 @@ int sph_metrics_momentum(const sph_series *run, sph_momentum *mo, sph_error *err
 int sph_metrics_compare(const sph_series *run, const sph_series *ref, double dt_out, double t_end,
                         sph_accuracy *acc, sph_error *err)
 {
+    return sph_metrics_compare_window(run, ref, dt_out, t_end, INFINITY, acc, err);
+}
+
+int sph_metrics_compare_window(const sph_series *run, const sph_series *ref, double dt_out, double t_end,
+                               double tmax, sph_accuracy *acc, sph_error *err)
+{
     int rc = sph_timegrid_check(run, dt_out, t_end, err);
     if (!rc)
         rc = sph_timegrid_check(ref, dt_out, -1.0, err);
     if (!rc)
-        rc = sph_metrics_accuracy(run, ref, acc, err);
+        rc = sph_metrics_accuracy_window(run, ref, tmax, acc, err);
     return rc;
 }

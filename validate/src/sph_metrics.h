@@ -32,9 +32,16 @@ typedef struct {
 extern const char *const sph_metrics_sigma_names[SPH_NSIGMA];
 
 int sph_metrics_accuracy(const sph_series *run, const sph_series *ref, sph_accuracy *acc, sph_error *err);
+/* The same over the run's output times t <= tmax only (INFINITY: every time). */
+int sph_metrics_accuracy_window(const sph_series *run, const sph_series *ref, double tmax, sph_accuracy *acc,
+                                sph_error *err);
 int sph_metrics_energy(const sph_series *run, sph_energy *en, sph_error *err);
 int sph_metrics_momentum(const sph_series *run, sph_momentum *mo, sph_error *err);
 int sph_metrics_compare(const sph_series *run, const sph_series *ref, double dt_out, double t_end,
                         sph_accuracy *acc, sph_error *err);
+/* sph_metrics_compare with the accuracy metrics over t <= tmax (the time grids are still checked
+   over the whole run). */
+int sph_metrics_compare_window(const sph_series *run, const sph_series *ref, double dt_out, double t_end,
+                               double tmax, sph_accuracy *acc, sph_error *err);
 
 #endif

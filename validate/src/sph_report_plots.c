@@ -72,9 +72,10 @@ static int sph_report_has_rows(const sph_report *rep, const sph_manifest_entry *
 }
 
 static void sph_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat,
-                                 const char *title, int nblocks)
+                                 const char *title, int nblocks, const char *extra)
 {
-    fprintf(list, "%s\t%s\tdatafile='%s'; plottitle='%s'; nblocks=%d\n", script, stem, dat, title, nblocks);
+    fprintf(list, "%s\t%s\tdatafile='%s'; plottitle='%s'; nblocks=%d%s\n", script, stem, dat, title, nblocks,
+            extra);
 }
 
 static int sph_report_series_plots(const sph_report *rep, const sph_case *c, const char *dir, FILE *list,
@@ -115,13 +116,15 @@ static int sph_report_series_plots(const sph_report *rep, const sph_case *c, con
     if (nb == 0)
         return SPH_OK;
     {
-        char stem[256];
+        char stem[256], extra[64];
         snprintf(stem, sizeof stem, "%s-corner", c->name);
-        sph_report_plot_line(list, "corner.gp", stem, name, c->name, nb);
+        sph_report_plot_line(list, "corner.gp", stem, name, c->name, nb, "");
+        /* the time plots mark the case's comparison window (0: none) */
+        snprintf(extra, sizeof extra, "; window=%.17g", isnan(c->window) ? 0.0 : c->window);
         snprintf(stem, sizeof stem, "%s-displacement", c->name);
-        sph_report_plot_line(list, "displacement.gp", stem, name, c->name, nb);
+        sph_report_plot_line(list, "displacement.gp", stem, name, c->name, nb, extra);
         snprintf(stem, sizeof stem, "%s-stress", c->name);
-        sph_report_plot_line(list, "stress.gp", stem, name, c->name, nb);
+        sph_report_plot_line(list, "stress.gp", stem, name, c->name, nb, extra);
     }
     return SPH_OK;
 }
@@ -188,7 +191,7 @@ static int sph_report_energy_plots(const sph_report *rep, const sph_case *c, con
         fclose(f);
         snprintf(title, sizeof title, "%s, %s particles", c->name, m->a);
         if (nb)
-            sph_report_plot_line(list, "energy.gp", stem, name, title, nb);
+            sph_report_plot_line(list, "energy.gp", stem, name, title, nb, "");
     }
     return SPH_OK;
 }
@@ -224,7 +227,7 @@ static int sph_report_convergence_plot(const sph_report *rep, const sph_case *c,
     }
     fclose(f);
     if (nb)
-        sph_report_plot_line(list, "convergence.gp", stem, name, c->name, nb);
+        sph_report_plot_line(list, "convergence.gp", stem, name, c->name, nb, "");
     return SPH_OK;
 }
 

@@ -43,6 +43,29 @@ static void sph_report_counts(const sph_report *rep, size_t counts[5])
         counts[v] = sph_compare_count(rep->rows, rep->nrows, (sph_verdict)v);
 }
 
+/* Why a case compares over a window: the gold reference is converged only up to its est_window_tmax. */
+static void sph_report_md_window(FILE *f, const sph_case *c, const sph_csv *gold)
+{
+    static const char *const keys[] = {"est_window_tmax", "est_err_u_window", "est_err_sigma_window",
+                                       "est_err_u", "est_err_sigma"};
+    const char *v[5];
+    size_t k;
+    if (!c || isnan(c->window))
+        return;
+    for (k = 0; k < 5; k++) {
+        v[k] = sph_csv_meta_get(gold, keys[k]);
+        if (!v[k])
+            v[k] = "(not stated)";
+    }
+    fprintf(f, "- **Window of `%s`: the accuracy metrics with thresholds (`e_u`, `e_u_rms`, `e_sigma` and the "
+               "stress components) are over t <= %g** (`[thresholds] window` of `%s`), because the gold reference "
+               "states its error only up to t = %s (`est_window_tmax`): there its error is %s in u and %s in sigma "
+               "(`est_err_u_window`, `est_err_sigma_window`), over the full run %s and %s (`est_err_u`, "
+               "`est_err_sigma`). The full-run values are the info rows `*_full`; drift, balance and hg are over the "
+               "full run.\n",
+            c->name, c->window, c->path, v[0], v[1], v[2], v[3], v[4]);
+}
+
 static void sph_report_md_gold(FILE *f, const sph_report *rep)
 {
     static const char *const keys[] = {"mesh", "scheme", "steps", "est_err_u", "est_err_sigma"};
@@ -63,6 +86,7 @@ static void sph_report_md_gold(FILE *f, const sph_report *rep)
             fprintf(f, "%s %s %s", k ? "," : ":", keys[k], v ? v : "(not stated)");
         }
         fputs(".\n", f);
+        sph_report_md_window(f, sph_report_case(rep, m->case_name), t);
         sph_csv_free(t);
     }
     fputc('\n', f);
@@ -221,6 +245,8 @@ void sph_report_tex_str(FILE *f, const char *s)
     for (; *s; s++) {
         if (strchr("_%&#$", *s))
             fprintf(f, "\\%c", *s);
+        else if (*s == '<' || *s == '>') /* text-mode < > are other glyphs in OT1 (the window reference "gold t<=T") */
+            fputs(*s == '<' ? "\\textless{}" : "\\textgreater{}", f);
         else
             fputc(*s, f);
     }

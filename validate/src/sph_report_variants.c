@@ -48,7 +48,8 @@ void sph_report_variants_md(FILE *f, const sph_report *rep)
     char b[8][32], out[700];
     fputs("\n## Variants\n\n", f);
     fputs("Formulation variants (kernel x deformation gradient x force form, the paper's 6.3) at each "
-          "resolution, against the gold reference: `e_u`, `e_sigma` as defined in docs/harness.md, `drift` = "
+          "resolution, against the gold reference: `e_u`, `e_sigma` as defined in docs/harness.md (over "
+          "the case's window t <= window when it sets one, as the pass/fail rows), `drift` = "
           "max |E - E0|/E0 (E = K + U), `balance` = max |E + D + W_hg - E0|/E0, `hg` the hourglass "
           "indicator, the run's own wall time. Reported, not judged; values below the gold reference's own "
           "error (above) are not resolved by it. A variant that broke down before the end time has no "

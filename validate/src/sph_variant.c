@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "sph_csv.h"
+#include "sph_compare.h"
 #include "sph_metrics.h"
 
 static const char *const sph_variant_cols[] = {
@@ -76,12 +77,17 @@ int sph_variant_measure(const sph_case *c, const sph_variant_key *key, const sph
 {
     sph_accuracy acc;
     sph_energy en;
+    sph_compare_errors ge;
     int rc;
 
     sph_variant_init(v, c, key);
     rc = sph_variant_check_meta(c, key, run, gold, err);
+    /* over the case's window as the pass/fail rows (the gold must state its error there) */
     if (!rc)
-        rc = sph_metrics_compare(run, gold, c->dt_out, c->t_end, &acc, err);
+        rc = sph_compare_gold_errors(gold, c, &ge, err);
+    if (!rc)
+        rc = sph_metrics_compare_window(run, gold, c->dt_out, c->t_end, isnan(c->window) ? INFINITY : c->window,
+                                        &acc, err);
     if (!rc)
         rc = sph_metrics_energy(run, &en, err);
     if (!rc)

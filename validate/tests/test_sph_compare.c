@@ -719,6 +719,145 @@ static void test_momentum_free_body(void **state)
     }
 }
 
+/* The window: a run that equals the reference up to t = 2.5 and departs linearly after it,
+   ux += 0.1 (t - 2.5), sxx += 0.3 (t - 2.5). The reference ux = sin(pi t / 2), sxx = 2 sin(pi t / 2)
+   peaks at 1 and 2 (t = 1 and 5, both on the 0.05 output grid). */
+#define WIN_T 2.5
+
+static void window_depart(double t, double *v)
+{
+    double d = t > WIN_T ? t - WIN_T : 0.0;
+    sine_ref(t, v);
+    v[0] += 0.1 * d;
+    v[2] += 0.3 * d;
+}
+
+static const char *window_case(const char *name, const char *window)
+{
+    char text[512];
+    snprintf(text, sizeof text,
+             "[case]\nname = synth\n\n[time]\nend = 5\noutput = 0.05\n\n"
+             "[thresholds]\nwindow = %s\ne_u = 0.06\ne_sigma = 0.25\n",
+             window);
+    return write_text(name, text);
+}
+
+static int window_compare(const char *window, const char *gold_meta, sph_row *rows, size_t *n, sph_error *err)
+{
+    sph_case *c;
+    sph_series *run, *gold, *matched;
+    sph_compare_input in;
+    int rc;
+    assert_int_equal(sph_case_read(window_case("win.ini", window), &c, err), SPH_OK);
+    run = read_ok(write_series("win_run.csv", "# particles: 441\n", 0.0, 0.05, 101, -1, window_depart));
+    gold = read_ok(write_series("win_gold.csv", gold_meta, 0.0, 0.05, 101, -1, sine_ref));
+    matched = read_ok(write_series("win_matched.csv", NULL, 0.0, 0.05, 101, -1, sine_ref));
+    memset(&in, 0, sizeof in);
+    in.c = c;
+    in.kernel = "corrected";
+    in.particles = 441;
+    in.run = run;
+    in.gold = gold;
+    in.matched = matched;
+    in.matched_label = "fem m=10";
+    sph_error_clear(err);
+    rc = sph_compare_rows(&in, rows, n, err);
+    sph_series_free(run);
+    sph_series_free(gold);
+    sph_series_free(matched);
+    sph_case_free(c);
+    return rc;
+}
+
+static const char *const win_gold_meta = "# est_window_tmax: 3\n# est_err_u_window: 1e-3\n"
+                                         "# est_err_sigma_window: 2e-3\n# est_err_u: 0.05\n# est_err_sigma: 0.7\n";
+
+static void test_window_rows(void **state)
+{
+    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    size_t n;
+    sph_error err;
+    const sph_row *r;
+    (void)state;
+    if (window_compare("2.5", win_gold_meta, rows, &n, &err) != SPH_OK)
+        fail_msg("%s", err.msg);
+    /* within the window the run equals the reference on the same times (no spline): 0 to rounding */
+    r = find_row(rows, n, "e_u");
+    assert_near(r->value, 0.0, TOL_ROUND);
+    assert_string_equal(r->reference, "gold t<=2.5");
+    assert_near(r->ref_err, 1e-3, 0.0);
+    assert_near(r->threshold, 0.06, 0.0);
+    assert_near(r->matched.value, 0.0, TOL_ROUND);
+    /* 0 is below the gold's own error over the window: never PASS (SPEC) */
+    assert_int_equal(r->verdict, SPH_VERDICT_INCONCLUSIVE);
+    r = find_row(rows, n, "e_sigma");
+    assert_near(r->value, 0.0, TOL_ROUND);
+    assert_near(r->ref_err, 2e-3, 0.0);
+    assert_near(find_row(rows, n, "e_u_rms")->value, 0.0, TOL_ROUND);
+    /* over the full run: max |du| = 0.1 * 2.5 at t = 5 over max |u_ref| = 1; the stress 0.75 / 2 */
+    r = find_row(rows, n, "e_u_full");
+    assert_near(r->value, 0.25, TOL_ROUND);
+    assert_string_equal(r->reference, "gold");
+    assert_near(r->ref_err, 0.05, 0.0);
+    assert_true(isnan(r->threshold));
+    assert_int_equal(r->verdict, SPH_VERDICT_INFO);
+    assert_near(r->matched.value, 0.25, TOL_ROUND);
+    r = find_row(rows, n, "e_sigma_full");
+    assert_near(r->value, 0.375, TOL_ROUND);
+    assert_near(r->ref_err, 0.7, 0.0);
+    assert_int_equal(r->verdict, SPH_VERDICT_INFO);
+    assert_near(find_row(rows, n, "e_sxx_full")->value, 0.375, TOL_ROUND);
+    find_row(rows, n, "e_u_rms_full");
+    /* energy stays over the full run, with no window in its reference */
+    assert_string_equal(find_row(rows, n, "balance")->reference, "E(0)");
+}
+
+static void test_window_beyond_gold_is_an_error(void **state)
+{
+    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    size_t n;
+    sph_error err;
+    (void)state;
+    assert_int_equal(window_compare("3.5", win_gold_meta, rows, &n, &err), SPH_EFORMAT);
+    assert_contains(err.msg, "win_gold.csv");
+    assert_contains(err.msg, "est_window_tmax");
+}
+
+static void test_window_needs_gold_window_keys(void **state)
+{
+    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    size_t n;
+    sph_error err;
+    (void)state;
+    assert_int_equal(window_compare("2.5", "# est_err_u: 0.05\n# est_err_sigma: 0.7\n", rows, &n, &err), SPH_EKEY);
+    assert_contains(err.msg, "win_gold.csv");
+    assert_contains(err.msg, "est_window_tmax");
+    assert_int_equal(window_compare("2.5", "# est_window_tmax: 3\n# est_err_u_window: 1e-3\n# est_err_u: 0.05\n",
+                                    rows, &n, &err),
+                     SPH_EKEY);
+    assert_contains(err.msg, "est_err_sigma_window");
+}
+
+static void test_thresholds_window(void **state)
+{
+    sph_case *c;
+    sph_error err;
+    (void)state;
+    assert_int_equal(sph_case_read(window_case("win_ok.ini", "3.5"), &c, &err), SPH_OK);
+    assert_near(c->window, 3.5, 0.0);
+    assert_near(sph_case_threshold(c, "e_u", 441), 0.06, 0.0);
+    sph_case_free(c);
+    assert_int_equal(sph_case_read(write_text("nowin.ini", case_text), &c, &err), SPH_OK);
+    assert_true(isnan(c->window));
+    sph_case_free(c);
+    expect_case_error("win_neg.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = -1\n", SPH_EFORMAT,
+                      ":5:", "window");
+    expect_case_error("win_zero.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = 0\n", SPH_EFORMAT,
+                      ":5:", "window");
+    expect_case_error("win_dup.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = 1\nwindow = 2\n",
+                      SPH_EKEY, ":6:", "duplicate");
+}
+
 static void test_metadata_mismatch_is_an_error(void **state)
 {
     sph_case *c;
@@ -770,6 +909,10 @@ int main(void)
         cmocka_unit_test(test_rows_roundtrip),
         cmocka_unit_test(test_momentum_free_body),
         cmocka_unit_test(test_metadata_mismatch_is_an_error),
+        cmocka_unit_test(test_window_rows),
+        cmocka_unit_test(test_window_beyond_gold_is_an_error),
+        cmocka_unit_test(test_window_needs_gold_window_keys),
+        cmocka_unit_test(test_thresholds_window),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_compare", tests, NULL, NULL);

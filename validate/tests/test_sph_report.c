@@ -104,6 +104,18 @@ static int count_prefix(const char *name, const char *prefix)
 }
 
 /* column col (0-based) of the data rows of block b (0-based) */
+static int count_substr(const char *name, const char *sub)
+{
+    FILE *f = fopen(path_of(name), "r");
+    char line[8192];
+    int n = 0;
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f))
+        n += strstr(line, sub) != NULL;
+    fclose(f);
+    return n;
+}
+
 static int read_block(const char *name, int b, int col, double *out, int max)
 {
     FILE *f = fopen(path_of(name), "r");
@@ -287,6 +299,28 @@ static void test_plot_data(void **state)
     assert_int_equal(count_prefix("plots.list", "energy.gp\tconv-energy-441\t"), 1);
     assert_int_equal(count_prefix("plots.list", "convergence.gp\tconv-convergence\t"), 1);
     assert_int_equal(count_prefix("plots.list", ""), 5);
+    /* no window in the case: the time plots get window=0 (no line), summary.md no window note */
+    assert_int_equal(count_prefix("plots.list", "displacement.gp\tconv-displacement\t"), 1);
+    assert_int_equal(count_substr("plots.list", "; window=0\n"), 2);
+    assert_int_equal(count_prefix("summary.md", "- **Window of"), 0);
+}
+
+/* A case with [thresholds] window: summary.md says so under the gold reference (with what the gold
+   states, "(not stated)" for its missing keys) and the time plots draw the window. */
+static void test_window_note(void **state)
+{
+    sph_error err;
+    sph_case *c = rep.cases[0];
+    (void)state;
+    c->window = 0.5;
+    sph_error_clear(&err);
+    if (sph_report_tables_write(&rep, dir, &err) || sph_report_plots_write(&rep, dir, &err))
+        fail_msg("%s", err.msg);
+    c->window = NAN;
+    assert_int_equal(count_prefix("summary.md", "- **Window of `conv`: "), 1);
+    assert_int_equal(count_substr("summary.md", "are over t <= 0.5**"), 1);
+    assert_int_equal(count_substr("summary.md", "up to t = (not stated) (`est_window_tmax`)"), 1);
+    assert_int_equal(count_substr("plots.list", "; window=0.5\n"), 2);
 }
 
 int main(void)
@@ -296,6 +330,7 @@ int main(void)
         cmocka_unit_test(test_orders_from_rows),
         cmocka_unit_test(test_tables),
         cmocka_unit_test(test_plot_data),
+        cmocka_unit_test(test_window_note),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_report", tests, setup, teardown);

@@ -183,6 +183,52 @@ static void test_measure_known(void **state)
     assert_true(isnan(v.t_break));
 }
 
+/* With [thresholds] window = 0.5 the variant's e_u and e_sigma are over t <= 0.5, as the pass/fail
+   rows: a run equal to the gold there (ux = t, sxx = 2) that departs after it (ux += t - 0.5,
+   sxx += t - 0.5) has e_u = e_sigma = 0; a gold without the window keys is an input error. */
+static void test_measure_window(void **state)
+{
+    sph_variant_key key = key_of("corrected", "rate", "adjoint");
+    sph_variant v;
+    sph_case *c;
+    sph_error err;
+    char meta[512];
+    FILE *f;
+    int i;
+    (void)state;
+    write_file("var-win.ini", "[case]\nname = var\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n"
+                              "[thresholds]\nwindow = 0.5\n");
+    write_file("gold-win.csv", "# case: var\n# est_window_tmax: 0.5\n# est_err_u_window: 1e-4\n"
+                               "# est_err_sigma_window: 1e-4\n# est_err_u: 1e-3\n# est_err_sigma: 1e-3\n");
+    f = fopen(path_of("gold-win.csv"), "a");
+    assert_non_null(f);
+    fputs("t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,hg\n", f);
+    for (i = 0; i <= 10; i++)
+        fprintf(f, "%.17g,%.17g,0,2,0,0,0,0.5,0.5,0,0,1,0\n", 0.1 * i, 0.1 * i);
+    fclose(f);
+    f = fopen(path_of("run-win.csv"), "w");
+    assert_non_null(f);
+    fputs(run_meta("corrected", "rate", "adjoint", meta, sizeof meta), f);
+    fputs("t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,hg\n", f);
+    for (i = 0; i <= 10; i++) {
+        double t = 0.1 * i, d = i > 5 ? t - 0.5 : 0.0;
+        fprintf(f, "%.17g,%.17g,0,%.17g,0,0,0,0.5,0.5,0,0,1,0\n", t, t + d, 2.0 + d);
+    }
+    fclose(f);
+    sph_error_clear(&err);
+    if (sph_case_read(path_of("var-win.ini"), &c, &err))
+        fail_msg("%s", err.msg);
+    if (sph_variant_from_files(c, &key, path_of("run-win.csv"), path_of("gold-win.csv"), &v, &err))
+        fail_msg("%s", err.msg);
+    assert_near(v.e_u, 0.0, TOL_ROUND);
+    assert_near(v.e_sigma, 0.0, TOL_ROUND);
+    sph_error_clear(&err);
+    assert_int_equal(sph_variant_from_files(c, &key, path_of("run-win.csv"), path_of("gold.csv"), &v, &err),
+                     SPH_EKEY);
+    assert_non_null(strstr(err.msg, "est_window_tmax"));
+    sph_case_free(c);
+}
+
 /* A broken-down variant: no CSV, the marker of sph-run: a result with its time, step and reason. */
 static void test_breakdown_from_marker(void **state)
 {
@@ -398,9 +444,10 @@ static void test_report_variants(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_measure_known),        cmocka_unit_test(test_breakdown_from_marker),
-        cmocka_unit_test(test_breakdown_messages),   cmocka_unit_test(test_input_errors),
-        cmocka_unit_test(test_rows_roundtrip),       cmocka_unit_test(test_report_variants),
+        cmocka_unit_test(test_measure_known),        cmocka_unit_test(test_measure_window),
+        cmocka_unit_test(test_breakdown_from_marker), cmocka_unit_test(test_breakdown_messages),
+        cmocka_unit_test(test_input_errors),         cmocka_unit_test(test_rows_roundtrip),
+        cmocka_unit_test(test_report_variants),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_variants", tests, setup, teardown);
