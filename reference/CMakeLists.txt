@@ -20,13 +20,29 @@ add_test(NAME fem_labels_graded
 # Newmark conserves energy (<= 1e-5 relative), implicit Euler loses it monotonically
 add_test(NAME fem_energy_newmark COMMAND ${FEM_TESTS}/test-energy newmark)
 add_test(NAME fem_energy_euler COMMAND ${FEM_TESTS}/test-energy euler)
+# Maxwell (Simo-Miehe): P = dpsi/dF and tangent = dP/dF at fixed Ci by central differences at
+# 6 (F, Ci) with det Ci = 1 (1e-6 relative, as fem_material: truncation h^2 |d3psi| ~ 1e-7,
+# measured 3e-9; a wrong G term is off by 0.1..1); G = 1 is neo-Hooke (1e-12); sigma
+# symmetric and sigma_zz in closed form (1e-11 relative: rounding)
+add_test(NAME fem_maxwell_material
+         COMMAND ${FREEFEM_EXE} -nw -ns ${FEM_TESTS}/test-maxwell.edp -part material)
+# eq. (16) keeps det Ci = 1 to 1e-12 over 200 updates (rounding only: the update renormalises;
+# measured 1.6e-15) and Ci positive definite
+add_test(NAME fem_maxwell_update
+         COMMAND ${FREEFEM_EXE} -nw -ns ${FEM_TESTS}/test-maxwell.edp -part update)
+# swing, m = 6, eta = 0.2, 400 steps to T = 1: D increases at every output and
+# max |E + D - E0|/E0 <= 1e-5 (measured 3.5e-8, O(dt^2); an O(dt) splitting error is 3.4e-3)
+add_test(NAME fem_maxwell_swing COMMAND ${FEM_TESTS}/test-maxwell-swing dissipation)
+# materialMaxwell = 1 with eta = 0 writes exactly the elastic data rows (D = 0)
+add_test(NAME fem_maxwell_elastic COMMAND ${FEM_TESTS}/test-maxwell-swing elastic)
 # run-fem failure paths: non-zero exit, message, no output file
 add_test(NAME fem_runfem_errors COMMAND ${FEM_TESTS}/test-runfem-errors)
 # the committed gold file is complete (101 rows, error estimate keys)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 
 set(fem_unit_tests fem_material fem_tangent fem_labels_uniform fem_labels_graded
-    fem_energy_newmark fem_energy_euler fem_runfem_errors fem_gold_file)
+    fem_energy_newmark fem_energy_euler fem_runfem_errors fem_gold_file
+    fem_maxwell_material fem_maxwell_update fem_maxwell_swing fem_maxwell_elastic)
 set_tests_properties(${fem_unit_tests} PROPERTIES LABELS "unit;fem" ENVIRONMENT "${FEM_ENV}"
                      TIMEOUT 120)
 
