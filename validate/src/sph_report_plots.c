@@ -141,14 +141,15 @@ static int sph_report_energy_block(FILE *f, const sph_report_series *rs)
         return 0;
     }
     e0 = sph_series_get(rs->s, 0, c[1]) + sph_series_get(rs->s, 0, c[2]);
-    fprintf(f, "\"%s\" \"K, %s\" \"U, %s\" \"E = K + U, %s\" \"|E+D+Whg-E0|/E0, %s\" \"|E-E0|/E0, %s\"\n",
-            rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b);
+    fprintf(f, "\"%s\" \"K, %s\" \"U, %s\" \"E = K + U, %s\" \"|E+D+Whg-E0|/E0, %s\" \"|E-E0|/E0, %s\" "
+               "\"D, %s\" \"E + D + Whg, %s\"\n",
+            rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b);
     for (i = 0; i < rs->s->nrows; i++) {
         double k = sph_series_get(rs->s, i, c[1]), u = sph_series_get(rs->s, i, c[2]);
         double d = sph_series_get(rs->s, i, c[3]), w = sph_series_get(rs->s, i, c[4]);
         /* balance residual |E + D + W_hg - E0| / E0 and drift |E - E0| / E0, E = K + U */
-        fprintf(f, "%.9e %.9e %.9e %.9e %.9e %.9e\n", sph_series_time(rs->s, i), k, u, k + u,
-                fabs(k + u + d + w - e0) / e0, fabs(k + u - e0) / e0);
+        fprintf(f, "%.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e\n", sph_series_time(rs->s, i), k, u, k + u,
+                fabs(k + u + d + w - e0) / e0, fabs(k + u - e0) / e0, d, k + u + d + w);
     }
     fputs("\n\n", f);
     return 1;
@@ -176,7 +177,7 @@ static int sph_report_energy_plots(const sph_report *rep, const sph_case *c, con
         if (!f)
             return err->code;
         fprintf(f, "# case %s, %s particles: energies per kernel; columns t K U E=K+U "
-                   "|E+D+Whg-E0|/E0 |E-E0|/E0\n", c->name, m->a);
+                   "|E+D+Whg-E0|/E0 |E-E0|/E0 D E+D+Whg\n", c->name, m->a);
         for (j = i; j < rep->ne; j++) {
             const sph_manifest_entry *q = &rep->e[j];
             sph_report_series rs;

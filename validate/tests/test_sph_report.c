@@ -283,6 +283,14 @@ static void test_plot_data(void **state)
         assert_near(y[i], i == 5 ? 2e-3 : 0.0, 1e-12);
     read_block("conv-energy-441.dat", 1, 5, y, 32);
     assert_near(y[10], 0.01, 1e-12);
+    /* the D column and E + D + Whg: D = 0.01 t (less 2e-3 at t = 0.5), E + D = 1 elsewhere */
+    read_block("conv-energy-441.dat", 1, 6, y, 32);
+    assert_near(y[10], 0.01, 1e-12);
+    assert_near(y[5], 0.005 - 2e-3, 1e-12);
+    n = read_block("conv-energy-441.dat", 1, 7, y, 32);
+    assert_int_equal(n, 11);
+    for (i = 0; i < n; i++)
+        assert_near(y[i], i == 5 ? 1.0 - 2e-3 : 1.0, 1e-12);
     /* convergence: e_u and e_sigma per kernel, the fitted line through the exact power law */
     assert_int_equal(count_prefix("conv-convergence.dat", "\""), 4);
     assert_int_equal(count_prefix("conv-convergence.dat", "\"corrected e_u, p = 2.00\""), 1);
