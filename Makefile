@@ -37,6 +37,7 @@ nightly: build
 
 reference: build
 	@cmake --build $(BUILD) --target fem_gold
+	@cmake --build $(BUILD) --target fem_gold_maxwell
 
 paper: build
 	@cd $(BUILD) && ctest -L paper -j $(JOBS) --output-on-failure

@@ -67,3 +67,24 @@ add_custom_target(fem_gold
 if(FEM_DEPENDS)
   add_dependencies(fem_gold ${FEM_DEPENDS})
 endif()
+
+# Gold files of the Maxwell cases (every case file with [material] model = maxwell): two Newmark
+# levels, m = 12 / 800 steps and m = 24 / 1600 steps, the error estimated by their difference
+# (gold-two-level). `make reference` runs this after fem_gold.
+file(GLOB FEM_CASE_FILES ${SPH_CASES}/*.ini)
+set(FEM_TWO_LEVEL_COMMANDS "")
+foreach(ini IN LISTS FEM_CASE_FILES)
+  file(STRINGS ${ini} model_line REGEX "^[ \t]*model[ \t]*=[ \t]*maxwell")
+  if(model_line)
+    get_filename_component(stem ${ini} NAME_WE)
+    list(APPEND FEM_TWO_LEVEL_COMMANDS
+      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
+              ${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600
+              --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv)
+  endif()
+endforeach()
+if(FEM_TWO_LEVEL_COMMANDS)
+  add_custom_target(fem_gold_maxwell ${FEM_TWO_LEVEL_COMMANDS}
+    USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell cases (about 5 min)")
+  add_dependencies(fem_gold_maxwell sphsolid)
+endif()
