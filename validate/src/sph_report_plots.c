@@ -232,6 +232,61 @@ static int sph_report_convergence_plot(const sph_report *rep, const sph_case *c,
     return SPH_OK;
 }
 
+/* The corner's ux(t) of every case on one figure (the paper's 6.4: the elastic case and the Maxwell
+   cases' decay): per case the finest SPH run of a kernel not expected to fail. */
+static int sph_report_decay_plot(const sph_report *rep, const char *dir, FILE *list, sph_error *err)
+{
+    static const char *const cols[] = {"t", "ux"};
+    FILE *f = NULL;
+    size_t i, j;
+    int nb = 0;
+    if (rep->ncases < 2)
+        return SPH_OK;
+    for (i = 0; i < rep->ncases; i++) {
+        const sph_case *c = rep->cases[i];
+        const sph_manifest_entry *best = NULL;
+        sph_report_series rs;
+        for (j = 0; j < rep->ne; j++) {
+            const sph_manifest_entry *m = &rep->e[j];
+            if (strcmp(m->kind, "sph") || strcmp(m->case_name, c->name) || sph_case_expect_fail(c, m->b) ||
+                !sph_report_has_rows(rep, m))
+                continue;
+            if (!best || strtol(m->a, NULL, 10) > strtol(best->a, NULL, 10))
+                best = m;
+        }
+        if (!best)
+            continue;
+        if (!f) {
+            f = sph_report_open(dir, "decay.dat", err);
+            if (!f)
+                return err->code;
+            fputs("# the corner's ux(t) per case, the finest SPH run of each; columns t ux\n", f);
+        }
+        if (!sph_report_series_load(best, &rs, f))
+            continue;
+        {
+            int cc[2];
+            size_t r;
+            sph_error e2;
+            if (sph_series_columns(rs.s, cols, cc, 2, &e2)) {
+                fprintf(f, "# skipped %s: %s\n", best->path, e2.msg);
+            } else {
+                fprintf(f, "\"%s, SPH %s %s\" ux\n", c->name, best->a, best->b);
+                for (r = 0; r < rs.s->nrows; r++)
+                    fprintf(f, "%.9e %.9e\n", sph_series_get(rs.s, r, cc[0]), sph_series_get(rs.s, r, cc[1]));
+                fputs("\n\n", f);
+                nb++;
+            }
+        }
+        sph_series_free(rs.s);
+    }
+    if (f)
+        fclose(f);
+    if (nb >= 2)
+        sph_report_plot_line(list, "decay.gp", "decay", "decay.dat", "all cases", nb, "");
+    return SPH_OK;
+}
+
 int sph_report_plots_write(const sph_report *rep, const char *dir, sph_error *err)
 {
     FILE *list = sph_report_open(dir, "plots.list", err);
@@ -248,6 +303,8 @@ int sph_report_plots_write(const sph_report *rep, const char *dir, sph_error *er
         if (!rc)
             rc = sph_report_variants_plots(rep, rep->cases[i], dir, list, err);
     }
+    if (!rc)
+        rc = sph_report_decay_plot(rep, dir, list, err);
     if (fclose(list) != 0 && !rc)
         rc = sph_error_set(err, SPH_EIO, "%s/plots.list: write error", dir);
     return rc;

@@ -65,7 +65,7 @@ static double dx_of(long n)
 }
 
 /* e_u = 2 dx^2 and e_sigma = 3 dx over 441, 1681, 6561 particles, corrected and standard. */
-static void write_rows(const char *name, long n, const char *kernel)
+static void write_rows_of(const char *case_name, const char *name, long n, const char *kernel)
 {
     sph_row r[2];
     FILE *f = fopen(path_of(name), "w");
@@ -74,7 +74,7 @@ static void write_rows(const char *name, long n, const char *kernel)
     assert_non_null(f);
     for (k = 0; k < 2; k++) {
         sph_rows_init(&r[k]);
-        strcpy(r[k].case_name, "conv");
+        strcpy(r[k].case_name, case_name);
         r[k].particles = n;
         strcpy(r[k].kernel, kernel);
         strcpy(r[k].reference, "gold");
@@ -89,6 +89,11 @@ static void write_rows(const char *name, long n, const char *kernel)
         r[k].verdict = sph_verdict_decide(r[k].value, r[k].threshold, r[k].ref_err, 1, scale > 1.0);
     assert_int_equal(sph_rows_write(f, r, 2), SPH_OK);
     fclose(f);
+}
+
+static void write_rows(const char *name, long n, const char *kernel)
+{
+    write_rows_of("conv", name, n, kernel);
 }
 
 static int count_prefix(const char *name, const char *prefix)
@@ -331,6 +336,49 @@ static void test_window_note(void **state)
     assert_int_equal(count_substr("plots.list", "; window=0.5\n"), 2);
 }
 
+/* Two cases in one report: decay.dat holds each case's finest non-expect-fail SPH run, ux(t). */
+static void test_decay_plot(void **state)
+{
+    sph_report r2;
+    sph_error err;
+    char manifest[2048], *m = manifest;
+    double y[32];
+    size_t k;
+    int n;
+    (void)state;
+    write_file("dec2.ini", "[case]\nname = dec2\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n");
+    write_energy_series("sph-441-dec2.csv", 2.0);
+    write_rows_of("dec2", "rows-441-dec2.csv", 441, "corrected");
+    m += sprintf(m, "suite\tconv\ncase\tconv\t%s\ngold\tconv\t%s\n", path_of("conv.ini"), path_of("gold.csv"));
+    m += sprintf(m, "case\tdec2\t%s\ngold\tdec2\t%s\n", path_of("dec2.ini"), path_of("gold.csv"));
+    m += sprintf(m, "sph\tconv\t441\tcorrected\t%s\n", path_of("sph-441-corrected.csv"));
+    m += sprintf(m, "sph\tconv\t441\tstandard\t%s\n", path_of("sph-441-standard.csv"));
+    m += sprintf(m, "sph\tdec2\t441\tcorrected\t%s\n", path_of("sph-441-dec2.csv"));
+    m += sprintf(m, "rows\tconv\t441\tcorrected\t%s\n", path_of("rows-441-corrected.csv"));
+    m += sprintf(m, "rows\tconv\t441\tstandard\t%s\n", path_of("rows-441-standard.csv"));
+    m += sprintf(m, "rows\tdec2\t441\tcorrected\t%s\n", path_of("rows-441-dec2.csv"));
+    write_file("manifest-decay.tsv", manifest);
+    memset(&r2, 0, sizeof r2);
+    sph_error_clear(&err);
+    if (sph_report_manifest_read(path_of("manifest-decay.tsv"), &r2, &err) || sph_report_plots_write(&r2, dir, &err))
+        fail_msg("%s", err.msg);
+    assert_int_equal(r2.ncases, 2);
+    /* two blocks, the standard kernel (expect_fail) left out; ux = scale sin t written with %.9e */
+    assert_int_equal(count_prefix("decay.dat", "\""), 2);
+    assert_int_equal(count_prefix("decay.dat", "\"conv, SPH 441 corrected\" ux"), 1);
+    assert_int_equal(count_prefix("decay.dat", "\"dec2, SPH 441 corrected\" ux"), 1);
+    n = read_block("decay.dat", 0, 1, y, 32);
+    assert_int_equal(n, 11);
+    assert_near(y[10], 1.1 * sin(1.0), TOL_TEXT);
+    n = read_block("decay.dat", 1, 1, y, 32);
+    assert_near(y[10], 2.0 * sin(1.0), TOL_TEXT);
+    assert_int_equal(count_prefix("plots.list", "decay.gp\tdecay\t"), 1);
+    for (k = 0; k < r2.ncases; k++)
+        sph_case_free(r2.cases[k]);
+    free(r2.e);
+    free(r2.rows);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -339,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_tables),
         cmocka_unit_test(test_plot_data),
         cmocka_unit_test(test_window_note),
+        cmocka_unit_test(test_decay_plot),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_report", tests, setup, teardown);
