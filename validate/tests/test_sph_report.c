@@ -17,31 +17,12 @@
 /* Values pass through "%.9e" text in the rows and data files: 1e-8 relative covers that rounding. */
 #define TOL_TEXT 1e-8
 
-#define assert_near(a, b, tol) assert_near_impl((a), (b), (tol), #a, __FILE__, __LINE__)
-static void assert_near_impl(double a, double b, double tol, const char *expr, const char *file, int line)
-{
-    if (!(fabs(a - b) <= tol))
-        fail_msg("%s:%d: %s = %.17g, expected %.17g +- %g", file, line, expr, a, b, tol);
-}
 
 static char dir[1024];
+#define TEST_FILES_DIR dir
+#include "test_files.h"
 
-static const char *path_of(const char *name)
-{
-    static char buf[8][1200];
-    static int k;
-    char *p = buf[k++ % 8];
-    snprintf(p, 1200, "%s/%s", dir, name);
-    return p;
-}
 
-static void write_file(const char *name, const char *text)
-{
-    FILE *f = fopen(path_of(name), "w");
-    assert_non_null(f);
-    fputs(text, f);
-    fclose(f);
-}
 
 /* K + U = 1 - 0.01 t, D = 0.01 t except 2e-3 missing at t = 0.5: balance 2e-3 there, drift 0.01 t */
 static void write_energy_series(const char *name, double scale)
@@ -96,54 +77,9 @@ static void write_rows(const char *name, long n, const char *kernel)
     write_rows_of("conv", name, n, kernel);
 }
 
-static int count_prefix(const char *name, const char *prefix)
-{
-    FILE *f = fopen(path_of(name), "r");
-    char line[4096];
-    int n = 0;
-    assert_non_null(f);
-    while (fgets(line, sizeof line, f))
-        n += strncmp(line, prefix, strlen(prefix)) == 0;
-    fclose(f);
-    return n;
-}
 
 /* column col (0-based) of the data rows of block b (0-based) */
-static int count_substr(const char *name, const char *sub)
-{
-    FILE *f = fopen(path_of(name), "r");
-    char line[8192];
-    int n = 0;
-    assert_non_null(f);
-    while (fgets(line, sizeof line, f))
-        n += strstr(line, sub) != NULL;
-    fclose(f);
-    return n;
-}
 
-static int read_block(const char *name, int b, int col, double *out, int max)
-{
-    FILE *f = fopen(path_of(name), "r");
-    char line[4096];
-    int block = -1, n = 0;
-    assert_non_null(f);
-    while (fgets(line, sizeof line, f)) {
-        char *p = line;
-        int c;
-        if (line[0] == '"') {
-            block++;
-            continue;
-        }
-        if (line[0] == '#' || line[0] == '\n' || block != b)
-            continue;
-        for (c = 0; c < col; c++)
-            strtod(p, &p);
-        if (n < max)
-            out[n++] = strtod(p, NULL);
-    }
-    fclose(f);
-    return n;
-}
 
 static sph_report rep;
 

@@ -13,83 +13,19 @@
 #include "sph_report.h"
 #include "sph_variant.h"
 
+#define TEST_FILES_DIR SPH_TEST_TMPDIR
+#include "test_files.h"
+
 /* Inputs are written with "%.17g" (exact) and each metric is a few flops on O(1) values. */
 #define TOL_ROUND 1e-12
 /* Values that pass through the "%.9e" text of the variant rows and data files. */
 #define TOL_TEXT 1e-8
 
-#define assert_near(a, b, tol) assert_near_impl((a), (b), (tol), #a, __FILE__, __LINE__)
-static void assert_near_impl(double a, double b, double tol, const char *expr, const char *file, int line)
-{
-    if (!(fabs(a - b) <= tol))
-        fail_msg("%s:%d: %s = %.17g, expected %.17g +- %g", file, line, expr, a, b, tol);
-}
 
-static const char *path_of(const char *name)
-{
-    static char buf[8][1200];
-    static int k;
-    char *p = buf[k++ % 8];
-    snprintf(p, 1200, "%s/%s", SPH_TEST_TMPDIR, name);
-    return p;
-}
 
-static void write_file(const char *name, const char *text)
-{
-    FILE *f = fopen(path_of(name), "w");
-    assert_non_null(f);
-    fputs(text, f);
-    fclose(f);
-}
 
-static int count_prefix(const char *name, const char *prefix)
-{
-    FILE *f = fopen(path_of(name), "r");
-    char line[4096];
-    int n = 0;
-    assert_non_null(f);
-    while (fgets(line, sizeof line, f))
-        n += strncmp(line, prefix, strlen(prefix)) == 0;
-    fclose(f);
-    return n;
-}
 
-static int count_substr(const char *name, const char *s)
-{
-    FILE *f = fopen(path_of(name), "r");
-    char line[4096];
-    int n = 0;
-    assert_non_null(f);
-    while (fgets(line, sizeof line, f))
-        n += strstr(line, s) != NULL;
-    fclose(f);
-    return n;
-}
 
-/* column col (0-based) of the data rows of block b (0-based) of a gnuplot data file */
-static int read_block(const char *name, int b, int col, double *out, int max)
-{
-    FILE *f = fopen(path_of(name), "r");
-    char line[4096];
-    int block = -1, n = 0;
-    assert_non_null(f);
-    while (fgets(line, sizeof line, f)) {
-        char *p = line;
-        int c;
-        if (line[0] == '"') {
-            block++;
-            continue;
-        }
-        if (line[0] == '#' || line[0] == '\n' || block != b)
-            continue;
-        for (c = 0; c < col; c++)
-            strtod(p, &p);
-        if (n < max)
-            out[n++] = strtod(p, NULL);
-    }
-    fclose(f);
-    return n;
-}
 
 /* t = 0, 0.1, ..., 1. Gold: ux = t, sxx = 2. A run: ux = 1.1 t, sxx = 2.5, so e_u = 0.1 and
    e_sigma = 0.25; K + U = 1 - 0.01 t (drift 0.01); Whg = 0.01 t except 2e-3 short at t = 0.5
