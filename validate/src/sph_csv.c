@@ -1,6 +1,7 @@
 #include "sph_csv.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -231,4 +232,28 @@ const char *sph_csv_meta_get(const sph_csv *t, const char *key)
 const char *sph_csv_cell(const sph_csv *t, size_t row, size_t col)
 {
     return t->cells[row * t->ncols + col];
+}
+
+int sph_csv_cell_text(const sph_csv *t, size_t r, int c, char *dst, size_t cap, sph_error *err)
+{
+    const char *s = sph_csv_cell(t, r, (size_t)c);
+    if (strlen(s) >= cap)
+        return sph_error_set(err, SPH_EFORMAT, "%s:%d: column '%s' too long", t->path, t->lines[r], t->names[c]);
+    strcpy(dst, s);
+    return SPH_OK;
+}
+
+int sph_csv_cell_number(const sph_csv *t, size_t r, int c, double *x, sph_error *err)
+{
+    const char *s = sph_csv_cell(t, r, (size_t)c);
+    char *end;
+    *x = NAN;
+    if (*s == '\0')
+        return SPH_OK;
+    errno = 0;
+    *x = strtod(s, &end);
+    if (*end != '\0' || errno)
+        return sph_error_set(err, SPH_EFORMAT, "%s:%d: column '%s': '%s' is not a number", t->path, t->lines[r],
+                             t->names[c], s);
+    return SPH_OK;
 }

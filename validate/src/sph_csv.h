@@ -30,5 +30,9 @@ void sph_csv_free(sph_csv *t);
 int sph_csv_column(const sph_csv *t, const char *name);
 const char *sph_csv_meta_get(const sph_csv *t, const char *key);
 const char *sph_csv_cell(const sph_csv *t, size_t row, size_t col);
+/* A cell copied into dst (SPH_EFORMAT naming file, line and column if it does not fit). */
+int sph_csv_cell_text(const sph_csv *t, size_t row, int col, char *dst, size_t cap, sph_error *err);
+/* A cell as a number: NaN for an empty cell, SPH_EFORMAT naming file, line and column otherwise. */
+int sph_csv_cell_number(const sph_csv *t, size_t row, int col, double *x, sph_error *err);
 
 #endif

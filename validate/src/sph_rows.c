@@ -55,31 +55,6 @@ int sph_rows_write(FILE *f, const sph_row *rows, size_t n)
     return ferror(f) ? SPH_EIO : SPH_OK;
 }
 
-static int sph_rows_text(const sph_csv *t, size_t r, int c, char *dst, size_t cap, sph_error *err)
-{
-    const char *s = sph_csv_cell(t, r, (size_t)c);
-    if (strlen(s) >= cap)
-        return sph_error_set(err, SPH_EFORMAT, "%s:%d: column '%s' too long", t->path, t->lines[r], t->names[c]);
-    strcpy(dst, s);
-    return SPH_OK;
-}
-
-static int sph_rows_double(const sph_csv *t, size_t r, int c, double *x, sph_error *err)
-{
-    const char *s = sph_csv_cell(t, r, (size_t)c);
-    char *end;
-    if (*s == '\0') {
-        *x = NAN;
-        return SPH_OK;
-    }
-    errno = 0;
-    *x = strtod(s, &end);
-    if (*end != '\0' || errno)
-        return sph_error_set(err, SPH_EFORMAT, "%s:%d: column '%s': '%s' is not a number",
-                             t->path, t->lines[r], t->names[c], s);
-    return SPH_OK;
-}
-
 int sph_rows_read(const char *path, sph_row **rows, size_t *n, sph_error *err)
 {
     sph_csv *t;
@@ -109,36 +84,36 @@ int sph_rows_read(const char *path, sph_row **rows, size_t *n, sph_error *err)
         sph_row *w = &out[r];
         double particles = NAN;
         sph_rows_init(w);
-        rc = sph_rows_text(t, r, c[0], w->case_name, sizeof w->case_name, err);
+        rc = sph_csv_cell_text(t, r, c[0], w->case_name, sizeof w->case_name, err);
         if (!rc)
-            rc = sph_rows_double(t, r, c[1], &particles, err);
+            rc = sph_csv_cell_number(t, r, c[1], &particles, err);
         if (!rc)
-            rc = sph_rows_text(t, r, c[2], w->kernel, sizeof w->kernel, err);
+            rc = sph_csv_cell_text(t, r, c[2], w->kernel, sizeof w->kernel, err);
         if (!rc)
-            rc = sph_rows_text(t, r, c[3], w->metric, sizeof w->metric, err);
+            rc = sph_csv_cell_text(t, r, c[3], w->metric, sizeof w->metric, err);
         if (!rc)
-            rc = sph_rows_double(t, r, c[4], &w->value, err);
+            rc = sph_csv_cell_number(t, r, c[4], &w->value, err);
         if (!rc)
-            rc = sph_rows_double(t, r, c[5], &w->threshold, err);
+            rc = sph_csv_cell_number(t, r, c[5], &w->threshold, err);
         if (!rc)
-            rc = sph_rows_text(t, r, c[6], w->reference, sizeof w->reference, err);
+            rc = sph_csv_cell_text(t, r, c[6], w->reference, sizeof w->reference, err);
         if (!rc)
-            rc = sph_rows_double(t, r, c[7], &w->ref_err, err);
+            rc = sph_csv_cell_number(t, r, c[7], &w->ref_err, err);
         if (!rc && !sph_verdict_parse(sph_csv_cell(t, r, (size_t)c[8]), &w->verdict))
             rc = sph_error_set(err, SPH_EFORMAT, "%s:%d: unknown verdict '%s'", path, t->lines[r],
                                sph_csv_cell(t, r, (size_t)c[8]));
         if (!rc)
-            rc = sph_rows_double(t, r, c[9], &w->matched.value, err);
+            rc = sph_csv_cell_number(t, r, c[9], &w->matched.value, err);
         if (!rc)
-            rc = sph_rows_text(t, r, c[10], w->matched.ref, sizeof w->matched.ref, err);
+            rc = sph_csv_cell_text(t, r, c[10], w->matched.ref, sizeof w->matched.ref, err);
         if (!rc)
-            rc = sph_rows_double(t, r, c[11], &w->matched.ref_err, err);
+            rc = sph_csv_cell_number(t, r, c[11], &w->matched.ref_err, err);
         if (!rc)
-            rc = sph_rows_double(t, r, c[12], &w->paper.value, err);
+            rc = sph_csv_cell_number(t, r, c[12], &w->paper.value, err);
         if (!rc)
-            rc = sph_rows_text(t, r, c[13], w->paper.ref, sizeof w->paper.ref, err);
+            rc = sph_csv_cell_text(t, r, c[13], w->paper.ref, sizeof w->paper.ref, err);
         if (!rc)
-            rc = sph_rows_double(t, r, c[14], &w->paper.ref_err, err);
+            rc = sph_csv_cell_number(t, r, c[14], &w->paper.ref_err, err);
         w->particles = isnan(particles) ? 0 : (long)particles;
     }
     if (rc) {

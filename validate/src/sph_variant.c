@@ -250,49 +250,25 @@ int sph_variant_write(FILE *f, const sph_variant *v, size_t n)
     return ferror(f) ? SPH_EIO : SPH_OK;
 }
 
-static int sph_variant_cell_text(const sph_csv *t, size_t r, int c, char *dst, size_t cap, sph_error *err)
-{
-    const char *s = sph_csv_cell(t, r, (size_t)c);
-    if (strlen(s) >= cap)
-        return sph_error_set(err, SPH_EFORMAT, "%s:%d: column '%s' too long", t->path, t->lines[r], t->names[c]);
-    strcpy(dst, s);
-    return SPH_OK;
-}
-
-static int sph_variant_cell_number(const sph_csv *t, size_t r, int c, double *x, sph_error *err)
-{
-    const char *s = sph_csv_cell(t, r, (size_t)c);
-    char *end;
-    *x = NAN;
-    if (*s == '\0')
-        return SPH_OK;
-    errno = 0;
-    *x = strtod(s, &end);
-    if (*end != '\0' || errno)
-        return sph_error_set(err, SPH_EFORMAT, "%s:%d: column '%s': '%s' is not a number", t->path, t->lines[r],
-                             t->names[c], s);
-    return SPH_OK;
-}
-
 static int sph_variant_row(const sph_csv *t, size_t r, const int *c, sph_variant *w, sph_error *err)
 {
     double x[11];
     char status[32];
     int k, rc;
     memset(w, 0, sizeof *w);
-    rc = sph_variant_cell_text(t, r, c[0], w->case_name, sizeof w->case_name, err);
+    rc = sph_csv_cell_text(t, r, c[0], w->case_name, sizeof w->case_name, err);
     if (!rc)
-        rc = sph_variant_cell_text(t, r, c[2], w->kernel, sizeof w->kernel, err);
+        rc = sph_csv_cell_text(t, r, c[2], w->kernel, sizeof w->kernel, err);
     if (!rc)
-        rc = sph_variant_cell_text(t, r, c[3], w->deformation, sizeof w->deformation, err);
+        rc = sph_csv_cell_text(t, r, c[3], w->deformation, sizeof w->deformation, err);
     if (!rc)
-        rc = sph_variant_cell_text(t, r, c[4], w->force, sizeof w->force, err);
+        rc = sph_csv_cell_text(t, r, c[4], w->force, sizeof w->force, err);
     if (!rc)
-        rc = sph_variant_cell_text(t, r, c[5], status, sizeof status, err);
+        rc = sph_csv_cell_text(t, r, c[5], status, sizeof status, err);
     if (!rc)
-        rc = sph_variant_cell_text(t, r, c[16], w->reason, sizeof w->reason, err);
+        rc = sph_csv_cell_text(t, r, c[16], w->reason, sizeof w->reason, err);
     for (k = 0; k < 11 && !rc; k++)
-        rc = sph_variant_cell_number(t, r, c[k < 1 ? 1 : k + 5], &x[k], err);
+        rc = sph_csv_cell_number(t, r, c[k < 1 ? 1 : k + 5], &x[k], err);
     if (rc)
         return rc;
     if (strcmp(status, sph_variant_status_names[0]) == 0)
