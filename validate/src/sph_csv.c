@@ -257,3 +257,14 @@ int sph_csv_cell_number(const sph_csv *t, size_t r, int c, double *x, sph_error 
                              t->names[c], s);
     return SPH_OK;
 }
+
+int sph_csv_columns(const sph_csv *t, const char *const *names, int n, int *c, sph_error *err)
+{
+    int k;
+    for (k = 0; k < n; k++) {
+        c[k] = sph_csv_column(t, names[k]);
+        if (c[k] < 0)
+            return sph_error_set(err, SPH_ECOLUMN, "%s:%d: missing column '%s'", t->path, t->header_line, names[k]);
+    }
+    return SPH_OK;
+}

@@ -28,6 +28,8 @@ typedef struct {
 int sph_csv_read(const char *path, sph_csv **out, sph_error *err);
 void sph_csv_free(sph_csv *t);
 int sph_csv_column(const sph_csv *t, const char *name);
+/* The indices of n required columns into c; SPH_ECOLUMN naming the file, line and first missing column. */
+int sph_csv_columns(const sph_csv *t, const char *const *names, int n, int *c, sph_error *err);
 const char *sph_csv_meta_get(const sph_csv *t, const char *key);
 const char *sph_csv_cell(const sph_csv *t, size_t row, size_t col);
 /* A cell copied into dst (SPH_EFORMAT naming file, line and column if it does not fit). */

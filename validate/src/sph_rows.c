@@ -58,7 +58,7 @@ int sph_rows_write(FILE *f, const sph_row *rows, size_t n)
 int sph_rows_read(const char *path, sph_row **rows, size_t *n, sph_error *err)
 {
     sph_csv *t;
-    int c[SPH_ROWS_NCOLS], rc, k;
+    int c[SPH_ROWS_NCOLS], rc;
     size_t r;
     sph_row *out;
 
@@ -67,13 +67,10 @@ int sph_rows_read(const char *path, sph_row **rows, size_t *n, sph_error *err)
     rc = sph_csv_read(path, &t, err);
     if (rc)
         return rc;
-    for (k = 0; k < SPH_ROWS_NCOLS; k++) {
-        c[k] = sph_csv_column(t, sph_rows_cols[k]);
-        if (c[k] < 0) {
-            rc = sph_error_set(err, SPH_ECOLUMN, "%s:%d: missing column '%s'", path, t->header_line, sph_rows_cols[k]);
-            sph_csv_free(t);
-            return rc;
-        }
+    rc = sph_csv_columns(t, sph_rows_cols, SPH_ROWS_NCOLS, c, err);
+    if (rc) {
+        sph_csv_free(t);
+        return rc;
     }
     out = calloc(t->nrows ? t->nrows : 1, sizeof *out);
     if (!out) {

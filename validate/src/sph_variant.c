@@ -295,7 +295,7 @@ static int sph_variant_row(const sph_csv *t, size_t r, const int *c, sph_variant
 int sph_variant_read(const char *path, sph_variant **v, size_t *n, sph_error *err)
 {
     sph_csv *t;
-    int c[SPH_VARIANT_NCOLS], rc, k;
+    int c[SPH_VARIANT_NCOLS], rc;
     size_t r;
     sph_variant *out;
 
@@ -304,14 +304,10 @@ int sph_variant_read(const char *path, sph_variant **v, size_t *n, sph_error *er
     rc = sph_csv_read(path, &t, err);
     if (rc)
         return rc;
-    for (k = 0; k < SPH_VARIANT_NCOLS; k++) {
-        c[k] = sph_csv_column(t, sph_variant_cols[k]);
-        if (c[k] < 0) {
-            rc = sph_error_set(err, SPH_ECOLUMN, "%s:%d: missing column '%s'", path, t->header_line,
-                               sph_variant_cols[k]);
-            sph_csv_free(t);
-            return rc;
-        }
+    rc = sph_csv_columns(t, sph_variant_cols, SPH_VARIANT_NCOLS, c, err);
+    if (rc) {
+        sph_csv_free(t);
+        return rc;
     }
     out = calloc(t->nrows ? t->nrows : 1, sizeof *out);
     if (!out) {
