@@ -3,7 +3,7 @@
 
 add_library(sph_validate STATIC
   src/sph_error.c src/sph_csv.c src/sph_series.c src/sph_timegrid.c src/sph_metrics.c
-  src/sph_order.c src/sph_case.c src/sph_verdict.c src/sph_rows.c src/sph_compare.c src/sph_variant.c)
+  src/sph_order.c src/sph_cli.c src/sph_case.c src/sph_verdict.c src/sph_rows.c src/sph_compare.c src/sph_variant.c)
 target_include_directories(sph_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sph_validate PUBLIC PkgConfig::GSL PkgConfig::INIH m)
 

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sph_cli.h"
 #include "sph_compare.h"
 #include "sph_version.h"
 
@@ -24,43 +25,18 @@ static void sph_cli_usage(FILE *f)
 
 static int sph_cli_parse(int argc, char **argv, sph_cli *o)
 {
-    int i;
     memset(o, 0, sizeof *o);
     o->matched_label = "fem matched";
     o->paper_label = "fem paper";
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char **dst = NULL;
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            sph_cli_usage(stdout);
-            exit(0);
-        }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "sph_compare: %s needs a value\n", a);
+    {
+        const sph_cli_opt opts[] = {{"--case", &o->case_path},       {"--run", &o->run},
+                                    {"--gold", &o->gold},            {"--matched", &o->matched},
+                                    {"--matched-label", &o->matched_label}, {"--paper", &o->paper},
+                                    {"--paper-label", &o->paper_label}, {"--kernel", &o->kernel},
+                                    {"-o", &o->out}};
+        if (!sph_cli_options(argc, argv, "sph_compare", opts, (int)(sizeof opts / sizeof opts[0]), &o->particles,
+                             sph_cli_usage))
             return 0;
-        }
-        if (strcmp(a, "--case") == 0) dst = &o->case_path;
-        else if (strcmp(a, "--run") == 0) dst = &o->run;
-        else if (strcmp(a, "--gold") == 0) dst = &o->gold;
-        else if (strcmp(a, "--matched") == 0) dst = &o->matched;
-        else if (strcmp(a, "--matched-label") == 0) dst = &o->matched_label;
-        else if (strcmp(a, "--paper") == 0) dst = &o->paper;
-        else if (strcmp(a, "--paper-label") == 0) dst = &o->paper_label;
-        else if (strcmp(a, "--kernel") == 0) dst = &o->kernel;
-        else if (strcmp(a, "-o") == 0) dst = &o->out;
-        else if (strcmp(a, "--particles") == 0) {
-            char *end;
-            o->particles = strtol(argv[++i], &end, 10);
-            if (*end || o->particles <= 0) {
-                fprintf(stderr, "sph_compare: --particles %s: not a positive integer\n", argv[i]);
-                return 0;
-            }
-            continue;
-        } else {
-            fprintf(stderr, "sph_compare: unknown option %s\n", a);
-            return 0;
-        }
-        *dst = argv[++i];
     }
     if (!o->case_path || !o->run || !o->gold || !o->kernel || o->particles <= 0) {
         fputs("sph_compare: --case, --run, --gold, --particles and --kernel are required\n", stderr);

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sph_cli.h"
 #include "sph_variant.h"
 #include "sph_version.h"
 
@@ -23,39 +24,14 @@ static void sph_variant_usage(FILE *f)
 
 static int sph_variant_cli_parse(int argc, char **argv, sph_variant_cli *o)
 {
-    int i;
     memset(o, 0, sizeof *o);
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char **dst = NULL;
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            sph_variant_usage(stdout);
-            exit(0);
-        }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "sph_variant: %s needs a value\n", a);
+    {
+        const sph_cli_opt opts[] = {{"--case", &o->case_path}, {"--run", &o->run},     {"--gold", &o->gold},
+                                    {"--kernel", &o->kernel},  {"--deformation", &o->deformation},
+                                    {"--force", &o->force},    {"-o", &o->out}};
+        if (!sph_cli_options(argc, argv, "sph_variant", opts, (int)(sizeof opts / sizeof opts[0]), &o->particles,
+                             sph_variant_usage))
             return 0;
-        }
-        if (strcmp(a, "--case") == 0) dst = &o->case_path;
-        else if (strcmp(a, "--run") == 0) dst = &o->run;
-        else if (strcmp(a, "--gold") == 0) dst = &o->gold;
-        else if (strcmp(a, "--kernel") == 0) dst = &o->kernel;
-        else if (strcmp(a, "--deformation") == 0) dst = &o->deformation;
-        else if (strcmp(a, "--force") == 0) dst = &o->force;
-        else if (strcmp(a, "-o") == 0) dst = &o->out;
-        else if (strcmp(a, "--particles") == 0) {
-            char *end;
-            o->particles = strtol(argv[++i], &end, 10);
-            if (*end || o->particles <= 0) {
-                fprintf(stderr, "sph_variant: --particles %s: not a positive integer\n", argv[i]);
-                return 0;
-            }
-            continue;
-        } else {
-            fprintf(stderr, "sph_variant: unknown option %s\n", a);
-            return 0;
-        }
-        *dst = argv[++i];
     }
     if (!o->case_path || !o->run || !o->gold || !o->kernel || !o->deformation || !o->force || !o->out ||
         o->particles <= 0) {
