@@ -6,6 +6,7 @@
 
 #include "sph_case.h"
 #include "sph_error.h"
+#include "sph_material.h"
 #include "sph_run.h"
 #include "sph_version.h"
 
@@ -63,11 +64,13 @@ int main(int argc, char **argv)
 #endif
       /* a short run of about budget particle-steps from the case's initial state */
       sph_case cc = c;
-      const double dt = c.cfl * c.kh * c.W / (nx - 1) / 8.0; /* a rough step, only to size the run */
+      /* the CFL step at rest, dt = CFL h / c (SPEC section 4), only to size the run */
+      const sph_material mat = {SPH_MAT_NEOHOOKE, c.mu, c.k, c.eta};
+      const double dt = c.cfl * c.kh * c.W / (nx - 1) / sph_material_wave_speed(&mat, c.rho0);
       long steps = (long)(budget / res[r]);
       if (steps < 20)
         steps = 20;
-      cc.t_end = steps * dt * (8.0 / 8.35);
+      cc.t_end = steps * dt;
       cc.dt_out = cc.t_end;
       sph_series s;
       const sph_run_opts o = {0};
