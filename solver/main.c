@@ -1,10 +1,12 @@
 /* sphsolid: run one case at one resolution, or export a case for the FEM reference. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "sph_case.h"
 #include "sph_error.h"
+#include "sph_exact.h"
 #include "sph_output.h"
 #include "sph_run.h"
 #include "sph_version.h"
@@ -18,6 +20,7 @@ static const char usage[] =
     "  sphsolid run CASE.ini [options] -o OUT.csv   run one case at one resolution\n"
     "  sphsolid export-freefem CASE.ini [--set ...] -o OUT.idp   the case as a FreeFEM include\n"
     "  sphsolid check CASE.ini [--set ...]          validate a case file and print its parameters\n"
+    "  sphsolid exact CASE.ini [--set ...] -o OUT.csv   the exact solution of a case with [exact]\n"
     "  sphsolid --version | --help\n"
     "\n"
     "run options:\n"
@@ -41,6 +44,24 @@ static int fail(int code)
   return code == SPH_EINVAL || code == SPH_ESING ? 1 : code == SPH_EIO ? 3 : 2;
 }
 
+/* sphsolid exact: u* and its energies on the output grid */
+static int write_exact(const sph_case *c, const char *out, const char *cmdline)
+{
+  if (!c->exact_modes) {
+    sph_error(SPH_EINVAL, "%s: exact needs a case with an [exact] section", c->path);
+    return fail(SPH_EINVAL);
+  }
+  const int nout = (int)lround(c->t_end / c->dt_out) + 1, nq = 48;
+  double *rows = malloc((size_t)nout * SPH_EXACT_NCOL * sizeof *rows), jr[2];
+  sph_exact *e = sph_exact_alloc(c);
+  int rc = !rows ? sph_error(SPH_ENOMEM, "out of memory") : !e ? SPH_EINVAL : sph_exact_series(e, c, nq, rows, jr);
+  if (!rc)
+    rc = sph_output_exact(out, c, rows, nout, jr, nq, cmdline);
+  sph_exact_free(e);
+  free(rows);
+  return rc ? fail(rc) : 0;
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
@@ -52,7 +73,7 @@ int main(int argc, char **argv)
     return 0;
   }
   const char *cmd = argv[1];
-  if (strcmp(cmd, "run") && strcmp(cmd, "export-freefem") && strcmp(cmd, "check")) {
+  if (strcmp(cmd, "run") && strcmp(cmd, "export-freefem") && strcmp(cmd, "check") && strcmp(cmd, "exact")) {
     fprintf(stderr, "sphsolid: unknown command '%s'\n%s", cmd, usage);
     return 1;
   }
@@ -128,6 +149,13 @@ int main(int argc, char **argv)
     int rc2 = sph_output_commit(f, out, rc == SPH_OK);
     return rc ? fail(rc) : rc2 ? fail(rc2) : 0;
   }
+  char cmdline[4096] = "";
+  for (int i = 0; i < argc; i++) {
+    strncat(cmdline, argv[i], sizeof cmdline - strlen(cmdline) - 2);
+    strncat(cmdline, " ", sizeof cmdline - strlen(cmdline) - 1);
+  }
+  if (!strcmp(cmd, "exact"))
+    return write_exact(&c, out, cmdline);
   if (particles == 0)
     particles = c.particles[0];
   int nx, ny;
@@ -135,11 +163,6 @@ int main(int argc, char **argv)
   if (rc) {
     sph_error(rc, "--particles %d: %s", particles, sph_error_message());
     return fail(rc);
-  }
-  char cmdline[4096] = "";
-  for (int i = 0; i < argc; i++) {
-    strncat(cmdline, argv[i], sizeof cmdline - strlen(cmdline) - 2);
-    strncat(cmdline, " ", sizeof cmdline - strlen(cmdline) - 1);
   }
   sph_run_opts o = {.progress = !quiet, .vtk_prefix = vtk, .vtk_every = vtk_every};
   sph_series s;

@@ -10,8 +10,9 @@
 #include <string.h>
 
 #include "sph_error.h"
+#include "sph_exact.h"
 
-enum key_type { K_STR, K_REAL, K_INT, K_INTLIST, K_POINT, K_EXPR, K_LIST };
+enum key_type { K_STR, K_REAL, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST };
 
 typedef struct {
   const char *section, *key;
@@ -63,6 +64,7 @@ static const case_key keys[] = {
   {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate", "referential|rate", 0, 0, 0},
   {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0},
+  {"sph", "traction", K_STR, OFF(traction_str), "operator", "operator|trapezoid", 0, 0, 0},
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0},
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0},
   {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0},
@@ -70,11 +72,18 @@ static const case_key keys[] = {
   {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0},
   {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1},
   {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0},
+#define EXACT_MODE(k)                                                                                   \
+  {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0},                                      \
+      {"exact", "uy." #k, K_EXPR, OFF(ex_uy[k - 1]), "", NULL, 0, 0, 0},                                  \
+      {"exact", "s." #k, K_EXPR_T, OFF(ex_s[k - 1]), "", NULL, 0, 0, 0}
+  EXACT_MODE(1), EXACT_MODE(2), EXACT_MODE(3), EXACT_MODE(4),
+#undef EXACT_MODE
 };
 #define NKEYS (sizeof keys / sizeof keys[0])
 
 /* Threshold keys <metric>[.<particles>] (read by the comparator; validated here too). */
-static const char *const threshold_metrics[] = {"e_u", "e_u_rms", "e_sigma", "drift", "balance", "hg"};
+static const char *const threshold_metrics[] = {"e_u",   "e_u_rms", "e_sigma", "drift",  "balance", "hg",
+                                                "eu_l2", "eu_max",  "ev_l2",   "ev_max", "es_l2",   "es_max"};
 
 typedef struct {
   sph_case *c;
@@ -135,7 +144,8 @@ static int parse_int(const char *v, int *out)
   return 0;
 }
 
-static int check_expr(const char *v)
+/* 0: a valid expression in the variables named in vars ("X|Y" or "t"); -1: invalid; -2: other variables */
+static int check_expr(const char *v, const char *vars)
 {
   void *ev = evaluator_create((char *)v);
   if (!ev)
@@ -144,7 +154,7 @@ static int check_expr(const char *v)
   int n, bad = 0;
   evaluator_get_variables(ev, &names, &n);
   for (int i = 0; i < n; i++)
-    if (strcmp(names[i], "X") && strcmp(names[i], "Y"))
+    if (!in_choices(vars, names[i], strlen(names[i])))
       bad = 1;
   evaluator_destroy(ev);
   return bad ? -2 : 0;
@@ -194,14 +204,20 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     strcpy(dst, v);
     return SPH_OK;
   }
-  case K_EXPR: {
-    int e = check_expr(v);
+  case K_EXPR:
+  case K_EXPR_T: {
+    const char *vars = k->type == K_EXPR ? "X|Y" : "t";
+    if (!*v && k->deflt && !*k->deflt) { /* an optional expression left empty */
+      *dst = '\0';
+      return SPH_OK;
+    }
+    int e = check_expr(v, vars);
     if (e == -1)
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': not a valid expression", WHERE(ctx), k->section,
                        k->key, v);
     if (e == -2)
-      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': only the variables X and Y are allowed",
-                       WHERE(ctx), k->section, k->key, v);
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': only the variable%s %s allowed", WHERE(ctx),
+                       k->section, k->key, v, k->type == K_EXPR ? "s X and Y are" : " t is", vars);
     strcpy(dst, v);
     return SPH_OK;
   }
@@ -290,7 +306,8 @@ static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
   if (!known || (key[n] == '.' && (parse_int(key + n + 1, &res) || res < 4)))
     return sph_error(SPH_EINVAL,
                      "%s: [thresholds] unknown key '%s' (expected <metric>[.<particles>], metric one of "
-                     "e_u, e_u_rms, e_sigma, drift, balance, hg; or expect_fail, window)",
+                     "e_u, e_u_rms, e_sigma, drift, balance, hg, eu_l2, eu_max, ev_l2, ev_max, es_l2, es_max; "
+                     "or expect_fail, window)",
                      WHERE(ctx), key);
   double x;
   if (parse_real(v, &x) || !(x > 0))
@@ -360,6 +377,46 @@ static const char *key_where(const parse_ctx *ctx, const char *section, const ch
   return ctx->file;
 }
 
+/* 1 if a key of section was given (in the file or with --set) */
+static int section_given(const parse_ctx *ctx, const char *section)
+{
+  for (size_t i = 0; i < NKEYS; i++)
+    if (ctx->seen[i] && !strcmp(keys[i].section, section))
+      return 1;
+  return 0;
+}
+
+/* [exact]: complete modes, no [initial] (u* gives the initial state), what the exact case needs */
+static int check_exact(parse_ctx *ctx)
+{
+  sph_case *c = ctx->c;
+  c->exact_modes = 0;
+  if (!section_given(ctx, "exact"))
+    return SPH_OK;
+  for (int k = 0; k < SPH_EXACT_MODES; k++) {
+    const char *f[3] = {c->ex_ux[k], c->ex_uy[k], c->ex_s[k]}, *name[3] = {"ux", "uy", "s"};
+    const int given = *f[0] || *f[1] || *f[2];
+    for (int j = 0; j < 3 && given; j++)
+      if (!*f[j])
+        return sph_error(SPH_EINVAL, "%s: [exact] mode %d has no %s.%d (each mode needs ux.%d, uy.%d and s.%d)",
+                         ctx->file, k + 1, name[j], k + 1, k + 1, k + 1, k + 1);
+    if (given)
+      c->exact_mode[c->exact_modes++] = k;
+  }
+  if (!c->exact_modes)
+    return sph_error(SPH_EINVAL, "%s: [exact] gives no mode (keys ux.k, uy.k, s.k)", ctx->file);
+  for (size_t i = 0; i < NKEYS; i++)
+    if (ctx->seen[i] && !strcmp(keys[i].section, "initial"))
+      return sph_error(SPH_EINVAL, "%s: [initial] %s given in an exact case: it starts from u*(X, 0) of [exact]",
+                       key_where(ctx, "initial", keys[i].key), keys[i].key);
+  if (c->model != SPH_MODEL_NEOHOOKE)
+    return sph_error(SPH_EINVAL, "%s: [exact] needs [material] model = neo-hooke (the body force is Div P(F*) "
+                     "of a material without state)", key_where(ctx, "material", "model"));
+  if (c->clamp_layers)
+    return sph_error(SPH_EINVAL, "%s: [exact] needs [sph] clamp_layers = 0", key_where(ctx, "sph", "clamp_layers"));
+  return SPH_OK;
+}
+
 /* Cross-key checks: geometry, probes and grids (SPEC section 2). */
 static int check_case(parse_ctx *ctx)
 {
@@ -379,6 +436,7 @@ static int check_case(parse_ctx *ctx)
   c->deformation = !strcmp(c->deformation_str, "rate") ? SPH_DEFORMATION_RATE : SPH_DEFORMATION_REFERENTIAL;
   c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
   c->rate_exp = !strcmp(c->rate_update_str, "exp");
+  c->traction_operator = !strcmp(c->traction_str, "operator");
   const double *pr[2] = {c->probe_u, c->probe_s};
   const char *pk[2] = {"displacement", "stress"};
   for (int i = 0; i < 2; i++) {
@@ -397,7 +455,7 @@ static int check_case(parse_ctx *ctx)
   if (fabs(r - nearbyint(r)) > 1e-9 * r)
     return sph_error(SPH_EINVAL, "%s: [time] end = %g is not a whole number of output intervals (%g)",
                      key_where(ctx, "time", "end"), c->t_end, c->dt_out);
-  return SPH_OK;
+  return check_exact(ctx);
 }
 
 int sph_case_load(sph_case *c, const char *path, int n_set, char *const *set)
@@ -434,11 +492,14 @@ int sph_case_load(sph_case *c, const char *path, int n_set, char *const *set)
   for (size_t i = 0; i < NKEYS; i++) {
     if (ctx.seen[i])
       continue;
-    if (!keys[i].deflt)
+    const char *deflt = keys[i].deflt;
+    if (!deflt && !strcmp(keys[i].section, "initial") && section_given(&ctx, "exact"))
+      deflt = "0"; /* an exact case takes its initial state from u* */
+    if (!deflt)
       return sph_error(SPH_EINVAL, "%s: missing required key '%s' in section [%s]", path, keys[i].key,
                        keys[i].section);
     dflt.line = 0;
-    rc = set_value(&dflt, &keys[i], keys[i].deflt);
+    rc = set_value(&dflt, &keys[i], deflt);
     if (rc)
       return rc;
   }
@@ -478,34 +539,22 @@ void sph_case_print(const sph_case *c, void *file)
           c->kernel_str, c->kh, c->fd_dh, c->hourglass_str, c->hg_coeff, c->clamp_layers);
   fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n", c->deformation_str, c->force_str,
           c->skin, c->rate_update_str);
+  if (c->exact_modes)
+    fprintf(f, "# traction: %s\n", c->traction_str);
+  for (int i = 0; i < c->exact_modes; i++) {
+    const int k = c->exact_mode[i];
+    fprintf(f, "# exact_mode_%d: ux = %s; uy = %s; s = %s\n", k + 1, c->ex_ux[k], c->ex_uy[k], c->ex_s[k]);
+  }
 }
 
 /* Rewrites a libmatheval expression for FreeFEM: integer literals become reals (1/2 is 0 there). */
 static int write_ff_expr(FILE *f, const char *text)
 {
-  void *ev = evaluator_create((char *)text);
-  if (!ev)
-    return sph_error(SPH_EINVAL, "expression '%s' is not valid", text);
-  const char *s = evaluator_get_string(ev);
-  fputc('(', f);
-  for (size_t i = 0; s[i];) {
-    if (isdigit((unsigned char)s[i]) && (i == 0 || !(isalnum((unsigned char)s[i - 1]) || s[i - 1] == '_' || s[i - 1] == '.'))) {
-      size_t j = i, real = 0;
-      while (isdigit((unsigned char)s[j]) || s[j] == '.' || s[j] == 'e' || s[j] == 'E' ||
-             ((s[j] == '-' || s[j] == '+') && (s[j - 1] == 'e' || s[j - 1] == 'E'))) {
-        real |= s[j] == '.' || s[j] == 'e' || s[j] == 'E';
-        j++;
-      }
-      fwrite(s + i, 1, j - i, f);
-      if (!real)
-        fputc('.', f);
-      i = j;
-    } else {
-      fputc(s[i++], f);
-    }
-  }
-  fputc(')', f);
-  evaluator_destroy(ev);
+  char *ff = sph_exact_ff_expr(text);
+  if (!ff)
+    return SPH_EINVAL;
+  fputs(ff, f);
+  free(ff);
   return SPH_OK;
 }
 
@@ -524,7 +573,23 @@ int sph_case_write_freefem(const sph_case *c, void *file)
           c->probe_u[1], c->probe_s[0], c->probe_s[1]);
   const char *names[4] = {"initUx", "initUy", "initVx", "initVy"};
   const char *exprs[4] = {c->ux, c->uy, c->vx, c->vy};
-  for (int i = 0; i < 4; i++) {
+  if (c->exact_modes) { /* the manufactured solution: u(0), v(0) from u* */
+    sph_exact *e = sph_exact_alloc(c);
+    char *text = e ? sph_exact_freefem(e) : NULL;
+    sph_exact_free(e);
+    if (!text)
+      return sph_error(SPH_EINVAL, "%s: %s", c->path, sph_error_message());
+    fputs(text, f);
+    free(text);
+    fprintf(f, "macro initUx(X, Y) (exUx(X, Y, 0.)) //\nmacro initUy(X, Y) (exUy(X, Y, 0.)) //\n"
+               "macro initVx(X, Y) (exVx(X, Y, 0.)) //\nmacro initVy(X, Y) (exVy(X, Y, 0.)) //\n");
+  } else {
+    static const char *const ex[10] = {"exUx", "exUy", "exVx", "exVy", "exAx", "exAy", "exGxX", "exGxY", "exGyX", "exGyY"};
+    fprintf(f, "int exactCase = 0;\n");
+    for (int i = 0; i < 10; i++)
+      fprintf(f, "macro %s(X, Y, t) (0.) //\n", ex[i]);
+  }
+  for (int i = 0; i < 4 && !c->exact_modes; i++) {
     fprintf(f, "macro %s(X, Y) ", names[i]);
     int rc = write_ff_expr(f, exprs[i]);
     if (rc)

@@ -9,6 +9,7 @@
 
 #define SPH_CASE_STR 256
 #define SPH_CASE_LIST 16
+#define SPH_EXACT_MODES 4 /* [exact] modes ux.k, uy.k, s.k, k = 1..4 */
 
 enum sph_edge { SPH_EDGE_BOTTOM = 0, SPH_EDGE_RIGHT = 1, SPH_EDGE_TOP = 2, SPH_EDGE_LEFT = 3 };
 enum sph_model_kind { SPH_MODEL_NEOHOOKE = 0, SPH_MODEL_MAXWELL = 1 };
@@ -45,9 +46,15 @@ typedef struct {
   int deformation, force; /* enum sph_deformation, enum sph_force_form */
   double skin;            /* rate form: Verlet skin as a fraction of h */
   char rate_update_str[SPH_CASE_STR];
+  char traction_str[SPH_CASE_STR]; /* exact cases: how the traction becomes nodal forces */
+  int traction_operator;           /* 1: operator (the gradient's own boundary flux), 0: trapezoid */
   /* the variants study (harness, label paper): lists of kernels, deformation and force forms */
   char variants_kernels[SPH_CASE_STR], variants_deformation[SPH_CASE_STR], variants_force[SPH_CASE_STR];
   int rate_exp;           /* rate form: F <- exp(dt L) F in each Euler substep (first order in RK3) */
+  /* [exact]: a manufactured solution u*(X, t) = sum_k s_k(t) phi_k(X), phi_k = (ux.k, uy.k) in X and Y,
+   * s.k in t; an empty mode is unused. exact_modes = 0: no [exact] section. */
+  char ex_ux[SPH_EXACT_MODES][SPH_CASE_STR], ex_uy[SPH_EXACT_MODES][SPH_CASE_STR], ex_s[SPH_EXACT_MODES][SPH_CASE_STR];
+  int exact_modes, exact_mode[SPH_EXACT_MODES]; /* the modes in use, by index into ex_* */
   /* [fem] */
   int meshes[SPH_CASE_LIST], n_meshes, paper_mesh, paper_steps, steps, newton_max;
   char scheme[SPH_CASE_STR];

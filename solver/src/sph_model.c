@@ -1,4 +1,5 @@
 #include "sph_model.h"
+#include "sph_load.h"
 
 #include <gsl/gsl_statistics_double.h>
 #include <math.h>
@@ -40,6 +41,7 @@ void sph_model_free(sph_model *m)
   free(m->state);
   free(m->psi_new);
   sph_rate_free(m);
+  sph_load_free(m->load);
   free(m->rev);
   free(m->hs);
   free(m);
@@ -231,14 +233,15 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
     q[0] = q[2] = q[3] = 1.0;
     q[1] = 0.0;
   }
-  if (model_build_operator(m, c->fd_dh) || (m->deformation == SPH_DEFORMATION_RATE && sph_rate_alloc(m, c->skin))) {
+  if (model_build_operator(m, c->fd_dh) || (m->deformation == SPH_DEFORMATION_RATE && sph_rate_alloc(m, c->skin)) ||
+      (c->exact_modes && !(m->load = sph_load_alloc(c, m)))) {
     sph_model_free(m);
     return NULL;
   }
   return m;
 }
 
-size_t sph_model_state_size(const sph_model *m) { return m->iwhg + 1; }
+size_t sph_model_state_size(const sph_model *m) { return m->iwhg + 2; }
 
 sph_model_euler_fn sph_model_euler(const sph_model *m)
 {
@@ -270,9 +273,11 @@ int sph_model_init_state(const sph_model *m, const sph_case *c, double *y)
   }
   for (size_t i = 4 * (size_t)nb; i < m->iwhg; i++) /* rate form: F = 1 at t = 0 */
     y[i] = (i % 4 == 0 || i % 4 == 3) ? 1.0 : 0.0;
-  y[m->iwhg] = 0.0;
+  y[m->iwhg] = y[m->iwhg + 1] = 0.0;
   for (int i = 0; i < 4; i++)
     sph_expr_free(e[i]);
+  if (!rc && m->load)
+    sph_load_init_state(m->load, m, y);
   return rc;
 }
 
@@ -447,12 +452,9 @@ static inline double model_force(sph_model *m, const double *v, double *dydt, co
   return whg;
 }
 
-int sph_model_rhs(double t, const double *y, double *dydt, void *params)
+/* the referential form's right-hand side without external loads */
+static int model_rhs_referential(sph_model *m, const double *y, double *dydt)
 {
-  (void)t;
-  sph_model *m = params;
-  if (m->deformation == SPH_DEFORMATION_RATE)
-    return sph_rate_rhs(m, y, dydt);
   const int nb = m->nb;
   const double *u = y, *v = y + 2 * nb;
   double t0 = sph_clock();
@@ -478,6 +480,17 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params)
   m->timers.force += sph_clock() - t3;
   m->timers.rhs_calls++;
   return SPH_OK;
+}
+
+int sph_model_rhs(double t, const double *y, double *dydt, void *params)
+{
+  sph_model *m = params;
+  int rc = m->deformation == SPH_DEFORMATION_RATE ? sph_rate_rhs(m, y, dydt) : model_rhs_referential(m, y, dydt);
+  double power = 0.0; /* dW_ext/dt = sum_a f_ext,a . v_a */
+  if (!rc && m->load)
+    rc = sph_load_apply(m->load, m, t, y + 2 * (size_t)m->nb, dydt, &power);
+  dydt[m->iwhg + 1] = power;
+  return rc;
 }
 
 double sph_model_hg_residual(const sph_model *m, const double *u, int a)
@@ -527,6 +540,7 @@ int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
   d->U = U;
   d->Uhg = Uhg;
   d->Whg = y[m->iwhg];
+  d->Wext = y[m->iwhg + 1];
   d->E = K + U + Uhg;
   d->hg = hg;
   d->hg_median = gsl_stats_median(m->res, 1, (size_t)nb);

@@ -1,6 +1,6 @@
 /* The semi-discrete SPH system (SPEC section 2): referential deformation gradient (eq. 8),
  * internal force as the adjoint of the gradient operator, hourglass control, energies.
- * State y = [u (2 nb), v (2 nb), W_hg], nb body particles; fixed particles keep u = v = 0. */
+ * State y = [u (2 nb), v (2 nb), W_hg, W_ext], nb body particles; fixed particles keep u = v = 0. */
 #ifndef SPH_MODEL_H
 #define SPH_MODEL_H
 
@@ -13,6 +13,8 @@ typedef struct {
   double step;                 /* seconds in the integrator, right-hand sides included */
   long rhs_calls;
 } sph_timers;
+
+struct sph_load;
 
 typedef struct {
   sph_lattice *lat;
@@ -42,7 +44,8 @@ typedef struct {
   double *state, *psi_new;
   /* deformation and force forms (enum sph_deformation, enum sph_force_form) */
   int deformation, force;
-  size_t iwhg;            /* index of W_hg in the state */
+  size_t iwhg;            /* index of W_hg in the state; W_ext follows it */
+  struct sph_load *load;  /* external loads of an exact case, NULL: none */
   /* rate form: Verlet list over all lattice points, current kernel gradients, L */
   double skin;            /* absolute skin distance */
   int *vl_start, *vl_idx, *vl_tr; /* CSR; vl_tr: index of the reverse entry, -1 for layers */
@@ -80,6 +83,7 @@ int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD)
 
 typedef struct {
   double K, U, Uhg, Whg, E; /* E = K + U + Uhg */
+  double Wext;              /* work of the external loads */
   double hg, hg_median;     /* hourglass indicator: max and median over particles of the local-fit residual */
   double Px, Py, Lz;        /* linear and angular momentum */
 } sph_diag;

@@ -1,4 +1,5 @@
 #include "sph_output.h"
+#include "sph_exact.h"
 
 #include <errno.h>
 #include <gsl/gsl_version.h>
@@ -116,11 +117,37 @@ int sph_output_series(const char *path, const sph_case *c, const sph_series *s, 
   fprintf(f, "# dt: %.17g\n# dt_min: %.17g\n# dt_max: %.17g\n# steps: %ld\n", s->dt_nominal, s->dt_min, s->dt_max,
           s->steps);
   fprintf(f, "# threads: %d\n# wall_time_s: %.3f\n# neighbour_rebuilds: %ld\n", s->threads, s->wall, s->rebuilds);
-  for (int j = 0; j < SPH_NCOL; j++)
+  if (s->ncol == SPH_NCOL)
+    fprintf(f, "# exact: 1\n# load: body force V_a b(X_a, t) and traction shares L_a P(F*) N (sph_load.c)\n");
+  for (int j = 0; j < s->ncol; j++)
     fprintf(f, "%s%s", j ? "," : "", sph_col_names[j]);
   fputc('\n', f);
   for (int i = 0; i < s->nrows; i++)
-    for (int j = 0; j < SPH_NCOL; j++)
-      fprintf(f, "%.16e%c", s->rows[(size_t)i * SPH_NCOL + j], j + 1 < SPH_NCOL ? ',' : '\n');
+    for (int j = 0; j < s->ncol; j++)
+      fprintf(f, "%.16e%c", s->rows[(size_t)i * SPH_NCOL + j], j + 1 < s->ncol ? ',' : '\n');
+  return sph_output_commit(f, path, 1);
+}
+
+int sph_output_exact(const char *path, const sph_case *c, const double *rows, int nrows, const double jrange[2], int nq,
+                     const char *cmdline)
+{
+  FILE *f = sph_output_open(path);
+  if (!f)
+    return SPH_EIO;
+  fprintf(f, "# sphsolid exact solution of a manufactured case (SPEC section 8 columns)\n# method: exact\n");
+  sph_output_versions(f);
+  fprintf(f, "# command: %s\n", cmdline ? cmdline : "");
+  sph_case_print(c, f);
+  fprintf(f, "# probe_u: u*(%.17g, %.17g)\n# probe_s: sigma(F*(%.17g, %.17g))\n", c->probe_u[0], c->probe_u[1],
+          c->probe_s[0], c->probe_s[1]);
+  fprintf(f, "# energy_quadrature: Gauss-Legendre %d x %d (GSL glfixed)\n# J_min: %.17g\n# J_max: %.17g\n", nq, nq,
+          jrange[0], jrange[1]);
+  fprintf(f, "# est_err_u: 0\n# est_err_sigma: 0\n# est_err_u_window: 0\n# est_err_sigma_window: 0\n");
+  fprintf(f, "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,Wext\n");
+  for (int i = 0; i < nrows; i++) {
+    const double *r = rows + (size_t)i * SPH_EXACT_NCOL;
+    fprintf(f, "%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,0,0,%.16e,%.16e\n", r[0], r[1], r[2], r[3], r[4],
+            r[5], r[6], r[7], r[8], r[9], r[10]);
+  }
   return sph_output_commit(f, path, 1);
 }

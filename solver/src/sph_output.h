@@ -20,6 +20,10 @@ void sph_output_versions(FILE *f);
 /* The run's CSV: metadata (versions, every case parameter, resolution, dt, wall time, command
  * line), the header and one row per output time. */
 int sph_output_series(const char *path, const sph_case *c, const sph_series *s, const char *cmdline);
+/* The exact solution's time series (sph_exact_series, nrows x SPH_EXACT_NCOL) in the same format,
+ * usable as a gold reference (its estimated errors are the quadrature's: 0 to the digits shown). */
+int sph_output_exact(const char *path, const sph_case *c, const double *rows, int nrows, const double jrange[2], int nq,
+                     const char *cmdline);
 
 int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *y, double t);
 

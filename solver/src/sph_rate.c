@@ -306,6 +306,7 @@ void sph_rate_euler(double dt, const double *y, const double *k, double *out, vo
   for (long i = 0; i < 4L * nb; i++)
     out[i] = y[i] + dt * k[i];
   out[m->iwhg] = y[m->iwhg] + dt * k[m->iwhg];
+  out[m->iwhg + 1] = y[m->iwhg + 1] + dt * k[m->iwhg + 1];
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) { /* F <- exp(dt L) F  (eq. 9) */
     const double *L = m->L + 4 * a, *F = y + 4 * nb + 4 * a;

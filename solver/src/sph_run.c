@@ -9,6 +9,7 @@
 #include "sph_clock.h"
 #include "sph_error.h"
 #include "sph_kernel.h"
+#include "sph_load.h"
 #include "sph_output.h"
 #include "sph_rk3.h"
 
@@ -16,8 +17,10 @@
 #include <omp.h>
 #endif
 
-const char *const sph_col_names[SPH_NCOL] = {"t", "ux", "uy", "sxx", "syy", "sxy", "szz", "K", "U",
-                                             "D", "Whg", "E", "hg", "hg_median", "Uhg", "Px", "Py", "Lz"};
+const char *const sph_col_names[SPH_NCOL] = {
+    "t", "ux", "uy", "sxx", "syy", "sxy", "szz", "K", "U", "D", "Whg", "E", "hg", "hg_median", "Uhg", "Px", "Py", "Lz",
+    "Wext", "eu_l2", "eu_max", "ev_l2", "ev_max", "es_l2", "es_max", "nu_l2", "nu_max", "nv_l2", "nv_max", "ns_l2",
+    "ns_max"};
 
 /* A probe: the particle at the point, or the corrected-kernel interpolant sum_b V_b W~_b(p) f_b. */
 typedef struct {
@@ -104,6 +107,9 @@ static void record(const sph_model *m, const probe *pu, const probe *ps, const d
   row[SPH_PX] = d->Px;
   row[SPH_PY] = d->Py;
   row[SPH_LZ] = d->Lz;
+  row[SPH_WEXT] = d->Wext;
+  if (m->load)
+    sph_load_errors(m->load, m, y, t, row + SPH_EU_L2);
 }
 
 /* max |v| over the body and a finiteness check of the whole state */
@@ -155,6 +161,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   int rc = (!y || !w || !s->rows) ? sph_error(SPH_ENOMEM, "out of memory") : SPH_OK;
   if (!rc)
     rc = sph_model_init_state(m, c, y);
+  s->ncol = m->load ? SPH_NCOL : SPH_NCOL_BASE;
   if (!rc)
     rc = probe_build(m, c->probe_u, &pu, s->probe_u, sizeof s->probe_u);
   if (!rc)

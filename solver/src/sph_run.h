@@ -6,15 +6,17 @@
 #include "sph_case.h"
 #include "sph_model.h"
 
+/* Columns of a time series; an exact case adds the field errors from SPH_EU_L2 on (sph_load_errors). */
 enum sph_col {
   SPH_T, SPH_UX, SPH_UY, SPH_SXX, SPH_SYY, SPH_SXY, SPH_SZZ, SPH_K, SPH_U, SPH_D, SPH_WHG, SPH_E, SPH_HGI,
-  SPH_HGMED, SPH_UHG, SPH_PX, SPH_PY, SPH_LZ, SPH_NCOL
+  SPH_HGMED, SPH_UHG, SPH_PX, SPH_PY, SPH_LZ, SPH_WEXT, SPH_EU_L2, SPH_NCOL = SPH_EU_L2 + 12
 };
+#define SPH_NCOL_BASE SPH_EU_L2
 extern const char *const sph_col_names[SPH_NCOL];
 
 typedef struct {
-  int nrows;
-  double *rows; /* nrows x SPH_NCOL */
+  int nrows, ncol; /* ncol: SPH_NCOL for an exact case, else SPH_NCOL_BASE */
+  double *rows;    /* nrows x SPH_NCOL */
   long steps;
   double dt_nominal, dt_min, dt_max, wall;
   int nx, ny, threads;

@@ -7,7 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-const char *const sph_case_metrics[] = {"e_u", "e_u_rms", "e_sigma", "drift", "balance", "hg", NULL};
+const char *const sph_case_metrics[] = {"e_u",   "e_u_rms", "e_sigma", "drift", "balance", "hg",    "eu_l2",
+                                        "eu_max", "ev_l2",  "ev_max",  "es_l2", "es_max",  NULL};
 
 typedef struct {
     sph_case *c;

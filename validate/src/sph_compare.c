@@ -217,6 +217,33 @@ int sph_compare_rows(const sph_compare_input *in, sph_row *rows, size_t *n, sph_
             r->verdict = sph_verdict_decide(r->value, r->threshold, NAN, 0, xf);
         }
     }
+    {
+        /* an exact case's field errors over all particles or nodes: max_t e(t) / max_t |exact|(t) */
+        static const char *const fe[6] = {"eu_l2", "eu_max", "ev_l2", "ev_max", "es_l2", "es_max"};
+        for (k = 0; k < 6; k++) {
+            char norm[16];
+            int ce = sph_csv_column(in->run->csv, fe[k]), cn;
+            size_t i;
+            double em = 0.0, nm = 0.0;
+            sph_row *r;
+            if (ce < 0)
+                continue;
+            snprintf(norm, sizeof norm, "n%s", fe[k] + 1);
+            cn = sph_series_column(in->run, norm, err);
+            if (cn < 0)
+                return SPH_ECOLUMN;
+            for (i = 0; i < in->run->nrows; i++) {
+                em = fmax(em, sph_series_get(in->run, i, ce));
+                nm = fmax(nm, sph_series_get(in->run, i, cn));
+            }
+            r = sph_compare_row(in, rows, n, fe[k]);
+            r->value = nm > 0.0 ? em / nm : NAN;
+            r->threshold = sph_case_threshold(in->c, fe[k], in->particles);
+            strcpy(r->reference, "exact u*");
+            r->ref_err = 0.0;
+            r->verdict = sph_verdict_decide(r->value, r->threshold, 0.0, 1, xf);
+        }
+    }
     if (in->c->free_body) {
         sph_momentum mo;
         sph_row *r;

@@ -93,14 +93,15 @@ int sph_metrics_accuracy_window(const sph_series *run, const sph_series *ref, do
 int sph_metrics_energy(const sph_series *run, sph_energy *en, sph_error *err)
 {
     static const char *const cols[] = {"K", "U", "D", "Whg"};
-    int c[4], hg, rc;
+    int c[4], hg, wext, rc;
     size_t i;
-    double e0;
+    double e0, scale;
 
     rc = sph_series_columns(run, cols, c, 4, err);
     if (rc)
         return rc;
     hg = sph_csv_column(run->csv, "hg");
+    wext = sph_csv_column(run->csv, "Wext"); /* external work of a loaded (exact) case */
     e0 = sph_series_get(run, 0, c[0]) + sph_series_get(run, 0, c[1]);
     if (!(e0 > 0.0))
         return sph_error_set(err, SPH_EMATH, "%s:%d: E(0) = K + U = %.6g: the relative energy error is undefined",
@@ -110,13 +111,18 @@ int sph_metrics_energy(const sph_series *run, sph_energy *en, sph_error *err)
     en->balance = 0.0;
     en->hg = 0.0;
     en->has_hg = hg >= 0;
+    /* a loaded body's energy scale is max_t E, not E(0) */
+    scale = e0;
+    for (i = 0; i < run->nrows && wext >= 0; i++)
+        scale = fmax(scale, sph_series_get(run, i, c[0]) + sph_series_get(run, i, c[1]));
     for (i = 0; i < run->nrows; i++) {
         double e = sph_series_get(run, i, c[0]) + sph_series_get(run, i, c[1]);
         double d = sph_series_get(run, i, c[2]), w = sph_series_get(run, i, c[3]);
+        double we = wext >= 0 ? sph_series_get(run, i, wext) : 0.0;
         /* d_E = max_t |E - E0| / E0, E = K + U */
         en->drift = fmax(en->drift, fabs(e - e0) / e0);
-        /* balance = max_t |E + D + W_hg - E0| / E0 */
-        en->balance = fmax(en->balance, fabs(e + d + w - e0) / e0);
+        /* balance = max_t |E + D + W_hg - W_ext - E0| / E0 (loaded: / max_t E) */
+        en->balance = fmax(en->balance, fabs(e + d + w - we - e0) / scale);
         if (hg >= 0)
             en->hg = fmax(en->hg, sph_series_get(run, i, hg));
     }
