@@ -5,7 +5,7 @@ BENCH_CASE ?= cases/swing.ini
 CMAKE_ARGS ?= -DCMAKE_BUILD_TYPE=Release
 export FF_LOADPATH ?= /usr/lib/freefem++
 
-.PHONY: all deps configure build test validate bench nightly paper reference clean
+.PHONY: all deps configure build test validate bench nightly paper reference baseline-update clean
 
 all: build
 
@@ -32,15 +32,28 @@ bench: build
 	@cd $(BUILD) && t0=$$(date +%s.%N) && ctest -L quick -j $(JOBS) >suite-bench.log 2>&1; rc=$$?; \
 	  t1=$$(date +%s.%N); echo "default suite (ctest -L quick, FEM cache as it is): $$(awk -v a=$$t0 -v b=$$t1 "BEGIN{printf \"%.1f\", b - a}") s wall, exit $$rc"
 
+# The nightly study: default suite, variants, ladders with their order checks, the Maxwell golds
+# regenerated; then reports/nightly/<date>-<hash>/, reports/history.csv, the baseline check, trends.
 nightly: build
-	@cd $(BUILD) && ctest -L 'quick|nightly' -j $(JOBS) --output-on-failure
+	@t0=$$(date +%s); rc=0; cd $(BUILD) && ctest -L 'quick|nightly|paper' -j $(JOBS) --output-on-failure || rc=$$?; \
+	  cmake --build . --target fem_gold_maxwell_check || rc=1; cd $(CURDIR); \
+	  validate/sph-collect nightly --build $(BUILD) --reports reports --source . || rc=$$?; \
+	  echo "make nightly: $$(( $$(date +%s) - t0 )) s wall"; exit $$rc
+
+# Rewrites reports/baseline.json from the latest nightly: shows the diff; YES=1 writes it.
+baseline-update:
+	@n=$$(ls -d reports/nightly/*/ 2>/dev/null | grep -v '\.tmp/$$' | sort | tail -1); \
+	  [ -n "$$n" ] || { echo "baseline-update: no reports/nightly/* yet (make nightly)"; exit 1; }; \
+	  validate/sph-baseline --nightly $$n --baseline reports/baseline.json $(if $(YES),--yes,)
 
 reference: build
 	@cmake --build $(BUILD) --target fem_gold
 	@cmake --build $(BUILD) --target fem_gold_maxwell
 
+# The variants study and the refinement ladders; their tables in reports/paper/.
 paper: build
-	@cd $(BUILD) && ctest -L paper -j $(JOBS) --output-on-failure
+	@rc=0; cd $(BUILD) && ctest -L paper -j $(JOBS) --output-on-failure || rc=$$?; cd $(CURDIR); \
+	  validate/sph-collect paper --build $(BUILD) --reports reports || rc=$$?; exit $$rc
 
 clean:
 	rm -rf $(BUILD)

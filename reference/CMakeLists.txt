@@ -81,10 +81,19 @@ foreach(ini IN LISTS FEM_CASE_FILES)
       COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
               ${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600
               --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv)
+    # the nightly regenerates them beside the committed files and checks that they are reproduced
+    list(APPEND FEM_REGEN_COMMANDS
+      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
+              ${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600
+              --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv
+      COMMAND ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv)
   endif()
 endforeach()
 if(FEM_TWO_LEVEL_COMMANDS)
   add_custom_target(fem_gold_maxwell ${FEM_TWO_LEVEL_COMMANDS}
     USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell cases (about 5 min)")
   add_dependencies(fem_gold_maxwell sphsolid)
+  add_custom_target(fem_gold_maxwell_check ${FEM_REGEN_COMMANDS}
+    USES_TERMINAL COMMENT "Regenerating the Maxwell gold files and checking them against the committed ones")
+  add_dependencies(fem_gold_maxwell_check sphsolid)
 endif()

@@ -48,4 +48,30 @@ add_test(NAME validate_unit_variants COMMAND test_sph_variants)
 set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants PROPERTIES
   LABELS unit TIMEOUT 60)
 
+# Convergence tables for papers: the ladder rows -> PREFIX.{md,csv,tex} (sph_table).
+add_library(sph_table_lib STATIC src/sph_table.c)
+target_link_libraries(sph_table_lib PUBLIC sph_report_lib)
+
+add_executable(sph_table src/sph_table_main.c)
+target_link_libraries(sph_table PRIVATE sph_table_lib)
+target_include_directories(sph_table PRIVATE ${CMAKE_BINARY_DIR})
+add_dependencies(sph_table sph_version)
+
+file(MAKE_DIRECTORY ${SPH_VALIDATE_TESTDATA}/table)
+add_executable(test_sph_table tests/test_sph_table.c)
+target_link_libraries(test_sph_table PRIVATE sph_table_lib PkgConfig::CMOCKA)
+target_compile_definitions(test_sph_table PRIVATE SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/table")
+add_test(NAME validate_unit_table COMMAND test_sph_table)
+set_tests_properties(validate_unit_table PROPERTIES LABELS unit TIMEOUT 60)
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/suites.cmake)
+
+# The nightly accuracy history, baseline, regression check and trend plots (docs/nightly.md):
+# shell tests of validate/sph-history, sph-regress, sph-baseline, sph-trend on synthetic inputs
+# built in unit-data/nightly/<test>/ (needs bash, jq, gnuplot).
+foreach(t history regress baseline trend)
+  add_test(NAME validate_unit_nightly_${t}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-nightly-${t}.sh ${CMAKE_CURRENT_SOURCE_DIR}
+            ${SPH_VALIDATE_TESTDATA}/nightly/${t} ${GNUPLOT_EXE})
+  set_tests_properties(validate_unit_nightly_${t} PROPERTIES LABELS unit TIMEOUT 60)
+endforeach()

@@ -72,6 +72,13 @@ static const case_key keys[] = {
   {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0},
   {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1},
   {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0},
+  {"ladder", "particles", K_STR, OFF(ladder_particles), "", NULL, 0, 0, 0},
+  {"ladder", "kernels", K_LIST, OFF(ladder_kernels), "corrected", "standard|corrected|corrected-fd", 0, 0, 0},
+  {"ladder", "meshes", K_STR, OFF(ladder_meshes), "", NULL, 0, 0, 0},
+  {"ladder", "steps", K_STR, OFF(ladder_steps), "", NULL, 0, 0, 0},
+  {"ladder", "grading", K_STR, OFF(ladder_grading), "", NULL, 0, 0, 0},
+  {"ladder", "expected", K_STR, OFF(ladder_expected), "", NULL, 0, 0, 0},
+  {"ladder", "fit_from", K_INT, OFF(ladder_fit_from), "0", NULL, 0, INF, 0},
 #define EXACT_MODE(k)                                                                                   \
   {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0},                                      \
       {"exact", "uy." #k, K_EXPR, OFF(ex_uy[k - 1]), "", NULL, 0, 0, 0},                                  \
