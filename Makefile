@@ -35,8 +35,8 @@ bench: build
 # The nightly study: default suite, variants, ladders with their order checks, the Maxwell golds
 # regenerated; then reports/nightly/<date>-<hash>/, reports/history.csv, the baseline check, trends.
 nightly: build
-	@t0=$$(date +%s); rc=0; cd $(BUILD) && ctest -L 'quick|nightly|paper' -j $(JOBS) --output-on-failure || rc=$$?; \
-	  cmake --build . --target fem_gold_maxwell_check || rc=1; cd $(CURDIR); \
+	@t0=$$(date +%s); rc=0; cd $(BUILD) && ctest -L 'quick|nightly|paper' -LE long -j $(JOBS) --output-on-failure || rc=$$?; \
+	  cd $(CURDIR); \
 	  validate/sph-collect nightly --build $(BUILD) --reports reports --source . || rc=$$?; \
 	  echo "make nightly: $$(( $$(date +%s) - t0 )) s wall"; exit $$rc
 

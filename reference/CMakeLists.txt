@@ -43,6 +43,15 @@ add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/
 set(fem_unit_tests fem_material fem_tangent fem_labels_uniform fem_labels_graded
     fem_energy_newmark fem_energy_euler fem_runfem_errors fem_gold_file
     fem_maxwell_material fem_maxwell_update fem_maxwell_swing fem_maxwell_elastic)
+# exact (manufactured) cases, the include from sphsolid export-freefem (README "Exact cases"):
+# u* in P2 with a* = 0 is reproduced at every node to 1e-9 (Newmark m = 3, Euler on a graded
+# m = 4 mesh; measured 4e-14 .. 1e-12), and on cases/mms.ini (m = 4, Newmark, 400 steps)
+# max |E + D + Whg - Wext - E0| / max E <= 3e-5 (measured 8.5e-6; O(dt^2): 3.05e-5 at 200 steps)
+if(TARGET sphsolid)
+  add_test(NAME fem_mms_patch COMMAND ${FEM_TESTS}/test-mms patch $<TARGET_FILE:sphsolid>)
+  add_test(NAME fem_mms_balance COMMAND ${FEM_TESTS}/test-mms balance $<TARGET_FILE:sphsolid>)
+  list(APPEND fem_unit_tests fem_mms_patch fem_mms_balance)
+endif()
 set_tests_properties(${fem_unit_tests} PROPERTIES LABELS "unit;fem" ENVIRONMENT "${FEM_ENV}"
                      TIMEOUT 120)
 
@@ -67,6 +76,17 @@ add_custom_target(fem_gold
 if(FEM_DEPENDS)
   add_dependencies(fem_gold ${FEM_DEPENDS})
 endif()
+# make nightly: the whole study again into the build tree (the converged reference with its
+# Richardson estimate), checked against the committed gold; started first (COST), ~35 min of one core
+add_test(NAME fem_regen_swing
+  COMMAND sh -c "${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/study --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv --window 3.5 && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv ${FEM_DIR}/gold/swing.csv"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(fem_regen_swing PROPERTIES LABELS "nightly;fem;regen" COST 100000 TIMEOUT 5400
+  ENVIRONMENT "${FEM_ENV}")
+# the regeneration check itself: identical files pass, a 0.1 % change of one value or a missing
+# column fails naming the column
+add_test(NAME fem_gold_check COMMAND ${FEM_TESTS}/test-gold-check ${FEM_DIR}/gold-check ${FEM_DIR}/gold/swing-maxwell-5.csv)
+set_tests_properties(fem_gold_check PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 
 # Gold files of the Maxwell cases (every case file with [material] model = maxwell): two Newmark
 # levels, m = 12 / 800 steps and m = 24 / 1600 steps, the error estimated by their difference
@@ -81,19 +101,15 @@ foreach(ini IN LISTS FEM_CASE_FILES)
       COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
               ${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600
               --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv)
-    # the nightly regenerates them beside the committed files and checks that they are reproduced
-    list(APPEND FEM_REGEN_COMMANDS
-      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
-              ${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600
-              --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv
-      COMMAND ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv)
+    # make nightly regenerates each gold beside the committed file and checks that it is reproduced
+    add_test(NAME fem_regen_${stem}
+      COMMAND sh -c "${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600 --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv")
+    set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST 300 TIMEOUT 3600
+      ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
   endif()
 endforeach()
 if(FEM_TWO_LEVEL_COMMANDS)
   add_custom_target(fem_gold_maxwell ${FEM_TWO_LEVEL_COMMANDS}
     USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell cases (about 5 min)")
   add_dependencies(fem_gold_maxwell sphsolid)
-  add_custom_target(fem_gold_maxwell_check ${FEM_REGEN_COMMANDS}
-    USES_TERMINAL COMMENT "Regenerating the Maxwell gold files and checking them against the committed ones")
-  add_dependencies(fem_gold_maxwell_check sphsolid)
 endif()

@@ -78,6 +78,8 @@ static const case_key keys[] = {
   {"ladder", "steps", K_STR, OFF(ladder_steps), "", NULL, 0, 0, 0},
   {"ladder", "grading", K_STR, OFF(ladder_grading), "", NULL, 0, 0, 0},
   {"ladder", "expected", K_STR, OFF(ladder_expected), "", NULL, 0, 0, 0},
+  {"ladder", "fem_expected", K_STR, OFF(ladder_fem_expected), "", NULL, 0, 0, 0},
+  {"ladder", "long_particles", K_STR, OFF(ladder_long), "", NULL, 0, 0, 0},
   {"ladder", "fit_from", K_INT, OFF(ladder_fit_from), "0", NULL, 0, INF, 0},
 #define EXACT_MODE(k)                                                                                   \
   {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0},                                      \

@@ -58,6 +58,7 @@ typedef struct {
   /* [ladder]: the refinement study of the harness (labels nightly, paper); lists kept as text */
   char ladder_particles[SPH_CASE_STR], ladder_kernels[SPH_CASE_STR], ladder_meshes[SPH_CASE_STR];
   char ladder_steps[SPH_CASE_STR], ladder_expected[SPH_CASE_STR], ladder_grading[SPH_CASE_STR];
+  char ladder_long[SPH_CASE_STR], ladder_fem_expected[SPH_CASE_STR];
   int ladder_fit_from;
   /* [fem] */
   int meshes[SPH_CASE_LIST], n_meshes, paper_mesh, paper_steps, steps, newton_max;

@@ -260,11 +260,21 @@ static int sb_add(strbuf *b, const char *s)
   return SPH_OK;
 }
 
-/* s with every integer literal written as a real ("3" -> "3."): FreeFEM divides integers as integers */
+/* s with every integer literal written as a real ("3" -> "3."): FreeFEM divides integers as integers;
+ * the variables X, Y, t parenthesised, so that a macro argument such as t + dt stays one operand */
 static int sb_add_reals(strbuf *b, const char *s)
 {
   char tok[2] = {0, 0};
   for (size_t i = 0; s[i];) {
+    const int var = (s[i] == 'X' || s[i] == 'Y' || s[i] == 't') && (i == 0 || !(isalnum((unsigned char)s[i - 1]) || s[i - 1] == '_')) &&
+                    !(isalnum((unsigned char)s[i + 1]) || s[i + 1] == '_');
+    if (var) {
+      char v[4] = {'(', s[i], ')', 0};
+      if (sb_add(b, v))
+        return SPH_ENOMEM;
+      i++;
+      continue;
+    }
     if (isdigit((unsigned char)s[i]) && (i == 0 || !(isalnum((unsigned char)s[i - 1]) || s[i - 1] == '_' || s[i - 1] == '.'))) {
       size_t j = i;
       int real = 0;

@@ -111,8 +111,13 @@ int sph_metrics_energy(const sph_series *run, sph_energy *en, sph_error *err)
     en->balance = 0.0;
     en->hg = 0.0;
     en->has_hg = hg >= 0;
-    /* a loaded body's energy scale is max_t E, not E(0) */
+    /* a loaded body's energy scale is max_t E, not E(0) (a W_ext column of zeros: not loaded) */
     scale = e0;
+    for (i = 0; i < run->nrows && wext >= 0; i++)
+        if (sph_series_get(run, i, wext) != 0.0)
+            break;
+    if (wext >= 0 && i == run->nrows)
+        wext = -1;
     for (i = 0; i < run->nrows && wext >= 0; i++)
         scale = fmax(scale, sph_series_get(run, i, c[0]) + sph_series_get(run, i, c[1]));
     for (i = 0; i < run->nrows; i++) {
