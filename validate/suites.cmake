@@ -123,7 +123,7 @@ foreach(ini IN LISTS SPH_CASE_FILES)
   if(exact_section)
     set(gold ${dir}/exact.csv)
     set(gold_fixture exact_${case})
-    add_test(NAME exact_${case} COMMAND ${SPH_SOLVER} exact ${ini} -o ${gold})
+    add_test(NAME exact_${case} COMMAND sh -c "mkdir -p '${dir}' && '${SPH_SOLVER}' exact '${ini}' -o '${gold}'")
     set_tests_properties(exact_${case} PROPERTIES LABELS "${SPH_SUITES}" FIXTURES_SETUP exact_${case} TIMEOUT 120)
   endif()
   set(fem_hash
