@@ -32,13 +32,15 @@ bench: build
 	@cd $(BUILD) && t0=$$(date +%s.%N) && ctest -L quick -j $(JOBS) >suite-bench.log 2>&1; rc=$$?; \
 	  t1=$$(date +%s.%N); echo "default suite (ctest -L quick, FEM cache as it is): $$(awk -v a=$$t0 -v b=$$t1 "BEGIN{printf \"%.1f\", b - a}") s wall, exit $$rc"
 
-# The nightly study: default suite, variants, ladders with their order checks, the Maxwell golds
-# regenerated; then reports/nightly/<date>-<hash>/, reports/history.csv, the baseline check, trends.
+# The nightly study: default suite, variants, ladders with their order checks, the FEM golds
+# regenerated (label regen, on its own core: the swing study is ~35 min of one); then reports/nightly/<date>-<hash>/, reports/history.csv, the baseline check, trends.
 nightly: build
-	@t0=$$(date +%s); rc=0; cd $(BUILD) && ctest -L 'quick|nightly|paper' -LE long -j $(JOBS) --output-on-failure || rc=$$?; \
-	  cd $(CURDIR); \
+	@t0=$$(date +%s); rc=0; b=$(abspath $(BUILD)); \
+	  ( cd $$b && ctest -L regen --output-on-failure --output-log $$b/regen.log >/dev/null 2>&1; echo $$? >$$b/regen.rc ) & \
+	  ( cd $$b && ctest -L 'quick|nightly|paper' -LE 'long|regen' -j $$(( $(JOBS) > 1 ? $(JOBS) - 1 : 1 )) --output-on-failure ) || rc=$$?; \
+	  wait; grep -E 'Passed|Failed|gold-check' $$b/regen.log || true; [ "$$(cat $$b/regen.rc)" = 0 ] || rc=1; \
 	  validate/sph-collect nightly --build $(BUILD) --reports reports --source . || rc=$$?; \
-	  echo "make nightly: $$(( $$(date +%s) - t0 )) s wall"; exit $$rc
+	  echo "make nightly: $$(( $$(date +%s) - t0 )) s wall, exit $$rc"; exit $$rc
 
 # Rewrites reports/baseline.json from the latest nightly: shows the diff; YES=1 writes it.
 baseline-update:
