@@ -132,21 +132,25 @@ static int sph_report_series_plots(const sph_report *rep, const sph_case *c, con
 static int sph_report_energy_block(FILE *f, const sph_report_series *rs)
 {
     static const char *const cols[] = {"t", "K", "U", "D", "Whg"};
-    int c[5];
+    int c[5], cw;
     size_t i;
     double e0;
     sph_error err;
+    const char *wl;
     if (sph_series_columns(rs->s, cols, c, 5, &err)) {
         fprintf(f, "# skipped %s: %s\n", rs->m->path, err.msg);
         return 0;
     }
+    cw = sph_csv_column(rs->s->csv, "Wext"); /* a loaded (exact) case: the loads' work enters the balance */
+    wl = cw >= 0 ? "-Wext" : "";
     e0 = sph_series_get(rs->s, 0, c[1]) + sph_series_get(rs->s, 0, c[2]);
-    fprintf(f, "\"%s\" \"K, %s\" \"U, %s\" \"E = K + U, %s\" \"|E+D+Whg-E0|/E0, %s\" \"|E-E0|/E0, %s\" "
-               "\"D, %s\" \"E + D + Whg, %s\"\n",
-            rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b, rs->m->b);
+    fprintf(f, "\"%s\" \"K, %s\" \"U, %s\" \"E = K + U, %s\" \"|E+D+Whg%s-E0|/E0, %s\" \"|E-E0|/E0, %s\" "
+               "\"D, %s\" \"E + D + Whg%s, %s\"\n",
+            rs->m->b, rs->m->b, rs->m->b, rs->m->b, wl, rs->m->b, rs->m->b, rs->m->b, wl, rs->m->b);
     for (i = 0; i < rs->s->nrows; i++) {
         double k = sph_series_get(rs->s, i, c[1]), u = sph_series_get(rs->s, i, c[2]);
-        double d = sph_series_get(rs->s, i, c[3]), w = sph_series_get(rs->s, i, c[4]);
+        double d = sph_series_get(rs->s, i, c[3]);
+        double w = sph_series_get(rs->s, i, c[4]) - (cw >= 0 ? sph_series_get(rs->s, i, cw) : 0.0);
         /* balance residual |E + D + W_hg - E0| / E0 and drift |E - E0| / E0, E = K + U */
         fprintf(f, "%.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e\n", sph_series_time(rs->s, i), k, u, k + u,
                 fabs(k + u + d + w - e0) / e0, fabs(k + u - e0) / e0, d, k + u + d + w);

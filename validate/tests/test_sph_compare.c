@@ -441,6 +441,31 @@ static void test_energy_drift_balance_hg(void **state)
     sph_series_free(s);
 }
 
+/* A loaded body: K + U rises from 1 to 1.5 with the loads' work W_ext except 3e-3 at one time; the
+ * balance subtracts W_ext and is relative to max_t E = 1.5. A W_ext column of zeros changes nothing. */
+static void test_energy_external_work(void **state)
+{
+    char text[8192];
+    size_t len = 0;
+    int i, k;
+    sph_series *s;
+    sph_energy en;
+    sph_error err;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        len = (size_t)snprintf(text, sizeof text, "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,Wext\n");
+        for (i = 0; i <= 20; i++) {
+            double t = 0.05 * i, w = k ? 0.5 * t : 0.0, e = 1.0 + w + (i == 7 ? 3e-3 : 0.0);
+            len += (size_t)snprintf(text + len, sizeof text - len, "%.17g,0,0,0,0,0,0,%.17g,%.17g,0,0,%.17g,%.17g\n", t,
+                                    0.25 * e, 0.75 * e, e, w);
+        }
+        s = read_ok(write_text(k ? "loaded.csv" : "unloaded.csv", text));
+        assert_int_equal(sph_metrics_energy(s, &en, &err), SPH_OK);
+        assert_near(en.balance, k ? 3e-3 / 1.5 : 3e-3, TOL_ROUND);
+        sph_series_free(s);
+    }
+}
+
 /* e = C dx^p: pairwise orders and the least-squares slope recover p to rounding. */
 static void test_order_recovers_p(void **state)
 {
@@ -627,6 +652,65 @@ static void run_compare(const char *gold_meta, const char *kernel, sph_row *rows
     sph_series_free(run);
     sph_series_free(gold);
     sph_series_free(matched);
+    sph_case_free(c);
+}
+
+/* An exact case's field rows: value = max_t e(t) / max_t |exact|(t) for each of eu_l2 ... es_max, against
+ * "exact u*" with error 0; a threshold judges it (eu_l2 = 0.04 <= 0.05 passes, es_max = 0.3 > 0.2 fails). */
+static void test_compare_field_errors(void **state)
+{
+    static const char *const fe[6] = {"eu_l2", "eu_max", "ev_l2", "ev_max", "es_l2", "es_max"};
+    static const double want[6] = {0.04, 0.08, 0.01, 0.02, 0.15, 0.3};
+    char text[16384];
+    size_t len, n = 0;
+    int i, k;
+    sph_case *c;
+    sph_series *run;
+    sph_compare_input in;
+    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    sph_error err;
+    (void)state;
+    assert_int_equal(sph_case_read(write_text("exact.ini", "[case]\nname = ex\n[time]\nend = 1\noutput = 0.05\n"
+                                                            "[thresholds]\neu_l2 = 0.05\nes_max = 0.2\n"),
+                                   &c, &err),
+                     SPH_OK);
+    len = (size_t)snprintf(text, sizeof text, "# case: ex\nt,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,Wext,eu_l2,eu_max,ev_l2,"
+                                              "ev_max,es_l2,es_max,nu_l2,nu_max,nv_l2,nv_max,ns_l2,ns_max\n");
+    for (i = 0; i <= 20; i++) {
+        double t = 0.05 * i, x = sin(3.0 * t) + 2.0; /* peaks between output times: max_t is over the grid */
+        len += (size_t)snprintf(text + len, sizeof text - len, "%.17g,%.17g,0,%.17g,0,0,0,1,1,0,0,2,0", t, x, x);
+        for (k = 0; k < 6; k++) /* errors peak at t = 1 with want[k] * 3 */
+            len += (size_t)snprintf(text + len, sizeof text - len, ",%.17g", want[k] * 3.0 * t);
+        for (k = 0; k < 6; k++)
+            len += (size_t)snprintf(text + len, sizeof text - len, ",%.17g", k % 2 ? x : 3.0); /* l2: 3; max: x(t) */
+        len += (size_t)snprintf(text + len, sizeof text - len, "\n");
+    }
+    run = read_ok(write_text("exact_run.csv", text));
+    in.c = c;
+    in.kernel = "corrected";
+    in.particles = 441;
+    in.run = run;
+    in.gold = run;
+    in.matched = NULL;
+    in.matched_label = NULL;
+    in.paper = NULL;
+    in.paper_label = NULL;
+    sph_error_clear(&err);
+    if (sph_compare_rows(&in, rows, &n, &err) != SPH_OK)
+        fail_msg("%s", err.msg);
+    for (k = 0; k < 6; k++) {
+        const sph_row *r = find_row(rows, n, fe[k]);
+        double norm = 0.0;
+        for (i = 0; i <= 20; i++)
+            norm = fmax(norm, k % 2 ? sin(3.0 * 0.05 * i) + 2.0 : 3.0);
+        assert_near(r->value, want[k] * 3.0 / norm, 1e-12);
+        assert_string_equal(r->reference, "exact u*");
+        assert_true(r->ref_err == 0.0);
+    }
+    assert_int_equal(find_row(rows, n, "eu_l2")->verdict, SPH_VERDICT_PASS);
+    assert_int_equal(find_row(rows, n, "es_max")->verdict, SPH_VERDICT_FAIL);
+    assert_int_equal(find_row(rows, n, "ev_l2")->verdict, SPH_VERDICT_INFO);
+    sph_series_free(run);
     sph_case_free(c);
 }
 
@@ -899,6 +983,8 @@ int main(void)
         cmocka_unit_test(test_metadata_and_time_order),
         cmocka_unit_test(test_different_time_grids_spline),
         cmocka_unit_test(test_energy_drift_balance_hg),
+        cmocka_unit_test(test_energy_external_work),
+        cmocka_unit_test(test_compare_field_errors),
         cmocka_unit_test(test_order_recovers_p),
         cmocka_unit_test(test_order_dx_from_particles),
         cmocka_unit_test(test_thresholds_parse),
