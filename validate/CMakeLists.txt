@@ -75,3 +75,8 @@ foreach(t history regress baseline trend)
             ${SPH_VALIDATE_TESTDATA}/nightly/${t} ${GNUPLOT_EXE})
   set_tests_properties(validate_unit_nightly_${t} PROPERTIES LABELS unit TIMEOUT 60)
 endforeach()
+
+# the ladder's order check on known inputs (validate/sph-ladder)
+add_test(NAME validate_unit_ladder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-ladder.sh
+         ${CMAKE_CURRENT_SOURCE_DIR}/sph-ladder $<TARGET_FILE:sph_table> ${SPH_VALIDATE_TESTDATA}/ladder)
+set_tests_properties(validate_unit_ladder PROPERTIES LABELS unit TIMEOUT 60)

@@ -301,7 +301,7 @@ foreach(ini IN LISTS SPH_CASE_FILES)
         set_tests_properties(lsph_${id} PROPERTIES LABELS "${llabels};sph" FIXTURES_SETUP lsph_${id}
           TIMEOUT 3600 ENVIRONMENT "OMP_NUM_THREADS=1")
         add_test(NAME lcmp_${id} COMMAND sph_compare --case ${ini} --run ${out} --gold ${gold} --particles ${n}
-                 --kernel ${k} -o ${rows})
+                 --kernel ${k} --verdicts info -o ${rows})
         set_tests_properties(lcmp_${id} PROPERTIES LABELS "${llabels};compare"
           FIXTURES_REQUIRED "lsph_${id};validate_comparator;${gold_fixture}" FIXTURES_SETUP ${lfix} TIMEOUT 120)
         if(n IN_LIST llong)
@@ -326,7 +326,7 @@ foreach(ini IN LISTS SPH_CASE_FILES)
         set_tests_properties(lfem_${case}_m${m} PROPERTIES LABELS "nightly;paper;ladder;fem" FIXTURES_SETUP lfem_${case}_m${m}
           TIMEOUT 3600 ENVIRONMENT "FF_LOADPATH=${SPH_FF_LOADPATH};OMP_NUM_THREADS=1;SPHSOLID=${SPH_SOLVER}")
         add_test(NAME lfcmp_${case}_m${m} COMMAND sph_compare --case ${ini} --run ${out} --gold ${gold}
-                 --particles ${nodes} --kernel fem -o ${rows})
+                 --particles ${nodes} --kernel fem --verdicts info -o ${rows})
         set_tests_properties(lfcmp_${case}_m${m} PROPERTIES LABELS "nightly;paper;ladder;compare"
           FIXTURES_REQUIRED "lfem_${case}_m${m};validate_comparator;${gold_fixture}" FIXTURES_SETUP ladder_${case} TIMEOUT 120)
         list(APPEND specs "FEM P2 newmark|${nodes}|${nodes}|${rows}|${out}")

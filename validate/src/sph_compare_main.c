@@ -9,7 +9,7 @@
 #include "sph_version.h"
 
 typedef struct {
-    const char *case_path, *run, *gold, *matched, *matched_label, *paper, *paper_label, *kernel, *out;
+    const char *case_path, *run, *gold, *matched, *matched_label, *paper, *paper_label, *kernel, *out, *verdicts;
     long particles;
 } sph_cli;
 
@@ -17,10 +17,11 @@ static void sph_cli_usage(FILE *f)
 {
     fputs("usage: sph_compare --case CASE.ini --run RUN.csv --gold GOLD.csv --particles N --kernel K\n"
           "                   [--matched FEM.csv [--matched-label L]] [--paper FEM.csv [--paper-label L]]\n"
-          "                   [-o ROWS.csv]\n"
+          "                   [--verdicts judged|info] [-o ROWS.csv]\n"
           "Compares one run with the gold reference (and the matched-mesh and paper FEM runs),\n"
           "prints the pass/fail rows and writes them as CSV. Exit 0: no FAIL row; 1: a row FAILs;\n"
-          "2: an input error (message names the file and line).\n", f);
+          "2: an input error (message names the file and line). --verdicts info: every row is info\n"
+          "(a refinement study measures, the default suite judges).\n", f);
 }
 
 static int sph_cli_parse(int argc, char **argv, sph_cli *o)
@@ -33,13 +34,17 @@ static int sph_cli_parse(int argc, char **argv, sph_cli *o)
                                     {"--gold", &o->gold},            {"--matched", &o->matched},
                                     {"--matched-label", &o->matched_label}, {"--paper", &o->paper},
                                     {"--paper-label", &o->paper_label}, {"--kernel", &o->kernel},
-                                    {"-o", &o->out}};
+                                    {"--verdicts", &o->verdicts}, {"-o", &o->out}};
         if (!sph_cli_options(argc, argv, "sph_compare", opts, (int)(sizeof opts / sizeof opts[0]), &o->particles,
                              sph_cli_usage))
             return 0;
     }
     if (!o->case_path || !o->run || !o->gold || !o->kernel || o->particles <= 0) {
         fputs("sph_compare: --case, --run, --gold, --particles and --kernel are required\n", stderr);
+        return 0;
+    }
+    if (o->verdicts && strcmp(o->verdicts, "judged") && strcmp(o->verdicts, "info")) {
+        fprintf(stderr, "sph_compare: --verdicts %s: expected judged or info\n", o->verdicts);
         return 0;
     }
     return 1;
@@ -158,6 +163,9 @@ int main(int argc, char **argv)
         in.paper_label = o.paper_label;
         rc = sph_compare_rows(&in, rows, &n, &err);
     }
+    if (!rc && o.verdicts && !strcmp(o.verdicts, "info"))
+        for (size_t i = 0; i < n; i++)
+            rows[i].verdict = SPH_VERDICT_INFO;
     if (!rc && o.out && sph_cli_write(o.out, &o, rows, n) != SPH_OK)
         rc = sph_error_set(&err, SPH_EIO, "%s: cannot write the rows file", o.out);
     sph_series_free(run);
