@@ -64,6 +64,7 @@ static void test_div_piola_error(void **state)
       assert_true(n > 1e-3);
       worst = fmax(worst, 16.0 / 15.0 * hypot(d1[0] - d2[0], d1[1] - d2[1]) / n);
     }
+  print_message("Div P: Richardson estimate of the difference's error %.3g relative\n", worst);
   assert_true(worst < 1e-8);
   const double F[4] = {1.1, 0.2, -0.1, 0.95}, dF[8] = {0};
   double d[2];
@@ -116,6 +117,7 @@ static void test_load_functional(void **state)
       lhs += wx * (tr[0] * w[0] + tr[1] * w[1]);
     }
   }
+  print_message("load functional: SPH loads vs weak form %.3g relative\n", fabs(lhs - rhs) / scale);
   assert_true(fabs(lhs - rhs) < 1e-9 * scale);
   gsl_integration_glfixed_table_free(tab);
   sph_exact_free(e);
@@ -188,6 +190,7 @@ static void test_external_work_balance(void **state)
     bal[k] = b / emax;
     sph_series_free(&s);
   }
+  print_message("balance with W_ext: %.3g at dt = 0.005, %.3g at dt = 0.0025\n", bal[0], bal[1]);
   assert_true(bal[0] < 1e-4);
   assert_true(bal[0] / bal[1] > 6.0);
 }

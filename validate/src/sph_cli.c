@@ -1,5 +1,7 @@
 #include "sph_cli.h"
 
+#include "sph_error.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -35,4 +37,38 @@ int sph_cli_options(int argc, char **argv, const char *prog, const sph_cli_opt *
         *opts[k].dst = argv[++i];
     }
     return 1;
+}
+
+FILE *sph_cli_open_tmp(const char *path, char *tmp, size_t len)
+{
+    if (snprintf(tmp, len, "%s.tmp", path) >= (int)len)
+        return NULL;
+    return fopen(tmp, "w");
+}
+
+int sph_cli_commit(FILE *f, const char *tmp, const char *path, int ok)
+{
+    if (fclose(f) != 0 || !ok) {
+        remove(tmp);
+        return SPH_EIO;
+    }
+    return rename(tmp, path) == 0 ? SPH_OK : SPH_EIO;
+}
+
+void sph_cli_error_file(const char *out, const char *msg)
+{
+    char path[4096];
+    FILE *f;
+    if (!out || snprintf(path, sizeof path, "%s.error", out) >= (int)sizeof path)
+        return;
+    if (!msg) {
+        remove(path);
+        return;
+    }
+    remove(out);
+    f = fopen(path, "w");
+    if (f) {
+        fprintf(f, "%s\n", msg);
+        fclose(f);
+    }
 }

@@ -80,41 +80,13 @@ static void sph_cli_print(FILE *f, const sph_row *rows, size_t n)
 static int sph_cli_write(const char *path, const sph_cli *o, const sph_row *rows, size_t n)
 {
     char tmp[4096];
-    FILE *f;
-    int rc;
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
-        return SPH_EUSAGE;
-    f = fopen(tmp, "w");
+    FILE *f = sph_cli_open_tmp(path, tmp, sizeof tmp);
     if (!f)
         return SPH_EIO;
     fprintf(f, "# comparator: sph_compare %s\n# case_file: %s\n# run: %s\n# gold: %s\n# matched: %s\n# paper: %s\n",
             SPH_CODE_VERSION, o->case_path, o->run, o->gold, o->matched ? o->matched : "",
             o->paper ? o->paper : "");
-    rc = sph_rows_write(f, rows, n);
-    if (fclose(f) != 0 || rc) {
-        remove(tmp);
-        return SPH_EIO;
-    }
-    return rename(tmp, path) == 0 ? SPH_OK : SPH_EIO;
-}
-
-/* ROWS.csv.error holds the message of a comparison that could not be made (read by the report) */
-static void sph_cli_error_file(const char *out, const char *msg)
-{
-    char path[4096];
-    FILE *f;
-    if (!out || snprintf(path, sizeof path, "%s.error", out) >= (int)sizeof path)
-        return;
-    if (!msg) {
-        remove(path);
-        return;
-    }
-    remove(out);
-    f = fopen(path, "w");
-    if (f) {
-        fprintf(f, "%s\n", msg);
-        fclose(f);
-    }
+    return sph_cli_commit(f, tmp, path, sph_rows_write(f, rows, n) == SPH_OK);
 }
 
 int main(int argc, char **argv)

@@ -44,40 +44,12 @@ static int sph_variant_cli_parse(int argc, char **argv, sph_variant_cli *o)
 static int sph_variant_cli_write(const sph_variant_cli *o, const sph_variant *v)
 {
     char tmp[4096];
-    FILE *f;
-    int rc;
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", o->out) >= (int)sizeof tmp)
-        return SPH_EUSAGE;
-    f = fopen(tmp, "w");
+    FILE *f = sph_cli_open_tmp(o->out, tmp, sizeof tmp);
     if (!f)
         return SPH_EIO;
     fprintf(f, "# comparator: sph_variant %s\n# case_file: %s\n# run: %s\n# gold: %s\n", SPH_CODE_VERSION,
             o->case_path, o->run, o->gold);
-    rc = sph_variant_write(f, v, 1);
-    if (fclose(f) != 0 || rc) {
-        remove(tmp);
-        return SPH_EIO;
-    }
-    return rename(tmp, o->out) == 0 ? SPH_OK : SPH_EIO;
-}
-
-/* ROWS.csv.error holds the message of a measurement that could not be made (read by the report) */
-static void sph_variant_error_file(const char *out, const char *msg)
-{
-    char path[4096];
-    FILE *f;
-    if (snprintf(path, sizeof path, "%s.error", out) >= (int)sizeof path)
-        return;
-    if (!msg) {
-        remove(path);
-        return;
-    }
-    remove(out);
-    f = fopen(path, "w");
-    if (f) {
-        fprintf(f, "%s\n", msg);
-        fclose(f);
-    }
+    return sph_cli_commit(f, tmp, o->out, sph_variant_write(f, v, 1) == SPH_OK);
 }
 
 int main(int argc, char **argv)
@@ -105,7 +77,7 @@ int main(int argc, char **argv)
     if (!rc && sph_variant_cli_write(&o, &v) != SPH_OK)
         rc = sph_error_set(&err, SPH_EIO, "%s: cannot write the rows file", o.out);
     sph_case_free(c);
-    sph_variant_error_file(o.out, rc ? err.msg : NULL);
+    sph_cli_error_file(o.out, rc ? err.msg : NULL);
     if (rc) {
         fprintf(stderr, "sph_variant: error (%s): %s\n", sph_error_name(rc), err.msg);
         return 2;
