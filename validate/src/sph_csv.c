@@ -268,3 +268,20 @@ int sph_csv_columns(const sph_csv *t, const char *const *names, int n, int *c, s
     }
     return SPH_OK;
 }
+
+int sph_csv_read_records(const char *path, const char *const *names, int n, int *c, size_t elem, sph_csv **t,
+                         void **records, sph_error *err)
+{
+    int rc = sph_csv_read(path, t, err);
+    *records = NULL;
+    if (rc)
+        return rc;
+    rc = sph_csv_columns(*t, names, n, c, err);
+    if (!rc && !(*records = calloc((*t)->nrows ? (*t)->nrows : 1, elem)))
+        rc = sph_error_set(err, SPH_ENOMEM, "out of memory");
+    if (rc) {
+        sph_csv_free(*t);
+        *t = NULL;
+    }
+    return rc;
+}

@@ -30,6 +30,10 @@ void sph_csv_free(sph_csv *t);
 int sph_csv_column(const sph_csv *t, const char *name);
 /* The indices of n required columns into c; SPH_ECOLUMN naming the file, line and first missing column. */
 int sph_csv_columns(const sph_csv *t, const char *const *names, int n, int *c, sph_error *err);
+/* sph_csv_read, then sph_csv_columns, then a zeroed array of nrows records of size elem (free it and
+ * *t after use); on an error nothing is left allocated. */
+int sph_csv_read_records(const char *path, const char *const *names, int n, int *c, size_t elem, sph_csv **t,
+                         void **records, sph_error *err);
 const char *sph_csv_meta_get(const sph_csv *t, const char *key);
 const char *sph_csv_cell(const sph_csv *t, size_t row, size_t col);
 /* A cell copied into dst (SPH_EFORMAT naming file, line and column if it does not fit). */

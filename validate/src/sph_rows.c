@@ -61,22 +61,14 @@ int sph_rows_read(const char *path, sph_row **rows, size_t *n, sph_error *err)
     int c[SPH_ROWS_NCOLS], rc;
     size_t r;
     sph_row *out;
+    void *mem;
 
     *rows = NULL;
     *n = 0;
-    rc = sph_csv_read(path, &t, err);
+    rc = sph_csv_read_records(path, sph_rows_cols, SPH_ROWS_NCOLS, c, sizeof *out, &t, &mem, err);
     if (rc)
         return rc;
-    rc = sph_csv_columns(t, sph_rows_cols, SPH_ROWS_NCOLS, c, err);
-    if (rc) {
-        sph_csv_free(t);
-        return rc;
-    }
-    out = calloc(t->nrows ? t->nrows : 1, sizeof *out);
-    if (!out) {
-        sph_csv_free(t);
-        return sph_error_set(err, SPH_ENOMEM, "out of memory");
-    }
+    out = mem;
     for (r = 0; r < t->nrows && !rc; r++) {
         sph_row *w = &out[r];
         double particles = NAN;

@@ -298,22 +298,14 @@ int sph_variant_read(const char *path, sph_variant **v, size_t *n, sph_error *er
     int c[SPH_VARIANT_NCOLS], rc;
     size_t r;
     sph_variant *out;
+    void *mem;
 
     *v = NULL;
     *n = 0;
-    rc = sph_csv_read(path, &t, err);
+    rc = sph_csv_read_records(path, sph_variant_cols, SPH_VARIANT_NCOLS, c, sizeof *out, &t, &mem, err);
     if (rc)
         return rc;
-    rc = sph_csv_columns(t, sph_variant_cols, SPH_VARIANT_NCOLS, c, err);
-    if (rc) {
-        sph_csv_free(t);
-        return rc;
-    }
-    out = calloc(t->nrows ? t->nrows : 1, sizeof *out);
-    if (!out) {
-        sph_csv_free(t);
-        return sph_error_set(err, SPH_ENOMEM, "out of memory");
-    }
+    out = mem;
     for (r = 0; r < t->nrows && !rc; r++)
         rc = sph_variant_row(t, r, c, &out[r], err);
     if (rc) {
