@@ -582,22 +582,16 @@ int sph_case_write_freefem(const sph_case *c, void *file)
           c->probe_u[1], c->probe_s[0], c->probe_s[1]);
   const char *names[4] = {"initUx", "initUy", "initVx", "initVy"};
   const char *exprs[4] = {c->ux, c->uy, c->vx, c->vy};
-  if (c->exact_modes) { /* the manufactured solution: u(0), v(0) from u* */
-    sph_exact *e = sph_exact_alloc(c);
-    char *text = e ? sph_exact_freefem(e) : NULL;
-    sph_exact_free(e);
-    if (!text)
-      return sph_error(SPH_EINVAL, "%s: %s", c->path, sph_error_message());
-    fputs(text, f);
-    free(text);
+  sph_exact *e = c->exact_modes ? sph_exact_alloc(c) : NULL; /* the manufactured solution, if any */
+  char *text = c->exact_modes && !e ? NULL : sph_exact_freefem(e);
+  sph_exact_free(e);
+  if (!text)
+    return sph_error(SPH_EINVAL, "%s: %s", c->path, sph_error_message());
+  fputs(text, f);
+  free(text);
+  if (c->exact_modes) /* u(0), v(0) from u* */
     fprintf(f, "macro initUx(X, Y) (exUx(X, Y, 0.)) //\nmacro initUy(X, Y) (exUy(X, Y, 0.)) //\n"
                "macro initVx(X, Y) (exVx(X, Y, 0.)) //\nmacro initVy(X, Y) (exVy(X, Y, 0.)) //\n");
-  } else {
-    static const char *const ex[10] = {"exUx", "exUy", "exVx", "exVy", "exAx", "exAy", "exGxX", "exGxY", "exGyX", "exGyY"};
-    fprintf(f, "int exactCase = 0;\n");
-    for (int i = 0; i < 10; i++)
-      fprintf(f, "macro %s(X, Y, t) (0.) //\n", ex[i]);
-  }
   for (int i = 0; i < 4 && !c->exact_modes; i++) {
     fprintf(f, "macro %s(X, Y) ", names[i]);
     int rc = write_ff_expr(f, exprs[i]);

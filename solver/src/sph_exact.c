@@ -309,7 +309,7 @@ static const char *exact_text(void *ev, int nvar, char **names, const double *lo
   }
   double worst = 0.0, scale = 0.0;
   for (int i = 0; i <= 6; i++)
-    for (int j = 0; j <= 6; j++) {
+    for (int j = 0; j <= (nvar > 1 ? 6 : 0); j++) {
       double x[2] = {lo[0] + (hi[0] - lo[0]) * i / 6.0, nvar > 1 ? lo[1] + (hi[1] - lo[1]) * j / 6.0 : 0.0};
       const double a = evaluator_evaluate(ev, nvar, names, x), b = evaluator_evaluate(back, nvar, names, x);
       worst = fmax(worst, fabs(a - b));
@@ -326,12 +326,32 @@ static const char *exact_text(void *ev, int nvar, char **names, const double *lo
   return text;
 }
 
+/* the buffer when rc is SPH_OK, else NULL (freed) with the error set */
+static char *sb_finish(strbuf *b, int rc)
+{
+  if (!rc)
+    return b->buf;
+  if (rc == SPH_ENOMEM)
+    sph_error(SPH_ENOMEM, "out of memory");
+  free(b->buf);
+  return NULL;
+}
+
 char *sph_exact_freefem(const sph_exact *e)
 {
   static const char *const names[10] = {"exUx", "exUy", "exVx", "exVy", "exAx", "exAy",
                                         "exGxX", "exGxY", "exGyX", "exGyY"};
-  const double lo_xy[2] = {0, 0}, hi_xy[2] = {e->W, e->H}, lo_t[1] = {0}, hi_t[1] = {e->t_end};
   strbuf b = {0};
+  if (!e) { /* no exact solution: the macros exist and are 0, so hyper.edp reads every case alike */
+    int rc = sb_add(&b, "int exactCase = 0;\n");
+    for (int m = 0; m < 10 && !rc; m++) {
+      char line[64];
+      snprintf(line, sizeof line, "macro %s(X, Y, t) (0.) //\n", names[m]);
+      rc = sb_add(&b, line);
+    }
+    return sb_finish(&b, rc);
+  }
+  const double lo_xy[2] = {0, 0}, hi_xy[2] = {e->W, e->H}, lo_t[1] = {0}, hi_t[1] = {e->t_end};
   int rc = sb_add(&b, "int exactCase = 1;\n// u*(X, t) = sum_k s_k(t) phi_k(X) and its derivatives (sphsolid, libmatheval)\n");
   for (int m = 0; m < 10 && !rc; m++) {
     const int comp = m < 6 ? m % 2 : (m - 6) / 2;           /* x or y component */
@@ -357,13 +377,7 @@ char *sph_exact_freefem(const sph_exact *e)
     }
     rc = rc ? rc : sb_add(&b, ") //\n");
   }
-  if (rc) {
-    if (rc == SPH_ENOMEM)
-      sph_error(SPH_ENOMEM, "out of memory");
-    free(b.buf);
-    return NULL;
-  }
-  return b.buf;
+  return sb_finish(&b, rc);
 }
 
 char *sph_exact_ff_expr(const char *text)
@@ -383,11 +397,5 @@ char *sph_exact_ff_expr(const char *text)
   rc = rc ? rc : sb_add_reals(&b, s);
   rc = rc ? rc : sb_add(&b, ")");
   evaluator_destroy(ev);
-  if (rc) {
-    if (rc == SPH_ENOMEM)
-      sph_error(SPH_ENOMEM, "out of memory");
-    free(b.buf);
-    return NULL;
-  }
-  return b.buf;
+  return sb_finish(&b, rc);
 }

@@ -56,7 +56,7 @@ int sph_exact_series(const sph_exact *e, const sph_case *c, int nq, double *rows
 /* The FreeFEM macros of the solution (u*, d(u*)/dt, d2(u*)/dt2 and grad u* as functions of X, Y, t),
  * written to a buffer the caller frees; NULL with sph_error_message() set when an expression
  * cannot be printed exactly (libmatheval prints 6 significant digits: the text is re-parsed and
- * checked against the original at sample points). */
+ * checked against the original at sample points). e NULL: the same macros, all 0, and exactCase = 0. */
 char *sph_exact_freefem(const sph_exact *e);
 /* A case expression in X and Y as FreeFEM text, with the same check; the caller frees it. */
 char *sph_exact_ff_expr(const char *text);

@@ -103,22 +103,28 @@ int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *
   return sph_output_commit(f, path, 1);
 }
 
+/* the metadata every time series opens with: what, the versions, the command and the case */
+static void output_head(FILE *f, const char *title, const char *method, const char *cmdline, const sph_case *c)
+{
+  fprintf(f, "# %s\n# method: %s\n", title, method);
+  sph_output_versions(f);
+  fprintf(f, "# command: %s\n", cmdline ? cmdline : "");
+  sph_case_print(c, f);
+}
+
 int sph_output_series(const char *path, const sph_case *c, const sph_series *s, const char *cmdline)
 {
   FILE *f = sph_output_open(path);
   if (!f)
     return SPH_EIO;
-  fprintf(f, "# sphsolid time series (SPEC section 8)\n# method: sph\n");
-  sph_output_versions(f);
-  fprintf(f, "# command: %s\n", cmdline ? cmdline : "");
-  sph_case_print(c, f);
+  output_head(f, "sphsolid time series (SPEC section 8)", "sph", cmdline, c);
   fprintf(f, "# particles: %d\n# nx: %d\n# ny: %d\n# dx: %.17g\n", s->nx * s->ny, s->nx, s->ny, c->W / (s->nx - 1));
   fprintf(f, "# probe_u: %s\n# probe_s: %s\n", s->probe_u, s->probe_s);
   fprintf(f, "# dt: %.17g\n# dt_min: %.17g\n# dt_max: %.17g\n# steps: %ld\n", s->dt_nominal, s->dt_min, s->dt_max,
           s->steps);
   fprintf(f, "# threads: %d\n# wall_time_s: %.3f\n# neighbour_rebuilds: %ld\n", s->threads, s->wall, s->rebuilds);
   if (s->ncol == SPH_NCOL)
-    fprintf(f, "# exact: 1\n# load: body force V_a b(X_a, t) and traction shares L_a P(F*) N (sph_load.c)\n");
+    fprintf(f, "# exact: 1\n# load: body force V_a b(X_a, t) and the traction P(F*) N as nodal forces ([sph] traction)\n");
   for (int j = 0; j < s->ncol; j++)
     fprintf(f, "%s%s", j ? "," : "", sph_col_names[j]);
   fputc('\n', f);
@@ -134,10 +140,7 @@ int sph_output_exact(const char *path, const sph_case *c, const double *rows, in
   FILE *f = sph_output_open(path);
   if (!f)
     return SPH_EIO;
-  fprintf(f, "# sphsolid exact solution of a manufactured case (SPEC section 8 columns)\n# method: exact\n");
-  sph_output_versions(f);
-  fprintf(f, "# command: %s\n", cmdline ? cmdline : "");
-  sph_case_print(c, f);
+  output_head(f, "sphsolid exact solution of a manufactured case (SPEC section 8 columns)", "exact", cmdline, c);
   fprintf(f, "# probe_u: u*(%.17g, %.17g)\n# probe_s: sigma(F*(%.17g, %.17g))\n", c->probe_u[0], c->probe_u[1],
           c->probe_s[0], c->probe_s[1]);
   fprintf(f, "# energy_quadrature: Gauss-Legendre %d x %d (GSL glfixed)\n# J_min: %.17g\n# J_max: %.17g\n", nq, nq,
