@@ -12,7 +12,8 @@
 #include "sph_error.h"
 #include "sph_exact.h"
 
-enum key_type { K_STR, K_REAL, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST };
+/* K_HARNESS: a key the harness reads (CMake, validate/); known here so that a typo is still an error */
+enum key_type { K_STR, K_REAL, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST, K_HARNESS };
 
 typedef struct {
   const char *section, *key;
@@ -72,15 +73,15 @@ static const case_key keys[] = {
   {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0},
   {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1},
   {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0},
-  {"ladder", "particles", K_STR, OFF(ladder_particles), "", NULL, 0, 0, 0},
-  {"ladder", "kernels", K_LIST, OFF(ladder_kernels), "corrected", "standard|corrected|corrected-fd", 0, 0, 0},
-  {"ladder", "meshes", K_STR, OFF(ladder_meshes), "", NULL, 0, 0, 0},
-  {"ladder", "steps", K_STR, OFF(ladder_steps), "", NULL, 0, 0, 0},
-  {"ladder", "grading", K_STR, OFF(ladder_grading), "", NULL, 0, 0, 0},
-  {"ladder", "expected", K_STR, OFF(ladder_expected), "", NULL, 0, 0, 0},
-  {"ladder", "fem_expected", K_STR, OFF(ladder_fem_expected), "", NULL, 0, 0, 0},
-  {"ladder", "long_particles", K_STR, OFF(ladder_long), "", NULL, 0, 0, 0},
-  {"ladder", "fit_from", K_INT, OFF(ladder_fit_from), "0", NULL, 0, INF, 0},
+  {"ladder", "particles", K_HARNESS, 0, "", NULL, 0, 0, 0},
+  {"ladder", "long_particles", K_HARNESS, 0, "", NULL, 0, 0, 0},
+  {"ladder", "kernels", K_HARNESS, 0, "", NULL, 0, 0, 0},
+  {"ladder", "meshes", K_HARNESS, 0, "", NULL, 0, 0, 0},
+  {"ladder", "steps", K_HARNESS, 0, "", NULL, 0, 0, 0},
+  {"ladder", "grading", K_HARNESS, 0, "", NULL, 0, 0, 0},
+  {"ladder", "expected", K_HARNESS, 0, "", NULL, 0, 0, 0},
+  {"ladder", "fem_expected", K_HARNESS, 0, "", NULL, 0, 0, 0},
+  {"ladder", "fit_from", K_HARNESS, 0, "", NULL, 0, 0, 0},
 #define EXACT_MODE(k)                                                                                   \
   {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0},                                      \
       {"exact", "uy." #k, K_EXPR, OFF(ex_uy[k - 1]), "", NULL, 0, 0, 0},                                  \
@@ -191,6 +192,8 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
   const char *v = trim(buf);
   char *dst = (char *)ctx->c + k->offset;
   switch (k->type) {
+  case K_HARNESS:
+    return SPH_OK;
   case K_STR:
     if (k->choices && !in_choices(k->choices, v, strlen(v)))
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected one of %s", WHERE(ctx), k->section,

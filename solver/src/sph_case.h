@@ -55,11 +55,6 @@ typedef struct {
    * s.k in t; an empty mode is unused. exact_modes = 0: no [exact] section. */
   char ex_ux[SPH_EXACT_MODES][SPH_CASE_STR], ex_uy[SPH_EXACT_MODES][SPH_CASE_STR], ex_s[SPH_EXACT_MODES][SPH_CASE_STR];
   int exact_modes, exact_mode[SPH_EXACT_MODES]; /* the modes in use, by index into ex_* */
-  /* [ladder]: the refinement study of the harness (labels nightly, paper); lists kept as text */
-  char ladder_particles[SPH_CASE_STR], ladder_kernels[SPH_CASE_STR], ladder_meshes[SPH_CASE_STR];
-  char ladder_steps[SPH_CASE_STR], ladder_expected[SPH_CASE_STR], ladder_grading[SPH_CASE_STR];
-  char ladder_long[SPH_CASE_STR], ladder_fem_expected[SPH_CASE_STR];
-  int ladder_fit_from;
   /* [fem] */
   int meshes[SPH_CASE_LIST], n_meshes, paper_mesh, paper_steps, steps, newton_max;
   char scheme[SPH_CASE_STR];
