@@ -36,6 +36,7 @@ add_custom_target(sph_version ALL
 
 enable_testing()
 set(SPH_CASES ${CMAKE_SOURCE_DIR}/cases)
+add_subdirectory(common)
 add_subdirectory(solver)
 if(EXISTS ${CMAKE_SOURCE_DIR}/reference/CMakeLists.txt)
   add_subdirectory(reference)

@@ -6,6 +6,7 @@
 
 #include "sph_case.h"
 #include "sph_error.h"
+#include "sph_file.h"
 #include "sph_exact.h"
 #include "sph_output.h"
 #include "sph_run.h"
@@ -141,12 +142,12 @@ int main(int argc, char **argv)
     return 1;
   }
   if (!strcmp(cmd, "export-freefem")) {
-    FILE *f = sph_output_open(out);
+    FILE *f = sph_file_open(out);
     if (!f)
       return fail(SPH_EIO);
     fprintf(f, "// generated from %s by sphsolid %s\n", casefile, SPH_CODE_VERSION);
     rc = sph_case_write_freefem(&c, f);
-    int rc2 = sph_output_commit(f, out, rc == SPH_OK);
+    int rc2 = sph_file_commit(f, out, rc == SPH_OK);
     return rc ? fail(rc) : rc2 ? fail(rc2) : 0;
   }
   char cmdline[4096] = "";

@@ -7,47 +7,8 @@
 #include <string.h>
 
 #include "sph_error.h"
+#include "sph_file.h"
 #include "sph_version.h"
-
-static int tmp_name(char *buf, size_t len, const char *path)
-{
-  const int n = snprintf(buf, len, "%s.tmp", path);
-  return n < 0 || (size_t)n >= len ? sph_error(SPH_EIO, "%s: path too long", path) : SPH_OK;
-}
-
-FILE *sph_output_open(const char *path)
-{
-  char tmp[4096];
-  if (tmp_name(tmp, sizeof tmp, path))
-    return NULL;
-  FILE *f = fopen(tmp, "w");
-  if (!f)
-    sph_error(SPH_EIO, "%s: cannot write: %s", tmp, strerror(errno));
-  return f;
-}
-
-int sph_output_commit(FILE *f, const char *path, int ok)
-{
-  char tmp[4096];
-  if (tmp_name(tmp, sizeof tmp, path)) {
-    fclose(f);
-    return SPH_EIO;
-  }
-  const int werr = ferror(f);
-  if (fclose(f) || werr) {
-    remove(tmp);
-    return sph_error(SPH_EIO, "%s: write error", tmp);
-  }
-  if (!ok) {
-    remove(tmp);
-    return SPH_OK;
-  }
-  if (rename(tmp, path)) {
-    remove(tmp);
-    return sph_error(SPH_EIO, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
-  }
-  return SPH_OK;
-}
 
 void sph_output_versions(FILE *f)
 {
@@ -63,7 +24,7 @@ int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *
 {
   char path[4096];
   snprintf(path, sizeof path, "%s_%04d.vtk", prefix, k);
-  FILE *f = sph_output_open(path);
+  FILE *f = sph_file_open(path);
   if (!f)
     return SPH_EIO;
   const int nb = m->nb;
@@ -100,7 +61,7 @@ int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *
   fprintf(f, "SCALARS hg double 1\nLOOKUP_TABLE default\n");
   for (int a = 0; a < nb; a++)
     fprintf(f, "%.17g\n", sph_model_hg_residual(m, u, a));
-  return sph_output_commit(f, path, 1);
+  return sph_file_commit(f, path, 1);
 }
 
 /* the metadata every time series opens with: what, the versions, the command and the case */
@@ -114,7 +75,7 @@ static void output_head(FILE *f, const char *title, const char *method, const ch
 
 int sph_output_series(const char *path, const sph_case *c, const sph_series *s, const char *cmdline)
 {
-  FILE *f = sph_output_open(path);
+  FILE *f = sph_file_open(path);
   if (!f)
     return SPH_EIO;
   output_head(f, "sphsolid time series (SPEC section 8)", "sph", cmdline, c);
@@ -131,13 +92,13 @@ int sph_output_series(const char *path, const sph_case *c, const sph_series *s, 
   for (int i = 0; i < s->nrows; i++)
     for (int j = 0; j < s->ncol; j++)
       fprintf(f, "%.16e%c", s->rows[(size_t)i * SPH_NCOL + j], j + 1 < s->ncol ? ',' : '\n');
-  return sph_output_commit(f, path, 1);
+  return sph_file_commit(f, path, 1);
 }
 
 int sph_output_exact(const char *path, const sph_case *c, const double *rows, int nrows, const double jrange[2], int nq,
                      const char *cmdline)
 {
-  FILE *f = sph_output_open(path);
+  FILE *f = sph_file_open(path);
   if (!f)
     return SPH_EIO;
   output_head(f, "sphsolid exact solution of a manufactured case (SPEC section 8 columns)", "exact", cmdline, c);
@@ -152,5 +113,5 @@ int sph_output_exact(const char *path, const sph_case *c, const double *rows, in
     fprintf(f, "%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,%.16e,0,0,%.16e,%.16e\n", r[0], r[1], r[2], r[3], r[4],
             r[5], r[6], r[7], r[8], r[9], r[10]);
   }
-  return sph_output_commit(f, path, 1);
+  return sph_file_commit(f, path, 1);
 }

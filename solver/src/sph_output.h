@@ -9,11 +9,6 @@
 #include "sph_model.h"
 #include "sph_run.h"
 
-/* Opens path.tmp for writing; sph_output_commit closes it and renames it to path (removes it on
- * failure). */
-FILE *sph_output_open(const char *path);
-int sph_output_commit(FILE *f, const char *path, int ok);
-
 /* "# key: value" lines: code version, compiler and library versions. */
 void sph_output_versions(FILE *f);
 
