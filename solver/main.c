@@ -7,6 +7,7 @@
 #include "sph_case.h"
 #include "sph_error.h"
 #include "sph_file.h"
+#include "sph_freefem.h"
 #include "sph_exact.h"
 #include "sph_output.h"
 #include "sph_run.h"

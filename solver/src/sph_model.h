@@ -5,6 +5,7 @@
 #define SPH_MODEL_H
 
 #include "sph_case.h"
+#include "sph_correct.h"
 #include "sph_lattice.h"
 #include "sph_material.h"
 

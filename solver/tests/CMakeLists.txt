@@ -15,3 +15,8 @@ endforeach()
 
 add_test(NAME solver.cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli-test $<TARGET_FILE:sphsolid> ${CMAKE_CURRENT_SOURCE_DIR}/cli-case.ini)
 set_tests_properties(solver.cli PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+
+# every committed case file is parsed by solver.case
+file(GLOB sph_case_files CONFIGURE_DEPENDS ${SPH_CASES}/*.ini)
+string(REPLACE ";" "|" sph_case_files "${sph_case_files}")
+target_compile_definitions(test_case PRIVATE SPH_TEST_CASE_FILES="${sph_case_files}")

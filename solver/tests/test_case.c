@@ -1,5 +1,7 @@
 /* Case files: every kind of bad input is rejected with a message naming the place. */
 #include "test_util.h"
+#include "sph_correct.h"
+#include "sph_freefem.h"
 
 #include <math.h>
 
@@ -103,6 +105,70 @@ static void test_freefem_export(void **state)
   free(buf);
 }
 
+/* The harness's part of the schema: thresholds, the window, expected failures, the ladder, and
+ * which keys were given (the suites depend on it); the kernel index is the solver's enum. */
+static void test_harness_keys(void **state)
+{
+  (void)state;
+  sph_case c;
+  char text[4096];
+  snprintf(text, sizeof text,
+           "%s[fem]\nsteps = 400\n[thresholds]\ne_u.441 = 0.06\ne_u.1681 = 0.03\ne_sigma = 0.25\nbalance = 1e-5\n"
+           "window = 3.5\nexpect_fail = standard, corrected-fd\n[ladder]\nparticles = 441, 1681\n"
+           "meshes = 10, 20\nsteps = 400, 800\ngrading = --grading 2\nexpected = eu_l2=2, es_max=1.5\nfit_from = 1681\n",
+           test_base_case);
+  assert_int_equal(test_load(&c, text, NULL), 0);
+  assert_true(sph_case_threshold(&c, "e_u", 441) == 0.06 && sph_case_threshold(&c, "e_u", 1681) == 0.03);
+  assert_true(isnan(sph_case_threshold(&c, "e_u", 6561)));                     /* no generic bound */
+  assert_true(sph_case_threshold(&c, "e_sigma", 1681) == 0.25);              /* the generic bound */
+  assert_true(isnan(sph_case_threshold(&c, "drift", 441)));
+  assert_true(c.window == 3.5 && c.n_thresholds == 4);
+  assert_true(sph_case_expect_fail(&c, "standard") && sph_case_expect_fail(&c, "corrected-fd"));
+  assert_false(sph_case_expect_fail(&c, "corrected"));
+  assert_true(c.n_ladder_particles == 2 && c.ladder_particles[1] == 1681 && c.n_ladder_long == 0);
+  assert_true(c.n_ladder_meshes == 2 && c.ladder_steps[1] == 800 && c.ladder_fit_from == 1681);
+  assert_string_equal(c.ladder_kernels, "corrected"); /* the default */
+  assert_true(sph_case_given(&c, "fem", "steps") && !sph_case_given(&c, "fem", "meshes"));
+  assert_true(!sph_case_given(&c, "fem", "paper_mesh") && sph_case_given(&c, "ladder", "expected"));
+  assert_false(c.free_body);
+  const char *std[] = {"sph.kernel=standard", NULL}, *fd[] = {"sph.kernel=corrected-fd", NULL};
+  assert_int_equal(test_load(&c, test_base_case, std), 0);
+  assert_int_equal(c.kernel, SPH_KERNEL_STANDARD);
+  assert_true(isnan(c.window));
+  assert_int_equal(test_load(&c, test_base_case, fd), 0);
+  assert_int_equal(c.kernel, SPH_KERNEL_CORRECTED_FD);
+  const char *none[] = {"geometry.clamped=none", NULL};
+  assert_int_equal(test_load(&c, test_base_case, none), 0);
+  assert_true(c.free_body);
+  snprintf(text, sizeof text, "%s[thresholds]\ne_u = 0.1\ne_u = 0.2\n", test_base_case);
+  expect_error(text, NULL, "e_u set twice");
+  snprintf(text, sizeof text, "%s[thresholds]\nwindow = -1\n", test_base_case);
+  expect_error(text, NULL, "window = '-1': expected a positive time");
+  snprintf(text, sizeof text, "%s[thresholds]\nexpect_fail = fancy\n", test_base_case);
+  expect_error(text, NULL, "'fancy' is not one of");
+  snprintf(text, sizeof text, "%s[ladder]\nexpected = eu_l2 2\n", test_base_case);
+  expect_error(text, NULL, "is not metric=order");
+  snprintf(text, sizeof text, "%s[ladder]\nparticles = 441, x\n", test_base_case);
+  expect_error(text, NULL, "[ladder] particles: 'x' is not an integer");
+  const char *badname[] = {"case.name=two words", NULL};
+  expect_error(test_base_case, badname, "a case name is one word");
+}
+
+/* Every committed case file is valid. */
+static void test_committed_cases(void **state)
+{
+  (void)state;
+  char list[] = SPH_TEST_CASE_FILES;
+  int n = 0;
+  for (char *p = strtok(list, "|"); p; p = strtok(NULL, "|"), n++) {
+    sph_case *c;
+    if (sph_case_read(p, &c))
+      fail_msg("%s", sph_error_message());
+    sph_case_free(c);
+  }
+  assert_true(n >= 1);
+}
+
 static void test_expressions(void **state)
 {
   (void)state;
@@ -117,7 +183,8 @@ int main(void)
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_valid_and_overrides), cmocka_unit_test(test_rectangle_grid),
       cmocka_unit_test(test_errors),              cmocka_unit_test(test_freefem_export),
-      cmocka_unit_test(test_expressions),
+      cmocka_unit_test(test_expressions),         cmocka_unit_test(test_harness_keys),
+      cmocka_unit_test(test_committed_cases),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,21 +1,28 @@
-/* A benchmark case read from an INI file (SPEC section 6), validated key by key.
- * I/O edge: nothing else in the library reads files. */
+/* The case schema (SPEC section 6): one parser of the INI case files for the solver, sph_bench and
+ * the harness (its [thresholds] and [ladder] too), every key validated with file and line. */
 #ifndef SPH_CASE_H
 #define SPH_CASE_H
 
 #include <stddef.h>
 
-#include "sph_correct.h"
-
 #define SPH_CASE_STR 256
 #define SPH_CASE_LIST 16
 #define SPH_EXACT_MODES 4 /* [exact] modes ux.k, uy.k, s.k, k = 1..4 */
+#define SPH_CASE_NKEYS 128 /* at least the number of keys of the schema */
+#define SPH_CASE_THRESHOLDS 64
 
 enum sph_edge { SPH_EDGE_BOTTOM = 0, SPH_EDGE_RIGHT = 1, SPH_EDGE_TOP = 2, SPH_EDGE_LEFT = 3 };
 enum sph_model_kind { SPH_MODEL_NEOHOOKE = 0, SPH_MODEL_MAXWELL = 1 };
 enum sph_hourglass { SPH_HG_OFF = 0, SPH_HG_FORCE = 1, SPH_HG_PENALTY = 2 };
 enum sph_deformation { SPH_DEFORMATION_REFERENTIAL = 0, SPH_DEFORMATION_RATE = 1 };
 enum sph_force_form { SPH_FORCE_ADJOINT = 0, SPH_FORCE_COLLOCATION = 1 };
+
+/* [thresholds] <metric>[.<particles>] = bound; particles 0: every resolution */
+typedef struct {
+  char metric[16];
+  long particles;
+  double bound;
+} sph_case_threshold_entry;
 
 typedef struct {
   char path[SPH_CASE_STR];
@@ -25,10 +32,11 @@ typedef struct {
   double W, H;
   char clamped_str[SPH_CASE_STR];
   int clamped[4]; /* indexed by enum sph_edge */
+  int free_body;  /* no edge clamped */
   /* [material] */
   int model;
   char model_str[SPH_CASE_STR];
-  double rho0, mu, k, eta; /* eta = 0: no viscosity */
+  double rho0, mu, k, eta; /* eta = inf (the default): no viscosity, neo-Hooke */
   /* [initial]: expressions in X and Y */
   char ux[SPH_CASE_STR], uy[SPH_CASE_STR], vx[SPH_CASE_STR], vy[SPH_CASE_STR];
   /* [time] */
@@ -38,7 +46,7 @@ typedef struct {
   /* [sph] */
   int particles[SPH_CASE_LIST], n_particles;
   char kernels[SPH_CASE_STR], kernel_str[SPH_CASE_STR], hourglass_str[SPH_CASE_STR];
-  enum sph_kernel_mode kernel;
+  int kernel; /* enum sph_kernel_mode of sph_correct.h: the index in standard|corrected|corrected-fd */
   int hourglass;
   double kh, fd_dh, hg_coeff;
   int clamp_layers;
@@ -59,7 +67,23 @@ typedef struct {
   int meshes[SPH_CASE_LIST], n_meshes, paper_mesh, paper_steps, steps, newton_max;
   char scheme[SPH_CASE_STR];
   double newton_tol;
+  /* [ladder]: refinement levels of the harness (labels nightly, paper) */
+  int ladder_particles[SPH_CASE_LIST], n_ladder_particles, ladder_long[SPH_CASE_LIST], n_ladder_long;
+  int ladder_meshes[SPH_CASE_LIST], n_ladder_meshes, ladder_steps[SPH_CASE_LIST], n_ladder_steps;
+  char ladder_kernels[SPH_CASE_STR], ladder_grading[SPH_CASE_STR];
+  char ladder_expected[SPH_CASE_STR], ladder_fem_expected[SPH_CASE_STR]; /* "metric=order, ..." */
+  int ladder_fit_from;
+  /* [thresholds] */
+  double window; /* accuracy metrics over t <= window; NaN: the full run */
+  int n_thresholds;
+  sph_case_threshold_entry thresholds[SPH_CASE_THRESHOLDS];
+  char expect_fail[SPH_CASE_STR]; /* kernels whose failures are expected */
+  /* where each key of the schema came from: its line, -1 the command line, 0 the default */
+  int key_line[SPH_CASE_NKEYS];
 } sph_case;
+
+/* The metrics a threshold may name, NULL-terminated. */
+extern const char *const sph_case_metrics[];
 
 /* Reads and validates path, then applies overrides ("section.key=value", n_set of them).
  * On error returns non-zero with sph_error_message() naming file, line and key. */
@@ -71,10 +95,19 @@ int sph_case_grid(const sph_case *c, int n, int *nx, int *ny);
 /* Writes every parameter as "# key: value" lines (the run's metadata). */
 void sph_case_print(const sph_case *c, void *file);
 
-/* Writes the FreeFEM include of the case (reference/ reads it). */
-int sph_case_write_freefem(const sph_case *c, void *file);
+/* 1 when [section] key was given in the file or with --set (not a default). */
+int sph_case_given(const sph_case *c, const char *section, const char *key);
 
-/* Evaluates an [initial] expression at (X, Y); expr must have been validated by sph_case_load. */
+/* The bound of [thresholds] metric.particles, else metric, else NaN. */
+double sph_case_threshold(const sph_case *c, const char *metric, long particles);
+/* 1 when kernel is listed in [thresholds] expect_fail. */
+int sph_case_expect_fail(const sph_case *c, const char *kernel);
+
+/* sph_case_load into a new case without overrides; free with sph_case_free. */
+int sph_case_read(const char *path, sph_case **out);
+void sph_case_free(sph_case *c);
+
+/* Evaluates an [initial] expression at (X, Y); the text must have been validated by sph_case_load. */
 typedef struct sph_expr sph_expr;
 sph_expr *sph_expr_alloc(const char *text);
 double sph_expr_eval(const sph_expr *e, double X, double Y);

@@ -10,10 +10,9 @@
 #include <string.h>
 
 #include "sph_error.h"
-#include "sph_exact.h"
 
-/* K_HARNESS: a key the harness reads (CMake, validate/); known here so that a typo is still an error */
-enum key_type { K_STR, K_REAL, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST, K_HARNESS };
+/* K_ORDERS: "metric=order, ..." (the stated convergence orders of a ladder) */
+enum key_type { K_STR, K_REAL, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST, K_ORDERS };
 
 typedef struct {
   const char *section, *key;
@@ -23,84 +22,87 @@ typedef struct {
   const char *choices; /* K_STR/K_LIST: "a|b|c"; NULL: any */
   double lo, hi;     /* K_REAL/K_INT: allowed range */
   int lo_open;       /* 1: lo excluded */
+  size_t count;      /* K_INTLIST: offset of its length */
 } case_key;
 
 #define OFF(f) offsetof(sph_case, f)
 #define INF HUGE_VAL
 static const case_key keys[] = {
-  {"case", "name", K_STR, OFF(name), NULL, NULL, 0, 0, 0},
-  {"case", "description", K_STR, OFF(description), "", NULL, 0, 0, 0},
-  {"case", "suites", K_LIST, OFF(suites), "", "quick|nightly|paper", 0, 0, 0},
-  {"geometry", "W", K_REAL, OFF(W), NULL, NULL, 0, INF, 1},
-  {"geometry", "H", K_REAL, OFF(H), NULL, NULL, 0, INF, 1},
-  {"geometry", "clamped", K_LIST, OFF(clamped_str), NULL, "bottom|right|top|left|none", 0, 0, 0},
-  {"material", "model", K_STR, OFF(model_str), NULL, "neo-hooke|maxwell", 0, 0, 0},
-  {"material", "rho0", K_REAL, OFF(rho0), NULL, NULL, 0, INF, 1},
-  {"material", "mu", K_REAL, OFF(mu), NULL, NULL, 0, INF, 1},
-  {"material", "k", K_REAL, OFF(k), NULL, NULL, 0, INF, 1},
-  {"material", "eta", K_REAL, OFF(eta), "inf", NULL, 0, INF, 1},
-  {"initial", "ux", K_EXPR, OFF(ux), "0", NULL, 0, 0, 0},
-  {"initial", "uy", K_EXPR, OFF(uy), "0", NULL, 0, 0, 0},
-  {"initial", "vx", K_EXPR, OFF(vx), NULL, NULL, 0, 0, 0},
-  {"initial", "vy", K_EXPR, OFF(vy), NULL, NULL, 0, 0, 0},
-  {"time", "end", K_REAL, OFF(t_end), NULL, NULL, 0, INF, 1},
-  {"time", "output", K_REAL, OFF(dt_out), NULL, NULL, 0, INF, 1},
-  {"time", "cfl", K_REAL, OFF(cfl), "0.2", NULL, 0, 1, 1},
-  {"time", "dt", K_REAL, OFF(dt_fixed), "0", NULL, 0, INF, 0},
-  {"probes", "displacement", K_POINT, OFF(probe_u), NULL, NULL, 0, 0, 0},
-  {"probes", "stress", K_POINT, OFF(probe_s), NULL, NULL, 0, 0, 0},
-  {"sph", "particles", K_INTLIST, OFF(particles), NULL, NULL, 4, INF, 0},
-  {"sph", "kernels", K_LIST, OFF(kernels), "corrected", "standard|corrected|corrected-fd", 0, 0, 0},
-  {"sph", "kernel", K_STR, OFF(kernel_str), "corrected", "standard|corrected|corrected-fd", 0, 0, 0},
-  {"sph", "kh", K_REAL, OFF(kh), "1.3", NULL, 1, 2, 0},
-  {"sph", "fd_dh", K_REAL, OFF(fd_dh), "1e-6", NULL, 0, 0.1, 1},
-  {"sph", "hourglass", K_STR, OFF(hourglass_str), "force", "off|force|penalty", 0, 0, 0},
-  {"sph", "hg_coeff", K_REAL, OFF(hg_coeff), "1", NULL, 0, INF, 0},
-  {"sph", "clamp_layers", K_INT, OFF(clamp_layers), "0", NULL, 0, 8, 0},
-  {"sph", "deformation", K_STR, OFF(deformation_str), "referential", "referential|rate", 0, 0, 0},
-  {"sph", "force", K_STR, OFF(force_str), "adjoint", "adjoint|collocation", 0, 0, 0},
-  {"sph", "skin", K_REAL, OFF(skin), "0.3", NULL, 0, 2, 0},
+  {"case", "name", K_STR, OFF(name), NULL, NULL, 0, 0, 0, 0},
+  {"case", "description", K_STR, OFF(description), "", NULL, 0, 0, 0, 0},
+  {"case", "suites", K_LIST, OFF(suites), "", "quick|nightly|paper", 0, 0, 0, 0},
+  {"geometry", "W", K_REAL, OFF(W), NULL, NULL, 0, INF, 1, 0},
+  {"geometry", "H", K_REAL, OFF(H), NULL, NULL, 0, INF, 1, 0},
+  {"geometry", "clamped", K_LIST, OFF(clamped_str), NULL, "bottom|right|top|left|none", 0, 0, 0, 0},
+  {"material", "model", K_STR, OFF(model_str), NULL, "neo-hooke|maxwell", 0, 0, 0, 0},
+  {"material", "rho0", K_REAL, OFF(rho0), NULL, NULL, 0, INF, 1, 0},
+  {"material", "mu", K_REAL, OFF(mu), NULL, NULL, 0, INF, 1, 0},
+  {"material", "k", K_REAL, OFF(k), NULL, NULL, 0, INF, 1, 0},
+  {"material", "eta", K_REAL, OFF(eta), "inf", NULL, 0, INF, 1, 0},
+  {"initial", "ux", K_EXPR, OFF(ux), "0", NULL, 0, 0, 0, 0},
+  {"initial", "uy", K_EXPR, OFF(uy), "0", NULL, 0, 0, 0, 0},
+  {"initial", "vx", K_EXPR, OFF(vx), NULL, NULL, 0, 0, 0, 0},
+  {"initial", "vy", K_EXPR, OFF(vy), NULL, NULL, 0, 0, 0, 0},
+  {"time", "end", K_REAL, OFF(t_end), NULL, NULL, 0, INF, 1, 0},
+  {"time", "output", K_REAL, OFF(dt_out), NULL, NULL, 0, INF, 1, 0},
+  {"time", "cfl", K_REAL, OFF(cfl), "0.2", NULL, 0, 1, 1, 0},
+  {"time", "dt", K_REAL, OFF(dt_fixed), "0", NULL, 0, INF, 0, 0},
+  {"probes", "displacement", K_POINT, OFF(probe_u), NULL, NULL, 0, 0, 0, 0},
+  {"probes", "stress", K_POINT, OFF(probe_s), NULL, NULL, 0, 0, 0, 0},
+  {"sph", "particles", K_INTLIST, OFF(particles), NULL, NULL, 4, INF, 0, OFF(n_particles)},
+  {"sph", "kernels", K_LIST, OFF(kernels), "corrected", "standard|corrected|corrected-fd", 0, 0, 0, 0},
+  {"sph", "kernel", K_STR, OFF(kernel_str), "corrected", "standard|corrected|corrected-fd", 0, 0, 0, 0},
+  {"sph", "kh", K_REAL, OFF(kh), "1.3", NULL, 1, 2, 0, 0},
+  {"sph", "fd_dh", K_REAL, OFF(fd_dh), "1e-6", NULL, 0, 0.1, 1, 0},
+  {"sph", "hourglass", K_STR, OFF(hourglass_str), "force", "off|force|penalty", 0, 0, 0, 0},
+  {"sph", "hg_coeff", K_REAL, OFF(hg_coeff), "1", NULL, 0, INF, 0, 0},
+  {"sph", "clamp_layers", K_INT, OFF(clamp_layers), "0", NULL, 0, 8, 0, 0},
+  {"sph", "deformation", K_STR, OFF(deformation_str), "referential", "referential|rate", 0, 0, 0, 0},
+  {"sph", "force", K_STR, OFF(force_str), "adjoint", "adjoint|collocation", 0, 0, 0, 0},
+  {"sph", "skin", K_REAL, OFF(skin), "0.3", NULL, 0, 2, 0, 0},
   {"sph", "variants_kernels", K_LIST, OFF(variants_kernels), "standard, corrected, corrected-fd",
-   "standard|corrected|corrected-fd", 0, 0, 0},
-  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate", "referential|rate", 0, 0, 0},
-  {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0},
-  {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0},
-  {"sph", "traction", K_STR, OFF(traction_str), "operator", "operator|trapezoid", 0, 0, 0},
-  {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0},
-  {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0},
-  {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0},
-  {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark", 0, 0, 0},
-  {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0},
-  {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1},
-  {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0},
-  {"ladder", "particles", K_HARNESS, 0, "", NULL, 0, 0, 0},
-  {"ladder", "long_particles", K_HARNESS, 0, "", NULL, 0, 0, 0},
-  {"ladder", "kernels", K_HARNESS, 0, "", NULL, 0, 0, 0},
-  {"ladder", "meshes", K_HARNESS, 0, "", NULL, 0, 0, 0},
-  {"ladder", "steps", K_HARNESS, 0, "", NULL, 0, 0, 0},
-  {"ladder", "grading", K_HARNESS, 0, "", NULL, 0, 0, 0},
-  {"ladder", "expected", K_HARNESS, 0, "", NULL, 0, 0, 0},
-  {"ladder", "fem_expected", K_HARNESS, 0, "", NULL, 0, 0, 0},
-  {"ladder", "fit_from", K_HARNESS, 0, "", NULL, 0, 0, 0},
+   "standard|corrected|corrected-fd", 0, 0, 0, 0},
+  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate", "referential|rate", 0, 0, 0, 0},
+  {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0, 0},
+  {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},
+  {"sph", "traction", K_STR, OFF(traction_str), "operator", "operator|trapezoid", 0, 0, 0, 0},
+  {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0, OFF(n_meshes)},
+  {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0, 0},
+  {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0, 0},
+  {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark", 0, 0, 0, 0},
+  {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0, 0},
+  {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1, 0},
+  {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0, 0},
+  {"ladder", "particles", K_INTLIST, OFF(ladder_particles), "", NULL, 4, INF, 0, OFF(n_ladder_particles)},
+  {"ladder", "long_particles", K_INTLIST, OFF(ladder_long), "", NULL, 4, INF, 0, OFF(n_ladder_long)},
+  {"ladder", "kernels", K_LIST, OFF(ladder_kernels), "corrected", "standard|corrected|corrected-fd", 0, 0, 0, 0},
+  {"ladder", "meshes", K_INTLIST, OFF(ladder_meshes), "", NULL, 1, INF, 0, OFF(n_ladder_meshes)},
+  {"ladder", "steps", K_INTLIST, OFF(ladder_steps), "", NULL, 1, INF, 0, OFF(n_ladder_steps)},
+  {"ladder", "grading", K_STR, OFF(ladder_grading), "", NULL, 0, 0, 0, 0},
+  {"ladder", "expected", K_ORDERS, OFF(ladder_expected), "", NULL, 0, 0, 0, 0},
+  {"ladder", "fem_expected", K_ORDERS, OFF(ladder_fem_expected), "", NULL, 0, 0, 0, 0},
+  {"ladder", "fit_from", K_INT, OFF(ladder_fit_from), "0", NULL, 0, INF, 0, 0},
 #define EXACT_MODE(k)                                                                                   \
-  {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0},                                      \
-      {"exact", "uy." #k, K_EXPR, OFF(ex_uy[k - 1]), "", NULL, 0, 0, 0},                                  \
-      {"exact", "s." #k, K_EXPR_T, OFF(ex_s[k - 1]), "", NULL, 0, 0, 0}
+  {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0, 0},                                      \
+      {"exact", "uy." #k, K_EXPR, OFF(ex_uy[k - 1]), "", NULL, 0, 0, 0, 0},                                  \
+      {"exact", "s." #k, K_EXPR_T, OFF(ex_s[k - 1]), "", NULL, 0, 0, 0, 0}
   EXACT_MODE(1), EXACT_MODE(2), EXACT_MODE(3), EXACT_MODE(4),
 #undef EXACT_MODE
 };
 #define NKEYS (sizeof keys / sizeof keys[0])
+_Static_assert(NKEYS <= SPH_CASE_NKEYS, "SPH_CASE_NKEYS is smaller than the schema");
 
-/* Threshold keys <metric>[.<particles>] (read by the comparator; validated here too). */
-static const char *const threshold_metrics[] = {"e_u",   "e_u_rms", "e_sigma", "drift",  "balance", "hg",
-                                                "eu_l2", "eu_max",  "ev_l2",   "ev_max", "es_l2",   "es_max"};
+/* Threshold keys <metric>[.<particles>] */
+const char *const sph_case_metrics[] = {"e_u",   "e_u_rms", "e_sigma", "drift",  "balance", "hg",     "eu_l2",
+                                        "eu_max", "ev_l2",  "ev_max",  "es_l2", "es_max",  NULL};
 
 typedef struct {
   sph_case *c;
   const char *file;
   int line;
-  int seen[NKEYS];
+  int *seen; /* c->key_line */
   int rc;
+  int window_line, expect_fail_line;
 } parse_ctx;
 
 static int in_choices(const char *choices, const char *word, size_t len)
@@ -192,8 +194,19 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
   const char *v = trim(buf);
   char *dst = (char *)ctx->c + k->offset;
   switch (k->type) {
-  case K_HARNESS:
+  case K_ORDERS: {
+    char tmp[SPH_CASE_STR];
+    strcpy(tmp, v);
+    for (char *tok = strtok(tmp, ", "); tok; tok = strtok(NULL, ", ")) {
+      const char *eq = strchr(tok, '=');
+      double x;
+      if (!eq || eq == tok || parse_real(eq + 1, &x) || !(x > 0))
+        return sph_error(SPH_EINVAL, "%s: [%s] %s: '%s' is not metric=order with a positive order", WHERE(ctx),
+                         k->section, k->key, tok);
+    }
+    strcpy(dst, v);
     return SPH_OK;
+  }
   case K_STR:
     if (k->choices && !in_choices(k->choices, v, strlen(v)))
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected one of %s", WHERE(ctx), k->section,
@@ -274,10 +287,10 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     if (k->type == K_POINT && n != 2)
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
                        k->section, k->key, v);
-    if (n == 0)
+    if (n == 0 && !(k->type == K_INTLIST && k->deflt && !*k->deflt))
       return sph_error(SPH_EINVAL, "%s: [%s] %s is empty", WHERE(ctx), k->section, k->key);
     if (k->type == K_INTLIST)
-      *(int *)((char *)ctx->c + (k->offset == OFF(particles) ? OFF(n_particles) : OFF(n_meshes))) = n;
+      *(int *)((char *)ctx->c + k->count) = n;
     return SPH_OK;
   }
   }
@@ -286,35 +299,34 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
 
 static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
 {
+  sph_case *c = ctx->c;
   char buf[SPH_CASE_STR];
   snprintf(buf, sizeof buf, "%s", value);
   const char *v = trim(buf);
   if (strcmp(key, "window") == 0) { /* compare only over t <= window (where the gold is converged) */
     double w;
-    if (parse_real(v, &w) || !(w > 0))
+    if (ctx->window_line)
+      return sph_error(SPH_EINVAL, "%s: [thresholds] window set twice", WHERE(ctx));
+    if (parse_real(v, &w) || !(w > 0) || !isfinite(w))
       return sph_error(SPH_EINVAL, "%s: [thresholds] window = '%s': expected a positive time", WHERE(ctx), v);
+    c->window = w;
+    ctx->window_line = ctx->line ? ctx->line : -1;
     return SPH_OK;
   }
   if (strcmp(key, "expect_fail") == 0) {
-    const case_key kk = {"thresholds", "expect_fail", K_LIST, 0, NULL, "standard|corrected|corrected-fd", 0, 0, 0};
-    const char *p = v;
-    while (*p) {
-      while (*p == ' ' || *p == ',')
-        p++;
-      size_t n = strcspn(p, ", ");
-      if (n && !in_choices(kk.choices, p, n))
-        return sph_error(SPH_EINVAL, "%s: [thresholds] expect_fail: '%.*s' is not a kernel mode",
-                         WHERE(ctx), (int)n, p);
-      p += n;
-    }
-    return SPH_OK;
+    static const case_key kk = {"thresholds", "expect_fail", K_LIST, OFF(expect_fail), "", "standard|corrected|corrected-fd",
+                                0, 0, 0, 0};
+    if (ctx->expect_fail_line)
+      return sph_error(SPH_EINVAL, "%s: [thresholds] expect_fail set twice", WHERE(ctx));
+    ctx->expect_fail_line = ctx->line ? ctx->line : -1;
+    return set_value(ctx, &kk, v);
   }
   size_t n = strcspn(key, ".");
   int known = 0;
-  for (size_t i = 0; i < sizeof threshold_metrics / sizeof threshold_metrics[0]; i++)
-    if (strlen(threshold_metrics[i]) == n && strncmp(key, threshold_metrics[i], n) == 0)
+  for (size_t i = 0; sph_case_metrics[i]; i++)
+    if (strlen(sph_case_metrics[i]) == n && strncmp(key, sph_case_metrics[i], n) == 0)
       known = 1;
-  int res;
+  int res = 0;
   if (!known || (key[n] == '.' && (parse_int(key + n + 1, &res) || res < 4)))
     return sph_error(SPH_EINVAL,
                      "%s: [thresholds] unknown key '%s' (expected <metric>[.<particles>], metric one of "
@@ -322,8 +334,18 @@ static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
                      "or expect_fail, window)",
                      WHERE(ctx), key);
   double x;
-  if (parse_real(v, &x) || !(x > 0))
+  if (parse_real(v, &x) || !(x > 0) || !isfinite(x))
     return sph_error(SPH_EINVAL, "%s: [thresholds] %s = '%s': expected a positive number", WHERE(ctx), key, v);
+  for (int i = 0; i < c->n_thresholds; i++)
+    if (strlen(c->thresholds[i].metric) == n && !strncmp(c->thresholds[i].metric, key, n) &&
+        c->thresholds[i].particles == res)
+      return sph_error(SPH_EINVAL, "%s: [thresholds] %s set twice", WHERE(ctx), key);
+  if (c->n_thresholds == SPH_CASE_THRESHOLDS)
+    return sph_error(SPH_EINVAL, "%s: [thresholds] more than %d thresholds", WHERE(ctx), SPH_CASE_THRESHOLDS);
+  sph_case_threshold_entry *t = &c->thresholds[c->n_thresholds++];
+  snprintf(t->metric, sizeof t->metric, "%.*s", (int)n, key);
+  t->particles = res;
+  t->bound = x;
   return SPH_OK;
 }
 
@@ -438,10 +460,9 @@ static int check_case(parse_ctx *ctx)
   static const char *const edge[] = {"bottom", "right", "top", "left"};
   for (int e = 0; e < 4; e++)
     c->clamped[e] = strstr(c->clamped_str, edge[e]) != NULL;
+  c->free_body = !c->clamped[0] && !c->clamped[1] && !c->clamped[2] && !c->clamped[3];
   c->model = strcmp(c->model_str, "maxwell") == 0 ? SPH_MODEL_MAXWELL : SPH_MODEL_NEOHOOKE;
-  c->kernel = !strcmp(c->kernel_str, "standard")    ? SPH_KERNEL_STANDARD
-              : !strcmp(c->kernel_str, "corrected") ? SPH_KERNEL_CORRECTED
-                                                    : SPH_KERNEL_CORRECTED_FD;
+  c->kernel = !strcmp(c->kernel_str, "standard") ? 0 : !strcmp(c->kernel_str, "corrected") ? 1 : 2;
   c->hourglass = !strcmp(c->hourglass_str, "off") ? SPH_HG_OFF
                  : !strcmp(c->hourglass_str, "force") ? SPH_HG_FORCE
                                                       : SPH_HG_PENALTY;
@@ -449,6 +470,9 @@ static int check_case(parse_ctx *ctx)
   c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
   c->rate_exp = !strcmp(c->rate_update_str, "exp");
   c->traction_operator = !strcmp(c->traction_str, "operator");
+  if (strlen(c->name) >= 64 || strpbrk(c->name, ", \t/"))
+    return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word of at most 63 characters",
+                     key_where(ctx, "case", "name"), c->name);
   const double *pr[2] = {c->probe_u, c->probe_s};
   const char *pk[2] = {"displacement", "stress"};
   for (int i = 0; i < 2; i++) {
@@ -474,7 +498,8 @@ int sph_case_load(sph_case *c, const char *path, int n_set, char *const *set)
 {
   memset(c, 0, sizeof *c);
   snprintf(c->path, sizeof c->path, "%s", path);
-  parse_ctx ctx = {.c = c, .file = path};
+  c->window = NAN;
+  parse_ctx ctx = {.c = c, .file = path, .seen = c->key_line};
   FILE *f = fopen(path, "r");
   if (!f)
     return sph_error(SPH_EIO, "%s: cannot open case file: %s", path, strerror(errno));
@@ -559,54 +584,6 @@ void sph_case_print(const sph_case *c, void *file)
   }
 }
 
-/* Rewrites a libmatheval expression for FreeFEM: integer literals become reals (1/2 is 0 there). */
-static int write_ff_expr(FILE *f, const char *text)
-{
-  char *ff = sph_exact_ff_expr(text);
-  if (!ff)
-    return SPH_EINVAL;
-  fputs(ff, f);
-  free(ff);
-  return SPH_OK;
-}
-
-int sph_case_write_freefem(const sph_case *c, void *file)
-{
-  FILE *f = file;
-  fprintf(f, "string caseName = \"%s\";\n", c->name);
-  fprintf(f, "real caseW = %.17g, caseH = %.17g;\n", c->W, c->H);
-  fprintf(f, "int clampBottom = %d, clampRight = %d, clampTop = %d, clampLeft = %d;\n", c->clamped[SPH_EDGE_BOTTOM],
-          c->clamped[SPH_EDGE_RIGHT], c->clamped[SPH_EDGE_TOP], c->clamped[SPH_EDGE_LEFT]);
-  fprintf(f, "int materialMaxwell = %d;\n", c->model == SPH_MODEL_MAXWELL);
-  fprintf(f, "real rho0 = %.17g, mu = %.17g, kappa = %.17g, eta = %.17g;   // eta = 0: no viscosity\n", c->rho0,
-          c->mu, c->k, isinf(c->eta) ? 0.0 : c->eta);
-  fprintf(f, "real tEnd = %.17g, dtOut = %.17g;\n", c->t_end, c->dt_out);
-  fprintf(f, "real probeUX = %.17g, probeUY = %.17g, probeSX = %.17g, probeSY = %.17g;\n", c->probe_u[0],
-          c->probe_u[1], c->probe_s[0], c->probe_s[1]);
-  const char *names[4] = {"initUx", "initUy", "initVx", "initVy"};
-  const char *exprs[4] = {c->ux, c->uy, c->vx, c->vy};
-  sph_exact *e = c->exact_modes ? sph_exact_alloc(c) : NULL; /* the manufactured solution, if any */
-  char *text = c->exact_modes && !e ? NULL : sph_exact_freefem(e);
-  sph_exact_free(e);
-  if (!text)
-    return sph_error(SPH_EINVAL, "%s: %s", c->path, sph_error_message());
-  fputs(text, f);
-  free(text);
-  if (c->exact_modes) /* u(0), v(0) from u* */
-    fprintf(f, "macro initUx(X, Y) (exUx(X, Y, 0.)) //\nmacro initUy(X, Y) (exUy(X, Y, 0.)) //\n"
-               "macro initVx(X, Y) (exVx(X, Y, 0.)) //\nmacro initVy(X, Y) (exVy(X, Y, 0.)) //\n");
-  for (int i = 0; i < 4 && !c->exact_modes; i++) {
-    fprintf(f, "macro %s(X, Y) ", names[i]);
-    int rc = write_ff_expr(f, exprs[i]);
-    if (rc)
-      return rc;
-    fprintf(f, " //\n");
-  }
-  fprintf(f, "int femSteps = %d;  string femScheme = \"%s\";  real newtonTol = %.17g;  int newtonMax = %d;\n",
-          c->steps, c->scheme, c->newton_tol, c->newton_max);
-  return ferror(f) ? sph_error(SPH_EIO, "write error in the FreeFEM include") : SPH_OK;
-}
-
 struct sph_expr {
   void *ev;
 };
@@ -638,3 +615,54 @@ void sph_expr_free(sph_expr *e)
   evaluator_destroy(e->ev);
   free(e);
 }
+
+int sph_case_given(const sph_case *c, const char *section, const char *key)
+{
+  for (size_t i = 0; i < NKEYS; i++)
+    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key))
+      return c->key_line[i] != 0;
+  return 0;
+}
+
+double sph_case_threshold(const sph_case *c, const char *metric, long particles)
+{
+  double generic = NAN;
+  for (int i = 0; i < c->n_thresholds; i++) {
+    if (strcmp(c->thresholds[i].metric, metric))
+      continue;
+    if (c->thresholds[i].particles == particles && particles > 0)
+      return c->thresholds[i].bound;
+    if (c->thresholds[i].particles == 0)
+      generic = c->thresholds[i].bound;
+  }
+  return generic;
+}
+
+int sph_case_expect_fail(const sph_case *c, const char *kernel)
+{
+  const size_t len = strlen(kernel);
+  for (const char *p = c->expect_fail; *p;) {
+    while (*p == ' ' || *p == ',')
+      p++;
+    const size_t n = strcspn(p, ", ");
+    if (n && n == len && !strncmp(p, kernel, n))
+      return 1;
+    p += n;
+  }
+  return 0;
+}
+
+int sph_case_read(const char *path, sph_case **out)
+{
+  *out = malloc(sizeof **out);
+  if (!*out)
+    return sph_error(SPH_ENOMEM, "%s: out of memory", path);
+  const int rc = sph_case_load(*out, path, 0, NULL);
+  if (rc) {
+    free(*out);
+    *out = NULL;
+  }
+  return rc;
+}
+
+void sph_case_free(sph_case *c) { free(c); }
