@@ -12,7 +12,8 @@
 #include "sph_error.h"
 
 /* K_ORDERS: "metric=order, ..." (the stated convergence orders of a ladder) */
-enum key_type { K_STR, K_REAL, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST, K_ORDERS };
+/* K_REAL: a finite number in its range; K_REAL_INF: the same or +inf (no limit: eta) */
+enum key_type { K_STR, K_REAL, K_REAL_INF, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST, K_ORDERS };
 
 typedef struct {
   const char *section, *key;
@@ -38,7 +39,7 @@ static const case_key keys[] = {
   {"material", "rho0", K_REAL, OFF(rho0), NULL, NULL, 0, INF, 1, 0},
   {"material", "mu", K_REAL, OFF(mu), NULL, NULL, 0, INF, 1, 0},
   {"material", "k", K_REAL, OFF(k), NULL, NULL, 0, INF, 1, 0},
-  {"material", "eta", K_REAL, OFF(eta), "inf", NULL, 0, INF, 1, 0},
+  {"material", "eta", K_REAL_INF, OFF(eta), "inf", NULL, 0, INF, 1, 0},
   {"initial", "ux", K_EXPR, OFF(ux), "0", NULL, 0, 0, 0, 0},
   {"initial", "uy", K_EXPR, OFF(uy), "0", NULL, 0, 0, 0, 0},
   {"initial", "vx", K_EXPR, OFF(vx), NULL, NULL, 0, 0, 0, 0},
@@ -156,9 +157,17 @@ static int parse_int(const char *v, int *out)
   return 0;
 }
 
-/* 0: a valid expression in the variables named in vars ("X|Y" or "t"); -1: invalid; -2: other variables */
+/* The characters of libmatheval's grammar; its lexer drops (and prints) any other, so that
+ * "0.5*Y²" would run as 0.5*Y. */
+static const char expr_chars[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.+-*/^() \t";
+
+/* 0: a valid expression in the variables named in vars ("X|Y" or "t"); -1: invalid; -2: other variables;
+ * -3 - i: a character libmatheval would ignore at position i */
 static int check_expr(const char *v, const char *vars)
 {
+  const size_t stray = strspn(v, expr_chars);
+  if (v[stray])
+    return -3 - (int)stray;
   void *ev = evaluator_create((char *)v);
   if (!ev)
     return -1;
@@ -237,6 +246,10 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
       return SPH_OK;
     }
     int e = check_expr(v, vars);
+    if (e <= -3)
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': character %d (byte 0x%02x) is not part of an expression "
+                       "(letters, digits, _ . + - * / ^ ( ) and spaces)", WHERE(ctx), k->section, k->key, v, -e - 2,
+                       (unsigned char)v[-e - 3]);
     if (e == -1)
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': not a valid expression", WHERE(ctx), k->section,
                        k->key, v);
@@ -246,10 +259,13 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     strcpy(dst, v);
     return SPH_OK;
   }
-  case K_REAL: {
+  case K_REAL:
+  case K_REAL_INF: {
     double x;
     if (parse_real(v, &x))
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': not a number", WHERE(ctx), k->section, k->key, v);
+    if (!isfinite(x) && !(k->type == K_REAL_INF && x > 0))
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': not a finite number", WHERE(ctx), k->section, k->key, v);
     if ((k->lo_open ? !(x > k->lo) : !(x >= k->lo)) || !(x <= k->hi))
       return sph_error(SPH_EINVAL, "%s: [%s] %s = %g: must lie in %c%g, %g]", WHERE(ctx), k->section,
                        k->key, x, k->lo_open ? '(' : '[', k->lo, k->hi);
@@ -387,12 +403,29 @@ typedef struct {
   parse_ctx *ctx;
 } reader_ctx;
 
+/* One line for inih, whose buffer holds num - 1 characters: the rest of a longer comment line is
+ * skipped; any other longer line stops the parse with an error (inih would read its tail as the
+ * next line). */
 static char *ini_read_line(char *str, int num, void *stream)
 {
   reader_ctx *r = stream;
   char *s = fgets(str, num, r->f);
-  if (s)
-    r->ctx->line++;
+  if (!s)
+    return NULL;
+  r->ctx->line++;
+  const size_t len = strlen(s);
+  if (len == 0 || s[len - 1] == '\n' || feof(r->f))
+    return s;
+  const char *p = s + strspn(s, " \t");
+  if (*p != ';' && *p != '#') {
+    r->ctx->rc = sph_error(SPH_EINVAL, "%s:%d: line longer than %d characters (only a comment may be longer)",
+                           r->ctx->file, r->ctx->line, num - 2);
+    return NULL;
+  }
+  int ch;
+  while ((ch = fgetc(r->f)) != EOF && ch != '\n')
+    ;
+  s[len - 1] = '\n';
   return s;
 }
 
@@ -488,6 +521,9 @@ static int check_case(parse_ctx *ctx)
                        sph_error_message());
   }
   const double r = c->t_end / c->dt_out;
+  if (!(r <= SPH_CASE_MAX_OUTPUTS))
+    return sph_error(SPH_EINVAL, "%s: [time] end / output = %g output intervals, more than %g",
+                     key_where(ctx, "time", "end"), r, (double)SPH_CASE_MAX_OUTPUTS);
   if (fabs(r - nearbyint(r)) > 1e-9 * r)
     return sph_error(SPH_EINVAL, "%s: [time] end = %g is not a whole number of output intervals (%g)",
                      key_where(ctx, "time", "end"), c->t_end, c->dt_out);

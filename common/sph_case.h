@@ -10,6 +10,7 @@
 #define SPH_EXACT_MODES 4 /* [exact] modes ux.k, uy.k, s.k, k = 1..4 */
 #define SPH_CASE_NKEYS 128 /* at least the number of keys of the schema */
 #define SPH_CASE_THRESHOLDS 64
+#define SPH_CASE_MAX_OUTPUTS 10000000 /* output times of a run: the series is kept in memory */
 
 enum sph_edge { SPH_EDGE_BOTTOM = 0, SPH_EDGE_RIGHT = 1, SPH_EDGE_TOP = 2, SPH_EDGE_LEFT = 3 };
 enum sph_model_kind { SPH_MODEL_NEOHOOKE = 0, SPH_MODEL_MAXWELL = 1 };

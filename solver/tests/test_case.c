@@ -154,6 +154,41 @@ static void test_harness_keys(void **state)
   expect_error(test_base_case, badname, "a case name is one word");
 }
 
+/* Input that libmatheval, inih or strtod would take silently for something else is rejected. */
+static void test_hostile_values(void **state)
+{
+  (void)state;
+  { const char *s[] = {"initial.vx=0.5*Y\xc2\xb2", NULL}; expect_error(test_base_case, s, "character 6 (byte 0xc2) is not part"); }
+  { const char *s[] = {"initial.vx=0.5*Y@", NULL}; expect_error(test_base_case, s, "character 6 (byte 0x40)"); }
+  { const char *s[] = {"initial.vy=X'", NULL}; expect_error(test_base_case, s, "is not part of an expression"); }
+  { const char *s[] = {"material.rho0=inf", NULL}; expect_error(test_base_case, s, "not a finite number"); }
+  { const char *s[] = {"material.mu=inf", NULL}; expect_error(test_base_case, s, "not a finite number"); }
+  { const char *s[] = {"time.end=inf", NULL}; expect_error(test_base_case, s, "not a finite number"); }
+  { const char *s[] = {"time.output=nan", NULL}; expect_error(test_base_case, s, "not a number"); }
+  { const char *s[] = {"time.end=4294967296", NULL}; expect_error(test_base_case, s, "more than 1e+07"); }
+  { const char *s[] = {"material.k=1e999", NULL}; expect_error(test_base_case, s, "not a number"); }
+  const char *eta[] = {"material.eta=inf", NULL}; /* no viscosity: the one key where inf is meaningful */
+  sph_case c;
+  assert_int_equal(test_load(&c, test_base_case, eta), 0);
+  assert_true(isinf(c.eta));
+  /* a line longer than inih's buffer: an error with its line, unless it is a comment (skipped whole) */
+  char text[4096], pad[400];
+  memset(pad, 'x', sizeof pad - 1);
+  pad[sizeof pad - 1] = '\0';
+  snprintf(text, sizeof text, "; %s mu = 9\n%s[fem]\nschem = 1\n", pad, test_base_case);
+  int line = 1;
+  for (const char *p = text; *p; p++)
+    line += *p == '\n';
+  char want[64];
+  snprintf(want, sizeof want, ":%d: unknown key 'schem'", line - 1); /* line numbers stay right */
+  expect_error(text, NULL, want);
+  snprintf(text, sizeof text, "; %s mu = 9\n%s", pad, test_base_case);
+  assert_int_equal(test_load(&c, text, NULL), 0);
+  assert_true(c.mu == 1.25); /* not the 9 in the comment's tail */
+  snprintf(text, sizeof text, "%s[sph]\ndescription_of_nothing = %s\n", test_base_case, pad);
+  expect_error(text, NULL, "line longer than");
+}
+
 /* Every committed case file is valid. */
 static void test_committed_cases(void **state)
 {
@@ -184,7 +219,7 @@ int main(void)
       cmocka_unit_test(test_valid_and_overrides), cmocka_unit_test(test_rectangle_grid),
       cmocka_unit_test(test_errors),              cmocka_unit_test(test_freefem_export),
       cmocka_unit_test(test_expressions),         cmocka_unit_test(test_harness_keys),
-      cmocka_unit_test(test_committed_cases),
+      cmocka_unit_test(test_committed_cases),     cmocka_unit_test(test_hostile_values),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
