@@ -5,7 +5,7 @@ BENCH_CASE ?= cases/swing.ini
 CMAKE_ARGS ?= -DCMAKE_BUILD_TYPE=Release
 export FF_LOADPATH ?= /usr/lib/freefem++
 
-.PHONY: all deps configure build test validate bench nightly paper reference baseline-update clean
+.PHONY: all deps configure build test validate bench nightly paper reference baseline-update sanitize fuzz clean
 
 all: build
 
@@ -33,13 +33,15 @@ bench: build
 	  t1=$$(date +%s.%N); echo "default suite (ctest -L quick, FEM cache as it is): $$(awk -v a=$$t0 -v b=$$t1 "BEGIN{printf \"%.1f\", b - a}") s wall, exit $$rc"
 
 # The nightly study: default suite, variants, ladders with their order checks, the FEM golds
-# regenerated (label regen, on its own core: the swing study is ~35 min of one); then reports/nightly/<date>-<hash>/, reports/history.csv, the baseline check, trends.
+# regenerated (label regen, on its own core: the swing study is ~35 min of one); then reports/nightly/<date>-<hash>/, reports/history.csv, the baseline check, trends;
+# then three minutes of fuzzing per fuzz target (make fuzz).
 nightly: build
 	@t0=$$(date +%s); rc=0; b=$(abspath $(BUILD)); \
 	  ( cd $$b && ctest -L regen --output-on-failure --output-log $$b/regen.log >/dev/null 2>&1; echo $$? >$$b/regen.rc ) & \
 	  ( cd $$b && ctest -L 'quick|nightly|paper' -LE 'long|regen' -j $$(( $(JOBS) > 1 ? $(JOBS) - 1 : 1 )) --output-on-failure ) || rc=$$?; \
 	  wait; grep -E 'Passed|Failed|gold-check' $$b/regen.log || true; [ "$$(cat $$b/regen.rc)" = 0 ] || rc=1; \
 	  validate/sph-collect nightly --build $(BUILD) --reports reports --source . || rc=$$?; \
+	  $(MAKE) --no-print-directory fuzz FUZZ_SECONDS=180 || rc=1; \
 	  echo "make nightly: $$(( $$(date +%s) - t0 )) s wall, exit $$rc"; exit $$rc
 
 # Rewrites reports/baseline.json from the latest nightly: shows the diff; YES=1 writes it.
@@ -56,6 +58,30 @@ reference: build
 paper: build
 	@rc=0; cd $(BUILD) && ctest -L paper -j $(JOBS) --output-on-failure || rc=$$?; cd $(CURDIR); \
 	  validate/sph-collect paper --build $(BUILD) --reports reports || rc=$$?; exit $$rc
+
+# The unit tests and short runs built with clang's AddressSanitizer and UndefinedBehaviorSanitizer,
+# leaks included (suppressions, each with its reason: tools/lsan.supp); own build directory.
+SAN_BUILD ?= build-sanitize
+SAN_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+sanitize: deps
+	@bash tools/install-deps clang
+	@cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+	  "-DCMAKE_C_FLAGS=$(SAN_FLAGS)" "-DCMAKE_EXE_LINKER_FLAGS=$(SAN_FLAGS)" >/dev/null
+	@cmake --build $(SAN_BUILD) -j $(JOBS)
+	@cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tools/lsan.supp \
+	  UBSAN_OPTIONS=print_stacktrace=1 ctest -L 'unit|short' -j $(JOBS) --output-on-failure
+
+# libFuzzer on the case parser (and the other fuzz/ targets) for FUZZ_SECONDS each; a failing input is
+# kept in fuzz/regress/<target>/, replayed from then on by the unit test fuzz.<target>.regress.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@bash tools/install-deps clang
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DSPH_FUZZ=ON \
+	  "-DCMAKE_C_FLAGS=-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" \
+	  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_case
+	@LSAN_OPTIONS=suppressions=$(CURDIR)/tools/lsan.supp tools/run-fuzz $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD)

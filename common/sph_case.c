@@ -532,16 +532,24 @@ static int check_case(parse_ctx *ctx)
 
 int sph_case_load(sph_case *c, const char *path, int n_set, char *const *set)
 {
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    memset(c, 0, sizeof *c);
+    return sph_error(SPH_EIO, "%s: cannot open case file: %s", path, strerror(errno));
+  }
+  const int rc = sph_case_load_stream(c, f, path, n_set, set);
+  fclose(f);
+  return rc;
+}
+
+int sph_case_load_stream(sph_case *c, FILE *f, const char *path, int n_set, char *const *set)
+{
   memset(c, 0, sizeof *c);
   snprintf(c->path, sizeof c->path, "%s", path);
   c->window = NAN;
   parse_ctx ctx = {.c = c, .file = path, .seen = c->key_line};
-  FILE *f = fopen(path, "r");
-  if (!f)
-    return sph_error(SPH_EIO, "%s: cannot open case file: %s", path, strerror(errno));
   reader_ctx rd = {f, &ctx};
   int rc = ini_parse_stream(ini_read_line, &rd, ini_cb, &ctx);
-  fclose(f);
   if (ctx.rc)
     return ctx.rc;
   if (rc)

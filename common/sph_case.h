@@ -4,6 +4,7 @@
 #define SPH_CASE_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #define SPH_CASE_STR 256
 #define SPH_CASE_LIST 16
@@ -89,6 +90,8 @@ extern const char *const sph_case_metrics[];
 /* Reads and validates path, then applies overrides ("section.key=value", n_set of them).
  * On error returns non-zero with sph_error_message() naming file, line and key. */
 int sph_case_load(sph_case *c, const char *path, int n_set, char *const *set);
+/* The same from an open stream; path names it in the messages. */
+int sph_case_load_stream(sph_case *c, FILE *f, const char *path, int n_set, char *const *set);
 
 /* Particle grid nx x ny with equal spacing for a total of n particles on the W x H rectangle. */
 int sph_case_grid(const sph_case *c, int n, int *nx, int *ny);

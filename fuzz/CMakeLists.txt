@@ -1,0 +1,13 @@
+# Fuzzing (make fuzz, clang's libFuzzer) and the replay of every input that ever failed (label unit).
+foreach(t case)
+  add_executable(fuzz_${t}_regress regress_main.c fuzz_${t}.c)
+  target_link_libraries(fuzz_${t}_regress PRIVATE sph_common)
+  file(GLOB inputs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regress/${t}/* ${SPH_CASES}/*.ini)
+  add_test(NAME fuzz.${t}.regress COMMAND fuzz_${t}_regress ${inputs})
+  set_tests_properties(fuzz.${t}.regress PROPERTIES LABELS unit TIMEOUT 60)
+  if(SPH_FUZZ)
+    add_executable(fuzz_${t} fuzz_${t}.c)
+    target_link_libraries(fuzz_${t} PRIVATE sph_common)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  endif()
+endforeach()
