@@ -65,7 +65,7 @@ int main(int argc, char **argv)
       /* a short run of about budget particle-steps from the case's initial state */
       sph_case cc = c;
       /* the CFL step at rest, dt = CFL h / c (SPEC section 4), only to size the run */
-      const sph_material mat = {SPH_MAT_NEOHOOKE, c.mu, c.k, c.eta};
+      const sph_material mat = {&sph_material_neohooke, c.mu, c.k, c.eta};
       const double dt = c.cfl * c.kh * c.W / (nx - 1) / sph_material_wave_speed(&mat, c.rho0);
       long steps = (long)(budget / res[r]);
       if (steps < 20)

@@ -175,7 +175,7 @@ int sph_exact_traction(const sph_material *mat, const double F[4], const double 
 
 int sph_exact_series(const sph_exact *e, const sph_case *c, int nq, double *rows, double jrange[2])
 {
-  const sph_material mat = {.kind = SPH_MAT_NEOHOOKE, .mu = c->mu, .k = c->k, .eta = HUGE_VAL};
+  const sph_material mat = {.type = &sph_material_neohooke, .mu = c->mu, .k = c->k, .eta = HUGE_VAL};
   gsl_integration_glfixed_table *tab = gsl_integration_glfixed_table_alloc((size_t)nq);
   const size_t ns = (size_t)SPH_EXACT_NSPACE * e->modes;
   double *sp = malloc((size_t)nq * nq * ns * sizeof *sp), *wq = malloc((size_t)nq * nq * sizeof *wq);

@@ -1,6 +1,7 @@
 #include "sph_material.h"
 
 #include <math.h>
+#include <string.h>
 
 /* J = det F of gradient i; on J <= 0 or non-finite: zero stress, 0 returned, *bad set once */
 static double material_jacobian(size_t i, const double *F, double *P, double *psi, size_t *bad)
@@ -16,10 +17,11 @@ static double material_jacobian(size_t i, const double *F, double *P, double *ps
   return 0.0;
 }
 
-/* tau = mu dev(Bbar) + k/10 (J^5 - J^-5) 1, P = tau F^-T, psi = mu/2 (tr Bbar - 3) + k/50 (J^5 + J^-5 - 2) */
-size_t sph_material_neohooke_piola(const sph_material *m, size_t n, const double *F, const double *scale,
-                                   double *P, double *psi)
+/* eq. (11): tau = mu dev(Bbar) + k/10 (J^5 - J^-5) 1, P = tau F^-T; eq. (12): psi = mu/2 (tr Bbar - 3) + k/50 (J^5 + J^-5 - 2) */
+static size_t neohooke_piola(const sph_material *m, size_t n, const double *F, const double *state,
+                             const double *scale, double *P, double *psi)
 {
+  (void)state;
   const double mu = m->mu, k10 = 0.1 * m->k;
   size_t bad = 0;
   for (size_t i = 0; i < n; i++) {
@@ -44,8 +46,22 @@ size_t sph_material_neohooke_piola(const sph_material *m, size_t n, const double
   return bad;
 }
 
-double sph_material_neohooke_cauchy(const sph_material *m, const double F[4], double s[4])
+/* psi of eq. (12), the same operations as neohooke_piola */
+static double neohooke_energy(const sph_material *m, const double F[4], const double *state)
 {
+  (void)state;
+  const double a = F[0], b = F[1], c = F[2], d = F[3];
+  const double J = a * d - b * c, r = 1.0 / cbrt(J), j23 = r * r;
+  const double B11 = a * a + b * b, B22 = c * c + d * d;
+  const double tr3 = j23 * (B11 + B22 + 1.0) / 3.0;
+  const double J2 = J * J, J5 = J2 * J2 * J, Jm5 = 1.0 / J5;
+  return 0.5 * m->mu * (3.0 * tr3 - 3.0) + 0.2 * (0.1 * m->k) * (J5 + Jm5 - 2.0);
+}
+
+/* sigma = tau / J of eq. (11): s = {sxx, syy, sxy, szz}; returns psi (eq. 12) */
+static double neohooke_cauchy(const sph_material *m, const double F[4], const double *state, double s[4])
+{
+  (void)state;
   const double a = F[0], b = F[1], c = F[2], d = F[3];
   const double J = a * d - b * c;
   const double j23 = pow(J, -2.0 / 3.0);
@@ -59,9 +75,11 @@ double sph_material_neohooke_cauchy(const sph_material *m, const double F[4], do
   return 0.5 * m->mu * (3.0 * tr3 - 3.0) + m->k / 50.0 * (pow(J, 5) + pow(J, -5) - 2.0);
 }
 
-/* C^-1 (Cbar Ci^-1)^D = J^(-2/3) [Ci^-1 - tr(C Ci^-1)/3 C^-1] on the in-plane block and the 33 entry */
-size_t sph_material_maxwell_piola(const sph_material *m, size_t n, const double *F, const double *Ci,
-                                  const double *scale, double *P, double *psi)
+/* eqs. (13)-(14): P = F T~, T~ = mu C^-1 (Cbar Ci^-1)^D + k/10 (J^5 - J^-5) C^-1,
+ * psi = mu/2 (tr(Cbar Ci^-1) - 3) + k/50 (J^5 + J^-5 - 2), with
+ * C^-1 (Cbar Ci^-1)^D = J^(-2/3) [Ci^-1 - tr(C Ci^-1)/3 C^-1] on the in-plane block and the 33 entry */
+static size_t maxwell_piola(const sph_material *m, size_t n, const double *F, const double *Ci,
+                            const double *scale, double *P, double *psi)
 {
   const double mu = m->mu, k10 = 0.1 * m->k;
   size_t bad = 0;
@@ -72,7 +90,7 @@ size_t sph_material_maxwell_piola(const sph_material *m, size_t n, const double 
       continue;
     const double r = 1.0 / cbrt(J), j23 = r * r;
     const double C11 = a * a + c * c, C12 = a * b + c * d, C22 = b * b + d * d; /* C = F^T F */
-    const double *q = Ci + SPH_MAXWELL_NSTATE * i;
+    const double *q = Ci + 4 * i; /* {Ci11, Ci12, Ci22, Ci33} */
     const double dq = q[0] * q[2] - q[1] * q[1];
     const double i11 = q[2] / dq, i12 = -q[1] / dq, i22 = q[0] / dq, i33 = 1.0 / q[3]; /* Ci^-1 */
     const double tr3 = (C11 * i11 + 2.0 * C12 * i12 + C22 * i22 + i33) / 3.0;          /* tr(C Ci^-1)/3 */
@@ -93,10 +111,24 @@ size_t sph_material_maxwell_piola(const sph_material *m, size_t n, const double 
   return bad;
 }
 
-double sph_material_maxwell_cauchy(const sph_material *m, const double F[4], const double Ci[4], double s[4])
+/* psi of eq. (14), the same operations as maxwell_piola */
+static double maxwell_energy(const sph_material *m, const double F[4], const double *q)
+{
+  const double a = F[0], b = F[1], c = F[2], d = F[3];
+  const double J = a * d - b * c, r = 1.0 / cbrt(J), j23 = r * r;
+  const double C11 = a * a + c * c, C12 = a * b + c * d, C22 = b * b + d * d;
+  const double dq = q[0] * q[2] - q[1] * q[1];
+  const double i11 = q[2] / dq, i12 = -q[1] / dq, i22 = q[0] / dq, i33 = 1.0 / q[3];
+  const double tr3 = (C11 * i11 + 2.0 * C12 * i12 + C22 * i22 + i33) / 3.0;
+  const double J2 = J * J, J5 = J2 * J2 * J, Jm5 = 1.0 / J5;
+  return 0.5 * m->mu * (3.0 * j23 * tr3 - 3.0) + 0.2 * (0.1 * m->k) * (J5 + Jm5 - 2.0);
+}
+
+/* sigma = F T~ F^T / J (eq. 17), s = {sxx, syy, sxy, szz}; returns psi */
+static double maxwell_cauchy(const sph_material *m, const double F[4], const double *Ci, double s[4])
 {
   double P[4], psi;
-  sph_material_maxwell_piola(m, 1, F, Ci, NULL, P, &psi);
+  maxwell_piola(m, 1, F, Ci, NULL, P, &psi);
   const double J = F[0] * F[3] - F[1] * F[2];
   s[0] = (P[0] * F[0] + P[1] * F[1]) / J; /* sigma = P F^T / J */
   s[1] = (P[2] * F[2] + P[3] * F[3]) / J;
@@ -109,8 +141,8 @@ double sph_material_maxwell_cauchy(const sph_material *m, const double F[4], con
   return psi;
 }
 
-/* eq. (16): Ci(n+1) = det(A)^(-1/3) A, A = Ci(n) + dt mu / eta Cbar(n+1) */
-void sph_material_maxwell_update(const sph_material *m, double dt, const double F[4], double Ci[4])
+/* eq. (16), iteration-free: Ci(n+1) = det(A)^(-1/3) A, A = Ci(n) + dt mu / eta Cbar(n+1) */
+static void maxwell_update(const sph_material *m, double dt, const double F[4], double *Ci)
 {
   const double a = F[0], b = F[1], c = F[2], d = F[3];
   const double J = a * d - b * c, w = dt * m->mu / m->eta * pow(J, -2.0 / 3.0);
@@ -120,20 +152,23 @@ void sph_material_maxwell_update(const sph_material *m, double dt, const double 
     Ci[i] = f * A[i];
 }
 
-size_t sph_material_piola(const sph_material *m, size_t n, const double *F, const double *state,
-                          const double *scale, double *P, double *psi)
-{
-  return m->kind == SPH_MAT_MAXWELL ? sph_material_maxwell_piola(m, n, F, state, scale, P, psi)
-                                    : sph_material_neohooke_piola(m, n, F, scale, P, psi);
-}
+const sph_material_type sph_material_neohooke = {
+    .name = "neo-hooke", .nstate = 0, .piola = neohooke_piola, .update = NULL, .energy = neohooke_energy,
+    .cauchy = neohooke_cauchy};
 
-double sph_material_cauchy(const sph_material *m, const double F[4], const double *state, double s[4])
-{
-  return m->kind == SPH_MAT_MAXWELL ? sph_material_maxwell_cauchy(m, F, state, s)
-                                    : sph_material_neohooke_cauchy(m, F, s);
-}
+const sph_material_type sph_material_maxwell = {
+    .name = "maxwell", .nstate = 4, .state0 = {1.0, 0.0, 1.0, 1.0}, .piola = maxwell_piola, .update = maxwell_update,
+    .energy = maxwell_energy, .cauchy = maxwell_cauchy};
 
-int sph_material_nstate(const sph_material *m) { return m->kind == SPH_MAT_MAXWELL ? SPH_MAXWELL_NSTATE : 0; }
+const sph_material_type *const sph_material_types[] = {&sph_material_neohooke, &sph_material_maxwell, NULL};
+
+const sph_material_type *sph_material_type_find(const char *name)
+{
+  for (int i = 0; sph_material_types[i]; i++)
+    if (!strcmp(sph_material_types[i]->name, name))
+      return sph_material_types[i];
+  return NULL;
+}
 
 double sph_material_wave_speed(const sph_material *m, double rho0) { return sqrt((m->k + 4.0 * m->mu / 3.0) / rho0); }
 

@@ -193,7 +193,7 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
   m->mat.mu = c->mu;
   m->mat.k = c->k;
   m->mat.eta = c->eta;
-  m->mat.kind = c->model == SPH_MODEL_MAXWELL ? SPH_MAT_MAXWELL : SPH_MAT_NEOHOOKE;
+  m->mat.type = c->model == SPH_MODEL_MAXWELL ? &sph_material_maxwell : &sph_material_neohooke;
   m->deformation = c->deformation;
   m->force = c->force;
   m->fd_dh = c->fd_dh;
@@ -229,9 +229,7 @@ sph_model *sph_model_alloc(const sph_case *c, int nx, int ny)
   for (size_t a = 0; a < nb; a++)
     m->m[a] = c->rho0 * m->lat->V[a];
   for (size_t a = 0; a < nb && m->nstate; a++) { /* Ci = 1 at t = 0 */
-    double *q = m->state + (size_t)m->nstate * a;
-    q[0] = q[2] = q[3] = 1.0;
-    q[1] = 0.0;
+    memcpy(m->state + (size_t)m->nstate * a, m->mat.type->state0, (size_t)m->nstate * sizeof *m->state);
   }
   if (model_build_operator(m, c->fd_dh) || (m->deformation == SPH_DEFORMATION_RATE && sph_rate_alloc(m, c->skin)) ||
       (c->exact_modes && !(m->load = sph_load_alloc(c, m)))) {
@@ -563,9 +561,9 @@ int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD)
   double d = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : d) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
-    double P[4], *q = m->state + (size_t)m->nstate * a;
-    sph_material_maxwell_update(&m->mat, dt, m->F + 4 * a, q);
-    sph_material_maxwell_piola(&m->mat, 1, m->F + 4 * a, q, NULL, P, m->psi_new + a);
+    double *q = m->state + (size_t)m->nstate * a;
+    sph_material_update(&m->mat, dt, m->F + 4 * a, q);
+    m->psi_new[a] = sph_material_energy(&m->mat, m->F + 4 * a, q);
     d += m->lat->V[a] * (m->psi[a] - m->psi_new[a]); /* dD = sum V [psi(F, Ci(n)) - psi(F, Ci(n+1))] */
   }
   *dD = d;

@@ -51,7 +51,7 @@ static void test_div_piola_error(void **state)
   (void)state;
   sph_case c;
   sph_exact *e = load_exact(&c, loaded_case, NULL);
-  const sph_material mat = {.kind = SPH_MAT_NEOHOOKE, .mu = c.mu, .k = c.k, .eta = HUGE_VAL};
+  const sph_material mat = {.type = &sph_material_neohooke, .mu = c.mu, .k = c.k, .eta = HUGE_VAL};
   double worst = 0.0;
   for (int i = 0; i <= 4; i++)
     for (int j = 0; j <= 4; j++) {
@@ -82,7 +82,7 @@ static void test_load_functional(void **state)
   (void)state;
   sph_case c;
   sph_exact *e = load_exact(&c, loaded_case, NULL);
-  const sph_material mat = {.kind = SPH_MAT_NEOHOOKE, .mu = c.mu, .k = c.k, .eta = HUGE_VAL};
+  const sph_material mat = {.type = &sph_material_neohooke, .mu = c.mu, .k = c.k, .eta = HUGE_VAL};
   const int nq = 40;
   gsl_integration_glfixed_table *tab = gsl_integration_glfixed_table_alloc(nq);
   const double t = 0.37;

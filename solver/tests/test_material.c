@@ -8,8 +8,8 @@
 
 #include "sph_material.h"
 
-static const sph_material mat = {SPH_MAT_NEOHOOKE, 1.25, 68.0, HUGE_VAL};
-static const sph_material mxw = {SPH_MAT_MAXWELL, 1.25, 68.0, 0.2};
+static const sph_material mat = {&sph_material_neohooke, 1.25, 68.0, HUGE_VAL};
+static const sph_material mxw = {&sph_material_maxwell, 1.25, 68.0, 0.2};
 /* inelastic states with det Ci = 1 (the 33 entry closes the determinant) */
 static const double Cis[][4] = {{1, 0, 1, 1}, {1.2, 0.1, 0.9, 1.0 / (1.2 * 0.9 - 0.01)}, {0.8, -0.2, 1.1, 1.0 / (0.88 - 0.04)}};
 static const double Fs[][4] = {{1.1, 0.3, -0.2, 0.95}, {0.8, -0.4, 0.25, 1.2}, {1.0, 0.7, 0.0, 1.0}, {1.3, 0.0, 0.0, 0.85}};
@@ -17,7 +17,7 @@ static const double Fs[][4] = {{1.1, 0.3, -0.2, 0.95}, {0.8, -0.4, 0.25, 1.2}, {
 static double psi_of(const double F[4])
 {
   double P[4], psi;
-  sph_material_neohooke_piola(&mat, 1, F, NULL, P, &psi);
+  sph_material_piola(&mat, 1, F, NULL, NULL, P, &psi);
   return psi;
 }
 
@@ -29,7 +29,7 @@ static void test_piola_is_derivative(void **state)
   const double eps = 1e-6;
   for (size_t s = 0; s < sizeof Fs / sizeof Fs[0]; s++) {
     double P[4], psi, pmax = 0;
-    assert_int_equal(sph_material_neohooke_piola(&mat, 1, Fs[s], NULL, P, &psi), 0);
+    assert_int_equal(sph_material_piola(&mat, 1, Fs[s], NULL, NULL, P, &psi), 0);
     for (int i = 0; i < 4; i++)
       pmax = fmax(pmax, fabs(P[i]));
     for (int i = 0; i < 4; i++) {
@@ -49,12 +49,12 @@ static void test_reference_state(void **state)
   (void)state;
   const double I[4] = {1, 0, 0, 1};
   double P[4], psi, s[4];
-  sph_material_neohooke_piola(&mat, 1, I, NULL, P, &psi);
+  sph_material_piola(&mat, 1, I, NULL, NULL, P, &psi);
   /* J = 1 and Bbar = 1 exactly in floating point: zero to rounding of mu (1e-15) */
   for (int i = 0; i < 4; i++)
     assert_true(fabs(P[i]) < 1e-14);
   assert_true(fabs(psi) < 1e-14);
-  sph_material_neohooke_cauchy(&mat, I, s);
+  sph_material_cauchy(&mat, I, NULL, s);
   for (int i = 0; i < 4; i++)
     assert_true(fabs(s[i]) < 1e-14);
 }
@@ -69,8 +69,8 @@ static void test_objectivity(void **state)
       const double *F = Fs[k];
       const double QF[4] = {c * F[0] - s * F[2], c * F[1] - s * F[3], s * F[0] + c * F[2], s * F[1] + c * F[3]};
       double P[4], PQ[4], psi, psiQ;
-      sph_material_neohooke_piola(&mat, 1, F, NULL, P, &psi);
-      sph_material_neohooke_piola(&mat, 1, QF, NULL, PQ, &psiQ);
+      sph_material_piola(&mat, 1, F, NULL, NULL, P, &psi);
+      sph_material_piola(&mat, 1, QF, NULL, NULL, PQ, &psiQ);
       assert_true(fabs(psi - psiQ) < 1e-12 * fabs(psi));
       const double QP[4] = {c * P[0] - s * P[2], c * P[1] - s * P[3], s * P[0] + c * P[2], s * P[1] + c * P[3]};
       for (int i = 0; i < 4; i++)
@@ -86,8 +86,8 @@ static void test_cauchy_consistent(void **state)
   for (size_t k = 0; k < sizeof Fs / sizeof Fs[0]; k++) {
     const double *F = Fs[k];
     double P[4], psi, s[4];
-    sph_material_neohooke_piola(&mat, 1, F, NULL, P, &psi);
-    const double psi2 = sph_material_neohooke_cauchy(&mat, F, s);
+    sph_material_piola(&mat, 1, F, NULL, NULL, P, &psi);
+    const double psi2 = sph_material_cauchy(&mat, F, NULL, s);
     const double J = F[0] * F[3] - F[1] * F[2];
     const double sxx = (P[0] * F[0] + P[1] * F[1]) / J, syy = (P[2] * F[2] + P[3] * F[3]) / J;
     const double sxy = (P[0] * F[2] + P[1] * F[3]) / J, syx = (P[2] * F[0] + P[3] * F[1]) / J;
@@ -104,13 +104,13 @@ static void test_bad_jacobian(void **state)
   const double F[8] = {1, 0, 0, 1, 1, 0, 0, -0.5};
   double P[8];
   /* the second gradient has J < 0: reported as index + 1 */
-  assert_int_equal(sph_material_neohooke_piola(&mat, 2, F, NULL, P, NULL), 2);
+  assert_int_equal(sph_material_piola(&mat, 2, F, NULL, NULL, P, NULL), 2);
 }
 
 static double mpsi(const double F[4], const double Ci[4])
 {
   double P[4], psi;
-  sph_material_maxwell_piola(&mxw, 1, F, Ci, NULL, P, &psi);
+  sph_material_piola(&mxw, 1, F, Ci, NULL, P, &psi);
   return psi;
 }
 
@@ -122,7 +122,7 @@ static void test_maxwell_piola_is_derivative(void **state)
   for (size_t q = 0; q < sizeof Cis / sizeof Cis[0]; q++)
     for (size_t s = 0; s < sizeof Fs / sizeof Fs[0]; s++) {
       double P[4], psi, pmax = 0;
-      assert_int_equal(sph_material_maxwell_piola(&mxw, 1, Fs[s], Cis[q], NULL, P, &psi), 0);
+      assert_int_equal(sph_material_piola(&mxw, 1, Fs[s], Cis[q], NULL, P, &psi), 0);
       for (int i = 0; i < 4; i++)
         pmax = fmax(pmax, fabs(P[i]));
       for (int i = 0; i < 4; i++) {
@@ -135,7 +135,7 @@ static void test_maxwell_piola_is_derivative(void **state)
       }
       /* the Cauchy stress is P F^T / J, symmetric (checked through its use of P) */
       double sg[4];
-      const double psi2 = sph_material_maxwell_cauchy(&mxw, Fs[s], Cis[q], sg);
+      const double psi2 = sph_material_cauchy(&mxw, Fs[s], Cis[q], sg);
       assert_true(fabs(psi2 - psi) < 1e-14 * fmax(1.0, fabs(psi)));
     }
 }
@@ -147,10 +147,10 @@ static void test_maxwell_elastic_limit(void **state)
   const double I[4] = {1, 0, 1, 1};
   for (size_t s = 0; s < sizeof Fs / sizeof Fs[0]; s++) {
     double P[4], Q[4], p1, p2, s1[4], s2[4];
-    sph_material_neohooke_piola(&mat, 1, Fs[s], NULL, P, &p1);
-    sph_material_maxwell_piola(&mxw, 1, Fs[s], I, NULL, Q, &p2);
-    sph_material_neohooke_cauchy(&mat, Fs[s], s1);
-    sph_material_maxwell_cauchy(&mxw, Fs[s], I, s2);
+    sph_material_piola(&mat, 1, Fs[s], NULL, NULL, P, &p1);
+    sph_material_piola(&mxw, 1, Fs[s], I, NULL, Q, &p2);
+    sph_material_cauchy(&mat, Fs[s], NULL, s1);
+    sph_material_cauchy(&mxw, Fs[s], I, s2);
     double sc = 0;
     for (int i = 0; i < 4; i++)
       sc = fmax(sc, fabs(P[i]));
@@ -163,7 +163,7 @@ static void test_maxwell_elastic_limit(void **state)
     sph_material inf = mxw;
     inf.eta = HUGE_VAL;
     double q[4] = {1, 0, 1, 1};
-    sph_material_maxwell_update(&inf, 0.01, Fs[s], q);
+    sph_material_update(&inf, 0.01, Fs[s], q);
     assert_true(q[0] == 1.0 && q[1] == 0.0 && q[2] == 1.0 && q[3] == 1.0);
   }
 }
@@ -175,7 +175,7 @@ static void test_maxwell_update_unimodular(void **state)
    * since each update renormalises) */
   double q[4] = {1, 0, 1, 1};
   for (int k = 0; k < 1000; k++) {
-    sph_material_maxwell_update(&mxw, 0.003, Fs[k % 4], q);
+    sph_material_update(&mxw, 0.003, Fs[k % 4], q);
     assert_true(fabs((q[0] * q[2] - q[1] * q[1]) * q[3] - 1.0) < 1e-14);
     assert_true(q[0] > 0 && q[2] > 0 && q[3] > 0);
   }
@@ -202,7 +202,7 @@ static void relax(double dt, double T, const double F[4], double q[4])
   q[1] = 0.0;
   const int n = (int)lround(T / dt);
   for (int k = 0; k < n; k++)
-    sph_material_maxwell_update(&mxw, dt, F, q);
+    sph_material_update(&mxw, dt, F, q);
 }
 
 static void test_maxwell_relaxation(void **state)
@@ -232,11 +232,51 @@ static void test_maxwell_relaxation(void **state)
   double q[4], s0[4], s1[4];
   const double I[4] = {1, 0, 1, 1};
   relax(0.01, 4.0, F, q);
-  sph_material_maxwell_cauchy(&mxw, F, I, s0);
-  sph_material_maxwell_cauchy(&mxw, F, q, s1);
+  sph_material_cauchy(&mxw, F, I, s0);
+  sph_material_cauchy(&mxw, F, q, s1);
   const double n0 = sqrt(s0[0] * s0[0] + s0[1] * s0[1] + 2 * s0[2] * s0[2] + s0[3] * s0[3]);
   const double n1 = sqrt(s1[0] * s1[0] + s1[1] * s1[1] + 2 * s1[2] * s1[2] + s1[3] * s1[3]);
   assert_true(n1 < 1e-6 * n0);
+}
+
+/* Every entry of the material table: piola = d(energy)/dF by central differences (eps = 1e-6:
+ * truncation eps^2 |psi'''| ~ 1e-10, rounding 1e-16 |psi| / eps ~ 1e-9 for |psi| < 10, so 1e-7 of the
+ * largest |P| holds with a margin), energy = the psi piola returns (the same operations: equal to
+ * 1e-15 relative), and update keeps the state at state0 when F = 1 (to rounding). */
+static void test_table_piola_is_energy_derivative(void **state)
+{
+  (void)state;
+  for (int t = 0; sph_material_types[t]; t++) {
+    const sph_material_type *type = sph_material_types[t];
+    assert_ptr_equal(sph_material_type_find(type->name), type);
+    const sph_material m = {type, 1.25, 68.0, 0.2};
+    const double *states[] = {type->state0, Cis[1], Cis[2]};
+    for (size_t q = 0; q < (type->nstate ? 3 : 1); q++)
+      for (size_t s = 0; s < sizeof Fs / sizeof Fs[0]; s++) {
+        const double *st = type->nstate ? states[q] : NULL;
+        double P[4], psi, pmax = 0;
+        assert_int_equal(sph_material_piola(&m, 1, Fs[s], st, NULL, P, &psi), 0);
+        assert_true(fabs(sph_material_energy(&m, Fs[s], st) - psi) <= 1e-15 * fmax(1.0, fabs(psi)));
+        for (int i = 0; i < 4; i++)
+          pmax = fmax(pmax, fabs(P[i]));
+        for (int i = 0; i < 4; i++) {
+          double Fp[4], Fm[4];
+          memcpy(Fp, Fs[s], sizeof Fp);
+          memcpy(Fm, Fs[s], sizeof Fm);
+          Fp[i] += 1e-6;
+          Fm[i] -= 1e-6;
+          const double d = (sph_material_energy(&m, Fp, st) - sph_material_energy(&m, Fm, st)) / 2e-6;
+          assert_true(fabs(d - P[i]) < 1e-7 * pmax);
+        }
+      }
+    double q[SPH_MATERIAL_MAXSTATE];
+    const double I[4] = {1, 0, 0, 1};
+    memcpy(q, type->state0, sizeof q);
+    sph_material_update(&m, 0.01, I, q);
+    for (int i = 0; i < type->nstate; i++)
+      assert_true(fabs(q[i] - type->state0[i]) <= 1e-15); /* one cbrt and one product: a few ulps of 1 */
+  }
+  assert_null(sph_material_type_find("no such material"));
 }
 
 int main(void)
@@ -249,6 +289,7 @@ int main(void)
       cmocka_unit_test(test_maxwell_elastic_limit),
       cmocka_unit_test(test_maxwell_update_unimodular),
       cmocka_unit_test(test_maxwell_relaxation),
+      cmocka_unit_test(test_table_piola_is_energy_derivative),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -152,7 +152,7 @@ static void test_power_balance(void **state)
       const double fx = m->m[a] * dy[2 * nb + 2 * a], fy = m->m[a] * dy[2 * nb + 2 * a + 1];
       pf += fx * y[2 * nb + 2 * a] + fy * y[2 * nb + 2 * a + 1];
       sc += fabs(fx * y[2 * nb + 2 * a]) + fabs(fy * y[2 * nb + 2 * a + 1]);
-      sph_material_neohooke_piola(&m->mat, 1, y + 4 * nb + 4 * a, NULL, P, NULL);
+      sph_material_piola(&m->mat, 1, y + 4 * nb + 4 * a, NULL, NULL, P, NULL);
       const double *dF = dy + 4 * nb + 4 * a;
       du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
     }
