@@ -63,6 +63,12 @@ static int write_exact(const sph_case *c, const char *out, const char *cmdline)
   return rc ? fail(rc) : 0;
 }
 
+/* the run's snapshot callback: ctx is the file prefix */
+static int vtk_snapshot(void *ctx, int k, const sph_model *m, const double *y, double t)
+{
+  return sph_output_vtk(ctx, k, m, y, t);
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
@@ -165,7 +171,8 @@ int main(int argc, char **argv)
     sph_error(rc, "--particles %d: %s", particles, sph_error_message());
     return fail(rc);
   }
-  sph_run_opts o = {.progress = !quiet, .vtk_prefix = vtk, .vtk_every = vtk_every};
+  sph_run_opts o = {.progress = !quiet, .snapshot = vtk ? vtk_snapshot : NULL, .snapshot_ctx = (void *)vtk,
+                    .snapshot_every = vtk_every};
   sph_series s;
   rc = sph_run(&c, nx, ny, &o, &s);
   if (rc) {

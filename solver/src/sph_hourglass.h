@@ -1,15 +1,33 @@
-/* Ganzenmueller (2015) hourglass force of one pair, shared by both deformation forms. */
+/* Hourglass control over the reference neighbour lists (SPEC section 2): the Ganzenmueller (2015)
+ * force (pair scalars, computed once per pair), the energy-consistent penalty, and the indicator
+ * of zero-energy modes (the residual of the local linear fit). */
 #ifndef SPH_HOURGLASS_H
 #define SPH_HOURGLASS_H
 
-/* The force on c from neighbour a is s x_ca with s = -1/2 kp delta / |x_ca|,
- * delta = ((F_c + F_a) X_ca - 2 x_ca) . x_ca / |x_ca|; s is symmetric in (c, a). */
-static inline double sph_hourglass_scalar(double kp, const double Fc[4], const double Fa[4], double X0, double X1,
-                                          double x0, double x1)
-{
-  const double p0 = (Fc[0] + Fa[0]) * X0 + (Fc[1] + Fa[1]) * X1 - 2.0 * x0;
-  const double p1 = (Fc[2] + Fa[2]) * X0 + (Fc[3] + Fa[3]) * X1 - 2.0 * x1;
-  return -0.5 * kp * (p0 * x0 + p1 * x1) / (x0 * x0 + x1 * x1);
-}
+#include "sph_lattice.h"
+#include "sph_operator.h"
+
+typedef struct {
+  double *stiffness;     /* per reference entry a->b: g E V_a V_b W_ab / |X_ab|^2 */
+  double *scalar;        /* per reference entry: the Ganzenmueller pair scalar (symmetric) */
+  double *penalty_force; /* per body particle: the penalty's direct force -dU_hg/dx_a, 2 each */
+  double *energy;        /* per body particle: its share of U_hg */
+  double *residual;      /* per body particle: the indicator */
+} sph_hourglass;
+
+/* gE: the coefficient times Young's modulus; h the smoothing length. */
+sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref, double h, double gE);
+void sph_hourglass_free(sph_hourglass *hg);
+
+/* The pair scalars at the deformation F and positions x (both per body particle). */
+void sph_hourglass_scalars(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,
+                           const double *x);
+/* The penalty U_hg = 1/2 sum_pairs k |e_ab|^2: adds dU_hg/dF_a to Pi_a, sets penalty_force and energy. */
+void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,
+                           const double *u, double *Pi);
+/* sqrt(sum_b W_ab |e_ab|^2 / |X_ab|^2 / sum_b W_ab) at particle a (a strain): zero for affine motion,
+ * O(dx^2) for smooth fields, O(amplitude / dx) for a zero-energy mode. */
+double sph_hourglass_residual(const sph_lattice *l, const sph_operator *ref, double h, const double *F,
+                              const double *u, int a);
 
 #endif

@@ -35,10 +35,10 @@ static void traction_operator(sph_load *l, const sph_case *c, const sph_model *m
       near_free |= !c->clamped[e] && d[e] < reach;
     if (lat->fixed[a] || !near_free)
       continue;
-    double B0 = lat->V[a] * m->S[2 * a], B1 = lat->V[a] * m->S[2 * a + 1];
-    for (int e = m->start[a]; e < m->start[a + 1]; e++) {
-      B0 -= lat->V[m->idx[e]] * m->gT[2 * e];
-      B1 -= lat->V[m->idx[e]] * m->gT[2 * e + 1];
+    double B0 = lat->V[a] * m->ref->S[2 * a], B1 = lat->V[a] * m->ref->S[2 * a + 1];
+    for (int e = m->ref->start[a]; e < m->ref->start[a + 1]; e++) {
+      B0 -= lat->V[m->ref->idx[e]] * m->ref->gt[2 * e];
+      B1 -= lat->V[m->ref->idx[e]] * m->ref->gt[2 * e + 1];
     }
     l->edge_p[l->n_edge] = a;
     l->edge_nl[2 * l->n_edge] = -B0;
@@ -155,14 +155,14 @@ int sph_load_apply(const sph_load *l, const sph_model *m, double t, const double
     sph_exact_fields f;
     double b[2];
     sph_exact_combine(l->modes, l->sp + ns * a, st, &f);
-    if (sph_exact_body_force(&m->mat, m->rho0, &f, b)) {
+    if (sph_exact_body_force(&m->p.mat, m->p.rho0, &f, b)) {
 #pragma omp critical
       bad = a;
       continue;
     }
     const double V = m->lat->V[a]; /* f = V_a b(X_a, t) */
-    dydt[2 * nb + 2 * a] += V * b[0] / m->m[a];
-    dydt[2 * nb + 2 * a + 1] += V * b[1] / m->m[a];
+    dydt[2 * nb + 2 * a] += V * b[0] / m->mass[a];
+    dydt[2 * nb + 2 * a + 1] += V * b[1] / m->mass[a];
     pw += V * (b[0] * v[2 * a] + b[1] * v[2 * a + 1]);
   }
   for (int e = 0; e < l->n_edge && bad < 0; e++) { /* f = L_a P(F*) N */
@@ -170,12 +170,12 @@ int sph_load_apply(const sph_load *l, const sph_model *m, double t, const double
     sph_exact_fields f;
     double tr[2];
     sph_exact_combine(l->modes, l->sp + ns * a, st, &f);
-    if (sph_exact_traction(&m->mat, f.F, l->edge_nl + 2 * e, tr)) {
+    if (sph_exact_traction(&m->p.mat, f.F, l->edge_nl + 2 * e, tr)) {
       bad = a;
       break;
     }
-    dydt[2 * nb + 2 * a] += tr[0] / m->m[a];
-    dydt[2 * nb + 2 * a + 1] += tr[1] / m->m[a];
+    dydt[2 * nb + 2 * a] += tr[0] / m->mass[a];
+    dydt[2 * nb + 2 * a + 1] += tr[1] / m->mass[a];
     pw += tr[0] * v[2 * a] + tr[1] * v[2 * a + 1];
   }
   if (bad >= 0)
@@ -196,8 +196,8 @@ void sph_load_errors(const sph_load *l, const sph_model *m, const double *y, dou
     sph_exact_fields f;
     sph_exact_combine(l->modes, l->sp + ns * a, st, &f);
     double sh[4], se[4];
-    sph_material_cauchy(&m->mat, m->F + 4 * a, NULL, sh);
-    sph_material_cauchy(&m->mat, f.F, NULL, se);
+    sph_material_cauchy(&m->p.mat, m->F + 4 * a, NULL, sh);
+    sph_material_cauchy(&m->p.mat, f.F, NULL, se);
     const double *u = y + 2 * a, *v = y + 2 * nb + 2 * a;
     const double du[2] = {u[0] - f.u[0], u[1] - f.u[1]}, dv[2] = {v[0] - f.v[0], v[1] - f.v[1]};
     const double ds[4] = {sh[0] - se[0], sh[1] - se[1], sh[2] - se[2], sh[3] - se[3]};

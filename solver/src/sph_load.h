@@ -1,4 +1,4 @@
-/* External loads of an exact case on the SPH model (issue 7): the body force V_a b(X_a, t) per
+/* External loads of an exact case on the SPH model: the body force V_a b(X_a, t) per
  * particle and the traction P(F*) N as consistent nodal forces (each free-edge particle's share of
  * the edge length, the trapezoid rule of the volumes), their work W_ext, and the errors of the
  * particle fields against the exact solution. */
@@ -29,7 +29,7 @@ void sph_load_init_state(const sph_load *l, const sph_model *m, double *y);
  * returns the power sum_a f_ext,a . v_a in *power. SPH_EINVAL (with particle) if P(F*) fails. */
 int sph_load_apply(const sph_load *l, const sph_model *m, double t, const double *v, double *dydt, double *power);
 
-/* Errors of the particle fields at time t, m->F being that of y (sph_model_diagnose):
+/* Errors of the particle fields at time t, m->F being that of y (after sph_model_diagnose):
  * err = {eu_l2, eu_max, ev_l2, ev_max, es_l2, es_max, nu_l2, nu_max, nv_l2, nv_max, ns_l2, ns_max},
  * l2 = sqrt(sum_a V_a |e_a|^2), max over body particles, stress in the Frobenius norm (xx, yy, zz,
  * xy twice), n* the same norms of the exact fields. */

@@ -50,7 +50,7 @@ int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *
   fprintf(f, "TENSORS sigma double\n");
   for (int a = 0; a < nb; a++) {
     double s[4];
-    sph_material_cauchy(&m->mat, m->F + 4 * a, m->nstate ? m->state + m->nstate * a : NULL, s);
+    sph_material_cauchy(&m->p.mat, m->F + 4 * a, m->nstate ? m->state + m->nstate * a : NULL, s);
     fprintf(f, "%.17g %.17g 0\n%.17g %.17g 0\n0 0 %.17g\n", s[0], s[2], s[2], s[1], s[3]);
   }
   fprintf(f, "SCALARS J double 1\nLOOKUP_TABLE default\n");

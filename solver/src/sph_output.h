@@ -20,6 +20,8 @@ int sph_output_series(const char *path, const sph_case *c, const sph_series *s, 
 int sph_output_exact(const char *path, const sph_case *c, const double *rows, int nrows, const double jrange[2], int nq,
                      const char *cmdline);
 
+/* PREFIX_kkkk.vtk: legacy VTK polydata of the body particles (u, v, F, sigma, J, the hourglass
+ * indicator) at time t, m->F being that of y. */
 int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *y, double t);
 
 #endif

@@ -9,9 +9,8 @@
 #include "sph_clock.h"
 #include "sph_error.h"
 #include "sph_kernel.h"
-#include "sph_load.h"
-#include "sph_output.h"
 #include "sph_rk3.h"
+#include "sph_system.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -78,8 +77,8 @@ static void probe_free(probe *p)
   free(p->w);
 }
 
-static void record(const sph_model *m, const probe *pu, const probe *ps, const double *y, double t,
-                   const sph_diag *d, double D, double *row)
+static void record(const sph_model *m, const sph_load *load, const probe *pu, const probe *ps, const double *y,
+                   double t, const sph_diag *d, double D, double *row)
 {
   const double *u = y;
   memset(row, 0, SPH_NCOL * sizeof *row);
@@ -90,7 +89,7 @@ static void record(const sph_model *m, const probe *pu, const probe *ps, const d
   }
   for (int i = 0; i < ps->n; i++) {
     double s[4];
-    sph_material_cauchy(&m->mat, m->F + 4 * ps->idx[i], m->nstate ? m->state + m->nstate * ps->idx[i] : NULL, s);
+    sph_material_cauchy(&m->p.mat, m->F + 4 * ps->idx[i], m->nstate ? m->state + m->nstate * ps->idx[i] : NULL, s);
     row[SPH_SXX] += ps->w[i] * s[0];
     row[SPH_SYY] += ps->w[i] * s[1];
     row[SPH_SXY] += ps->w[i] * s[2];
@@ -101,15 +100,15 @@ static void record(const sph_model *m, const probe *pu, const probe *ps, const d
   row[SPH_D] = D;
   row[SPH_WHG] = d->Whg;
   row[SPH_E] = d->K + d->U + d->Uhg;
-  row[SPH_HGI] = d->hg;
+  row[SPH_HGMAX] = d->hg_max;
   row[SPH_HGMED] = d->hg_median;
   row[SPH_UHG] = d->Uhg;
   row[SPH_PX] = d->Px;
   row[SPH_PY] = d->Py;
   row[SPH_LZ] = d->Lz;
   row[SPH_WEXT] = d->Wext;
-  if (m->load)
-    sph_load_errors(m->load, m, y, t, row + SPH_EU_L2);
+  if (load)
+    sph_load_errors(load, m, y, t, row + SPH_EU_L2);
 }
 
 /* max |v| over the body and a finiteness check of the whole state */
@@ -132,6 +131,67 @@ static int state_scan(const sph_model *m, const double *y, double *vmax, int *ba
   return b >= 0 ? SPH_ENAN : SPH_OK;
 }
 
+int sph_run_physics(const sph_case *c, sph_physics *p)
+{
+  memset(p, 0, sizeof *p);
+  p->W = c->W;
+  p->H = c->H;
+  memcpy(p->clamped, c->clamped, sizeof p->clamped);
+  p->clamp_layers = c->clamp_layers;
+  p->rho0 = c->rho0;
+  p->mat.type = sph_material_type_find(c->model_str);
+  p->mat.mu = c->mu;
+  p->mat.k = c->k;
+  p->mat.eta = c->eta;
+  p->kernel = c->kernel;
+  p->kh = c->kh;
+  p->fd_dh = c->fd_dh;
+  p->hourglass = c->hourglass;
+  p->hg_coeff = c->hg_coeff;
+  p->form = c->deformation != SPH_DEFORMATION_RATE ? &sph_form_referential
+            : c->rate_exp                          ? &sph_form_rate_exp
+                                                   : &sph_form_rate;
+  p->force = c->force;
+  p->skin = c->skin;
+  if (!p->mat.type)
+    return sph_error(SPH_EINVAL, "%s: [material] model = %s is not a material of the solver", c->path, c->model_str);
+  if (p->hourglass == SPH_HG_PENALTY && (p->form->nF || p->force == SPH_FORCE_COLLOCATION))
+    return sph_error(SPH_EINVAL, "%s: [sph] hourglass = penalty needs deformation = referential and force = adjoint "
+                     "(the penalty acts through the referential gradient operator)", c->path);
+  return SPH_OK;
+}
+
+int sph_run_initial_state(const sph_case *c, const sph_model *m, const sph_load *l, double *y)
+{
+  sph_model_init_state(m, y);
+  const char *text[4] = {c->ux, c->uy, c->vx, c->vy};
+  sph_expr *e[4];
+  int rc = SPH_OK;
+  for (int i = 0; i < 4; i++) {
+    e[i] = sph_expr_alloc(text[i]);
+    if (!e[i])
+      rc = sph_error(SPH_EINVAL, "%s: [initial] expression '%s' is not valid", c->path, text[i]);
+  }
+  const int nb = m->nb;
+  for (int a = 0; a < nb && !rc; a++) {
+    const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
+    const int fx = m->lat->fixed[a];
+    for (int i = 0; i < 4; i++) {
+      const double v = fx ? 0.0 : sph_expr_eval(e[i], X, Y);
+      if (!isfinite(v)) {
+        rc = sph_error(SPH_EINVAL, "%s: [initial] '%s' is %g at particle %d (%g, %g)", c->path, text[i], v, a, X, Y);
+        break;
+      }
+      y[(i / 2) * 2 * nb + 2 * a + (i % 2)] = v;
+    }
+  }
+  for (int i = 0; i < 4; i++)
+    sph_expr_free(e[i]);
+  if (!rc && l)
+    sph_load_init_state(l, m, y);
+  return rc;
+}
+
 void sph_series_free(sph_series *s)
 {
   free(s->rows);
@@ -149,9 +209,15 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
 #else
   s->threads = 1;
 #endif
-  sph_model *m = sph_model_alloc(c, nx, ny);
-  if (!m)
+  sph_physics p;
+  sph_model *m = NULL;
+  sph_load *load = NULL;
+  if (sph_run_physics(c, &p) || !(m = sph_model_alloc(&p, nx, ny)) ||
+      (c->exact_modes && !(load = sph_load_alloc(c, m)))) {
+    sph_model_free(m);
     return sph_error(SPH_EINVAL, "%s at %d x %d particles: %s", c->path, nx, ny, sph_error_message());
+  }
+  sph_system sys = {m, load};
   const size_t n = sph_model_state_size(m);
   double *y = malloc(n * sizeof *y);
   sph_rk3_workspace *w = sph_rk3_alloc(n);
@@ -160,13 +226,13 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   probe pu = {0}, ps = {0};
   int rc = (!y || !w || !s->rows) ? sph_error(SPH_ENOMEM, "out of memory") : SPH_OK;
   if (!rc)
-    rc = sph_model_init_state(m, c, y);
-  s->ncol = m->load ? SPH_NCOL : SPH_NCOL_BASE;
+    rc = sph_run_initial_state(c, m, load, y);
+  s->ncol = load ? SPH_NCOL : SPH_NCOL_BASE;
   if (!rc)
     rc = probe_build(m, c->probe_u, &pu, s->probe_u, sizeof s->probe_u);
   if (!rc)
     rc = probe_build(m, c->probe_s, &ps, s->probe_s, sizeof s->probe_s);
-  const double cs = sph_material_wave_speed(&m->mat, c->rho0);
+  const double cs = sph_material_wave_speed(&m->p.mat, c->rho0);
   s->dt_nominal = c->dt_fixed > 0 ? c->dt_fixed : c->cfl * m->h / cs;
   s->dt_min = HUGE_VAL;
   s->dt_max = 0.0;
@@ -187,7 +253,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
       if (t + dt >= t_out - 1e-12 * c->dt_out)
         dt = t_out - t;
       const double t0 = sph_clock();
-      rc = sph_rk3_step(w, sph_model_rhs, sph_model_euler(m), m, t, dt, y);
+      rc = sph_rk3_step(w, sph_system_rhs, sph_system_euler(&sys), &sys, t, dt, y);
       m->timers.step += sph_clock() - t0;
       double dD = 0.0;
       if (!rc)
@@ -215,20 +281,21 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
       rc = sph_error(rc, "output at t = %g (step %ld): %s", t, s->steps, sph_error_message());
       break;
     }
-    record(m, &pu, &ps, y, t_out, &d, D, s->rows + (size_t)k * SPH_NCOL);
+    record(m, load, &pu, &ps, y, t_out, &d, D, s->rows + (size_t)k * SPH_NCOL);
     s->nrows = k + 1;
-    if (o && o->vtk_prefix && k % (o->vtk_every > 0 ? o->vtk_every : 1) == 0)
-      rc = sph_output_vtk(o->vtk_prefix, k, m, y, t_out);
+    if (o && o->snapshot && k % (o->snapshot_every > 0 ? o->snapshot_every : 1) == 0)
+      rc = o->snapshot(o->snapshot_ctx, k, m, y, t_out);
   }
   s->wall = sph_clock() - t_start;
   s->timers = m->timers;
-  s->rebuilds = m->rebuilds;
+  s->rebuilds = m->timers.rebuilds;
   if (o && o->progress && !rc)
     fprintf(stderr, "sphsolid: %s %dx%d done, %ld steps, %.2f s\n", c->name, nx, ny, s->steps, s->wall);
   probe_free(&pu);
   probe_free(&ps);
   sph_rk3_free(w);
   free(y);
+  sph_load_free(load);
   sph_model_free(m);
   return rc;
 }

@@ -1,14 +1,16 @@
-/* One SPH run of a case at one resolution: the time loop with exact output times, probes,
- * energies, failure checks (NaN, J <= 0). Results are kept in memory; sph_output writes them. */
+/* One SPH run of a case at one resolution: the physics and loads from the case, the time loop
+ * with exact output times, probes, energies, failure checks (NaN, J <= 0). Results are kept in
+ * memory; snapshots go to the caller's callback, sph_output writes the rest. */
 #ifndef SPH_RUN_H
 #define SPH_RUN_H
 
 #include "sph_case.h"
+#include "sph_load.h"
 #include "sph_model.h"
 
 /* Columns of a time series; an exact case adds the field errors from SPH_EU_L2 on (sph_load_errors). */
 enum sph_col {
-  SPH_T, SPH_UX, SPH_UY, SPH_SXX, SPH_SYY, SPH_SXY, SPH_SZZ, SPH_K, SPH_U, SPH_D, SPH_WHG, SPH_E, SPH_HGI,
+  SPH_T, SPH_UX, SPH_UY, SPH_SXX, SPH_SYY, SPH_SXY, SPH_SZZ, SPH_K, SPH_U, SPH_D, SPH_WHG, SPH_E, SPH_HGMAX,
   SPH_HGMED, SPH_UHG, SPH_PX, SPH_PY, SPH_LZ, SPH_WEXT, SPH_EU_L2, SPH_NCOL = SPH_EU_L2 + 12
 };
 #define SPH_NCOL_BASE SPH_EU_L2
@@ -25,11 +27,21 @@ typedef struct {
   long rebuilds; /* rate form: Verlet-list builds */
 } sph_series;
 
+/* A snapshot of output time number k at time t; a non-zero return stops the run with that code. */
+typedef int (*sph_run_snapshot_fn)(void *ctx, int k, const sph_model *m, const double *y, double t);
+
 typedef struct {
-  int progress;            /* progress lines on stderr */
-  const char *vtk_prefix;  /* particle snapshots at output times, NULL: none */
-  int vtk_every;           /* every k-th output time */
+  int progress;                 /* progress lines on stderr */
+  sph_run_snapshot_fn snapshot; /* called at output times, NULL: none */
+  void *snapshot_ctx;
+  int snapshot_every;           /* every k-th output time */
 } sph_run_opts;
+
+/* The physics of case c (p->form and p->mat.type from its options). SPH_EINVAL naming the case's
+ * keys if they do not go together. */
+int sph_run_physics(const sph_case *c, sph_physics *p);
+/* y at t = 0: the case's [initial] expressions, or u* of its [exact] solution (l not NULL). */
+int sph_run_initial_state(const sph_case *c, const sph_model *m, const sph_load *l, double *y);
 
 /* Runs c on an nx x ny grid into s (free with sph_series_free). */
 int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series *s);

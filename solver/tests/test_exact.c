@@ -10,6 +10,7 @@
 #include "sph_load.h"
 #include "sph_model.h"
 #include "sph_run.h"
+#include "sph_system.h"
 
 /* A loaded exact case (the modes of cases/mms-traction.ini). */
 static const char loaded_case[] =
@@ -128,17 +129,21 @@ static double residual_at_start(const sph_case *c, int n)
 {
   int nx, ny;
   assert_int_equal(sph_case_grid(c, n, &nx, &ny), SPH_OK);
-  sph_model *m = sph_model_alloc(c, nx, ny);
+  sph_model *m = test_model_alloc(c, nx, ny);
   assert_non_null(m);
+  sph_load *l = sph_load_alloc(c, m);
+  assert_non_null(l);
+  sph_system sys = {m, l};
   const size_t N = sph_model_state_size(m);
   double *y = calloc(N, sizeof *y), *dy = calloc(N, sizeof *dy);
-  assert_int_equal(sph_model_init_state(m, c, y), SPH_OK);
-  assert_int_equal(sph_model_rhs(0.0, y, dy, m), SPH_OK);
+  assert_int_equal(sph_run_initial_state(c, m, l, y), SPH_OK);
+  assert_int_equal(sph_system_rhs(0.0, y, dy, &sys), SPH_OK);
   double worst = 0.0;
   for (int a = 0; a < m->nb; a++)
     worst = fmax(worst, hypot(dy[2 * m->nb + 2 * a], dy[2 * m->nb + 2 * a + 1]));
   free(y);
   free(dy);
+  sph_load_free(l);
   sph_model_free(m);
   return worst;
 }
@@ -240,9 +245,11 @@ static void test_bad_exact(void **state)
   assert_non_null(strstr(sph_error_message(), "[initial] vx"));
   const char *const moving[] = {"exact.ux.1=0.1 + 0.1*Y", NULL};
   assert_int_equal(test_load(&c, loaded_case, moving), SPH_OK);
-  sph_model *m = sph_model_alloc(&c, 21, 21);
-  assert_null(m);
+  sph_model *m = test_model_alloc(&c, 21, 21);
+  assert_non_null(m);
+  assert_null(sph_load_alloc(&c, m));
   assert_non_null(strstr(sph_error_message(), "does not vanish on the clamped edge"));
+  sph_model_free(m);
   const char *const tvar[] = {"exact.s.1=X*t", NULL};
   assert_int_equal(test_load(&c, loaded_case, tvar), SPH_EINVAL);
   assert_non_null(strstr(sph_error_message(), "only the variable t"));

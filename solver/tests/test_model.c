@@ -15,7 +15,7 @@ static sph_model *free_model(sph_case *c, const char *kernel, const char *hg)
   const char *set[] = {"geometry.W=1.5", "geometry.clamped=none", "sph.particles=176", "probes.displacement=1.5,1",
                        k, h, NULL};
   assert_int_equal(test_load(c, test_base_case, set), 0);
-  sph_model *m = sph_model_alloc(c, 16, 11);
+  sph_model *m = test_model_alloc(c, 16, 11);
   assert_non_null(m);
   return m;
 }
@@ -82,7 +82,7 @@ static double fd_force_mismatch(sph_model *m, double *y, const double *dy, int j
   y[j] = u0 - eps;
   const double Um = energy(m, y);
   y[j] = u0;
-  return fabs(m->m[j / 2] * dy[2 * m->nb + j] + (Up - Um) / (2 * eps));
+  return fabs(m->mass[j / 2] * dy[2 * m->nb + j] + (Up - Um) / (2 * eps));
 }
 
 static void test_force_is_energy_gradient(void **state)
@@ -103,7 +103,7 @@ static void test_force_is_energy_gradient(void **state)
     assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
     double fmax_ = 0;
     for (int a = 0; a < m->nb; a++)
-      fmax_ = fmax(fmax_, m->m[a] * fmax(fabs(dy[2 * m->nb + 2 * a]), fabs(dy[2 * m->nb + 2 * a + 1])));
+      fmax_ = fmax(fmax_, m->mass[a] * fmax(fabs(dy[2 * m->nb + 2 * a]), fabs(dy[2 * m->nb + 2 * a + 1])));
     /* interior, edge, corner and near-edge particles */
     const int probe[] = {5 * 16 + 7, 3, 0, 175, 16 + 1, 10 * 16 + 8};
     /* central differences: O(eps^2) truncation ~ 1e-12, rounding 1e-16 U / eps ~ 1e-13 against
@@ -128,7 +128,7 @@ static void test_clamp_layers(void **state)
   const char *set[] = {"geometry.W=1.5", "sph.particles=176", "probes.displacement=1.5,1", "sph.clamp_layers=2",
                        "sph.hourglass=penalty", NULL};
   assert_int_equal(test_load(&c, test_base_case, set), 0);
-  sph_model *m = sph_model_alloc(&c, 16, 11);
+  sph_model *m = test_model_alloc(&c, 16, 11);
   assert_non_null(m);
   assert_int_equal(m->lat->n, 176 + 2 * 16);
   const size_t n = sph_model_state_size(m);
@@ -156,7 +156,7 @@ static void test_clamp_layers(void **state)
   assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
   double fm = 0;
   for (int a = 0; a < m->nb; a++)
-    fm = fmax(fm, m->m[a] * fmax(fabs(dy[2 * m->nb + 2 * a]), fabs(dy[2 * m->nb + 2 * a + 1])));
+    fm = fmax(fm, m->mass[a] * fmax(fabs(dy[2 * m->nb + 2 * a]), fabs(dy[2 * m->nb + 2 * a + 1])));
   const int probe[] = {16 + 0, 16 + 7, 32 + 15, 5 * 16 + 3};
   for (size_t p = 0; p < sizeof probe / sizeof probe[0]; p++) /* tolerance as in test_force_is_energy_gradient */
     for (int i = 0; i < 2; i++)
@@ -178,7 +178,7 @@ static void test_collocation_not_conservative(void **state)
   const char *set[] = {"geometry.W=1.5", "geometry.clamped=none", "sph.particles=176", "probes.displacement=1.5,1",
                        "sph.hourglass=off", "sph.force=collocation", NULL};
   assert_int_equal(test_load(&c, test_base_case, set), 0);
-  sph_model *m = sph_model_alloc(&c, 16, 11);
+  sph_model *m = test_model_alloc(&c, 16, 11);
   const size_t n = sph_model_state_size(m);
   double *y = malloc(n * sizeof *y), *dy = malloc(n * sizeof *dy);
   affine(m, y, 1.0);
@@ -190,7 +190,7 @@ static void test_collocation_not_conservative(void **state)
   double worst = 0, fm = 0;
   for (int j = 0; j < 2 * m->nb; j++) {
     worst = fmax(worst, fd_force_mismatch(m, y, dy, j));
-    fm = fmax(fm, fabs(m->m[j / 2] * dy[2 * m->nb + j]));
+    fm = fmax(fm, fabs(m->mass[j / 2] * dy[2 * m->nb + j]));
   }
   assert_true(worst > 0.1 * fm);
   free(y);
@@ -203,7 +203,7 @@ static void totals(const sph_model *m, const double *y, const double *dy, double
 {
   *fx = *fy = *mz = *fabs_sum = 0;
   for (int a = 0; a < m->nb; a++) {
-    const double f0 = m->m[a] * dy[2 * m->nb + 2 * a], f1 = m->m[a] * dy[2 * m->nb + 2 * a + 1];
+    const double f0 = m->mass[a] * dy[2 * m->nb + 2 * a], f1 = m->mass[a] * dy[2 * m->nb + 2 * a + 1];
     const double x0 = m->lat->X[2 * a] + y[2 * a], x1 = m->lat->X[2 * a + 1] + y[2 * a + 1];
     *fx += f0;
     *fy += f1;
@@ -264,7 +264,7 @@ static void spin_run(double dt, double T, double *dP, double *dL, double *Pscale
   const int steps = (int)lround(T / dt);
   double ps = 0;
   for (int a = 0; a < m->nb; a++)
-    ps += m->m[a] * hypot(y[2 * m->nb + 2 * a], y[2 * m->nb + 2 * a + 1]);
+    ps += m->mass[a] * hypot(y[2 * m->nb + 2 * a], y[2 * m->nb + 2 * a + 1]);
   *dP = *dL = 0;
   for (int s = 0; s < steps; s++) {
     assert_int_equal(sph_rk3_step(w, sph_model_rhs, sph_model_euler(m), m, s * dt, dt, y), 0);

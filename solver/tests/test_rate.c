@@ -8,7 +8,6 @@
 
 #include "sph_expm.h"
 #include "sph_model.h"
-#include "sph_rate.h"
 #include "sph_rk3.h"
 #include "sph_run.h"
 
@@ -80,12 +79,12 @@ static double affine_error(const char *update, double dt)
   snprintf(up, sizeof up, "sph.rate_update=%s", update);
   const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", up, NULL};
   assert_int_equal(test_load(&c, test_base_case, set), 0);
-  sph_model *m = sph_model_alloc(&c, 11, 11);
+  sph_model *m = test_model_alloc(&c, 11, 11);
   assert_non_null(m);
   affine_model = m;
   const size_t n = sph_model_state_size(m);
   double *y = calloc(n, sizeof *y);
-  assert_int_equal(sph_model_init_state(m, &c, y), 0);
+  assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
   sph_rk3_workspace *w = sph_rk3_alloc(n);
   const double T = 1.0;
   const int steps = (int)lround(T / dt);
@@ -132,11 +131,11 @@ static void test_power_balance(void **state)
     snprintf(fo, sizeof fo, "sph.force=%s", cfg[k][1]);
     const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", ke, fo, NULL};
     assert_int_equal(test_load(&c, test_base_case, set), 0);
-    sph_model *m = sph_model_alloc(&c, 11, 11);
+    sph_model *m = test_model_alloc(&c, 11, 11);
     const int nb = m->nb;
     const size_t n = sph_model_state_size(m);
     double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
-    assert_int_equal(sph_model_init_state(m, &c, y), 0);
+    assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
     for (int a = 0; a < nb; a++) {
       const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
       y[2 * a] = 0.05 * sin(3 * X + Y);
@@ -149,10 +148,10 @@ static void test_power_balance(void **state)
     assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
     double pf = 0, du = 0, sc = 0, P[4];
     for (int a = 0; a < nb; a++) {
-      const double fx = m->m[a] * dy[2 * nb + 2 * a], fy = m->m[a] * dy[2 * nb + 2 * a + 1];
+      const double fx = m->mass[a] * dy[2 * nb + 2 * a], fy = m->mass[a] * dy[2 * nb + 2 * a + 1];
       pf += fx * y[2 * nb + 2 * a] + fy * y[2 * nb + 2 * a + 1];
       sc += fabs(fx * y[2 * nb + 2 * a]) + fabs(fy * y[2 * nb + 2 * a + 1]);
-      sph_material_piola(&m->mat, 1, y + 4 * nb + 4 * a, NULL, NULL, P, NULL);
+      sph_material_piola(&m->p.mat, 1, y + 4 * nb + 4 * a, NULL, NULL, P, NULL);
       const double *dF = dy + 4 * nb + 4 * a;
       du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
     }

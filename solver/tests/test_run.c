@@ -142,12 +142,12 @@ static void test_maxwell_run(void **state)
   sph_case c;
   const char *set[] = {"material.model=maxwell", "material.eta=0.2", "time.end=1", NULL};
   assert_int_equal(test_load(&c, test_base_case, set), 0);
-  sph_model *m = sph_model_alloc(&c, 21, 21);
+  sph_model *m = test_model_alloc(&c, 21, 21);
   assert_non_null(m);
   const size_t n = sph_model_state_size(m);
   double *y = malloc(n * sizeof *y);
   sph_rk3_workspace *w = sph_rk3_alloc(n);
-  assert_int_equal(sph_model_init_state(m, &c, y), 0);
+  assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
   sph_diag d0, d1;
   assert_int_equal(sph_model_diagnose(m, y, &d0), 0);
   const double dt = 0.0015;

@@ -1,4 +1,4 @@
-/* Shared helpers of the solver tests: a case file written from text, a small free-form model. */
+/* Shared helpers of the solver tests: a case file written from text, the model of a case. */
 #ifndef SPH_TEST_UTIL_H
 #define SPH_TEST_UTIL_H
 
@@ -14,6 +14,8 @@
 
 #include "sph_case.h"
 #include "sph_error.h"
+#include "sph_model.h"
+#include "sph_run.h"
 
 /* A valid base case: the swing configuration, edited by the tests through --set overrides. */
 static const char test_base_case[] =
@@ -45,6 +47,13 @@ static inline int test_load(sph_case *c, const char *text, const char *const *se
   int rc = sph_case_load(c, path, n, (char *const *)set);
   unlink(path);
   return rc;
+}
+
+/* The model of case c on an nx x ny lattice (NULL with the message set). */
+static inline sph_model *test_model_alloc(const sph_case *c, int nx, int ny)
+{
+  sph_physics p;
+  return sph_run_physics(c, &p) ? NULL : sph_model_alloc(&p, nx, ny);
 }
 
 #endif

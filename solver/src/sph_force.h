@@ -1,0 +1,31 @@
+/* The internal force of the semi-discrete system and the accelerations it gives (SPEC section 2):
+ * the adjoint of the gradient operator (eq. 5), or the collocation form V_c Div(stress) at x_c,
+ * plus the hourglass forces; the same loops serve the referential and the rate form. */
+#ifndef SPH_FORCE_H
+#define SPH_FORCE_H
+
+#include "sph_operator.h"
+
+typedef struct {
+  int nb;                     /* body particles */
+  const sph_operator *op;     /* the operator the stress acts through */
+  const double *T;            /* per particle: the stress times the volume (V0 P or V sigma), 4 each */
+  const double *V;            /* collocation: per lattice point the volume T is a density of */
+  const sph_operator *ref;    /* the reference lists of the hourglass scalars */
+  const double *hg_scalar;    /* per reference entry: the Ganzenmueller scalar; NULL: no such force */
+  const double *penalty;      /* per particle: the penalty's direct force, 2 each; NULL: none */
+  const double *x;            /* current positions, 2 per particle */
+  const double *mass;
+  const unsigned char *fixed; /* fixed particles get no acceleration */
+} sph_force_terms;
+
+/* f_c = -sum_a T_a g_ac + T_c S_c (eq. 5) plus the hourglass forces; writes du/dt = v and
+ * dv/dt = f / m into dydt (state [u, v, ...]) and returns dW_hg/dt = -sum v . f_hg. */
+double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt);
+
+/* f_c = V_c sum_a (T_a / V_a - T_c / V_c) g_ca over body neighbours (V_c Div at x_c), plus the
+ * hourglass forces; same outputs. ratio_in_sum: the referential form's association,
+ * sum_a (V_c / V_a) T_a g_ca - T_c sum_a g_ca; else the rate form's, V_c sum_a T_a g_ca / V_a - T_c sum_a g_ca. */
+double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const double *v, double *dydt);
+
+#endif

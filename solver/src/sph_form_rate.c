@@ -1,0 +1,186 @@
+/* The rate form (SPEC section 2, eq. 9): F integrated in the state with dF/dt = L F,
+ * L_a = sum_b V_b (v_b - v_a) (x) grad W~_b(x_a) (eq. 6) by the corrected kernel rebuilt at the
+ * current positions and volumes V_b = J_b V_b^0 at every right-hand side, and the internal force
+ * the adjoint of that operator applied to V sigma (or its collocation form). Two table entries:
+ * "rate" integrates dF/dt = L F with the rest of the state; "rate-exp" advances F <- exp(dt L) F in
+ * every Euler substep of the integrator. State y = [u (2 nb), v (2 nb), F (4 nb), W_hg, W_ext]. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_clock.h"
+#include "sph_error.h"
+#include "sph_expm.h"
+#include "sph_force.h"
+#include "sph_model.h"
+#include "sph_pair.h"
+#include "sph_rk3.h"
+
+typedef struct {
+  sph_verlet *verlet; /* the current operator */
+  double *pos;        /* positions of all lattice points, 2 n (layers at rest) */
+  double *V;          /* current volumes of all lattice points, n (layers: V0) */
+  double *L;          /* velocity gradient per body particle, 4 each */
+  double *Vsigma;     /* V_a sigma_a = V0_a P_a F_a^T per body particle, 4 each */
+} rate_data;
+
+static void rate_free(void *data)
+{
+  rate_data *r = data;
+  if (!r)
+    return;
+  sph_verlet_free(r->verlet);
+  free(r->pos);
+  free(r->V);
+  free(r->L);
+  free(r->Vsigma);
+  free(r);
+}
+
+static int rate_alloc(sph_model *m)
+{
+  const size_t nb = (size_t)m->nb, n = (size_t)m->lat->n;
+  rate_data *r = calloc(1, sizeof *r);
+  m->form_data = r;
+  if (!r)
+    return sph_error(SPH_ENOMEM, "out of memory for the rate form");
+  r->verlet = sph_verlet_alloc(m->lat, m->p.kernel, m->h, m->p.fd_dh, m->p.skin * m->h);
+  if (!r->verlet)
+    return SPH_ENOMEM;
+  r->pos = malloc(2 * n * sizeof *r->pos);
+  r->V = malloc(n * sizeof *r->V);
+  r->L = malloc(4 * nb * sizeof *r->L);
+  r->Vsigma = malloc(4 * nb * sizeof *r->Vsigma);
+  if (!r->pos || !r->V || !r->L || !r->Vsigma)
+    return sph_error(SPH_ENOMEM, "out of memory for the rate form");
+  memcpy(r->V, m->lat->V, n * sizeof *r->V);
+  memcpy(r->pos + 2 * nb, m->lat->X + 2 * nb, 2 * (n - nb) * sizeof *r->pos);
+  return SPH_OK;
+}
+
+/* F from the state, x = X + u */
+static void rate_deformation(sph_model *m, const double *y)
+{
+  const int nb = m->nb;
+  memcpy(m->F, y + 4 * nb, 4 * (size_t)nb * sizeof *m->F);
+  for (int a = 0; a < 2 * nb; a++)
+    m->x[a] = m->lat->X[a] + y[a];
+}
+
+static int rate_rhs(sph_model *m, const double *y, double *dydt)
+{
+  rate_data *r = m->form_data;
+  const int nb = m->nb;
+  const double *v = y + 2 * nb, *Fs = y + 4 * nb;
+  const double t0 = sph_clock();
+  rate_deformation(m, y);
+  memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
+  for (int a = 0; a < nb; a++)
+    r->V[a] = m->lat->V[a] * (Fs[4 * a] * Fs[4 * a + 3] - Fs[4 * a + 1] * Fs[4 * a + 2]); /* V = J V0 */
+  int rc = sph_verlet_update(r->verlet, r->pos, r->V);
+  m->timers.rebuilds = sph_verlet_builds(r->verlet);
+  if (rc)
+    return rc;
+  const sph_operator *op = sph_verlet_operator(r->verlet);
+  /* L_a = sum_b V_b (v_b - v_a) (x) grad W~_b(x_a)  (eq. 6, layers at rest); dF/dt = L F (eq. 9) */
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++) {
+    double G[4] = {0, 0, 0, 0};
+    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+      const int b = op->idx[e];
+      if (b >= nb)
+        continue;
+      sph_pair_gradient(v[2 * b], v[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
+    }
+    const double s0 = op->S[2 * a], s1 = op->S[2 * a + 1], *Fa = m->F + 4 * a;
+    double *L = r->L + 4 * a, *dF = dydt + 4 * nb + 4 * a;
+    L[0] = G[0] - v[2 * a] * s0;
+    L[1] = G[1] - v[2 * a] * s1;
+    L[2] = G[2] - v[2 * a + 1] * s0;
+    L[3] = G[3] - v[2 * a + 1] * s1;
+    dF[0] = L[0] * Fa[0] + L[1] * Fa[2];
+    dF[1] = L[0] * Fa[1] + L[1] * Fa[3];
+    dF[2] = L[2] * Fa[0] + L[3] * Fa[2];
+    dF[3] = L[2] * Fa[1] + L[3] * Fa[3];
+  }
+  const double t1 = sph_clock();
+  m->timers.F += t1 - t0;
+  const double *st = m->nstate ? m->state : NULL;
+  const size_t bad = sph_material_piola(&m->p.mat, (size_t)nb, m->F, st, m->lat->V, m->Pi, NULL);
+  if (bad) {
+    const int a = (int)bad - 1;
+    return sph_error(SPH_EJAC, "J <= 0 at particle %d, reference position (%g, %g)", a, m->lat->X[2 * a],
+                     m->lat->X[2 * a + 1]);
+  }
+  for (int a = 0; a < nb; a++) { /* V sigma = V0 P F^T (the Kirchhoff stress times V0) */
+    const double *P = m->Pi + 4 * a, *F = m->F + 4 * a;
+    double *S = r->Vsigma + 4 * a;
+    S[0] = P[0] * F[0] + P[1] * F[1];
+    S[1] = P[0] * F[2] + P[1] * F[3];
+    S[2] = P[2] * F[0] + P[3] * F[1];
+    S[3] = P[2] * F[2] + P[3] * F[3];
+  }
+  const double t2 = sph_clock();
+  m->timers.stress += t2 - t1;
+  const int ganz = m->p.hourglass == SPH_HG_FORCE;
+  if (ganz)
+    sph_hourglass_scalars(m->hg, m->lat, m->ref, m->F, m->x);
+  const double t3 = sph_clock();
+  m->timers.hg += t3 - t2;
+  const sph_force_terms terms = {.nb = nb,
+                                 .op = op,
+                                 .T = r->Vsigma,
+                                 .V = r->V,
+                                 .ref = m->ref,
+                                 .hg_scalar = ganz ? m->hg->scalar : NULL,
+                                 .penalty = NULL,
+                                 .x = m->x,
+                                 .mass = m->mass,
+                                 .fixed = m->lat->fixed};
+  const double *vv = y + 2 * nb;
+  dydt[m->whg_index] = m->p.force == SPH_FORCE_COLLOCATION ? sph_force_collocation(&terms, 0, vv, dydt)
+                                                            : sph_force_adjoint(&terms, vv, dydt);
+  m->timers.force += sph_clock() - t3;
+  m->timers.rhs_calls++;
+  return SPH_OK;
+}
+
+/* u, v, W_hg, W_ext forward, F <- exp(dt L) F with L of the last right-hand side (eq. 9) */
+static void rate_euler_exp(sph_model *m, double dt, const double *y, const double *k, double *out)
+{
+  const rate_data *r = m->form_data;
+  const int nb = m->nb;
+  const size_t iw = m->whg_index;
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (long i = 0; i < 4L * nb; i++)
+    out[i] = y[i] + dt * k[i];
+  out[iw] = y[iw] + dt * k[iw];
+  out[iw + 1] = y[iw + 1] + dt * k[iw + 1];
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++) {
+    const double *L = r->L + 4 * a, *F = y + 4 * nb + 4 * a;
+    const double A[4] = {dt * L[0], dt * L[1], dt * L[2], dt * L[3]};
+    double E[4];
+    sph_expm2(A, E);
+    double *Fo = out + 4 * nb + 4 * a;
+    Fo[0] = E[0] * F[0] + E[1] * F[2];
+    Fo[1] = E[0] * F[1] + E[1] * F[3];
+    Fo[2] = E[2] * F[0] + E[3] * F[2];
+    Fo[3] = E[2] * F[1] + E[3] * F[3];
+  }
+}
+
+const sph_form_type sph_form_rate = {.name = "rate",
+                                     .nF = 4,
+                                     .alloc = rate_alloc,
+                                     .free = rate_free,
+                                     .deformation = rate_deformation,
+                                     .rhs = rate_rhs,
+                                     .euler = NULL};
+
+const sph_form_type sph_form_rate_exp = {.name = "rate-exp",
+                                         .nF = 4,
+                                         .alloc = rate_alloc,
+                                         .free = rate_free,
+                                         .deformation = rate_deformation,
+                                         .rhs = rate_rhs,
+                                         .euler = rate_euler_exp};

@@ -1,0 +1,106 @@
+#include "sph_hourglass.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "sph_error.h"
+#include "sph_kernel.h"
+#include "sph_pair.h"
+#include "sph_rk3.h"
+
+void sph_hourglass_free(sph_hourglass *hg)
+{
+  if (!hg)
+    return;
+  free(hg->stiffness);
+  free(hg->scalar);
+  free(hg->penalty_force);
+  free(hg->energy);
+  free(hg->residual);
+  free(hg);
+}
+
+sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref, double h, double gE)
+{
+  const size_t nb = (size_t)ref->rows, ne = ref->start[nb] ? (size_t)ref->start[nb] : 1;
+  sph_hourglass *hg = calloc(1, sizeof *hg);
+  if (hg) {
+    hg->stiffness = malloc(ne * sizeof *hg->stiffness);
+    hg->scalar = malloc(ne * sizeof *hg->scalar);
+    hg->penalty_force = malloc(2 * nb * sizeof *hg->penalty_force);
+    hg->energy = malloc(nb * sizeof *hg->energy);
+    hg->residual = malloc(nb * sizeof *hg->residual);
+  }
+  if (!hg || !hg->stiffness || !hg->scalar || !hg->penalty_force || !hg->energy || !hg->residual) {
+    sph_error(SPH_ENOMEM, "out of memory for the hourglass control of %zu particles", nb);
+    sph_hourglass_free(hg);
+    return NULL;
+  }
+  const double *X = l->X;
+  for (size_t a = 0; a < nb; a++)
+    for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
+      const int b = ref->idx[e];
+      const double d0 = X[2 * b] - X[2 * a], d1 = X[2 * b + 1] - X[2 * a + 1], r2 = d0 * d0 + d1 * d1;
+      hg->stiffness[e] = sph_pair_hourglass_stiffness(gE, l->V[a], l->V[b], sph_kernel_w(h, sqrt(r2)), r2);
+    }
+  return hg;
+}
+
+void sph_hourglass_scalars(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,
+                           const double *x)
+{
+  const int nb = ref->rows;
+  const double *X = l->X;
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int c = 0; c < nb; c++)
+    for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
+      const int a = ref->idx[e];
+      double d[2];
+      const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
+      sph_pair_mismatch(F + 4 * c, F + 4 * a, X[2 * a] - X[2 * c], X[2 * a + 1] - X[2 * c + 1], x0, x1, d);
+      hg->scalar[e] = hg->scalar[ref->reverse[e]] = sph_pair_hourglass_scalar(hg->stiffness[e], d, x0, x1);
+    }
+}
+
+void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,
+                           const double *u, double *Pi)
+{
+  const int nb = ref->rows;
+  const double *X = l->X;
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++) {
+    double Q[4] = {0, 0, 0, 0}, f[2] = {0, 0}, en = 0;
+    const double *Fa = F + 4 * a;
+    for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
+      const int b = ref->idx[e];
+      const double X0 = X[2 * b] - X[2 * a], X1 = X[2 * b + 1] - X[2 * a + 1];
+      const double x0 = X0 + u[2 * b] - u[2 * a], x1 = X1 + u[2 * b + 1] - u[2 * a + 1];
+      double d[2];
+      sph_pair_mismatch(Fa, F + 4 * b, X0, X1, x0, x1, d);
+      sph_pair_penalty(hg->stiffness[e], d, X0, X1, Q, f, &en);
+    }
+    for (int i = 0; i < 4; i++)
+      Pi[4 * a + i] += Q[i];
+    hg->penalty_force[2 * a] = f[0];
+    hg->penalty_force[2 * a + 1] = f[1];
+    hg->energy[a] = en;
+  }
+}
+
+double sph_hourglass_residual(const sph_lattice *l, const sph_operator *ref, double h, const double *F,
+                              const double *u, int a)
+{
+  const double *X = l->X, *Fa = F + 4 * a;
+  double num = 0, den = 0;
+  for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
+    const int b = ref->idx[e];
+    const double X0 = X[2 * b] - X[2 * a], X1 = X[2 * b + 1] - X[2 * a + 1];
+    const double x0 = X0 + u[2 * b] - u[2 * a], x1 = X1 + u[2 * b + 1] - u[2 * a + 1];
+    double r[2];
+    sph_pair_mismatch(Fa, F + 4 * b, X0, X1, x0, x1, r);
+    const double R2 = X0 * X0 + X1 * X1, w = sph_kernel_w(h, sqrt(R2));
+    num += w * (r[0] * r[0] + r[1] * r[1]) / R2;
+    den += w;
+  }
+  return den > 0 ? sqrt(num / den) : 0.0;
+}

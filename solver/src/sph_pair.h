@@ -1,0 +1,71 @@
+/* The pair terms of the SPH sums (SPEC section 2): pure inline functions of one particle pair,
+ * no loops over particles, no state, no I/O. Every particle loop of the solver builds its sums
+ * from these, so each term is written once. Tensors are row-major {T11, T12, T21, T22}. */
+#ifndef SPH_PAIR_H
+#define SPH_PAIR_H
+
+/* r = T w */
+static inline void sph_pair_apply(const double T[4], double w0, double w1, double r[2])
+{
+  r[0] = T[0] * w0 + T[1] * w1;
+  r[1] = T[2] * w0 + T[3] * w1;
+}
+
+/* G += w_b (x) g_ab: one term of sum_b V_b w_b (x) grad W~_b(x_a), g_ab = V_b grad W~_b(x_a)
+ * (F of eq. 8 with w = u, L of eq. 6 with w = v) */
+static inline void sph_pair_gradient(double w0, double w1, double g0, double g1, double G[4])
+{
+  G[0] += w0 * g0;
+  G[1] += w0 * g1;
+  G[2] += w1 * g0;
+  G[3] += w1 * g1;
+}
+
+/* f -= T_a g_ac: one term of the adjoint force of eq. (5), f_c = -sum_a T_a g_ac + T_c S_c, with
+ * T_a the stress times the volume and g_ac the transposed operator's entry */
+static inline void sph_pair_force(const double Ta[4], double g0, double g1, double f[2])
+{
+  double r[2];
+  sph_pair_apply(Ta, g0, g1, r);
+  f[0] -= r[0];
+  f[1] -= r[1];
+}
+
+/* The hourglass mismatch e_ab = 1/2 (F_a + F_b) X_ab - x_ab of a pair (X_ab = X_b - X_a,
+ * x_ab = x_b - x_a): zero for affine motion, symmetric up to sign (e_ba = -e_ab) */
+static inline void sph_pair_mismatch(const double Fa[4], const double Fb[4], double X0, double X1, double x0, double x1,
+                                     double e[2])
+{
+  e[0] = 0.5 * ((Fa[0] + Fb[0]) * X0 + (Fa[1] + Fb[1]) * X1) - x0;
+  e[1] = 0.5 * ((Fa[2] + Fb[2]) * X0 + (Fa[3] + Fb[3]) * X1) - x1;
+}
+
+/* Ganzenmueller (2015): the hourglass force on a from b is s x_ab with s = -k e_ab . x_ab / |x_ab|^2,
+ * k = g E V_a V_b W_ab / |X_ab|^2 (sph_pair_hourglass_stiffness); s is symmetric in the pair, since
+ * e and x both change sign. Written with 2 e_ab = (F_a + F_b) X_ab - 2 x_ab, exact in binary. */
+static inline double sph_pair_hourglass_scalar(double k, const double e[2], double x0, double x1)
+{
+  return -0.5 * k * (2.0 * e[0] * x0 + 2.0 * e[1] * x1) / (x0 * x0 + x1 * x1);
+}
+
+/* k = g E V_a V_b W(|X_ab|) / |X_ab|^2, W_ab given */
+static inline double sph_pair_hourglass_stiffness(double gE, double Va, double Vb, double W, double R2)
+{
+  return gE * Va * Vb * W / R2;
+}
+
+/* The penalty U_hg = 1/2 sum_pairs k |e_ab|^2, one ordered pair: dU/dF_a += 1/2 k e_ab (x) X_ab into Q,
+ * the direct force -dU/dx_a += -k e_ab into f, and the pair's share 1/4 k |e_ab|^2 into *u */
+static inline void sph_pair_penalty(double k, const double e[2], double X0, double X1, double Q[4], double f[2],
+                                    double *u)
+{
+  Q[0] += 0.5 * k * e[0] * X0;
+  Q[1] += 0.5 * k * e[0] * X1;
+  Q[2] += 0.5 * k * e[1] * X0;
+  Q[3] += 0.5 * k * e[1] * X1;
+  f[0] -= k * e[0];
+  f[1] -= k * e[1];
+  *u += 0.25 * k * (e[0] * e[0] + e[1] * e[1]);
+}
+
+#endif

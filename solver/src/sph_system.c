@@ -1,0 +1,23 @@
+#include "sph_system.h"
+
+#include "sph_error.h"
+
+int sph_system_rhs(double t, const double *y, double *dydt, void *params)
+{
+  const sph_system *s = params;
+  sph_model *m = s->model;
+  int rc = sph_model_rhs(t, y, dydt, m);
+  double power = 0.0; /* dW_ext/dt = sum_a f_ext,a . v_a */
+  if (!rc && s->load)
+    rc = sph_load_apply(s->load, m, t, y + 2 * (size_t)m->nb, dydt, &power);
+  dydt[m->whg_index + 1] = power;
+  return rc;
+}
+
+static void system_euler(double dt, const double *y, const double *k, double *out, void *params)
+{
+  const sph_system *s = params;
+  sph_model_euler(s->model)(dt, y, k, out, s->model);
+}
+
+sph_euler_fn sph_system_euler(const sph_system *s) { return sph_model_euler(s->model) ? system_euler : NULL; }
