@@ -79,11 +79,11 @@ int main(int argc, char **argv)
         return 2;
       }
       const sph_timers *tm = &s.timers;
-      const double rhs = tm->F + tm->stress + tm->force + tm->hg, upd = tm->step - rhs;
+      const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
       const double rate = (double)res[r] * (double)s.steps / tm->step;
       printf("%9d %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f\n", res[r], t, s.steps, tm->step, rate,
              rate / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step, 100 * tm->force / tm->step,
-             100 * tm->hg / tm->step, 100 * upd / tm->step);
+             100 * tm->hourglass / tm->step, 100 * upd / tm->step);
       fflush(stdout);
       sph_series_free(&s);
     }

@@ -5,35 +5,45 @@
 #include "sph_error.h"
 #include "sph_kernel.h"
 
-/* Moment sums at x: M = sum V r(x)r W, m = -sum V r W with r = x - x_b (eq. 2); beta = M^-1 m. */
-static int correct_beta(double h, const double x[2], size_t nb, const double *xb, const double *Vb,
-                        double M[3], double beta[2])
+/* One neighbour's share of the moment sums of eq. (2): M += vw r r^T, m -= vw r, r = x - x_b */
+static inline void correct_moments_add(double vw, double r0, double r1, double M[3], double m[2])
 {
-  double m0 = 0, m1 = 0;
-  M[0] = M[1] = M[2] = 0;
-  for (size_t b = 0; b < nb; b++) {
-    const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
-    const double vw = Vb[b] * sph_kernel_w(h, hypot(r0, r1));
-    M[0] += vw * r0 * r0;
-    M[1] += vw * r0 * r1;
-    M[2] += vw * r1 * r1;
-    m0 -= vw * r0;
-    m1 -= vw * r1;
-  }
+  M[0] += vw * r0 * r0;
+  M[1] += vw * r0 * r1;
+  M[2] += vw * r1 * r1;
+  m[0] -= vw * r0;
+  m[1] -= vw * r1;
+}
+
+/* beta = M^-1 m (eq. 2) and det M; SPH_ESING if M is singular */
+static int correct_solve(const double M[3], const double m[2], const double x[2], double beta[2], double *det_out)
+{
   const double det = M[0] * M[2] - M[1] * M[1];
   if (!(fabs(det) > 1e-14 * (M[0] * M[2] + M[1] * M[1]) && det != 0.0))
     return sph_error(SPH_ESING, "singular kernel moment matrix at (%g, %g): too few neighbours", x[0], x[1]);
-  beta[0] = (M[2] * m0 - M[1] * m1) / det;
-  beta[1] = (M[0] * m1 - M[1] * m0) / det;
+  beta[0] = (M[2] * m[0] - M[1] * m[1]) / det;
+  beta[1] = (M[0] * m[1] - M[1] * m[0]) / det;
+  *det_out = det;
   return SPH_OK;
+}
+
+/* Moment sums at x: M = sum V r(x)r W, m = -sum V r W with r = x - x_b (eq. 2); beta = M^-1 m. */
+static int correct_beta(double h, const double x[2], size_t nb, const double *xb, const double *Vb, double beta[2])
+{
+  double M[3] = {0, 0, 0}, m[2] = {0, 0}, det;
+  for (size_t b = 0; b < nb; b++) {
+    const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
+    correct_moments_add(Vb[b] * sph_kernel_w(h, hypot(r0, r1)), r0, r1, M, m);
+  }
+  return correct_solve(M, m, x, beta, &det);
 }
 
 /* alpha(x) = 1 / sum V [1 + beta.(x - x_b)] W (eq. 3); W~_b = alpha W_b [1 + beta.r] (eq. 1) */
 static int correct_alpha(double h, const double x[2], size_t nb, const double *xb, const double *Vb,
                          double beta[2], double *alpha)
 {
-  double M[3], s = 0;
-  int rc = correct_beta(h, x, nb, xb, Vb, M, beta);
+  double s = 0;
+  int rc = correct_beta(h, x, nb, xb, Vb, beta);
   if (rc)
     return rc;
   for (size_t b = 0; b < nb; b++) {
@@ -63,11 +73,7 @@ static int correct_analytic(double h, const double x[2], size_t nb, const double
     const double w = sph_kernel_w(h, hypot(r[0], r[1])), vw = Vb[b] * w;
     sph_kernel_grad(h, r, g);
     Wt[b] = w;
-    M[0] += vw * r[0] * r[0];
-    M[1] += vw * r[0] * r[1];
-    M[2] += vw * r[1] * r[1];
-    mv[0] -= vw * r[0];
-    mv[1] -= vw * r[1];
+    correct_moments_add(vw, r[0], r[1], M, mv);
     for (int k = 0; k < 2; k++) {
       const double e0 = (k == 0), e1 = (k == 1), vg = Vb[b] * g[k];
       dM[k][0] += 2.0 * e0 * r[0] * vw + r[0] * r[0] * vg;
@@ -77,10 +83,10 @@ static int correct_analytic(double h, const double x[2], size_t nb, const double
       dm[k][1] -= e1 * vw + r[1] * vg;
     }
   }
-  const double det = M[0] * M[2] - M[1] * M[1];
-  if (!(fabs(det) > 1e-14 * (M[0] * M[2] + M[1] * M[1]) && det != 0.0))
-    return sph_error(SPH_ESING, "singular kernel moment matrix at (%g, %g): too few neighbours", x[0], x[1]);
-  const double beta[2] = {(M[2] * mv[0] - M[1] * mv[1]) / det, (M[0] * mv[1] - M[1] * mv[0]) / det};
+  double beta[2] = {0, 0}, det = 0; /* set by correct_solve */
+  const int rc = correct_solve(M, mv, x, beta, &det);
+  if (rc)
+    return rc;
   double dbeta[2][2];
   for (int k = 0; k < 2; k++) {
     const double q0 = dm[k][0] - (dM[k][0] * beta[0] + dM[k][1] * beta[1]);

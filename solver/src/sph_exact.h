@@ -1,4 +1,4 @@
-/* A manufactured solution (case [exact], issue 7): the prescribed motion
+/* A manufactured solution (case [exact]): the prescribed motion
  *   u*(X, t) = sum_k s_k(t) phi_k(X)
  * and the loads that make it exact: the body force per reference volume b = rho0 d2(u*)/dt2 - Div P(F*)
  * and the traction P(F*) N on the free edges, F* = 1 + grad u*. The expressions are differentiated

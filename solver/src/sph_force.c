@@ -49,7 +49,7 @@ static inline double force_adjoint(const sph_force_terms *t, const double *v, do
       const int a = op->idx[e];
       if (a >= nb) /* a fixed layer: at rest, no stress */
         continue;
-      sph_pair_force(T + 4 * a, op->gt[2 * e], op->gt[2 * e + 1], f);
+      sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
       if (ganz && fused) {
         h[0] += t->hg_scalar[e] * (x[2 * a] - x[2 * c]);
         h[1] += t->hg_scalar[e] * (x[2 * a + 1] - x[2 * c + 1]);

@@ -123,15 +123,15 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   m->timers.stress += t2 - t1;
   const int ganz = m->p.hourglass == SPH_HG_FORCE;
   if (ganz)
-    sph_hourglass_scalars(m->hg, m->lat, m->ref, m->F, m->x);
+    sph_hourglass_scalars(m->hourglass, m->lat, m->ref, m->F, m->x);
   const double t3 = sph_clock();
-  m->timers.hg += t3 - t2;
+  m->timers.hourglass += t3 - t2;
   const sph_force_terms terms = {.nb = nb,
                                  .op = op,
                                  .T = r->Vsigma,
                                  .V = r->V,
                                  .ref = m->ref,
-                                 .hg_scalar = ganz ? m->hg->scalar : NULL,
+                                 .hg_scalar = ganz ? m->hourglass->scalar : NULL,
                                  .penalty = NULL,
                                  .x = m->x,
                                  .mass = m->mass,

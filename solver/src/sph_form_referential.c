@@ -52,20 +52,20 @@ static int referential_rhs(sph_model *m, const double *y, double *dydt)
     return rc;
   double t2 = sph_clock();
   m->timers.stress += t2 - t1;
-  const int hg = m->p.hourglass;
-  if (hg == SPH_HG_PENALTY)
-    sph_hourglass_penalty(m->hg, m->lat, m->ref, m->F, u, m->Pi);
-  else if (hg == SPH_HG_FORCE)
-    sph_hourglass_scalars(m->hg, m->lat, m->ref, m->F, m->x);
+  const int mode = m->p.hourglass;
+  if (mode == SPH_HG_PENALTY)
+    sph_hourglass_penalty(m->hourglass, m->lat, m->ref, m->F, u, m->Pi);
+  else if (mode == SPH_HG_FORCE)
+    sph_hourglass_scalars(m->hourglass, m->lat, m->ref, m->F, m->x);
   double t3 = sph_clock();
-  m->timers.hg += t3 - t2;
+  m->timers.hourglass += t3 - t2;
   const sph_force_terms terms = {.nb = nb,
                                  .op = m->ref,
                                  .T = m->Pi,
                                  .V = m->lat->V,
                                  .ref = m->ref,
-                                 .hg_scalar = hg == SPH_HG_FORCE ? m->hg->scalar : NULL,
-                                 .penalty = hg == SPH_HG_PENALTY ? m->hg->penalty_force : NULL,
+                                 .hg_scalar = mode == SPH_HG_FORCE ? m->hourglass->scalar : NULL,
+                                 .penalty = mode == SPH_HG_PENALTY ? m->hourglass->penalty_force : NULL,
                                  .x = m->x,
                                  .mass = m->mass,
                                  .fixed = m->lat->fixed};

@@ -18,7 +18,7 @@ void sph_model_free(sph_model *m)
     return;
   if (m->form_data)
     m->p.form->free(m->form_data);
-  sph_hourglass_free(m->hg);
+  sph_hourglass_free(m->hourglass);
   sph_operator_free(m->ref);
   sph_lattice_free(m->lat);
   free(m->mass);
@@ -72,8 +72,8 @@ sph_model *sph_model_alloc(const sph_physics *p, int nx, int ny)
     memcpy(m->state + (size_t)m->nstate * a, p->mat.type->state0, (size_t)m->nstate * sizeof *m->state);
   m->ref = sph_operator_reference_alloc(m->lat, p->kernel, m->h, p->fd_dh);
   if (m->ref)
-    m->hg = sph_hourglass_alloc(m->lat, m->ref, m->h, p->hg_coeff * sph_material_young(&p->mat));
-  if (!m->ref || !m->hg || p->form->alloc(m)) {
+    m->hourglass = sph_hourglass_alloc(m->lat, m->ref, m->h, p->hg_coeff * sph_material_young(&p->mat));
+  if (!m->ref || !m->hourglass || p->form->alloc(m)) {
     sph_model_free(m);
     return NULL;
   }
@@ -152,17 +152,17 @@ int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
   if (rc)
     return rc;
   if (penalty)
-    sph_hourglass_penalty(m->hg, m->lat, m->ref, m->F, u, m->Pi);
-  double K = 0, U = 0, Uhg = 0, hg = 0, px = 0, py = 0, lz = 0;
-  double *res = m->hg->residual;
+    sph_hourglass_penalty(m->hourglass, m->lat, m->ref, m->F, u, m->Pi);
+  double K = 0, U = 0, Uhg = 0, res_max = 0, px = 0, py = 0, lz = 0;
+  double *res = m->hourglass->residual;
   for (int a = 0; a < nb; a++) {
     const double ma = m->mass[a];
     K += 0.5 * ma * (v[2 * a] * v[2 * a] + v[2 * a + 1] * v[2 * a + 1]); /* eq. (7) */
     U += m->lat->V[a] * m->psi[a];
     if (penalty)
-      Uhg += m->hg->energy[a];
+      Uhg += m->hourglass->energy[a];
     res[a] = sph_model_hg_residual(m, u, a);
-    hg = fmax(hg, res[a]);
+    res_max = fmax(res_max, res[a]);
     px += ma * v[2 * a];
     py += ma * v[2 * a + 1];
     lz += ma * ((X[2 * a] + u[2 * a]) * v[2 * a + 1] - (X[2 * a + 1] + u[2 * a + 1]) * v[2 * a]);
@@ -173,7 +173,7 @@ int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
   d->Whg = y[m->whg_index];
   d->Wext = y[m->whg_index + 1];
   d->E = K + U + Uhg;
-  d->hg_max = hg;
+  d->hg_max = res_max;
   d->hg_median = gsl_stats_median(res, 1, (size_t)nb);
   d->Px = px;
   d->Py = py;

@@ -33,7 +33,7 @@ typedef struct {
 } sph_physics;
 
 typedef struct {
-  double F, stress, force, hg; /* seconds spent per phase of the right-hand side */
+  double F, stress, force, hourglass; /* seconds spent per phase of the right-hand side */
   double step;                 /* seconds in the integrator, right-hand sides included */
   long rhs_calls;
   long rebuilds;               /* neighbour-list builds (rate form) */
@@ -46,7 +46,7 @@ typedef struct sph_model {
   double h;
   double *mass;     /* rho0 V_a */
   sph_operator *ref; /* the reference gradient operator */
-  sph_hourglass *hg;
+  sph_hourglass *hourglass; /* its data; the mode is p.hourglass */
   void *form_data;  /* the deformation form's own data */
   /* per body particle, from the last evaluation */
   double *F, *x;    /* deformation gradient, current position */

@@ -20,7 +20,7 @@ void sph_operator_free(sph_operator *op)
   free(op->start);
   free(op->idx);
   free(op->g);
-  free(op->gt);
+  free(op->g_transposed);
   free(op->reverse);
   free(op->upper);
   free(op->S);
@@ -38,28 +38,28 @@ static void operator_sort(int *l, size_t len)
     }
 }
 
-/* entries for a row count of total: idx, g, gt, reverse */
+/* room for total entries: idx, g, g_transposed, reverse */
 static int operator_reserve(sph_operator *op, size_t total)
 {
   if (total <= op->cap && op->idx)
     return SPH_OK;
   free(op->idx);
   free(op->g);
-  free(op->gt);
+  free(op->g_transposed);
   free(op->reverse);
   op->cap = total ? total : 1;
   op->idx = malloc(op->cap * sizeof *op->idx);
   op->g = malloc(2 * op->cap * sizeof *op->g);
-  op->gt = malloc(2 * op->cap * sizeof *op->gt);
+  op->g_transposed = malloc(2 * op->cap * sizeof *op->g_transposed);
   op->reverse = malloc(op->cap * sizeof *op->reverse);
-  if (!op->idx || !op->g || !op->gt || !op->reverse) {
+  if (!op->idx || !op->g || !op->g_transposed || !op->reverse) {
     op->cap = 0;
     return SPH_ENOMEM;
   }
   return SPH_OK;
 }
 
-/* reverse and gt of every entry; SPH_EINVAL if a body pair is listed one way only */
+/* reverse of every entry; SPH_EINVAL if a body pair is listed one way only */
 static int operator_transpose(sph_operator *op, int nb)
 {
   for (int a = 0; a < nb; a++)
@@ -83,8 +83,8 @@ static void operator_fill_transposed(sph_operator *op, int nb)
   for (int a = 0; a < nb; a++)
     for (int e = op->start[a]; e < op->start[a + 1]; e++) {
       const int f = op->reverse[e];
-      op->gt[2 * e] = f >= 0 ? op->g[2 * f] : 0.0;
-      op->gt[2 * e + 1] = f >= 0 ? op->g[2 * f + 1] : 0.0;
+      op->g_transposed[2 * e] = f >= 0 ? op->g[2 * f] : 0.0;
+      op->g_transposed[2 * e + 1] = f >= 0 ? op->g[2 * f + 1] : 0.0;
     }
 }
 
@@ -216,7 +216,7 @@ void sph_verlet_free(sph_verlet *v)
   free(v->op.start);
   free(v->op.idx);
   free(v->op.g);
-  free(v->op.gt);
+  free(v->op.g_transposed);
   free(v->op.reverse);
   free(v->op.S);
   free(v->x_build);

@@ -15,7 +15,7 @@ typedef struct {
   int rows;
   int *start, *idx;
   double *g;      /* entry a->b: V_b grad W~_b(x_a), 2 each */
-  double *gt;     /* entry a->b: g of the entry b->a (the transposed operator), 0 if b is a layer */
+  double *g_transposed; /* entry a->b: g of the entry b->a, 0 if b is a layer */
   int *reverse;   /* entry a->b: the index of the entry b->a, -1 if b is a layer */
   int *upper;     /* row a: its first entry with b > a (reference operator only, else NULL) */
   double *S;      /* row a: S_a = sum_{b != a} V_b grad W~_b(x_a), layers included, 2 each */

@@ -46,7 +46,7 @@ static void fields_at(const sph_exact *e, double X, double Y, double t, sph_exac
 
 /* Div P by the fourth-order difference: halving the step changes it by the O(de^4) term only, so
  * Richardson's estimate of its own error, |d(de) - d(de/2)| 16/15, bounds the error; it must be
- * below 1e-8 relative (the issue's bound), and a homogeneous F gives exactly 0. */
+ * below 1e-8 relative, and a homogeneous F gives exactly 0. */
 static void test_div_piola_error(void **state)
 {
   (void)state;
