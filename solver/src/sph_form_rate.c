@@ -14,6 +14,7 @@
 #include "sph_model.h"
 #include "sph_pair.h"
 #include "sph_rk3.h"
+#include "sph_verlet.h"
 
 typedef struct {
   sph_verlet *verlet; /* the current operator */

@@ -1,7 +1,7 @@
-/* The gradient operators of SPEC section 2 as neighbour lists: the reference operator at the
- * lattice (built once, eq. 8) and the current one over a Verlet list (the rate form, eq. 6),
- * rebuilt when a particle has moved more than half the skin. Each list is in index order, so
- * every sum over neighbours has one fixed order. */
+/* A gradient operator of SPEC section 2 as neighbour lists (CSR), and the reference operator:
+ * the corrected kernel's gradients at the lattice, built once (eq. 8). The current operator of
+ * the rate form is sph_verlet.h. Each list is in index order, so every sum over neighbours has
+ * one fixed order. */
 #ifndef SPH_OPERATOR_H
 #define SPH_OPERATOR_H
 
@@ -27,18 +27,21 @@ typedef struct {
 sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh);
 void sph_operator_free(sph_operator *op);
 
-/* The current operator: a Verlet list over all lattice points within 2h + skin (the particle
- * itself included, with g = 0), its gradients at current positions and volumes, and the
- * workspace of their evaluation, allocated with the list. */
-typedef struct sph_verlet sph_verlet;
+/* Helpers of the operators' builders (sph_verlet too). */
+/* Sorts a row into index order: contiguous memory access, and the pairs b > a at its end. */
+void sph_operator_sort_row(int *row, size_t len);
+/* Room for at least entries entries (idx, g, g_transposed, reverse; their contents are lost). */
+int sph_operator_reserve(sph_operator *op, size_t entries);
+/* g_transposed from g and reverse. */
+void sph_operator_fill_transposed(sph_operator *op);
 
-sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh, double skin);
-void sph_verlet_free(sph_verlet *v);
-/* Rebuilds the list if needed (first call, or a particle moved more than skin / 2 since the last
- * build) and evaluates the corrected kernel's gradients at the positions pos and volumes V of all
- * lattice points. SPH_ESING if a moment matrix is singular. */
-int sph_verlet_update(sph_verlet *v, const double *pos, const double *V);
-const sph_operator *sph_verlet_operator(const sph_verlet *v);
-long sph_verlet_builds(const sph_verlet *v);
+/* The neighbour buffers of one kernel evaluation: positions, volumes, W~, grad W~, indices. */
+typedef struct {
+  size_t cap;
+  double *xb, *Vb, *Wt, *gW;
+  int *nbr;
+} sph_operator_buffers;
+int sph_operator_buffers_reserve(sph_operator_buffers *b, size_t cap);
+void sph_operator_buffers_free(sph_operator_buffers *b);
 
 #endif

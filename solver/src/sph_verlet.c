@@ -1,0 +1,203 @@
+#include "sph_verlet.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_cells.h"
+#include "sph_error.h"
+#include "sph_kernel.h"
+#include "sph_rk3.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+struct sph_verlet {
+  sph_operator *op;
+  const sph_lattice *lat;
+  enum sph_kernel_mode kernel;
+  double h, fd_dh, skin; /* skin: absolute distance */
+  double *x_build;       /* body positions at the last build, 2 nb */
+  long builds;
+  int threads;              /* buffer sets in work */
+  sph_operator_buffers *work; /* one set per thread, sized to the longest list */
+};
+
+void sph_verlet_free(sph_verlet *v)
+{
+  if (!v)
+    return;
+  sph_operator_free(v->op);
+  free(v->x_build);
+  for (int t = 0; t < v->threads; t++)
+    sph_operator_buffers_free(&v->work[t]);
+  free(v->work);
+  free(v);
+}
+
+sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh, double skin)
+{
+  sph_verlet *v = calloc(1, sizeof *v);
+  if (!v) {
+    sph_error(SPH_ENOMEM, "out of memory for the rate form");
+    return NULL;
+  }
+  const size_t nb = (size_t)l->n_body;
+  v->lat = l;
+  v->kernel = kernel;
+  v->h = h;
+  v->fd_dh = fd_dh;
+  v->skin = skin;
+  v->op = calloc(1, sizeof *v->op);
+  if (v->op) {
+    v->op->rows = l->n_body;
+    v->op->start = malloc((nb + 1) * sizeof *v->op->start);
+    v->op->S = malloc(2 * nb * sizeof *v->op->S);
+  }
+  v->x_build = malloc(2 * nb * sizeof *v->x_build);
+#ifdef _OPENMP
+  v->threads = omp_get_max_threads();
+#else
+  v->threads = 1;
+#endif
+  v->work = calloc((size_t)v->threads, sizeof *v->work);
+  if (!v->op || !v->op->start || !v->op->S || !v->x_build || !v->work) {
+    sph_error(SPH_ENOMEM, "out of memory for the rate form");
+    sph_verlet_free(v);
+    return NULL;
+  }
+  return v;
+}
+
+const sph_operator *sph_verlet_operator(const sph_verlet *v) { return v->op; }
+long sph_verlet_builds(const sph_verlet *v) { return v->builds; }
+
+/* Verlet list: every lattice point within 2h + skin of body particle a at the current positions
+ * (the particle itself included: it enters the kernel sums), the reverse entries, and the
+ * evaluation buffers sized to the longest list. */
+static int verlet_build(sph_verlet *v, const double *pos)
+{
+  const int nb = v->lat->n_body, n = v->lat->n;
+  sph_operator *op = v->op;
+  sph_cells *cells = sph_cells_alloc((size_t)n, pos, SPH_KERNEL_SUPPORT * v->h + v->skin);
+  if (!cells)
+    return sph_error(SPH_ENOMEM, "out of memory building the Verlet list");
+  size_t total = 0, longest = 0;
+  for (int a = 0; a < nb; a++) {
+    op->start[a] = (int)total;
+    const size_t k = sph_cells_query(cells, pos + 2 * a, 0, NULL);
+    total += k;
+    longest = k > longest ? k : longest;
+  }
+  op->start[nb] = (int)total;
+  int rc = SPH_OK;
+  if (total > op->cap) {
+    rc = sph_operator_reserve(op, total + total / 4);
+  }
+  for (int t = 0; t < v->threads && !rc; t++)
+    rc = sph_operator_buffers_reserve(&v->work[t], longest);
+  if (rc) {
+    sph_cells_free(cells);
+    return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
+  }
+  for (int a = 0; a < nb; a++)
+    sph_cells_query(cells, pos + 2 * a, (size_t)(op->start[a + 1] - op->start[a]), op->idx + op->start[a]);
+  sph_cells_free(cells);
+  /* each list in index order, so that the sums over pairs within 2h do not depend on the skin */
+  for (int a = 0; a < nb; a++)
+    sph_operator_sort_row(op->idx + op->start[a], (size_t)(op->start[a + 1] - op->start[a]));
+  for (int a = 0; a < nb; a++)
+    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+      const int b = op->idx[e];
+      int f = -1;
+      if (b < nb)
+        for (f = op->start[b]; f < op->start[b + 1] && op->idx[f] != a; f++)
+          ;
+      op->reverse[e] = f;
+    }
+  memcpy(v->x_build, pos, 2 * (size_t)nb * sizeof *pos);
+  v->builds++;
+  return SPH_OK;
+}
+
+/* Corrected kernel gradients at the current x_a with current volumes: g and S_a. */
+static int verlet_gradients(sph_verlet *v, const double *pos, const double *V)
+{
+  sph_operator *op = v->op;
+  const int nb = op->rows;
+  const double h = v->h, fd_dh = v->fd_dh;
+  int rc = SPH_OK;
+#pragma omp parallel reduction(max : rc) if (nb >= SPH_OMP_MIN)
+  {
+#ifdef _OPENMP
+    sph_operator_buffers *b = &v->work[omp_get_thread_num()];
+#else
+    sph_operator_buffers *b = &v->work[0];
+#endif
+    double *xb = b->xb, *Vb = b->Vb, *Wt = b->Wt, *gW = b->gW;
+    int *map = b->nbr;
+#pragma omp for schedule(static)
+    for (int a = 0; a < nb; a++) {
+      const int e0 = op->start[a], ne = op->start[a + 1] - e0;
+      size_t k = 0;
+      const double R2 = 4.0 * h * h;
+      for (int e = e0; e < e0 + ne; e++) {
+        const int j = op->idx[e];
+        const double d0 = pos[2 * j] - pos[2 * a], d1 = pos[2 * j + 1] - pos[2 * a + 1];
+        op->g[2 * e] = op->g[2 * e + 1] = 0.0;
+        if (d0 * d0 + d1 * d1 >= R2)
+          continue;
+        xb[2 * k] = pos[2 * j];
+        xb[2 * k + 1] = pos[2 * j + 1];
+        Vb[k] = V[j];
+        map[k++] = e;
+      }
+      if (sph_correct_eval(v->kernel, h, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)) {
+        rc = SPH_ESING;
+        continue;
+      }
+      double s0 = 0, s1 = 0;
+      for (size_t i = 0; i < k; i++) {
+        const int e = map[i];
+        if (op->idx[e] == a)
+          continue;
+        op->g[2 * e] = Vb[i] * gW[2 * i];
+        op->g[2 * e + 1] = Vb[i] * gW[2 * i + 1];
+        s0 += op->g[2 * e];
+        s1 += op->g[2 * e + 1];
+      }
+      op->S[2 * a] = s0;
+      op->S[2 * a + 1] = s1;
+    }
+  }
+  if (rc)
+    return sph_error(rc, "singular kernel correction in the current configuration (particles too far apart)");
+  sph_operator_fill_transposed(op);
+  return SPH_OK;
+}
+
+int sph_verlet_update(sph_verlet *v, const double *pos, const double *V)
+{
+  const int nb = v->op->rows;
+  double moved = 0;
+  for (int a = 0; a < nb; a++)
+    moved = fmax(moved, hypot(pos[2 * a] - v->x_build[2 * a], pos[2 * a + 1] - v->x_build[2 * a + 1]));
+  int rc = (v->builds == 0 || moved > 0.5 * v->skin) ? verlet_build(v, pos) : SPH_OK;
+#ifdef _OPENMP
+  if (!rc && omp_get_max_threads() > v->threads) { /* more threads than at the build: more buffer sets */
+    const int t0 = v->threads, t1 = omp_get_max_threads();
+    sph_operator_buffers *w = realloc(v->work, (size_t)t1 * sizeof *w);
+    if (!w)
+      return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
+    memset(w + t0, 0, (size_t)(t1 - t0) * sizeof *w);
+    v->work = w;
+    v->threads = t1;
+    for (int t = t0; t < t1 && !rc; t++)
+      rc = sph_operator_buffers_reserve(&w[t], w[0].cap);
+    if (rc)
+      return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
+  }
+#endif
+  return rc ? rc : verlet_gradients(v, pos, V);
+}
