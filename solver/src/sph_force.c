@@ -1,7 +1,7 @@
 #include "sph_force.h"
 
 #include "sph_pair.h"
-#include "sph_rk3.h"
+#include "sph_parallel.h"
 
 /* h = sum_a s_ca x_ca over the reference list of c: the Ganzenmueller force */
 static inline void force_hourglass(const sph_force_terms *t, int c, double h[2])

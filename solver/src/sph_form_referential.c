@@ -7,7 +7,7 @@
 #include "sph_force.h"
 #include "sph_model.h"
 #include "sph_pair.h"
-#include "sph_rk3.h"
+#include "sph_parallel.h"
 
 static int referential_alloc(sph_model *m)
 {

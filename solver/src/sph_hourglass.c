@@ -6,7 +6,7 @@
 #include "sph_error.h"
 #include "sph_kernel.h"
 #include "sph_pair.h"
-#include "sph_rk3.h"
+#include "sph_parallel.h"
 
 void sph_hourglass_free(sph_hourglass *hg)
 {

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "sph_error.h"
-#include "sph_rk3.h"
+#include "sph_parallel.h"
 
 #ifdef _OPENMP
 #include <omp.h>

@@ -7,7 +7,7 @@
 #include "sph_cells.h"
 #include "sph_error.h"
 #include "sph_kernel.h"
-#include "sph_rk3.h"
+#include "sph_parallel.h"
 
 
 void sph_operator_free(sph_operator *op)

@@ -5,10 +5,7 @@
 
 #include <stddef.h>
 
-/* Particle loops run in parallel only above this many particles (the integrator's vector updates,
- * memory-bound, only above 64 times as many): below it the threads' start-up and barriers cost
- * more than the loop, and far more on a loaded machine. */
-#define SPH_OMP_MIN 2048
+#include "sph_parallel.h"
 
 typedef int (*sph_rhs_fn)(double t, const double *y, double *dydt, void *params);
 /* The forward-Euler substep out = y + dt f(y), given k = f(y) just computed at y; NULL means exactly

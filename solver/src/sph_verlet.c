@@ -7,7 +7,7 @@
 #include "sph_cells.h"
 #include "sph_error.h"
 #include "sph_kernel.h"
-#include "sph_rk3.h"
+#include "sph_parallel.h"
 
 #ifdef _OPENMP
 #include <omp.h>
