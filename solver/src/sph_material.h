@@ -31,7 +31,10 @@ struct sph_material_type {
   void (*update)(const sph_material *m, double dt, const double F[4], double *state);
   /* psi(F, state) per reference volume. */
   double (*energy)(const sph_material *m, const double F[4], const double *state);
-  /* Cauchy stress s = {sxx, syy, sxy, szz}; returns psi. */
+  /* Cauchy stress s = {sxx, syy, sxy, szz} (eq. 11, eq. 17) by the material's own formula; returns
+   * psi. Derived from piola instead (sigma = P F^T / J) the output's small stress components
+   * change by up to 1e-8 relative (rounding, amplified by the cancellation of pressure and
+   * deviator), so each material keeps it. */
   double (*cauchy)(const sph_material *m, const double F[4], const double *state, double s[4]);
 };
 
