@@ -30,7 +30,7 @@ void sph_verlet_free(sph_verlet *v)
     return;
   sph_operator_free(v->op);
   free(v->x_build);
-  for (int t = 0; t < v->threads; t++)
+  for (int t = 0; v->work && t < v->threads; t++)
     sph_operator_buffers_free(&v->work[t]);
   free(v->work);
   free(v);
@@ -92,9 +92,8 @@ static int verlet_build(sph_verlet *v, const double *pos)
   }
   op->start[nb] = (int)total;
   int rc = SPH_OK;
-  if (total > op->cap) {
+  if (total > op->cap) /* a quarter more: fewer reallocations as the body deforms */
     rc = sph_operator_reserve(op, total + total / 4);
-  }
   for (int t = 0; t < v->threads && !rc; t++)
     rc = sph_operator_buffers_reserve(&v->work[t], longest);
   if (rc) {
