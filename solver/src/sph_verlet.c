@@ -179,8 +179,8 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V)
 int sph_verlet_update(sph_verlet *v, const double *pos, const double *V)
 {
   const int nb = v->op->rows;
-  double moved = 0;
-  for (int a = 0; a < nb; a++)
+  double moved = 0; /* the largest distance from the position at the last build */
+  for (int a = 0; a < nb && v->builds > 0; a++)
     moved = fmax(moved, hypot(pos[2 * a] - v->x_build[2 * a], pos[2 * a + 1] - v->x_build[2 * a + 1]));
   int rc = (v->builds == 0 || moved > 0.5 * v->skin) ? verlet_build(v, pos) : SPH_OK;
 #ifdef _OPENMP
