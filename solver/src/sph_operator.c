@@ -1,0 +1,188 @@
+#include "sph_operator.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sph_cells.h"
+#include "sph_error.h"
+#include "sph_kernel.h"
+#include "sph_parallel.h"
+
+
+void sph_operator_free(sph_operator *op)
+{
+  if (!op)
+    return;
+  free(op->start);
+  free(op->idx);
+  free(op->g);
+  free(op->g_transposed);
+  free(op->reverse);
+  free(op->upper);
+  free(op->S);
+  free(op);
+}
+
+void sph_operator_sort_row(int *l, size_t len)
+{
+  for (size_t i = 1; i < len; i++)
+    for (size_t j = i; j > 0 && l[j - 1] > l[j]; j--) {
+      const int t = l[j];
+      l[j] = l[j - 1];
+      l[j - 1] = t;
+    }
+}
+
+int sph_operator_reserve(sph_operator *op, size_t total)
+{
+  if (total <= op->cap && op->idx)
+    return SPH_OK;
+  free(op->idx);
+  free(op->g);
+  free(op->g_transposed);
+  free(op->reverse);
+  op->cap = total ? total : 1;
+  op->idx = malloc(op->cap * sizeof *op->idx);
+  op->g = malloc(2 * op->cap * sizeof *op->g);
+  op->g_transposed = malloc(2 * op->cap * sizeof *op->g_transposed);
+  op->reverse = malloc(op->cap * sizeof *op->reverse);
+  if (!op->idx || !op->g || !op->g_transposed || !op->reverse) {
+    op->cap = 0;
+    return SPH_ENOMEM;
+  }
+  return SPH_OK;
+}
+
+/* reverse of every entry; SPH_EINVAL if a body pair is listed one way only */
+static int operator_transpose(sph_operator *op, int nb)
+{
+  for (int a = 0; a < nb; a++)
+    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+      const int b = op->idx[e];
+      int f = -1;
+      if (b < nb) {
+        for (f = op->start[b]; f < op->start[b + 1] && op->idx[f] != a; f++)
+          ;
+        if (f == op->start[b + 1])
+          return sph_error(SPH_EINVAL, "asymmetric neighbour lists at particles %d and %d", a, b);
+      }
+      op->reverse[e] = f;
+    }
+  return SPH_OK;
+}
+
+void sph_operator_fill_transposed(sph_operator *op)
+{
+  const int nb = op->rows;
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++)
+    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+      const int f = op->reverse[e];
+      op->g_transposed[2 * e] = f >= 0 ? op->g[2 * f] : 0.0;
+      op->g_transposed[2 * e + 1] = f >= 0 ? op->g[2 * f + 1] : 0.0;
+    }
+}
+
+int sph_operator_buffers_reserve(sph_operator_buffers *b, size_t cap)
+{
+  if (cap <= b->cap)
+    return SPH_OK;
+  free(b->xb), free(b->Vb), free(b->Wt), free(b->gW), free(b->nbr);
+  b->cap = cap;
+  b->xb = malloc(2 * cap * sizeof *b->xb), b->Vb = malloc(cap * sizeof *b->Vb), b->Wt = malloc(cap * sizeof *b->Wt);
+  b->gW = malloc(2 * cap * sizeof *b->gW), b->nbr = malloc(cap * sizeof *b->nbr);
+  if (!b->xb || !b->Vb || !b->Wt || !b->gW || !b->nbr) {
+    b->cap = 0;
+    return SPH_ENOMEM;
+  }
+  return SPH_OK;
+}
+
+void sph_operator_buffers_free(sph_operator_buffers *b)
+{
+  free(b->xb), free(b->Vb), free(b->Wt), free(b->gW), free(b->nbr);
+  b->cap = 0;
+}
+
+/* Neighbours of every body particle (within 2h, all lattice points); corrected kernel gradients
+ * at X_a; entries kept for body neighbours b != a, the rest enters S_a only. */
+sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh)
+{
+  const int nb = l->n_body;
+  sph_operator *op = calloc(1, sizeof *op);
+  sph_cells *cells = sph_cells_alloc((size_t)l->n, l->X, SPH_KERNEL_SUPPORT * h);
+  sph_operator_buffers buf = {0};
+  if (op) {
+    op->rows = nb;
+    op->start = malloc(((size_t)nb + 1) * sizeof *op->start);
+    op->upper = malloc(((size_t)nb + 1) * sizeof *op->upper);
+    op->S = malloc(2 * (size_t)nb * sizeof *op->S);
+  }
+  int rc = (!op || !cells || !op->start || !op->upper || !op->S || sph_operator_buffers_reserve(&buf, 64)) ? SPH_ENOMEM : SPH_OK;
+  size_t total = 0;
+  for (int a = 0; a < nb && !rc; a++) { /* row lengths */
+    op->start[a] = (int)total;
+    size_t k = sph_cells_query(cells, l->X + 2 * a, 0, NULL);
+    if (k > buf.cap && sph_operator_buffers_reserve(&buf, 2 * k))
+      rc = SPH_ENOMEM;
+    else
+      k = sph_cells_query(cells, l->X + 2 * a, buf.cap, buf.nbr);
+    for (size_t i = 0; i < k && !rc; i++)
+      total += buf.nbr[i] < nb && buf.nbr[i] != a;
+  }
+  if (!rc) {
+    op->start[nb] = (int)total;
+    rc = sph_operator_reserve(op, total);
+  }
+  size_t e = 0;
+  for (int a = 0; a < nb && !rc; a++) {
+    const size_t k = sph_cells_query(cells, l->X + 2 * a, buf.cap, buf.nbr);
+    int *nbr = buf.nbr;
+    double *xb = buf.xb, *Vb = buf.Vb, *gW = buf.gW;
+    sph_operator_sort_row(nbr, k);
+    for (size_t i = 0; i < k; i++) {
+      xb[2 * i] = l->X[2 * nbr[i]];
+      xb[2 * i + 1] = l->X[2 * nbr[i] + 1];
+      Vb[i] = l->V[nbr[i]];
+    }
+    rc = sph_correct_eval(kernel, h, fd_dh, l->X + 2 * a, k, xb, Vb, buf.Wt, gW);
+    if (rc) {
+      rc = sph_error(rc, "particle %d at (%g, %g): %s", a, l->X[2 * a], l->X[2 * a + 1], sph_error_message());
+      break;
+    }
+    op->S[2 * a] = op->S[2 * a + 1] = 0.0;
+    for (size_t i = 0; i < k; i++) {
+      const int b = nbr[i];
+      if (b == a)
+        continue;
+      const double g0 = Vb[i] * gW[2 * i], g1 = Vb[i] * gW[2 * i + 1];
+      op->S[2 * a] += g0; /* S_a = sum_{b != a} V_b grad W~_b(X_a) */
+      op->S[2 * a + 1] += g1;
+      if (b >= nb)
+        continue;
+      op->idx[e] = b;
+      op->g[2 * e] = g0;
+      op->g[2 * e + 1] = g1;
+      e++;
+    }
+  }
+  if (!rc)
+    rc = operator_transpose(op, nb);
+  for (int a = 0; a < nb && !rc; a++) {
+    op->upper[a] = op->start[a];
+    while (op->upper[a] < op->start[a + 1] && op->idx[op->upper[a]] < a)
+      op->upper[a]++;
+  }
+  if (!rc)
+    sph_operator_fill_transposed(op);
+  sph_operator_buffers_free(&buf);
+  sph_cells_free(cells);
+  if (rc) {
+    if (rc == SPH_ENOMEM)
+      sph_error(rc, "out of memory building the gradient operator");
+    sph_operator_free(op);
+    return NULL;
+  }
+  return op;
+}

@@ -1,0 +1,47 @@
+/* A gradient operator of SPEC section 2 as neighbour lists (CSR), and the reference operator:
+ * the corrected kernel's gradients at the lattice, built once (eq. 8). The current operator of
+ * the rate form is sph_verlet.h. Each list is in index order, so every sum over neighbours has
+ * one fixed order. */
+#ifndef SPH_OPERATOR_H
+#define SPH_OPERATOR_H
+
+#include <stddef.h>
+
+#include "sph_correct.h"
+#include "sph_lattice.h"
+
+/* Rows are the body particles; entry e of row a (start[a] <= e < start[a + 1]) is neighbour idx[e]. */
+typedef struct {
+  int rows;
+  int *start, *idx;
+  double *g;      /* entry a->b: V_b grad W~_b(x_a), 2 each */
+  double *g_transposed; /* entry a->b: g of the entry b->a, 0 if b is a layer */
+  int *reverse;   /* entry a->b: the index of the entry b->a, -1 if b is a layer */
+  int *upper;     /* row a: its first entry with b > a (reference operator only, else NULL) */
+  double *S;      /* row a: S_a = sum_{b != a} V_b grad W~_b(x_a), layers included, 2 each */
+  size_t cap;     /* entries allocated */
+} sph_operator;
+
+/* The corrected kernel's gradients at the reference positions: body neighbours b != a within 2h;
+ * the layers and body share S_a. NULL with sph_error_message() set. */
+sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh);
+void sph_operator_free(sph_operator *op);
+
+/* Helpers of the operators' builders (sph_verlet too). */
+/* Sorts a row into index order: contiguous memory access, and the pairs b > a at its end. */
+void sph_operator_sort_row(int *row, size_t len);
+/* Room for at least entries entries (idx, g, g_transposed, reverse; their contents are lost). */
+int sph_operator_reserve(sph_operator *op, size_t entries);
+/* g_transposed from g and reverse. */
+void sph_operator_fill_transposed(sph_operator *op);
+
+/* The neighbour buffers of one kernel evaluation: positions, volumes, W~, grad W~, indices. */
+typedef struct {
+  size_t cap;
+  double *xb, *Vb, *Wt, *gW;
+  int *nbr;
+} sph_operator_buffers;
+int sph_operator_buffers_reserve(sph_operator_buffers *b, size_t cap);
+void sph_operator_buffers_free(sph_operator_buffers *b);
+
+#endif
