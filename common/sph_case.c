@@ -254,8 +254,8 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': not a valid expression", WHERE(ctx), k->section,
                        k->key, v);
     if (e == -2)
-      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': only the variable%s %s allowed", WHERE(ctx),
-                       k->section, k->key, v, k->type == K_EXPR ? "s X and Y are" : " t is", vars);
+      return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': only the variable%s allowed", WHERE(ctx),
+                       k->section, k->key, v, k->type == K_EXPR ? "s X and Y are" : " t is");
     strcpy(dst, v);
     return SPH_OK;
   }

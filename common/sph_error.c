@@ -24,7 +24,7 @@ void sph_error_clear(void) { sph_last_error[0] = '\0'; }
 const char *sph_error_name(int code)
 {
   static const char *const names[] = {"ok",    "inval",  "nomem",  "io",   "nan",   "jac",   "sing", "fail",
-                                      "empty", "format", "column", "time", "range", "math", "usage"};
+                                      "empty", "format", "column", "time", "range", "math", "usage", "resource"};
   if (code < 0 || code >= (int)(sizeof names / sizeof names[0]))
     return "unknown";
   return names[code];

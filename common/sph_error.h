@@ -18,7 +18,8 @@ enum sph_status {
   SPH_ETIME = 11,   /* time not increasing, a missing output time, a wrong span */
   SPH_ERANGE = 12,  /* the time ranges of two series do not overlap */
   SPH_EMATH = 13,   /* a metric undefined (zero normalisation) or a GSL failure */
-  SPH_EUSAGE = 14   /* a bad command line */
+  SPH_EUSAGE = 14,  /* a bad command line */
+  SPH_ERESOURCE = 15 /* a run that does not fit the machine (memory) or would not end (steps) */
 };
 
 /* Records a printf-style message; returns code, so that `return sph_error(SPH_EINVAL, ...)` works.

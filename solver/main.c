@@ -1,4 +1,7 @@
 /* sphsolid: run one case at one resolution, or export a case for the FEM reference. */
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,21 +41,14 @@ static const char usage[] =
     "  --quiet              no progress lines on stderr\n"
     "  -o OUT.csv           the time series (SPEC section 8); written as OUT.csv.tmp, renamed when done\n"
     "\n"
-    "Exit status: 0 on success, 1 on bad input, 2 on a failed run (NaN, J <= 0), 3 on I/O errors.\n";
-
-static int fail(int code)
-{
-  fprintf(stderr, "sphsolid: error: %s\n", sph_error_message());
-  return code == SPH_EINVAL || code == SPH_ESING ? 1 : code == SPH_EIO ? 3 : 2;
-}
+    "Exit status: 0 on success, 1 on bad input, 2 on a failed run (NaN, J <= 0, a collapsing time step),\n"
+    "3 on I/O errors, 4 when the run does not fit the machine (memory, number of steps).\n";
 
 /* sphsolid exact: u* and its energies on the output grid */
 static int write_exact(const sph_case *c, const char *out, const char *cmdline)
 {
-  if (!c->exact_modes) {
-    sph_error(SPH_EINVAL, "%s: exact needs a case with an [exact] section", c->path);
-    return fail(SPH_EINVAL);
-  }
+  if (!c->exact_modes)
+    return sph_error(SPH_EINVAL, "%s: exact needs a case with an [exact] section", c->path);
   const int nout = (int)lround(c->t_end / c->dt_out) + 1, nq = 48;
   double *rows = malloc((size_t)nout * SPH_EXACT_NCOL * sizeof *rows), jr[2];
   sph_exact *e = sph_exact_alloc(c);
@@ -61,13 +57,172 @@ static int write_exact(const sph_case *c, const char *out, const char *cmdline)
     rc = sph_output_exact(out, c, rows, nout, jr, nq, cmdline);
   sph_exact_free(e);
   free(rows);
-  return rc ? fail(rc) : 0;
+  return rc;
 }
 
 /* the run's snapshot callback: ctx is the file prefix */
 static int vtk_snapshot(void *ctx, int k, const sph_model *m, const double *y, double t)
 {
   return sph_output_vtk(ctx, k, m, y, t);
+}
+
+/* A whole number of an option, checked in full: digits only, no overflow, within [lo, hi]. */
+static int parse_count(const char *opt, const char *text, long lo, long hi, long *out)
+{
+  char *end;
+  errno = 0;
+  const long x = strtol(text, &end, 10);
+  if (end == text || *end || errno == ERANGE || x < lo || x > hi || !isdigit((unsigned char)text[0]))
+    return sph_error(SPH_EINVAL, "%s %s: expected a whole number in [%ld, %ld]", opt, text, lo, hi);
+  *out = x;
+  return SPH_OK;
+}
+
+/* sphsolid's exit code of an error code (the usage text above) */
+static int exit_code(int code)
+{
+  switch (code) {
+  case SPH_OK:
+    return 0;
+  case SPH_EINVAL:
+  case SPH_ESING:
+  case SPH_EUSAGE:
+    return 1;
+  case SPH_EIO:
+    return 3;
+  case SPH_ERESOURCE:
+    return 4;
+  default:
+    return 2;
+  }
+}
+
+typedef struct {
+  const char *cmd, *casefile, *out, *vtk;
+  long particles, vtk_every, threads;
+  int quiet, nset;
+  char **set, **owned; /* the --set overrides; owned: the ones built from shortcuts */
+} cli_args;
+
+static void cli_free(cli_args *a)
+{
+  for (int i = 0; a->owned && i < a->nset; i++)
+    free(a->owned[i]);
+  free(a->owned);
+  free(a->set);
+}
+
+static int cli_parse(int argc, char **argv, cli_args *a)
+{
+  static const char *const shortcut[][2] = {{"--kernel", "sph.kernel"}, {"--hourglass", "sph.hourglass"},
+                                            {"--kh", "sph.kh"},         {"--cfl", "time.cfl"},
+                                            {"--end", "time.end"},      {"--dt", "time.dt"}};
+  a->set = calloc((size_t)argc, sizeof *a->set);
+  a->owned = calloc((size_t)argc, sizeof *a->owned);
+  if (!a->set || !a->owned)
+    return sph_error(SPH_ENOMEM, "out of memory");
+  for (int i = 2; i < argc; i++) {
+    const char *opt = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+    size_t s = 0;
+    while (s < sizeof shortcut / sizeof shortcut[0] && strcmp(opt, shortcut[s][0]))
+      s++;
+    int rc = SPH_OK;
+    if (s < sizeof shortcut / sizeof shortcut[0] && val) {
+      const size_t len = strlen(shortcut[s][1]) + strlen(val) + 2;
+      if (!(a->owned[a->nset] = malloc(len)))
+        return sph_error(SPH_ENOMEM, "out of memory");
+      snprintf(a->owned[a->nset], len, "%s=%s", shortcut[s][1], val);
+      a->set[a->nset] = a->owned[a->nset];
+      a->nset++;
+    } else if (!strcmp(opt, "--set") && val)
+      a->set[a->nset++] = (char *)val;
+    else if (!strcmp(opt, "-o") && val)
+      a->out = val;
+    else if (!strcmp(opt, "--particles") && val)
+      rc = parse_count(opt, val, 4, INT_MAX, &a->particles);
+    else if (!strcmp(opt, "--vtk") && val)
+      a->vtk = val;
+    else if (!strcmp(opt, "--vtk-every") && val)
+      rc = parse_count(opt, val, 1, INT_MAX, &a->vtk_every);
+    else if (!strcmp(opt, "--threads") && val)
+      rc = parse_count(opt, val, 1, 4096, &a->threads);
+    else if (!strcmp(opt, "--quiet")) {
+      a->quiet = 1;
+      continue;
+    } else if (opt[0] == '-' || a->casefile)
+      return sph_error(SPH_EUSAGE, "unexpected argument '%s' (or its value is missing); see sphsolid --help", opt);
+    else {
+      a->casefile = opt;
+      continue;
+    }
+    if (rc)
+      return rc;
+    i++; /* the option's value */
+  }
+  if (!a->casefile)
+    return sph_error(SPH_EUSAGE, "%s needs a case file; see sphsolid --help", a->cmd);
+  return SPH_OK;
+}
+
+/* the command line, recorded in the run's metadata */
+static void cli_line(int argc, char **argv, char *buf, size_t len)
+{
+  buf[0] = '\0';
+  for (int i = 0; i < argc; i++) {
+    strncat(buf, argv[i], len - strlen(buf) - 2);
+    strncat(buf, " ", len - strlen(buf) - 1);
+  }
+}
+
+/* check, export-freefem, exact or run of a loaded case */
+static int cli_command(const cli_args *a, const sph_case *c, const char *cmdline)
+{
+  if (!strcmp(a->cmd, "check")) {
+    sph_case_print(c, stdout);
+    return SPH_OK;
+  }
+  if (!a->out)
+    return sph_error(SPH_EUSAGE, "%s needs -o OUT", a->cmd);
+  int rc = sph_file_check(a->out); /* before the work: a long run is not lost at the end */
+  if (rc)
+    return rc;
+  if (!strcmp(a->cmd, "export-freefem")) {
+    FILE *f = sph_file_open(a->out);
+    if (!f)
+      return SPH_EIO;
+    fprintf(f, "// generated from %s by sphsolid %s\n", a->casefile, SPH_CODE_VERSION);
+    rc = sph_case_write_freefem(c, f);
+    const int rc2 = sph_file_commit(f, a->out, rc == SPH_OK);
+    return rc ? rc : rc2;
+  }
+  if (!strcmp(a->cmd, "exact"))
+    return write_exact(c, a->out, cmdline);
+  const long particles = a->particles ? a->particles : c->particles[0];
+  int nx, ny;
+  rc = sph_case_grid(c, (int)particles, &nx, &ny);
+  if (rc)
+    return sph_error(rc, "--particles %ld: %s", particles, sph_error_message());
+  if (a->vtk) {
+    char first[4096];
+    if (snprintf(first, sizeof first, "%s_0000.vtk", a->vtk) >= (int)sizeof first)
+      return sph_error(SPH_EIO, "--vtk %s: prefix too long", a->vtk);
+    if ((rc = sph_file_check(first)))
+      return rc;
+  }
+  if ((rc = sph_run_check(c, nx, ny)))
+    return rc;
+#ifdef _OPENMP
+  if (a->threads)
+    omp_set_num_threads((int)a->threads);
+#endif
+  sph_run_opts o = {.progress = !a->quiet, .snapshot = a->vtk ? vtk_snapshot : NULL, .snapshot_ctx = (void *)a->vtk,
+                    .snapshot_every = (int)a->vtk_every};
+  sph_series s;
+  rc = sph_run(c, nx, ny, &o, &s);
+  if (!rc)
+    rc = sph_output_series(a->out, c, &s, cmdline);
+  sph_series_free(&s);
+  return rc;
 }
 
 int main(int argc, char **argv)
@@ -80,111 +235,23 @@ int main(int argc, char **argv)
     printf("sphsolid %s\n", SPH_CODE_VERSION);
     return 0;
   }
-  const char *cmd = argv[1];
-  if (strcmp(cmd, "run") && strcmp(cmd, "export-freefem") && strcmp(cmd, "check") && strcmp(cmd, "exact")) {
-    fprintf(stderr, "sphsolid: unknown command '%s'\n%s", cmd, usage);
-    return 1;
+  cli_args a = {.cmd = argv[1], .vtk_every = 1};
+  int rc = SPH_OK;
+  if (strcmp(a.cmd, "run") && strcmp(a.cmd, "export-freefem") && strcmp(a.cmd, "check") && strcmp(a.cmd, "exact"))
+    rc = sph_error(SPH_EUSAGE, "unknown command '%s'; see sphsolid --help", a.cmd);
+  if (!rc)
+    rc = cli_parse(argc, argv, &a);
+  sph_case *c = rc ? NULL : malloc(sizeof *c); /* about 40 kB: not on the stack */
+  if (!rc)
+    rc = c ? sph_case_load(c, a.casefile, a.nset, a.set) : sph_error(SPH_ENOMEM, "out of memory");
+  if (!rc) {
+    char cmdline[4096];
+    cli_line(argc, argv, cmdline, sizeof cmdline);
+    rc = cli_command(&a, c, cmdline);
   }
-  const char *casefile = NULL, *out = NULL, *vtk = NULL;
-  int particles = 0, vtk_every = 1, quiet = 0;
-  char **set = calloc((size_t)argc, sizeof *set);
-  char **owned = calloc((size_t)argc, sizeof *owned);
-  int nset = 0;
-  static const char *const shortcut[][2] = {{"--kernel", "sph.kernel"}, {"--hourglass", "sph.hourglass"},
-                                            {"--kh", "sph.kh"},         {"--cfl", "time.cfl"},
-                                            {"--end", "time.end"},      {"--dt", "time.dt"}};
-  for (int i = 2; i < argc; i++) {
-    const char *a = argv[i];
-    const int has = i + 1 < argc;
-    int matched = 0;
-    for (size_t s = 0; s < sizeof shortcut / sizeof shortcut[0]; s++)
-      if (!strcmp(a, shortcut[s][0]) && has) {
-        size_t len = strlen(shortcut[s][1]) + strlen(argv[i + 1]) + 2;
-        owned[nset] = malloc(len);
-        snprintf(owned[nset], len, "%s=%s", shortcut[s][1], argv[++i]);
-        set[nset] = owned[nset];
-        nset++;
-        matched = 1;
-      }
-    if (matched)
-      continue;
-    if (!strcmp(a, "--set") && has)
-      set[nset++] = argv[++i];
-    else if (!strcmp(a, "-o") && has)
-      out = argv[++i];
-    else if (!strcmp(a, "--particles") && has)
-      particles = atoi(argv[++i]);
-    else if (!strcmp(a, "--vtk") && has)
-      vtk = argv[++i];
-    else if (!strcmp(a, "--vtk-every") && has)
-      vtk_every = atoi(argv[++i]);
-    else if (!strcmp(a, "--threads") && has) {
-#ifdef _OPENMP
-      omp_set_num_threads(atoi(argv[++i]));
-#else
-      i++;
-#endif
-    } else if (!strcmp(a, "--quiet"))
-      quiet = 1;
-    else if (a[0] == '-' || casefile) {
-      fprintf(stderr, "sphsolid: unexpected argument '%s' (or its value is missing); see sphsolid --help\n", a);
-      return 1;
-    } else
-      casefile = a;
-  }
-  if (!casefile) {
-    fprintf(stderr, "sphsolid: %s needs a case file; see sphsolid --help\n", cmd);
-    return 1;
-  }
-  sph_case c;
-  int rc = sph_case_load(&c, casefile, nset, set);
   if (rc)
-    return fail(rc);
-  if (!strcmp(cmd, "check")) {
-    sph_case_print(&c, stdout);
-    return 0;
-  }
-  if (!out) {
-    fprintf(stderr, "sphsolid: %s needs -o OUT\n", cmd);
-    return 1;
-  }
-  if (!strcmp(cmd, "export-freefem")) {
-    FILE *f = sph_file_open(out);
-    if (!f)
-      return fail(SPH_EIO);
-    fprintf(f, "// generated from %s by sphsolid %s\n", casefile, SPH_CODE_VERSION);
-    rc = sph_case_write_freefem(&c, f);
-    int rc2 = sph_file_commit(f, out, rc == SPH_OK);
-    return rc ? fail(rc) : rc2 ? fail(rc2) : 0;
-  }
-  char cmdline[4096] = "";
-  for (int i = 0; i < argc; i++) {
-    strncat(cmdline, argv[i], sizeof cmdline - strlen(cmdline) - 2);
-    strncat(cmdline, " ", sizeof cmdline - strlen(cmdline) - 1);
-  }
-  if (!strcmp(cmd, "exact"))
-    return write_exact(&c, out, cmdline);
-  if (particles == 0)
-    particles = c.particles[0];
-  int nx, ny;
-  rc = sph_case_grid(&c, particles, &nx, &ny);
-  if (rc) {
-    sph_error(rc, "--particles %d: %s", particles, sph_error_message());
-    return fail(rc);
-  }
-  sph_run_opts o = {.progress = !quiet, .snapshot = vtk ? vtk_snapshot : NULL, .snapshot_ctx = (void *)vtk,
-                    .snapshot_every = vtk_every};
-  sph_series s;
-  rc = sph_run(&c, nx, ny, &o, &s);
-  if (rc) {
-    sph_series_free(&s);
-    return fail(rc);
-  }
-  rc = sph_output_series(out, &c, &s, cmdline);
-  sph_series_free(&s);
-  for (int i = 0; i < nset; i++)
-    free(owned[i]);
-  free(owned);
-  free(set);
-  return rc ? fail(rc) : 0;
+    fprintf(stderr, "sphsolid: error: %s\n", sph_error_message());
+  sph_case_free(c);
+  cli_free(&a);
+  return exit_code(rc);
 }

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "sph_cells.h"
 #include "sph_clock.h"
@@ -111,12 +112,13 @@ static void record(const sph_model *m, const sph_load *load, const probe *pu, co
     sph_load_errors(load, m, y, t, row + SPH_EU_L2);
 }
 
-/* max |v| over the body and a finiteness check of the whole state */
-static int state_scan(const sph_model *m, const double *y, double *vmax, int *bad)
+/* max |v| over the body (at particle *fastest) and a finiteness check of the whole state */
+static int state_scan(const sph_model *m, const double *y, double *vmax, int *fastest, int *bad)
 {
   const int nb = m->nb;
   double v2 = 0.0;
   int b = -1;
+  *fastest = 0;
   for (int a = 0; a < nb; a++) {
     const double *ua = y + 2 * a, *va = y + 2 * nb + 2 * a;
     const double s = ua[0] + ua[1] + va[0] + va[1];
@@ -124,11 +126,52 @@ static int state_scan(const sph_model *m, const double *y, double *vmax, int *ba
       b = a;
       break;
     }
-    v2 = fmax(v2, va[0] * va[0] + va[1] * va[1]);
+    const double w2 = va[0] * va[0] + va[1] * va[1];
+    if (w2 > v2) {
+      v2 = w2;
+      *fastest = a;
+    }
   }
   *vmax = sqrt(v2);
   *bad = b;
   return b >= 0 ? SPH_ENAN : SPH_OK;
+}
+
+/* kernel neighbours within radius r dx of a lattice point: the lattice points of a disc */
+static double lattice_disc(double r) { return M_PI * r * r + 2.0 * M_PI * r + 1.0; }
+
+double sph_run_bytes(const sph_case *c, int nx, int ny)
+{
+  const double n = (double)nx * ny, support = SPH_KERNEL_SUPPORT * c->kh;
+  const int rate = c->deformation == SPH_DEFORMATION_RATE;
+  /* reference operator: index, g, g^T, stiffness, reverse index, pair scalar per entry (~64 bytes);
+   * the rate form's Verlet list adds index, transpose and g (24 bytes) per entry within 2h + skin */
+  double per = 64.0 * lattice_disc(support);
+  if (rate)
+    per += 24.0 * lattice_disc(support + c->skin * c->kh) + 48.0 * 8;
+  per += (4 + 2 + 8 + 4 + 8) * 8.0 + 3 * 8.0 * (rate ? 8 : 4) + 256; /* particle arrays, RK3 stages, cells */
+  const double rows = (c->t_end / c->dt_out + 1) * SPH_NCOL * 8.0;
+  return n * per + rows;
+}
+
+int sph_run_check(const sph_case *c, int nx, int ny)
+{
+  const double bytes = sph_run_bytes(c, nx, ny);
+  const double phys = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGE_SIZE);
+  if (phys > 0 && bytes > 0.8 * phys)
+    return sph_error(SPH_ERESOURCE, "%s: %d x %d particles need about %.3g GiB, more than 80 %% of this machine's %.3g GiB",
+                     c->path, nx, ny, bytes / 1073741824.0, phys / 1073741824.0);
+  sph_physics p;
+  int rc = sph_run_physics(c, &p);
+  if (rc)
+    return rc;
+  const double cs = sph_material_wave_speed(&p.mat, c->rho0);
+  const double dx = c->W / (nx - 1), dt = c->dt_fixed > 0 ? c->dt_fixed : c->cfl * c->kh * dx / cs;
+  const double steps = c->t_end / dt;
+  if (!(steps <= SPH_RUN_MAX_STEPS))
+    return sph_error(SPH_ERESOURCE, "%s: dt = %g over [0, %g] is %.3g steps, more than %g (%s)", c->path, dt, c->t_end,
+                     steps, (double)SPH_RUN_MAX_STEPS, c->dt_fixed > 0 ? "[time] dt" : "the CFL step");
+  return SPH_OK;
 }
 
 int sph_run_physics(const sph_case *c, sph_physics *p)
@@ -241,8 +284,8 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
     const double t_out = k * c->dt_out;
     while (t < t_out && !rc) {
       double vmax;
-      int bad;
-      rc = state_scan(m, y, &vmax, &bad);
+      int bad, fastest;
+      rc = state_scan(m, y, &vmax, &fastest, &bad);
       if (rc) {
         rc = sph_error(SPH_ENAN, "NaN/Inf in the solution at particle %d (%g, %g), step %ld, t = %g", bad,
                        m->lat->X[2 * bad], m->lat->X[2 * bad + 1], s->steps, t);
@@ -250,6 +293,12 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
       }
       /* dt = CFL h / max(c, max|v|) (SPEC section 4), shortened onto the output time */
       double dt = c->dt_fixed > 0 ? c->dt_fixed : c->cfl * m->h / fmax(cs, vmax);
+      if (dt < SPH_RUN_DT_FLOOR * s->dt_nominal) {
+        rc = sph_error(SPH_EFAIL, "step %ld, t = %g: the time step fell to %g, below %g of the initial %g: "
+                       "|v| = %g at particle %d (%g, %g)", s->steps + 1, t, dt, SPH_RUN_DT_FLOOR, s->dt_nominal,
+                       vmax, fastest, m->lat->X[2 * fastest], m->lat->X[2 * fastest + 1]);
+        break;
+      }
       if (t + dt >= t_out - 1e-12 * c->dt_out)
         dt = t_out - t;
       const double t0 = sph_clock();

@@ -43,6 +43,14 @@ int sph_run_physics(const sph_case *c, sph_physics *p);
 /* y at t = 0: the case's [initial] expressions, or u* of its [exact] solution (l not NULL). */
 int sph_run_initial_state(const sph_case *c, const sph_model *m, const sph_load *l, double *y);
 
+/* Guards of a run, checked before anything is allocated: the memory estimate against 80 % of the
+ * machine's, and the number of steps (the CFL step at rest, or [time] dt) against SPH_RUN_MAX_STEPS;
+ * SPH_ERESOURCE with the figures. In the run, a CFL step below SPH_RUN_DT_FLOOR of the initial one
+ * stops it (SPH_EFAIL naming the fastest particle and the time). */
+#define SPH_RUN_MAX_STEPS 1000000000L
+#define SPH_RUN_DT_FLOOR 1e-6
+double sph_run_bytes(const sph_case *c, int nx, int ny);
+int sph_run_check(const sph_case *c, int nx, int ny);
 /* Runs c on an nx x ny grid into s (free with sph_series_free). */
 int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series *s);
 void sph_series_free(sph_series *s);

@@ -20,3 +20,8 @@ set_tests_properties(solver.cli PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREA
 file(GLOB sph_case_files CONFIGURE_DEPENDS ${SPH_CASES}/*.ini)
 string(REPLACE ";" "|" sph_case_files "${sph_case_files}")
 target_compile_definitions(test_case PRIVATE SPH_TEST_CASE_FILES="${sph_case_files}")
+
+# hostile input of the command line and the case files, one class a line of badinput/commands.tsv
+add_test(NAME solver.badinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput-test $<TARGET_FILE:sphsolid>
+         ${CMAKE_CURRENT_SOURCE_DIR}/badinput ${SPH_CASES})
+set_tests_properties(solver.badinput PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 300)
