@@ -2,27 +2,27 @@
 # quick / nightly / paper generated from cases/*.ini.
 
 add_library(sph_validate STATIC
-  src/sph_error.c src/sph_csv.c src/sph_series.c src/sph_timegrid.c src/sph_metrics.c
-  src/sph_order.c src/sph_cli.c src/sph_case.c src/sph_verdict.c src/sph_rows.c src/sph_compare.c src/sph_variant.c)
+  src/val_csv.c src/val_series.c src/val_timegrid.c src/val_metrics.c
+  src/val_order.c src/val_cli.c src/sph_case.c src/val_verdict.c src/val_rows.c src/val_compare.c src/val_variant.c)
 target_include_directories(sph_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(sph_validate PUBLIC PkgConfig::GSL PkgConfig::INIH m)
+target_link_libraries(sph_validate PUBLIC sph_common PkgConfig::GSL PkgConfig::INIH m)
 
-add_executable(sph_compare src/sph_compare_main.c)
+add_executable(sph_compare src/val_compare_main.c)
 target_link_libraries(sph_compare PRIVATE sph_validate)
 target_include_directories(sph_compare PRIVATE ${CMAKE_BINARY_DIR})
 add_dependencies(sph_compare sph_version)
 
-add_executable(sph_variant src/sph_variant_main.c)
+add_executable(sph_variant src/val_variant_main.c)
 target_link_libraries(sph_variant PRIVATE sph_validate)
 target_include_directories(sph_variant PRIVATE ${CMAKE_BINARY_DIR})
 add_dependencies(sph_variant sph_version)
 
 add_library(sph_report_lib STATIC
-  src/sph_report_manifest.c src/sph_report_orders.c src/sph_report_tables.c src/sph_report_plots.c
-  src/sph_report_variants.c)
+  src/val_report_manifest.c src/val_report_orders.c src/val_report_tables.c src/val_report_plots.c
+  src/val_report_variants.c)
 target_link_libraries(sph_report_lib PUBLIC sph_validate)
 
-add_executable(sph_report src/sph_report.c)
+add_executable(sph_report src/val_report_main.c)
 target_link_libraries(sph_report PRIVATE sph_report_lib)
 target_include_directories(sph_report PRIVATE ${CMAKE_BINARY_DIR})
 add_dependencies(sph_report sph_version)
@@ -32,27 +32,27 @@ file(MAKE_DIRECTORY ${SPH_VALIDATE_TESTDATA}/report)
 add_executable(test_sph_compare tests/test_sph_compare.c)
 target_link_libraries(test_sph_compare PRIVATE sph_validate PkgConfig::CMOCKA)
 target_compile_definitions(test_sph_compare PRIVATE
-  SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}")
+  VAL_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}")
 add_test(NAME validate_unit_compare COMMAND test_sph_compare)
 
 add_executable(test_sph_report tests/test_sph_report.c)
 target_link_libraries(test_sph_report PRIVATE sph_report_lib PkgConfig::CMOCKA)
-target_compile_definitions(test_sph_report PRIVATE SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}")
+target_compile_definitions(test_sph_report PRIVATE VAL_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}")
 add_test(NAME validate_unit_report COMMAND test_sph_report)
 
 file(MAKE_DIRECTORY ${SPH_VALIDATE_TESTDATA}/variants)
 add_executable(test_sph_variants tests/test_sph_variants.c)
 target_link_libraries(test_sph_variants PRIVATE sph_report_lib PkgConfig::CMOCKA)
-target_compile_definitions(test_sph_variants PRIVATE SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/variants")
+target_compile_definitions(test_sph_variants PRIVATE VAL_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/variants")
 add_test(NAME validate_unit_variants COMMAND test_sph_variants)
 set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants PROPERTIES
   LABELS unit TIMEOUT 60)
 
 # Convergence tables for papers: the ladder rows -> PREFIX.{md,csv,tex} (sph_table).
-add_library(sph_table_lib STATIC src/sph_table.c)
+add_library(sph_table_lib STATIC src/val_table.c)
 target_link_libraries(sph_table_lib PUBLIC sph_report_lib)
 
-add_executable(sph_table src/sph_table_main.c)
+add_executable(sph_table src/val_table_main.c)
 target_link_libraries(sph_table PRIVATE sph_table_lib)
 target_include_directories(sph_table PRIVATE ${CMAKE_BINARY_DIR})
 add_dependencies(sph_table sph_version)
@@ -60,7 +60,7 @@ add_dependencies(sph_table sph_version)
 file(MAKE_DIRECTORY ${SPH_VALIDATE_TESTDATA}/table)
 add_executable(test_sph_table tests/test_sph_table.c)
 target_link_libraries(test_sph_table PRIVATE sph_table_lib PkgConfig::CMOCKA)
-target_compile_definitions(test_sph_table PRIVATE SPH_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/table")
+target_compile_definitions(test_sph_table PRIVATE VAL_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/table")
 add_test(NAME validate_unit_table COMMAND test_sph_table)
 set_tests_properties(validate_unit_table PROPERTIES LABELS unit TIMEOUT 60)
 

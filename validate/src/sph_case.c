@@ -57,7 +57,7 @@ static int sph_case_kernels(sph_case_parse *p, const char *value)
         if (n == 0)
             break;
         if (c->nxfail == SPH_CASE_MAX_KERNELS || n >= sizeof c->xfail[0])
-            return sph_case_fail(p, SPH_EKEY, "thresholds", "expect_fail", "too many or too long kernel names");
+            return sph_case_fail(p, SPH_EINVAL, "thresholds", "expect_fail", "too many or too long kernel names");
         memcpy(c->xfail[c->nxfail], s, n);
         c->xfail[c->nxfail][n] = '\0';
         c->nxfail++;
@@ -80,7 +80,7 @@ static int sph_case_threshold_key(sph_case_parse *p, const char *name, const cha
         return sph_case_kernels(p, value);
     if (strcmp(name, "window") == 0) {
         if (p->have_window)
-            return sph_case_fail(p, SPH_EKEY, "thresholds", name, "duplicate threshold key");
+            return sph_case_fail(p, SPH_EINVAL, "thresholds", name, "duplicate threshold key");
         if (!sph_case_number(value, &x) || !(x > 0.0))
             return sph_case_fail(p, SPH_EFORMAT, "thresholds", name, "the window must be a positive time");
         c->window = x;
@@ -88,25 +88,25 @@ static int sph_case_threshold_key(sph_case_parse *p, const char *name, const cha
         return 1;
     }
     if (mlen >= sizeof metric)
-        return sph_case_fail(p, SPH_EKEY, "thresholds", name, "unknown threshold key (metrics: e_u, e_u_rms, e_sigma, drift, balance, hg, optionally .<particles>; or expect_fail, window)");
+        return sph_case_fail(p, SPH_EINVAL, "thresholds", name, "unknown threshold key (metrics: e_u, e_u_rms, e_sigma, drift, balance, hg, optionally .<particles>; or expect_fail, window)");
     memcpy(metric, name, mlen);
     metric[mlen] = '\0';
     if (!sph_case_is_metric(metric))
-        return sph_case_fail(p, SPH_EKEY, "thresholds", name, "unknown threshold key (metrics: e_u, e_u_rms, e_sigma, drift, balance, hg, optionally .<particles>; or expect_fail, window)");
+        return sph_case_fail(p, SPH_EINVAL, "thresholds", name, "unknown threshold key (metrics: e_u, e_u_rms, e_sigma, drift, balance, hg, optionally .<particles>; or expect_fail, window)");
     if (dot) {
         char *end;
         errno = 0;
         particles = strtol(dot + 1, &end, 10);
         if (end == dot + 1 || *end != '\0' || errno || particles <= 0)
-            return sph_case_fail(p, SPH_EKEY, "thresholds", name, "unknown threshold key: the suffix after '.' must be a particle count");
+            return sph_case_fail(p, SPH_EINVAL, "thresholds", name, "unknown threshold key: the suffix after '.' must be a particle count");
     }
     if (!sph_case_number(value, &x) || x < 0.0)
         return sph_case_fail(p, SPH_EFORMAT, "thresholds", name, "the bound must be a non-negative number");
     for (i = 0; i < c->nth; i++)
         if (strcmp(c->th[i].metric, metric) == 0 && c->th[i].particles == particles)
-            return sph_case_fail(p, SPH_EKEY, "thresholds", name, "duplicate threshold key");
+            return sph_case_fail(p, SPH_EINVAL, "thresholds", name, "duplicate threshold key");
     if (c->nth == SPH_CASE_MAX_THRESHOLDS)
-        return sph_case_fail(p, SPH_EKEY, "thresholds", name, "too many thresholds");
+        return sph_case_fail(p, SPH_EINVAL, "thresholds", name, "too many thresholds");
     t = &c->th[c->nth++];
     strcpy(t->metric, metric);
     t->particles = particles;
@@ -152,7 +152,7 @@ static int sph_case_handler(void *user, const char *section, const char *name, c
     return 1;
 }
 
-int sph_case_read(const char *path, sph_case **out, sph_error *err)
+int sph_case_read(const char *path, sph_case **out)
 {
     sph_case_parse p;
     sph_case *c;
@@ -161,10 +161,10 @@ int sph_case_read(const char *path, sph_case **out, sph_error *err)
 
     *out = NULL;
     if (strlen(path) >= sizeof c->path)
-        return sph_error_set(err, SPH_EUSAGE, "case file path too long");
+        return sph_error(SPH_EUSAGE, "case file path too long");
     c = calloc(1, sizeof *c);
     if (!c)
-        return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
+        return sph_error(SPH_ENOMEM, "%s: out of memory", path);
     strcpy(c->path, path);
     c->w = c->h = NAN;
     c->window = NAN;
@@ -173,22 +173,22 @@ int sph_case_read(const char *path, sph_case **out, sph_error *err)
     line = ini_parse(path, sph_case_handler, &p);
     if (line == -1) {
         free(c);
-        return sph_error_set(err, SPH_EIO, "%s: cannot open the case file", path);
+        return sph_error(SPH_EIO, "%s: cannot open the case file", path);
     }
     if (line == -2) {
         free(c);
-        return sph_error_set(err, SPH_ENOMEM, "%s: out of memory", path);
+        return sph_error(SPH_ENOMEM, "%s: out of memory", path);
     }
     if (line > 0) {
         int code = p.code ? p.code : SPH_EFORMAT;
         free(c);
         if (p.code)
-            return sph_error_set(err, code, "%s:%d: %s", path, line, p.why);
-        return sph_error_set(err, code, "%s:%d: INI syntax error", path, line);
+            return sph_error(code, "%s:%d: %s", path, line, p.why);
+        return sph_error(code, "%s:%d: INI syntax error", path, line);
     }
     if (!p.have_end || !p.have_out) {
         free(c);
-        return sph_error_set(err, SPH_EKEY, "%s: [time] end and [time] output are required", path);
+        return sph_error(SPH_EINVAL, "%s: [time] end and [time] output are required", path);
     }
     if (c->name[0] == '\0') {
         size_t n;

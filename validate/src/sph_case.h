@@ -29,7 +29,7 @@ typedef struct {
 
 extern const char *const sph_case_metrics[];
 
-int sph_case_read(const char *path, sph_case **out, sph_error *err);
+int sph_case_read(const char *path, sph_case **out);
 void sph_case_free(sph_case *c);
 double sph_case_threshold(const sph_case *c, const char *metric, long particles);
 int sph_case_expect_fail(const sph_case *c, const char *kernel);

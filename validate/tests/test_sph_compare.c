@@ -11,12 +11,12 @@
 #include <string.h>
 
 #include "sph_case.h"
-#include "sph_compare.h"
-#include "sph_metrics.h"
-#include "sph_order.h"
-#include "sph_rows.h"
-#include "sph_series.h"
-#include "sph_timegrid.h"
+#include "val_compare.h"
+#include "val_metrics.h"
+#include "val_order.h"
+#include "val_rows.h"
+#include "val_series.h"
+#include "val_timegrid.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -40,7 +40,7 @@ static char *tmp_path(const char *name)
     static char buf[8][1024];
     static int k;
     char *p = buf[k++ % 8];
-    snprintf(p, 1024, "%s/%s", SPH_TEST_TMPDIR, name);
+    snprintf(p, 1024, "%s/%s", VAL_TEST_TMPDIR, name);
     return p;
 }
 
@@ -130,13 +130,12 @@ static void smooth_scaled(double t, double *v)
         v[k] *= 1.1;
 }
 
-static sph_series *read_ok(const char *path)
+static val_series *read_ok(const char *path)
 {
-    sph_series *s = NULL;
-    sph_error err;
-    sph_error_clear(&err);
-    if (sph_series_read(path, &s, &err) != SPH_OK)
-        fail_msg("%s", err.msg);
+    val_series *s = NULL;
+    sph_error_clear();
+    if (val_series_read(path, &s) != SPH_OK)
+        fail_msg("%s", sph_error_message());
     return s;
 }
 
@@ -149,47 +148,45 @@ static void assert_contains(const char *hay, const char *needle)
 /* u = sin(w t + phi) against sin(w t): max |diff| = 2 sin(phi/2), attained on the grid. */
 static void test_shifted_sine_known_max_error(void **state)
 {
-    sph_series *ref, *run;
-    sph_accuracy acc;
-    sph_error err;
+    val_series *ref, *run;
+    val_accuracy acc;
     double n = 160.0, e_rms;
     (void)state;
     ref = read_ok(write_series("sine_ref.csv", NULL, 0.0, 0.05, 161, -1, sine_ref));
     run = read_ok(write_series("sine_run.csv", NULL, 0.0, 0.05, 161, -1, sine_shifted));
-    assert_int_equal(sph_metrics_compare(run, ref, 0.05, 8.0, &acc, &err), SPH_OK);
+    assert_int_equal(val_metrics_compare(run, ref, 0.05, 8.0, &acc), SPH_OK);
     /* the maxima of |sin(wt)| (t = 1) and of |cos(wt + phi/2)| (t = 1.8) are grid points: rounding only */
     assert_near(acc.e_u, 2.0 * sin(PHI / 2.0), TOL_ROUND);
     assert_near(acc.e_sigma, 2.0 * sin(PHI / 2.0), TOL_ROUND);
-    assert_near(acc.e_comp[SPH_SXX], 2.0 * sin(PHI / 2.0), TOL_ROUND);
+    assert_near(acc.e_comp[VAL_SXX], 2.0 * sin(PHI / 2.0), TOL_ROUND);
     /* rows 0..159 span two periods exactly (sums of sin^2 are N/2); row 160 adds sin^2(phi) */
     e_rms = sqrt((2.0 * n * sin(PHI / 2.0) * sin(PHI / 2.0) + sin(PHI) * sin(PHI)) / (n / 2.0));
     assert_near(acc.e_u_rms, e_rms, TOL_ROUND);
     assert_int_equal(acc.interpolated, 0);
-    assert_true(isnan(acc.e_comp[SPH_SYY]));
-    sph_series_free(ref);
-    sph_series_free(run);
+    assert_true(isnan(acc.e_comp[VAL_SYY]));
+    val_series_free(ref);
+    val_series_free(run);
 }
 
 /* run = 1.1 ref: every relative error is exactly 0.1; the same series gives exactly 0. */
 static void test_scaled_series(void **state)
 {
-    sph_series *ref, *run;
-    sph_accuracy acc;
-    sph_error err;
+    val_series *ref, *run;
+    val_accuracy acc;
     int k;
     (void)state;
     ref = read_ok(write_series("smooth_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     run = read_ok(write_series("smooth_scaled.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
-    assert_int_equal(sph_metrics_compare(run, ref, 0.05, 5.0, &acc, &err), SPH_OK);
+    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, &acc), SPH_OK);
     assert_near(acc.e_u, 0.1, TOL_ROUND);
     assert_near(acc.e_u_rms, 0.1, TOL_ROUND);
     assert_near(acc.e_sigma, 0.1, TOL_ROUND);
-    for (k = 0; k < SPH_NSIGMA; k++)
+    for (k = 0; k < VAL_NSIGMA; k++)
         assert_near(acc.e_comp[k], 0.1, TOL_ROUND);
-    assert_int_equal(sph_metrics_compare(ref, ref, 0.05, 5.0, &acc, &err), SPH_OK);
+    assert_int_equal(val_metrics_compare(ref, ref, 0.05, 5.0, &acc), SPH_OK);
     assert_true(acc.e_u == 0.0 && acc.e_sigma == 0.0 && acc.e_u_rms == 0.0);
-    sph_series_free(ref);
-    sph_series_free(run);
+    val_series_free(ref);
+    val_series_free(run);
 }
 
 /* ||.||_F counts sigma_xy twice and includes sigma_zz: offsets of d give sqrt(2) d and d. */
@@ -213,72 +210,68 @@ static void constant_sigma_zz(double t, double *v)
 
 static void test_stress_frobenius_xy_twice_zz_included(void **state)
 {
-    sph_series *ref, *xy, *zz;
-    sph_accuracy acc;
-    sph_error err;
+    val_series *ref, *xy, *zz;
+    val_accuracy acc;
     (void)state;
     ref = read_ok(write_series("sig_ref.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma));
     xy = read_ok(write_series("sig_xy.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma_xy));
     zz = read_ok(write_series("sig_zz.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma_zz));
-    assert_int_equal(sph_metrics_compare(xy, ref, 0.5, 5.0, &acc, &err), SPH_OK);
+    assert_int_equal(val_metrics_compare(xy, ref, 0.5, 5.0, &acc), SPH_OK);
     assert_near(acc.e_sigma, sqrt(2.0) * 0.01, TOL_ROUND);
     assert_near(acc.e_u, 0.0, TOL_ROUND);
-    assert_int_equal(sph_metrics_compare(zz, ref, 0.5, 5.0, &acc, &err), SPH_OK);
+    assert_int_equal(val_metrics_compare(zz, ref, 0.5, 5.0, &acc), SPH_OK);
     assert_near(acc.e_sigma, 0.01, TOL_ROUND);
-    sph_series_free(ref);
-    sph_series_free(xy);
-    sph_series_free(zz);
+    val_series_free(ref);
+    val_series_free(xy);
+    val_series_free(zz);
 }
 
 /* A row missing from the run or from the reference is an error naming file and line, not a spline. */
 static void test_missing_time(void **state)
 {
-    sph_series *ref, *gap;
-    sph_accuracy acc;
-    sph_error err;
+    val_series *ref, *gap;
+    val_accuracy acc;
     const char *gpath;
     (void)state;
     ref = read_ok(write_series("mt_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     gpath = write_series("mt_gap.csv", NULL, 0.0, 0.05, 101, 5, smooth_ref);
     gap = read_ok(gpath);
-    sph_error_clear(&err);
-    assert_int_equal(sph_metrics_compare(gap, ref, 0.05, 5.0, &acc, &err), SPH_ETIME);
-    assert_contains(err.msg, gpath);
-    assert_contains(err.msg, ":7:"); /* header is line 1, t = 0.2 line 6, t = 0.3 line 7 */
-    assert_contains(err.msg, "missing output time");
-    sph_error_clear(&err);
-    assert_int_equal(sph_metrics_compare(ref, gap, 0.05, 5.0, &acc, &err), SPH_ETIME);
-    assert_contains(err.msg, gpath);
+    sph_error_clear();
+    assert_int_equal(val_metrics_compare(gap, ref, 0.05, 5.0, &acc), SPH_ETIME);
+    assert_contains(sph_error_message(), gpath);
+    assert_contains(sph_error_message(), ":7:"); /* header is line 1, t = 0.2 line 6, t = 0.3 line 7 */
+    assert_contains(sph_error_message(), "missing output time");
+    sph_error_clear();
+    assert_int_equal(val_metrics_compare(ref, gap, 0.05, 5.0, &acc), SPH_ETIME);
+    assert_contains(sph_error_message(), gpath);
     /* without an output interval a gap is judged against the median step */
-    assert_int_equal(sph_timegrid_check(gap, 0.0, -1.0, &err), SPH_ETIME);
-    sph_series_free(ref);
-    sph_series_free(gap);
+    assert_int_equal(val_timegrid_check(gap, 0.0, -1.0), SPH_ETIME);
+    val_series_free(ref);
+    val_series_free(gap);
 }
 
 static void test_run_must_span_end_time(void **state)
 {
-    sph_series *ref, *run;
-    sph_accuracy acc;
-    sph_error err;
+    val_series *ref, *run;
+    val_accuracy acc;
     (void)state;
     ref = read_ok(write_series("sp_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     run = read_ok(write_series("sp_short.csv", NULL, 0.0, 0.05, 81, -1, smooth_ref));
-    assert_int_equal(sph_metrics_compare(run, ref, 0.05, 5.0, &acc, &err), SPH_ETIME);
-    assert_contains(err.msg, "end time");
-    sph_series_free(ref);
-    sph_series_free(run);
+    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, &acc), SPH_ETIME);
+    assert_contains(sph_error_message(), "end time");
+    val_series_free(ref);
+    val_series_free(run);
 }
 
 static void expect_read_error(const char *path, int code, const char *needle)
 {
-    sph_series *s = (sph_series *)1;
-    sph_error err;
-    sph_error_clear(&err);
-    assert_int_equal(sph_series_read(path, &s, &err), code);
+    val_series *s = (val_series *)1;
+    sph_error_clear();
+    assert_int_equal(val_series_read(path, &s), code);
     assert_null(s);
-    assert_contains(err.msg, path);
+    assert_contains(sph_error_message(), path);
     if (needle)
-        assert_contains(err.msg, needle);
+        assert_contains(sph_error_message(), needle);
 }
 
 static void test_nan_is_an_error(void **state)
@@ -300,24 +293,23 @@ static void test_mismatched_columns(void **state)
     const char *extra = write_text("extra.csv", "t,ux,uy\n0,0,0\n0.05,1,2,3\n");
     const char *shortrow = write_text("short.csv", "t,ux,uy\n0,0,0\n0.05,1\n");
     const char *dup = write_text("dup.csv", "t,ux,ux\n0,0,0\n");
-    sph_series *ref, *run;
-    sph_accuracy acc;
-    sph_error err;
+    val_series *ref, *run;
+    val_accuracy acc;
     (void)state;
     ref = read_ok(write_series("mc_ref.csv", NULL, 0.0, 0.05, 2, -1, constant_sigma));
     run = read_ok(noxy);
-    sph_error_clear(&err);
-    assert_int_equal(sph_metrics_accuracy(run, ref, &acc, &err), SPH_ECOLUMN);
-    assert_contains(err.msg, noxy);
-    assert_contains(err.msg, "'sxy'");
-    sph_error_clear(&err);
-    assert_int_equal(sph_metrics_accuracy(ref, run, &acc, &err), SPH_ECOLUMN);
-    assert_contains(err.msg, "'sxy'");
+    sph_error_clear();
+    assert_int_equal(val_metrics_accuracy(run, ref, &acc), SPH_ECOLUMN);
+    assert_contains(sph_error_message(), noxy);
+    assert_contains(sph_error_message(), "'sxy'");
+    sph_error_clear();
+    assert_int_equal(val_metrics_accuracy(ref, run, &acc), SPH_ECOLUMN);
+    assert_contains(sph_error_message(), "'sxy'");
     expect_read_error(extra, SPH_EFORMAT, ":3:");
     expect_read_error(shortrow, SPH_EFORMAT, ":3:");
     expect_read_error(dup, SPH_ECOLUMN, "'ux'");
-    sph_series_free(ref);
-    sph_series_free(run);
+    val_series_free(ref);
+    val_series_free(run);
 }
 
 /* Columns are read by name: a permuted header with an extra column gives the same metrics. */
@@ -325,9 +317,8 @@ static void test_columns_read_by_name(void **state)
 {
     const char *p = tmp_path("permuted.csv");
     FILE *f = fopen(p, "w");
-    sph_series *ref, *run, *perm;
-    sph_accuracy a, b;
-    sph_error err;
+    val_series *ref, *run, *perm;
+    val_accuracy a, b;
     int i;
     (void)state;
     assert_non_null(f);
@@ -345,14 +336,14 @@ static void test_columns_read_by_name(void **state)
     ref = read_ok(write_series("cn_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     run = read_ok(write_series("cn_run.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
     perm = read_ok(p);
-    assert_int_equal(sph_metrics_compare(run, ref, 0.05, 5.0, &a, &err), SPH_OK);
-    assert_int_equal(sph_metrics_compare(perm, ref, 0.05, 5.0, &b, &err), SPH_OK);
+    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, &a), SPH_OK);
+    assert_int_equal(val_metrics_compare(perm, ref, 0.05, 5.0, &b), SPH_OK);
     assert_near(a.e_u, b.e_u, 0.0);
     assert_near(a.e_sigma, b.e_sigma, 0.0);
     assert_near(b.e_u, 0.1, TOL_ROUND);
-    sph_series_free(ref);
-    sph_series_free(run);
-    sph_series_free(perm);
+    val_series_free(ref);
+    val_series_free(run);
+    val_series_free(perm);
 }
 
 static void test_empty_file(void **state)
@@ -369,13 +360,13 @@ static void test_metadata_and_time_order(void **state)
     const char *p = write_text("meta.csv", "# method: sph\n# particles: 441\n# est_err_u: 0.002\n"
                                            "t,ux\n0,0\n0.05,1\n");
     const char *back = write_text("back.csv", "t,ux\n0,0\n0.1,1\n0.05,2\n");
-    sph_series *s = read_ok(p);
+    val_series *s = read_ok(p);
     (void)state;
-    assert_string_equal(sph_series_meta(s, "method"), "sph");
-    assert_string_equal(sph_series_meta(s, "particles"), "441");
-    assert_null(sph_series_meta(s, "kernel"));
-    assert_int_equal(sph_series_line(s, 1), 6);
-    sph_series_free(s);
+    assert_string_equal(val_series_meta(s, "method"), "sph");
+    assert_string_equal(val_series_meta(s, "particles"), "441");
+    assert_null(val_series_meta(s, "kernel"));
+    assert_int_equal(val_series_line(s, 1), 6);
+    val_series_free(s);
     expect_read_error(back, SPH_ETIME, ":4:");
 }
 
@@ -384,34 +375,33 @@ static void test_metadata_and_time_order(void **state)
    conditions are exact to leading order); 1e-7 leaves margin. */
 static void test_different_time_grids_spline(void **state)
 {
-    sph_series *fine, *coarse, *scaled, *far, *part;
-    sph_accuracy acc;
-    sph_error err;
+    val_series *fine, *coarse, *scaled, *far, *part;
+    val_accuracy acc;
     (void)state;
     fine = read_ok(write_series("grid_fine.csv", NULL, 0.0, 0.01, 501, -1, smooth_ref));
     coarse = read_ok(write_series("grid_coarse.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     scaled = read_ok(write_series("grid_scaled.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
     far = read_ok(write_series("grid_far.csv", NULL, 10.0, 0.01, 501, -1, smooth_ref));
     part = read_ok(write_series("grid_part.csv", NULL, 0.0, 0.01, 401, -1, smooth_ref));
-    assert_int_equal(sph_metrics_compare(coarse, fine, 0.05, 5.0, &acc, &err), SPH_OK);
+    assert_int_equal(val_metrics_compare(coarse, fine, 0.05, 5.0, &acc), SPH_OK);
     assert_int_equal(acc.interpolated, 1);
     assert_true(acc.e_u < 1e-7);
     assert_true(acc.e_sigma < 1e-7);
-    assert_int_equal(sph_metrics_compare(scaled, fine, 0.05, 5.0, &acc, &err), SPH_OK);
+    assert_int_equal(val_metrics_compare(scaled, fine, 0.05, 5.0, &acc), SPH_OK);
     assert_near(acc.e_u, 0.1, 1e-7);
     assert_near(acc.e_sigma, 0.1, 1e-7);
-    sph_error_clear(&err);
-    assert_int_equal(sph_metrics_compare(coarse, far, 0.05, 5.0, &acc, &err), SPH_ERANGE);
-    assert_contains(err.msg, "do not overlap");
-    assert_contains(err.msg, sph_series_path(far));
-    sph_error_clear(&err);
-    assert_int_equal(sph_metrics_compare(coarse, part, 0.05, 5.0, &acc, &err), SPH_ERANGE);
-    assert_contains(err.msg, sph_series_path(part));
-    sph_series_free(fine);
-    sph_series_free(coarse);
-    sph_series_free(scaled);
-    sph_series_free(far);
-    sph_series_free(part);
+    sph_error_clear();
+    assert_int_equal(val_metrics_compare(coarse, far, 0.05, 5.0, &acc), SPH_ERANGE);
+    assert_contains(sph_error_message(), "do not overlap");
+    assert_contains(sph_error_message(), val_series_path(far));
+    sph_error_clear();
+    assert_int_equal(val_metrics_compare(coarse, part, 0.05, 5.0, &acc), SPH_ERANGE);
+    assert_contains(sph_error_message(), val_series_path(part));
+    val_series_free(fine);
+    val_series_free(coarse);
+    val_series_free(scaled);
+    val_series_free(far);
+    val_series_free(part);
 }
 
 static void energy_leak(double t, double *v)
@@ -427,18 +417,17 @@ static void energy_leak(double t, double *v)
 /* E = K + U loses 1 % linearly, D + W_hg takes 1 % back except 1e-4 at t = 2.5; hg peaks at 0.3. */
 static void test_energy_drift_balance_hg(void **state)
 {
-    sph_series *s;
-    sph_energy en;
-    sph_error err;
+    val_series *s;
+    val_energy en;
     (void)state;
     s = read_ok(write_series("energy.csv", NULL, 0.0, 0.05, 101, -1, energy_leak));
-    assert_int_equal(sph_metrics_energy(s, &en, &err), SPH_OK);
+    assert_int_equal(val_metrics_energy(s, &en), SPH_OK);
     assert_near(en.e0, 1.0, TOL_ROUND);
     assert_near(en.drift, 0.01, TOL_ROUND);
     assert_near(en.balance, 1e-4, TOL_ROUND);
     assert_int_equal(en.has_hg, 1);
     assert_near(en.hg, 0.3, TOL_ROUND);
-    sph_series_free(s);
+    val_series_free(s);
 }
 
 /* A loaded body: K + U rises from 1 to 1.5 with the loads' work W_ext except 3e-3 at one time; the
@@ -448,9 +437,8 @@ static void test_energy_external_work(void **state)
     char text[8192];
     size_t len = 0;
     int i, k;
-    sph_series *s;
-    sph_energy en;
-    sph_error err;
+    val_series *s;
+    val_energy en;
     (void)state;
     for (k = 0; k < 2; k++) {
         len = (size_t)snprintf(text, sizeof text, "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,Wext\n");
@@ -460,9 +448,9 @@ static void test_energy_external_work(void **state)
                                     0.25 * e, 0.75 * e, e, w);
         }
         s = read_ok(write_text(k ? "loaded.csv" : "unloaded.csv", text));
-        assert_int_equal(sph_metrics_energy(s, &en, &err), SPH_OK);
+        assert_int_equal(val_metrics_energy(s, &en), SPH_OK);
         assert_near(en.balance, k ? 3e-3 / 1.5 : 3e-3, TOL_ROUND);
-        sph_series_free(s);
+        val_series_free(s);
     }
 }
 
@@ -471,21 +459,20 @@ static void test_order_recovers_p(void **state)
 {
     double dx[4] = {1.0 / 20, 1.0 / 40, 1.0 / 80, 1.0 / 160}, e[4], p = 1.7, C = 3.0;
     double d[4] = {0.05, -0.05, 0.05, -0.05}, x[4], y[4], mx = 0, my = 0, sxy = 0, sxx = 0;
-    sph_order_fit fit;
-    sph_error err;
+    val_order_fit fit;
     int i;
     (void)state;
     for (i = 0; i < 4; i++)
         e[i] = C * pow(dx[i], p);
     for (i = 0; i < 3; i++)
-        assert_near(sph_order_pair(e[i], e[i + 1], dx[i], dx[i + 1]), p, TOL_ROUND);
-    assert_int_equal(sph_order_fit_loglog(dx, e, 4, &fit, &err), SPH_OK);
+        assert_near(val_order_pair(e[i], e[i + 1], dx[i], dx[i + 1]), p, TOL_ROUND);
+    assert_int_equal(val_order_fit_loglog(dx, e, 4, &fit), SPH_OK);
     assert_near(fit.slope, p, TOL_ROUND);
     /* the intercept is extrapolated to log dx = 0, |log dx| <= 5: rounding grows tenfold at most */
     assert_near(fit.intercept, log(C), 1e-11);
     /* exact data: the residuals, hence sqrt(cov11), are rounding */
     assert_true(fit.stderr_slope < 1e-10);
-    assert_int_equal(sph_order_fit_loglog(dx, e, 2, &fit, &err), SPH_OK);
+    assert_int_equal(val_order_fit_loglog(dx, e, 2, &fit), SPH_OK);
     assert_near(fit.slope, p, TOL_ROUND);
     assert_true(isnan(fit.stderr_slope));
     /* perturbed data: slope against the closed-form least-squares formula, and a positive stderr */
@@ -500,21 +487,21 @@ static void test_order_recovers_p(void **state)
         sxy += (x[i] - mx) * (y[i] - my);
         sxx += (x[i] - mx) * (x[i] - mx);
     }
-    assert_int_equal(sph_order_fit_loglog(dx, e, 4, &fit, &err), SPH_OK);
+    assert_int_equal(val_order_fit_loglog(dx, e, 4, &fit), SPH_OK);
     assert_near(fit.slope, sxy / sxx, TOL_ROUND);
     /* residuals of +-5 % noise over 4 levels give sqrt(s^2 / Sxx) = 0.0408 (computed independently) */
     assert_near(fit.stderr_slope, 0.0408396336, 1e-9);
     e[2] = 0.0;
-    assert_int_equal(sph_order_fit_loglog(dx, e, 4, &fit, &err), SPH_EMATH);
-    assert_true(isnan(sph_order_pair(1.0, 0.0, 0.1, 0.05)));
+    assert_int_equal(val_order_fit_loglog(dx, e, 4, &fit), SPH_EMATH);
+    assert_true(isnan(val_order_pair(1.0, 0.0, 0.1, 0.05)));
 }
 
 static void test_order_dx_from_particles(void **state)
 {
     (void)state;
-    assert_near(sph_order_dx(1.0, 1.0, 441), 1.0 / 20, TOL_ROUND);
-    assert_near(sph_order_dx(1.0, 1.0, 1681), 1.0 / 40, TOL_ROUND);
-    assert_near(sph_order_dx(2.0, 1.0, 41 * 21), 0.05, TOL_ROUND);
+    assert_near(val_order_dx(1.0, 1.0, 441), 1.0 / 20, TOL_ROUND);
+    assert_near(val_order_dx(1.0, 1.0, 1681), 1.0 / 40, TOL_ROUND);
+    assert_near(val_order_dx(2.0, 1.0, 41 * 21), 0.05, TOL_ROUND);
 }
 
 static const char *case_text =
@@ -525,9 +512,8 @@ static const char *case_text =
 static void test_thresholds_parse(void **state)
 {
     sph_case *c;
-    sph_error err;
     (void)state;
-    assert_int_equal(sph_case_read(write_text("synth.ini", case_text), &c, &err), SPH_OK);
+    assert_int_equal(sph_case_read(write_text("synth.ini", case_text), &c), SPH_OK);
     assert_string_equal(c->name, "synth");
     assert_near(c->t_end, 5.0, 0.0);
     assert_near(c->dt_out, 0.05, 0.0);
@@ -546,28 +532,27 @@ static void test_thresholds_parse(void **state)
 static void expect_case_error(const char *name, const char *text, int code, const char *line, const char *key)
 {
     sph_case *c = NULL;
-    sph_error err;
     const char *p = write_text(name, text);
-    sph_error_clear(&err);
-    assert_int_equal(sph_case_read(p, &c, &err), code);
+    sph_error_clear();
+    assert_int_equal(sph_case_read(p, &c), code);
     assert_null(c);
-    assert_contains(err.msg, p);
-    assert_contains(err.msg, line);
-    assert_contains(err.msg, key);
+    assert_contains(sph_error_message(), p);
+    assert_contains(sph_error_message(), line);
+    assert_contains(sph_error_message(), key);
 }
 
 static void test_thresholds_reject_unknown_key(void **state)
 {
     (void)state;
     expect_case_error("bad1.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\ne_u = 0.1\ne_uu = 0.2\n",
-                      SPH_EKEY, ":6:", "e_uu");
+                      SPH_EINVAL, ":6:", "e_uu");
     expect_case_error("bad2.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\ne_u.abc = 0.1\n",
-                      SPH_EKEY, ":5:", "e_u.abc");
+                      SPH_EINVAL, ":5:", "e_u.abc");
     expect_case_error("bad3.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nbalance = lots\n",
                       SPH_EFORMAT, ":5:", "balance");
     expect_case_error("bad4.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nhg = 1\nhg = 2\n",
-                      SPH_EKEY, ":6:", "duplicate");
-    expect_case_error("bad5.ini", "[thresholds]\ne_u = 0.1\n", SPH_EKEY, "bad5.ini", "[time]");
+                      SPH_EINVAL, ":6:", "duplicate");
+    expect_case_error("bad5.ini", "[thresholds]\ne_u = 0.1\n", SPH_EINVAL, "bad5.ini", "[time]");
 }
 
 /* Every case file shipped in cases/ (SPH_CASE_FILES, '|'-separated) has valid thresholds. */
@@ -580,13 +565,12 @@ static void test_shipped_cases_parse(void **state)
         char path[1024];
         size_t len = strcspn(p, "|");
         sph_case *c;
-        sph_error err;
         assert_true(len < sizeof path);
         memcpy(path, p, len);
         path[len] = '\0';
-        sph_error_clear(&err);
-        if (sph_case_read(path, &c, &err) != SPH_OK)
-            fail_msg("%s", err.msg);
+        sph_error_clear();
+        if (sph_case_read(path, &c) != SPH_OK)
+            fail_msg("%s", sph_error_message());
         assert_true(c->t_end > 0.0 && c->dt_out > 0.0);
         sph_case_free(c);
         n++;
@@ -600,23 +584,23 @@ static void test_shipped_cases_parse(void **state)
 static void test_verdicts(void **state)
 {
     (void)state;
-    assert_int_equal(sph_verdict_decide(0.04, 0.06, 0.01, 1, 0), SPH_VERDICT_PASS);
-    assert_int_equal(sph_verdict_decide(0.049, 0.06, 0.01, 1, 0), SPH_VERDICT_PASS);
-    assert_int_equal(sph_verdict_decide(0.055, 0.06, 0.01, 1, 0), SPH_VERDICT_INCONCLUSIVE);
-    assert_int_equal(sph_verdict_decide(0.065, 0.06, 0.01, 1, 0), SPH_VERDICT_INCONCLUSIVE);
-    assert_int_equal(sph_verdict_decide(0.071, 0.06, 0.01, 1, 0), SPH_VERDICT_FAIL);
-    assert_int_equal(sph_verdict_decide(0.005, 0.06, 0.01, 1, 0), SPH_VERDICT_INCONCLUSIVE);
-    assert_int_equal(sph_verdict_decide(0.05, 0.06, NAN, 1, 0), SPH_VERDICT_INCONCLUSIVE);
-    assert_int_equal(sph_verdict_decide(0.402, 0.25, 0.358, 1, 0), SPH_VERDICT_INCONCLUSIVE);
-    assert_int_equal(sph_verdict_decide(0.071, 0.06, 0.01, 1, 1), SPH_VERDICT_XFAIL);
-    assert_int_equal(sph_verdict_decide(0.065, 0.06, 0.01, 1, 1), SPH_VERDICT_INCONCLUSIVE);
-    assert_int_equal(sph_verdict_decide(0.04, 0.06, 0.01, 1, 1), SPH_VERDICT_PASS);
-    assert_int_equal(sph_verdict_decide(0.05, NAN, 0.01, 1, 0), SPH_VERDICT_INFO);
-    assert_int_equal(sph_verdict_decide(2e-5, 1e-5, NAN, 0, 0), SPH_VERDICT_FAIL);
-    assert_int_equal(sph_verdict_decide(1e-5, 1e-5, NAN, 0, 0), SPH_VERDICT_PASS);
+    assert_int_equal(val_verdict_decide(0.04, 0.06, 0.01, 1, 0), VAL_VERDICT_PASS);
+    assert_int_equal(val_verdict_decide(0.049, 0.06, 0.01, 1, 0), VAL_VERDICT_PASS);
+    assert_int_equal(val_verdict_decide(0.055, 0.06, 0.01, 1, 0), VAL_VERDICT_INCONCLUSIVE);
+    assert_int_equal(val_verdict_decide(0.065, 0.06, 0.01, 1, 0), VAL_VERDICT_INCONCLUSIVE);
+    assert_int_equal(val_verdict_decide(0.071, 0.06, 0.01, 1, 0), VAL_VERDICT_FAIL);
+    assert_int_equal(val_verdict_decide(0.005, 0.06, 0.01, 1, 0), VAL_VERDICT_INCONCLUSIVE);
+    assert_int_equal(val_verdict_decide(0.05, 0.06, NAN, 1, 0), VAL_VERDICT_INCONCLUSIVE);
+    assert_int_equal(val_verdict_decide(0.402, 0.25, 0.358, 1, 0), VAL_VERDICT_INCONCLUSIVE);
+    assert_int_equal(val_verdict_decide(0.071, 0.06, 0.01, 1, 1), VAL_VERDICT_XFAIL);
+    assert_int_equal(val_verdict_decide(0.065, 0.06, 0.01, 1, 1), VAL_VERDICT_INCONCLUSIVE);
+    assert_int_equal(val_verdict_decide(0.04, 0.06, 0.01, 1, 1), VAL_VERDICT_PASS);
+    assert_int_equal(val_verdict_decide(0.05, NAN, 0.01, 1, 0), VAL_VERDICT_INFO);
+    assert_int_equal(val_verdict_decide(2e-5, 1e-5, NAN, 0, 0), VAL_VERDICT_FAIL);
+    assert_int_equal(val_verdict_decide(1e-5, 1e-5, NAN, 0, 0), VAL_VERDICT_PASS);
 }
 
-static const sph_row *find_row(const sph_row *rows, size_t n, const char *metric)
+static const val_row *find_row(const val_row *rows, size_t n, const char *metric)
 {
     size_t i;
     for (i = 0; i < n; i++)
@@ -626,13 +610,12 @@ static const sph_row *find_row(const sph_row *rows, size_t n, const char *metric
     return NULL;
 }
 
-static void run_compare(const char *gold_meta, const char *kernel, sph_row *rows, size_t *n)
+static void run_compare(const char *gold_meta, const char *kernel, val_row *rows, size_t *n)
 {
     sph_case *c;
-    sph_series *run, *gold, *matched;
-    sph_compare_input in;
-    sph_error err;
-    assert_int_equal(sph_case_read(write_text("cmp.ini", case_text), &c, &err), SPH_OK);
+    val_series *run, *gold, *matched;
+    val_compare_input in;
+    assert_int_equal(sph_case_read(write_text("cmp.ini", case_text), &c), SPH_OK);
     run = read_ok(write_series("cmp_run.csv", "# method: sph\n# particles: 441\n", 0.0, 0.05, 101, -1,
                                smooth_scaled));
     gold = read_ok(write_series("cmp_gold.csv", gold_meta, 0.0, 0.01, 501, -1, smooth_ref));
@@ -646,12 +629,12 @@ static void run_compare(const char *gold_meta, const char *kernel, sph_row *rows
     in.matched_label = "fem m=10";
     in.paper = NULL;
     in.paper_label = NULL;
-    sph_error_clear(&err);
-    if (sph_compare_rows(&in, rows, n, &err) != SPH_OK)
-        fail_msg("%s", err.msg);
-    sph_series_free(run);
-    sph_series_free(gold);
-    sph_series_free(matched);
+    sph_error_clear();
+    if (val_compare_rows(&in, rows, n) != SPH_OK)
+        fail_msg("%s", sph_error_message());
+    val_series_free(run);
+    val_series_free(gold);
+    val_series_free(matched);
     sph_case_free(c);
 }
 
@@ -665,14 +648,13 @@ static void test_compare_field_errors(void **state)
     size_t len, n = 0;
     int i, k;
     sph_case *c;
-    sph_series *run;
-    sph_compare_input in;
-    sph_row rows[SPH_COMPARE_MAX_ROWS];
-    sph_error err;
+    val_series *run;
+    val_compare_input in;
+    val_row rows[VAL_COMPARE_MAX_ROWS];
     (void)state;
     assert_int_equal(sph_case_read(write_text("exact.ini", "[case]\nname = ex\n[time]\nend = 1\noutput = 0.05\n"
                                                             "[thresholds]\neu_l2 = 0.05\nes_max = 0.2\n"),
-                                   &c, &err),
+                                   &c),
                      SPH_OK);
     len = (size_t)snprintf(text, sizeof text, "# case: ex\nt,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,Wext,eu_l2,eu_max,ev_l2,"
                                               "ev_max,es_l2,es_max,nu_l2,nu_max,nv_l2,nv_max,ns_l2,ns_max\n");
@@ -695,11 +677,11 @@ static void test_compare_field_errors(void **state)
     in.matched_label = NULL;
     in.paper = NULL;
     in.paper_label = NULL;
-    sph_error_clear(&err);
-    if (sph_compare_rows(&in, rows, &n, &err) != SPH_OK)
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_compare_rows(&in, rows, &n) != SPH_OK)
+        fail_msg("%s", sph_error_message());
     for (k = 0; k < 6; k++) {
-        const sph_row *r = find_row(rows, n, fe[k]);
+        const val_row *r = find_row(rows, n, fe[k]);
         double norm = 0.0;
         for (i = 0; i <= 20; i++)
             norm = fmax(norm, k % 2 ? sin(3.0 * 0.05 * i) + 2.0 : 3.0);
@@ -707,10 +689,10 @@ static void test_compare_field_errors(void **state)
         assert_string_equal(r->reference, "exact u*");
         assert_true(r->ref_err == 0.0);
     }
-    assert_int_equal(find_row(rows, n, "eu_l2")->verdict, SPH_VERDICT_PASS);
-    assert_int_equal(find_row(rows, n, "es_max")->verdict, SPH_VERDICT_FAIL);
-    assert_int_equal(find_row(rows, n, "ev_l2")->verdict, SPH_VERDICT_INFO);
-    sph_series_free(run);
+    assert_int_equal(find_row(rows, n, "eu_l2")->verdict, VAL_VERDICT_PASS);
+    assert_int_equal(find_row(rows, n, "es_max")->verdict, VAL_VERDICT_FAIL);
+    assert_int_equal(find_row(rows, n, "ev_l2")->verdict, VAL_VERDICT_INFO);
+    val_series_free(run);
     sph_case_free(c);
 }
 
@@ -718,49 +700,48 @@ static void test_compare_field_errors(void **state)
    inconclusive when the gold's own error (20 %) exceeds it. */
 static void test_compare_rows_verdicts(void **state)
 {
-    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    val_row rows[VAL_COMPARE_MAX_ROWS];
     size_t n;
-    const sph_row *r;
+    const val_row *r;
     (void)state;
     run_compare("# method: fem\n# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "corrected", rows, &n);
     r = find_row(rows, n, "e_u");
     assert_near(r->value, 0.1, 1e-7);
     assert_near(r->threshold, 0.06, 0.0);
     assert_near(r->ref_err, 1e-4, 0.0);
-    assert_int_equal(r->verdict, SPH_VERDICT_FAIL);
+    assert_int_equal(r->verdict, VAL_VERDICT_FAIL);
     assert_near(r->matched.value, 0.1, TOL_ROUND);
     assert_true(r->matched.ref_err < 1e-7);
     assert_true(isnan(r->paper.value));
-    assert_int_equal(find_row(rows, n, "e_sigma")->verdict, SPH_VERDICT_PASS);
-    assert_int_equal(find_row(rows, n, "e_u_rms")->verdict, SPH_VERDICT_INFO);
-    assert_int_equal(find_row(rows, n, "balance")->verdict, SPH_VERDICT_PASS);
-    assert_int_equal(find_row(rows, n, "drift")->verdict, SPH_VERDICT_INFO);
+    assert_int_equal(find_row(rows, n, "e_sigma")->verdict, VAL_VERDICT_PASS);
+    assert_int_equal(find_row(rows, n, "e_u_rms")->verdict, VAL_VERDICT_INFO);
+    assert_int_equal(find_row(rows, n, "balance")->verdict, VAL_VERDICT_PASS);
+    assert_int_equal(find_row(rows, n, "drift")->verdict, VAL_VERDICT_INFO);
     find_row(rows, n, "hg");
-    assert_int_equal(sph_compare_count(rows, n, SPH_VERDICT_FAIL), 1);
+    assert_int_equal(val_compare_count(rows, n, VAL_VERDICT_FAIL), 1);
 
     run_compare("# est_err_u: 0.2\n# est_err_sigma: 0.2\n", "corrected", rows, &n);
-    assert_int_equal(find_row(rows, n, "e_u")->verdict, SPH_VERDICT_INCONCLUSIVE);
-    assert_int_equal(find_row(rows, n, "e_sigma")->verdict, SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(find_row(rows, n, "e_u")->verdict, VAL_VERDICT_INCONCLUSIVE);
+    assert_int_equal(find_row(rows, n, "e_sigma")->verdict, VAL_VERDICT_INCONCLUSIVE);
 
     run_compare("# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "standard", rows, &n);
-    assert_int_equal(find_row(rows, n, "e_u")->verdict, SPH_VERDICT_XFAIL);
-    assert_int_equal(sph_compare_count(rows, n, SPH_VERDICT_FAIL), 0);
+    assert_int_equal(find_row(rows, n, "e_u")->verdict, VAL_VERDICT_XFAIL);
+    assert_int_equal(val_compare_count(rows, n, VAL_VERDICT_FAIL), 0);
 }
 
 static void test_rows_roundtrip(void **state)
 {
-    sph_row rows[SPH_COMPARE_MAX_ROWS], *back;
+    val_row rows[VAL_COMPARE_MAX_ROWS], *back;
     size_t n, m, i;
-    sph_error err;
     const char *p = tmp_path("rows.csv");
     FILE *f;
     (void)state;
     run_compare("# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "corrected", rows, &n);
     f = fopen(p, "w");
     assert_non_null(f);
-    assert_int_equal(sph_rows_write(f, rows, n), SPH_OK);
+    assert_int_equal(val_rows_write(f, rows, n), SPH_OK);
     fclose(f);
-    assert_int_equal(sph_rows_read(p, &back, &m, &err), SPH_OK);
+    assert_int_equal(val_rows_read(p, &back, &m), SPH_OK);
     assert_int_equal(m, n);
     for (i = 0; i < n; i++) {
         assert_string_equal(back[i].metric, rows[i].metric);
@@ -777,9 +758,8 @@ static void test_momentum_free_body(void **state)
 {
     const char *p = tmp_path("momentum.csv");
     FILE *f = fopen(p, "w");
-    sph_series *s;
-    sph_momentum mo;
-    sph_error err;
+    val_series *s;
+    val_momentum mo;
     int i;
     (void)state;
     assert_non_null(f);
@@ -790,12 +770,12 @@ static void test_momentum_free_body(void **state)
     }
     fclose(f);
     s = read_ok(p);
-    assert_int_equal(sph_metrics_momentum(s, &mo, &err), SPH_OK);
+    assert_int_equal(val_metrics_momentum(s, &mo), SPH_OK);
     assert_near(mo.dp, 5e-3, TOL_ROUND);
     assert_near(mo.dl, 5e-4, TOL_ROUND);
-    sph_series_free(s);
+    val_series_free(s);
     {
-        sph_row rows[SPH_COMPARE_MAX_ROWS];
+        val_row rows[VAL_COMPARE_MAX_ROWS];
         size_t n, i2;
         run_compare("# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "corrected", rows, &n);
         for (i2 = 0; i2 < n; i2++)
@@ -826,13 +806,13 @@ static const char *window_case(const char *name, const char *window)
     return write_text(name, text);
 }
 
-static int window_compare(const char *window, const char *gold_meta, sph_row *rows, size_t *n, sph_error *err)
+static int window_compare(const char *window, const char *gold_meta, val_row *rows, size_t *n)
 {
     sph_case *c;
-    sph_series *run, *gold, *matched;
-    sph_compare_input in;
+    val_series *run, *gold, *matched;
+    val_compare_input in;
     int rc;
-    assert_int_equal(sph_case_read(window_case("win.ini", window), &c, err), SPH_OK);
+    assert_int_equal(sph_case_read(window_case("win.ini", window), &c), SPH_OK);
     run = read_ok(write_series("win_run.csv", "# particles: 441\n", 0.0, 0.05, 101, -1, window_depart));
     gold = read_ok(write_series("win_gold.csv", gold_meta, 0.0, 0.05, 101, -1, sine_ref));
     matched = read_ok(write_series("win_matched.csv", NULL, 0.0, 0.05, 101, -1, sine_ref));
@@ -844,11 +824,11 @@ static int window_compare(const char *window, const char *gold_meta, sph_row *ro
     in.gold = gold;
     in.matched = matched;
     in.matched_label = "fem m=10";
-    sph_error_clear(err);
-    rc = sph_compare_rows(&in, rows, n, err);
-    sph_series_free(run);
-    sph_series_free(gold);
-    sph_series_free(matched);
+    sph_error_clear();
+    rc = val_compare_rows(&in, rows, n);
+    val_series_free(run);
+    val_series_free(gold);
+    val_series_free(matched);
     sph_case_free(c);
     return rc;
 }
@@ -858,13 +838,12 @@ static const char *const win_gold_meta = "# est_window_tmax: 3\n# est_err_u_wind
 
 static void test_window_rows(void **state)
 {
-    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    val_row rows[VAL_COMPARE_MAX_ROWS];
     size_t n;
-    sph_error err;
-    const sph_row *r;
+    const val_row *r;
     (void)state;
-    if (window_compare("2.5", win_gold_meta, rows, &n, &err) != SPH_OK)
-        fail_msg("%s", err.msg);
+    if (window_compare("2.5", win_gold_meta, rows, &n) != SPH_OK)
+        fail_msg("%s", sph_error_message());
     /* within the window the run equals the reference on the same times (no spline): 0 to rounding */
     r = find_row(rows, n, "e_u");
     assert_near(r->value, 0.0, TOL_ROUND);
@@ -873,7 +852,7 @@ static void test_window_rows(void **state)
     assert_near(r->threshold, 0.06, 0.0);
     assert_near(r->matched.value, 0.0, TOL_ROUND);
     /* 0 is below the gold's own error over the window: never PASS (SPEC) */
-    assert_int_equal(r->verdict, SPH_VERDICT_INCONCLUSIVE);
+    assert_int_equal(r->verdict, VAL_VERDICT_INCONCLUSIVE);
     r = find_row(rows, n, "e_sigma");
     assert_near(r->value, 0.0, TOL_ROUND);
     assert_near(r->ref_err, 2e-3, 0.0);
@@ -884,12 +863,12 @@ static void test_window_rows(void **state)
     assert_string_equal(r->reference, "gold");
     assert_near(r->ref_err, 0.05, 0.0);
     assert_true(isnan(r->threshold));
-    assert_int_equal(r->verdict, SPH_VERDICT_INFO);
+    assert_int_equal(r->verdict, VAL_VERDICT_INFO);
     assert_near(r->matched.value, 0.25, TOL_ROUND);
     r = find_row(rows, n, "e_sigma_full");
     assert_near(r->value, 0.375, TOL_ROUND);
     assert_near(r->ref_err, 0.7, 0.0);
-    assert_int_equal(r->verdict, SPH_VERDICT_INFO);
+    assert_int_equal(r->verdict, VAL_VERDICT_INFO);
     assert_near(find_row(rows, n, "e_sxx_full")->value, 0.375, TOL_ROUND);
     find_row(rows, n, "e_u_rms_full");
     /* energy stays over the full run, with no window in its reference */
@@ -898,40 +877,37 @@ static void test_window_rows(void **state)
 
 static void test_window_beyond_gold_is_an_error(void **state)
 {
-    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    val_row rows[VAL_COMPARE_MAX_ROWS];
     size_t n;
-    sph_error err;
     (void)state;
-    assert_int_equal(window_compare("3.5", win_gold_meta, rows, &n, &err), SPH_EFORMAT);
-    assert_contains(err.msg, "win_gold.csv");
-    assert_contains(err.msg, "est_window_tmax");
+    assert_int_equal(window_compare("3.5", win_gold_meta, rows, &n), SPH_EFORMAT);
+    assert_contains(sph_error_message(), "win_gold.csv");
+    assert_contains(sph_error_message(), "est_window_tmax");
 }
 
 static void test_window_needs_gold_window_keys(void **state)
 {
-    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    val_row rows[VAL_COMPARE_MAX_ROWS];
     size_t n;
-    sph_error err;
     (void)state;
-    assert_int_equal(window_compare("2.5", "# est_err_u: 0.05\n# est_err_sigma: 0.7\n", rows, &n, &err), SPH_EKEY);
-    assert_contains(err.msg, "win_gold.csv");
-    assert_contains(err.msg, "est_window_tmax");
+    assert_int_equal(window_compare("2.5", "# est_err_u: 0.05\n# est_err_sigma: 0.7\n", rows, &n), SPH_EINVAL);
+    assert_contains(sph_error_message(), "win_gold.csv");
+    assert_contains(sph_error_message(), "est_window_tmax");
     assert_int_equal(window_compare("2.5", "# est_window_tmax: 3\n# est_err_u_window: 1e-3\n# est_err_u: 0.05\n",
-                                    rows, &n, &err),
-                     SPH_EKEY);
-    assert_contains(err.msg, "est_err_sigma_window");
+                                    rows, &n),
+                     SPH_EINVAL);
+    assert_contains(sph_error_message(), "est_err_sigma_window");
 }
 
 static void test_thresholds_window(void **state)
 {
     sph_case *c;
-    sph_error err;
     (void)state;
-    assert_int_equal(sph_case_read(window_case("win_ok.ini", "3.5"), &c, &err), SPH_OK);
+    assert_int_equal(sph_case_read(window_case("win_ok.ini", "3.5"), &c), SPH_OK);
     assert_near(c->window, 3.5, 0.0);
     assert_near(sph_case_threshold(c, "e_u", 441), 0.06, 0.0);
     sph_case_free(c);
-    assert_int_equal(sph_case_read(write_text("nowin.ini", case_text), &c, &err), SPH_OK);
+    assert_int_equal(sph_case_read(write_text("nowin.ini", case_text), &c), SPH_OK);
     assert_true(isnan(c->window));
     sph_case_free(c);
     expect_case_error("win_neg.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = -1\n", SPH_EFORMAT,
@@ -939,19 +915,18 @@ static void test_thresholds_window(void **state)
     expect_case_error("win_zero.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = 0\n", SPH_EFORMAT,
                       ":5:", "window");
     expect_case_error("win_dup.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = 1\nwindow = 2\n",
-                      SPH_EKEY, ":6:", "duplicate");
+                      SPH_EINVAL, ":6:", "duplicate");
 }
 
 static void test_metadata_mismatch_is_an_error(void **state)
 {
     sph_case *c;
-    sph_series *run, *gold;
-    sph_compare_input in;
-    sph_row rows[SPH_COMPARE_MAX_ROWS];
+    val_series *run, *gold;
+    val_compare_input in;
+    val_row rows[VAL_COMPARE_MAX_ROWS];
     size_t n;
-    sph_error err;
     (void)state;
-    assert_int_equal(sph_case_read(write_text("mm.ini", case_text), &c, &err), SPH_OK);
+    assert_int_equal(sph_case_read(write_text("mm.ini", case_text), &c), SPH_OK);
     run = read_ok(write_series("mm_run.csv", "# kernel: standard\n", 0.0, 0.05, 101, -1, smooth_ref));
     gold = read_ok(write_series("mm_gold.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     memset(&in, 0, sizeof in);
@@ -960,11 +935,11 @@ static void test_metadata_mismatch_is_an_error(void **state)
     in.particles = 441;
     in.run = run;
     in.gold = gold;
-    sph_error_clear(&err);
-    assert_int_equal(sph_compare_rows(&in, rows, &n, &err), SPH_EFORMAT);
-    assert_contains(err.msg, "kernel standard");
-    sph_series_free(run);
-    sph_series_free(gold);
+    sph_error_clear();
+    assert_int_equal(val_compare_rows(&in, rows, &n), SPH_EFORMAT);
+    assert_contains(sph_error_message(), "kernel standard");
+    val_series_free(run);
+    val_series_free(gold);
     sph_case_free(c);
 }
 

@@ -10,9 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sph_order.h"
-#include "sph_report.h"
-#include "sph_rows.h"
+#include "val_order.h"
+#include "val_report.h"
+#include "val_rows.h"
 
 /* Values pass through "%.9e" text in the rows and data files: 1e-8 relative covers that rounding. */
 #define TOL_TEXT 1e-8
@@ -42,19 +42,19 @@ static void write_energy_series(const char *name, double scale)
 
 static double dx_of(long n)
 {
-    return sph_order_dx(1.0, 1.0, (double)n);
+    return val_order_dx(1.0, 1.0, (double)n);
 }
 
 /* e_u = 2 dx^2 and e_sigma = 3 dx over 441, 1681, 6561 particles, corrected and standard. */
 static void write_rows_of(const char *case_name, const char *name, long n, const char *kernel)
 {
-    sph_row r[2];
+    val_row r[2];
     FILE *f = fopen(path_of(name), "w");
     double dx = dx_of(n), scale = strcmp(kernel, "standard") == 0 ? 10.0 : 1.0;
     int k;
     assert_non_null(f);
     for (k = 0; k < 2; k++) {
-        sph_rows_init(&r[k]);
+        val_rows_init(&r[k]);
         strcpy(r[k].case_name, case_name);
         r[k].particles = n;
         strcpy(r[k].kernel, kernel);
@@ -67,8 +67,8 @@ static void write_rows_of(const char *case_name, const char *name, long n, const
     strcpy(r[1].metric, "e_sigma");
     r[1].value = scale * 3.0 * dx;
     for (k = 0; k < 2; k++)
-        r[k].verdict = sph_verdict_decide(r[k].value, r[k].threshold, r[k].ref_err, 1, scale > 1.0);
-    assert_int_equal(sph_rows_write(f, r, 2), SPH_OK);
+        r[k].verdict = val_verdict_decide(r[k].value, r[k].threshold, r[k].ref_err, 1, scale > 1.0);
+    assert_int_equal(val_rows_write(f, r, 2), SPH_OK);
     fclose(f);
 }
 
@@ -81,7 +81,7 @@ static void write_rows(const char *name, long n, const char *kernel)
 /* column col (0-based) of the data rows of block b (0-based) */
 
 
-static sph_report rep;
+static val_report rep;
 
 static int setup(void **state)
 {
@@ -89,7 +89,7 @@ static int setup(void **state)
     char manifest[8192], *m = manifest;
     int i, k;
     (void)state;
-    snprintf(dir, sizeof dir, "%s/report", SPH_TEST_TMPDIR);
+    snprintf(dir, sizeof dir, "%s/report", VAL_TEST_TMPDIR);
     write_file("conv.ini", "[case]\nname = conv\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n"
                            "[thresholds]\ne_u = 0.004\nexpect_fail = standard\n");
     write_energy_series("sph-441-corrected.csv", 1.1);
@@ -123,7 +123,7 @@ static int teardown(void **state)
     return 0;
 }
 
-static const sph_report_order *find_order(const char *kernel, const char *metric)
+static const val_report_order *find_order(const char *kernel, const char *metric)
 {
     size_t i;
     for (i = 0; i < rep.norders; i++)
@@ -135,11 +135,10 @@ static const sph_report_order *find_order(const char *kernel, const char *metric
 
 static void test_manifest_rows_and_missing(void **state)
 {
-    sph_error err;
     (void)state;
-    sph_error_clear(&err);
-    if (sph_report_manifest_read(path_of("manifest.tsv"), &rep, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_report_manifest_read(path_of("manifest.tsv"), &rep))
+        fail_msg("%s", sph_error_message());
     assert_int_equal(rep.ncases, 1);
     assert_int_equal(rep.nrows, 12);
     assert_int_equal(rep.nmissing, 1);
@@ -149,10 +148,9 @@ static void test_manifest_rows_and_missing(void **state)
 /* e = C dx^p exactly: every pairwise order and the least-squares slope are p to rounding of text. */
 static void test_orders_from_rows(void **state)
 {
-    const sph_report_order *o;
-    sph_error err;
+    const val_report_order *o;
     (void)state;
-    assert_int_equal(sph_report_orders(&rep, &err), SPH_OK);
+    assert_int_equal(val_report_orders(&rep), SPH_OK);
     o = find_order("corrected", "e_u");
     assert_int_equal(o->n, 3);
     assert_int_equal(o->particles[0], 441);
@@ -169,11 +167,10 @@ static void test_orders_from_rows(void **state)
 
 static void test_tables(void **state)
 {
-    sph_error err;
     (void)state;
-    sph_error_clear(&err);
-    if (sph_report_tables_write(&rep, dir, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_report_tables_write(&rep, dir))
+        fail_msg("%s", sph_error_message());
     assert_int_equal(count_prefix("summary.csv", "conv,"), 12);
     assert_int_equal(count_prefix("summary.csv", "conv,441,corrected,e_u,"), 1);
     assert_int_equal(count_prefix("convergence.csv", "conv,corrected,e_u,pair,"), 2);
@@ -186,12 +183,12 @@ static void test_tables(void **state)
     assert_int_equal(count_prefix("summary.tex", "conv & 1681 & standard & e\\_u"), 1);
     assert_int_equal(count_prefix("metrics.json", "  \"complete\": false,"), 1);
     {
-        sph_row *rows;
+        val_row *rows;
         size_t n, i, xfail = 0, pass = 0;
-        assert_int_equal(sph_rows_read(path_of("rows-441-standard.csv"), &rows, &n, &err), SPH_OK);
+        assert_int_equal(val_rows_read(path_of("rows-441-standard.csv"), &rows, &n), SPH_OK);
         for (i = 0; i < n; i++) {
-            xfail += rows[i].verdict == SPH_VERDICT_XFAIL;
-            pass += rows[i].verdict == SPH_VERDICT_PASS;
+            xfail += rows[i].verdict == VAL_VERDICT_XFAIL;
+            pass += rows[i].verdict == VAL_VERDICT_PASS;
         }
         assert_int_equal(xfail, 1);
         assert_int_equal(pass, 0);
@@ -202,13 +199,12 @@ static void test_tables(void **state)
 /* The plots are checked through their data files. */
 static void test_plot_data(void **state)
 {
-    sph_error err;
     double x[32], y[32], fit[32];
     int n, i;
     (void)state;
-    sph_error_clear(&err);
-    if (sph_report_plots_write(&rep, dir, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_report_plots_write(&rep, dir))
+        fail_msg("%s", sph_error_message());
     /* series: SPH 441 corrected (standard is expect_fail, left out) and the gold reference */
     assert_int_equal(count_prefix("conv-series.dat", "\""), 2);
     assert_int_equal(count_prefix("conv-series.dat", "\"SPH 441 corrected\" ux uy"), 1);
@@ -258,13 +254,12 @@ static void test_plot_data(void **state)
    states, "(not stated)" for its missing keys) and the time plots draw the window. */
 static void test_window_note(void **state)
 {
-    sph_error err;
     sph_case *c = rep.cases[0];
     (void)state;
     c->window = 0.5;
-    sph_error_clear(&err);
-    if (sph_report_tables_write(&rep, dir, &err) || sph_report_plots_write(&rep, dir, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_report_tables_write(&rep, dir) || val_report_plots_write(&rep, dir))
+        fail_msg("%s", sph_error_message());
     c->window = NAN;
     assert_int_equal(count_prefix("summary.md", "- **Window of `conv`: "), 1);
     assert_int_equal(count_substr("summary.md", "are over t <= 0.5**"), 1);
@@ -275,8 +270,7 @@ static void test_window_note(void **state)
 /* Two cases in one report: decay.dat holds each case's finest non-expect-fail SPH run, ux(t). */
 static void test_decay_plot(void **state)
 {
-    sph_report r2;
-    sph_error err;
+    val_report r2;
     char manifest[2048], *m = manifest;
     double y[32];
     size_t k;
@@ -295,9 +289,9 @@ static void test_decay_plot(void **state)
     m += sprintf(m, "rows\tdec2\t441\tcorrected\t%s\n", path_of("rows-441-dec2.csv"));
     write_file("manifest-decay.tsv", manifest);
     memset(&r2, 0, sizeof r2);
-    sph_error_clear(&err);
-    if (sph_report_manifest_read(path_of("manifest-decay.tsv"), &r2, &err) || sph_report_plots_write(&r2, dir, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_report_manifest_read(path_of("manifest-decay.tsv"), &r2) || val_report_plots_write(&r2, dir))
+        fail_msg("%s", sph_error_message());
     assert_int_equal(r2.ncases, 2);
     /* two blocks, the standard kernel (expect_fail) left out; ux = scale sin t written with %.9e */
     assert_int_equal(count_prefix("decay.dat", "\""), 2);

@@ -14,9 +14,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "sph_table.h"
+#include "val_table.h"
 
-#define TEST_FILES_DIR SPH_TEST_TMPDIR
+#define TEST_FILES_DIR VAL_TEST_TMPDIR
 #include "test_files.h"
 
 /* Inputs are written with "%.17g" (exact); an order is a ratio of two logarithms of O(1). */
@@ -33,35 +33,33 @@ static void write_rows(const char *name, const char *body)
     write_file(name, text);
 }
 
-static sph_table *read_ok(const char *name)
+static val_table *read_ok(const char *name)
 {
-    sph_table *t = NULL;
-    sph_error err;
-    sph_error_clear(&err);
-    if (sph_table_read(path_of(name), &t, &err) != SPH_OK)
-        fail_msg("%s", err.msg);
+    val_table *t = NULL;
+    sph_error_clear();
+    if (val_table_read(path_of(name), &t) != SPH_OK)
+        fail_msg("%s", sph_error_message());
     return t;
 }
 
-static void write_ok(const sph_table *t, const char *prefix, const char *title, const sph_table_expected *ex)
+static void write_ok(const val_table *t, const char *prefix, const char *title, const val_table_expected *ex)
 {
-    sph_table_info info;
-    sph_error err;
+    val_table_info info;
     info.title = title;
     info.generated = "2000-01-01T00:00:00Z";
     info.code_version = "test-version";
     info.expected = ex;
-    sph_error_clear(&err);
-    if (sph_table_write(t, path_of(prefix), &info, &err) != SPH_OK)
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_table_write(t, path_of(prefix), &info) != SPH_OK)
+        fail_msg("%s", sph_error_message());
 }
 
-static const sph_table_series *find_series(const sph_table *t, const char *case_name, const char *metric,
+static const val_table_series *find_series(const val_table *t, const char *case_name, const char *metric,
                                            const char *method)
 {
     size_t k;
     for (k = 0; k < t->nseries; k++) {
-        const sph_table_row *r = &t->rows[t->series[k].first];
+        const val_table_row *r = &t->rows[t->series[k].first];
         if (!strcmp(r->case_name, case_name) && !strcmp(r->metric, metric) && !strcmp(r->method, method))
             return &t->series[k];
     }
@@ -160,10 +158,9 @@ static void test_exact_order(void **state)
     static const int order[4] = {3, 0, 2, 1};
     char body[2048], *b = body;
     double h[4], e[4];
-    const sph_table_series *s;
-    sph_order_fit fit;
-    sph_error err;
-    sph_table *t;
+    const val_table_series *s;
+    val_order_fit fit;
+    val_table *t;
     int i;
     (void)state;
     for (i = 0; i < 4; i++) {
@@ -178,7 +175,7 @@ static void test_exact_order(void **state)
     s = find_series(t, "conv", "e_u", "SPH corrected");
     assert_int_equal(s->n, 4);
     for (i = 0; i < 4; i++) {
-        const sph_table_row *r = &t->rows[s->first + (size_t)i];
+        const val_table_row *r = &t->rows[s->first + (size_t)i];
         assert_int_equal(r->resolution, res_of(i));
         if (i == 0) {
             assert_true(isnan(r->pair));
@@ -194,22 +191,22 @@ static void test_exact_order(void **state)
     assert_near(s->fit.slope, 2.0, TOL_ROUND);
     assert_true(s->fit.stderr_slope < 1e-10);
     /* the library function on the same levels */
-    sph_error_clear(&err);
-    assert_int_equal(sph_table_fit(h, e, 4, &fit, &err), SPH_OK);
+    sph_error_clear();
+    assert_int_equal(val_table_fit(h, e, 4, &fit), SPH_OK);
     assert_int_equal(fit.n, 4);
     assert_near(fit.slope, 2.0, TOL_ROUND);
     assert_near(fit.intercept, log(3.0), 1e-11);
     assert_true(fit.stderr_slope < 1e-10);
     /* two levels: the slope is the pair order, no standard error */
-    assert_int_equal(sph_table_fit(h, e, 2, &fit, &err), SPH_OK);
+    assert_int_equal(val_table_fit(h, e, 2, &fit), SPH_OK);
     assert_int_equal(fit.n, 2);
     assert_near(fit.slope, 2.0, TOL_ROUND);
     assert_true(isnan(fit.stderr_slope));
     /* one level: no fit */
-    assert_int_equal(sph_table_fit(h, e, 1, &fit, &err), SPH_OK);
+    assert_int_equal(val_table_fit(h, e, 1, &fit), SPH_OK);
     assert_int_equal(fit.n, 1);
     assert_true(isnan(fit.slope));
-    sph_table_free(t);
+    val_table_free(t);
 }
 
 /* Standard error of the slope of y = a + b x by the closed form of simple linear regression:
@@ -242,11 +239,10 @@ static void test_noise_stderr(void **state)
     enum { N = 4 };
     double h[N], e[N], x[N], y[N], b, se, a, hj[N + 5], ej[N + 5];
     char body[2048], *p = body, want[256];
-    const sph_table_series *s;
-    sph_table_expected ex;
-    sph_order_fit fit;
-    sph_error err;
-    sph_table *t;
+    const val_table_series *s;
+    val_table_expected ex;
+    val_order_fit fit;
+    val_table *t;
     const char *line;
     int i, k;
     (void)state;
@@ -258,8 +254,8 @@ static void test_noise_stderr(void **state)
     }
     closed_form(x, y, N, &b, &se, &a);
     assert_true(se > 0.01); /* the noise is visible: this is not a rounding-level check */
-    sph_error_clear(&err);
-    assert_int_equal(sph_table_fit(h, e, N, &fit, &err), SPH_OK);
+    sph_error_clear();
+    assert_int_equal(val_table_fit(h, e, N, &fit), SPH_OK);
     assert_int_equal(fit.n, N);
     assert_near(fit.slope, b, TOL_ROUND);
     assert_near(fit.stderr_slope, se, TOL_ROUND);
@@ -278,7 +274,7 @@ static void test_noise_stderr(void **state)
         }
         assert_int_equal(k, N);
     }
-    assert_int_equal(sph_table_fit(hj, ej, N + 5, &fit, &err), SPH_OK);
+    assert_int_equal(val_table_fit(hj, ej, N + 5, &fit), SPH_OK);
     assert_int_equal(fit.n, N);
     assert_near(fit.slope, b, TOL_ROUND);
     assert_near(fit.stderr_slope, se, TOL_ROUND);
@@ -289,7 +285,7 @@ static void test_noise_stderr(void **state)
     t = read_ok("noise.csv");
     s = find_series(t, "conv", "es_l2", "SPH corrected");
     assert_near(s->fit.stderr_slope, se, TOL_ROUND);
-    assert_int_equal(sph_table_expected_parse("es_l2=2", &ex, &err), SPH_OK);
+    assert_int_equal(val_table_expected_parse("es_l2=2", &ex), SPH_OK);
     write_ok(t, "noise", "Noise", &ex);
     snprintf(want, sizeof want, "- SPH corrected: slope %.2f \xc2\xb1 %.2f (4 levels), expected 2", b, se);
     assert_line("noise.md", "- SPH corrected:", want);
@@ -303,7 +299,7 @@ static void test_noise_stderr(void **state)
     /* wall_s empty: "-" in the table */
     snprintf(want, sizeof want, "| %ld | %.3e | - | - |", res_of(0), e[0]);
     assert_line("noise.md", "| 121 |", want);
-    sph_table_free(t);
+    val_table_free(t);
 }
 
 /* A failed run (nan) and a missing value: "-" in the table, empty in the CSV, left out of the fit; the
@@ -311,11 +307,10 @@ static void test_noise_stderr(void **state)
 static void test_nan_row_left_out(void **state)
 {
     char body[2048], *p = body, want[256];
-    const sph_table_series *s;
+    const val_table_series *s;
     double h[3], e[3];
-    sph_order_fit fit;
-    sph_error err;
-    sph_table *t;
+    val_order_fit fit;
+    val_table *t;
     int i;
     (void)state;
     for (i = 0; i < 5; i++) {
@@ -337,8 +332,8 @@ static void test_nan_row_left_out(void **state)
         h[i] = h_of(k);
         e[i] = (1.0 + 0.1 * k) * h_of(k) * h_of(k);
     }
-    sph_error_clear(&err);
-    assert_int_equal(sph_table_fit(h, e, 3, &fit, &err), SPH_OK);
+    sph_error_clear();
+    assert_int_equal(val_table_fit(h, e, 3, &fit), SPH_OK);
     assert_near(s->fit.slope, fit.slope, TOL_ROUND);
     assert_near(s->fit.stderr_slope, fit.stderr_slope, TOL_ROUND);
     assert_true(isnan(t->rows[s->first + 2].pair));
@@ -356,23 +351,23 @@ static void test_nan_row_left_out(void **state)
     assert_line("nan.csv", "conv,e_u,SPH corrected,level,6561,", want);
     assert_line("nan.csv", "case,", "case,metric,method,kind,resolution,h,error,pair_order,pair_resolution,wall_s,"
                                     "slope,stderr,intercept,levels,expected_order");
-    sph_table_free(t);
+    val_table_free(t);
 }
 
 /* SPH at 441, 1681, 6561 particles (h = 1/20, 1/40, 1/80), FEM P2 at 289, 1089, 1681, 4225 nodes
    (h = 1/16, 1/32, 1/40, 1/64): one row per resolution of the union, empty cells where a method has none. */
 static void test_methods_side_by_side(void **state)
 {
-    static const long sph_n[3] = {441, 1681, 6561}, fem_n[4] = {289, 1089, 1681, 4225};
-    static const double sph_h[3] = {1.0 / 20, 1.0 / 40, 1.0 / 80}, fem_h[4] = {1.0 / 16, 1.0 / 32, 1.0 / 40, 1.0 / 64};
-    static const double sph_w[3] = {1.5, 6, 24}, fem_w[4] = {0.1, 0.4, 0.75, 3};
+    static const long val_n[3] = {441, 1681, 6561}, fem_n[4] = {289, 1089, 1681, 4225};
+    static const double val_h[3] = {1.0 / 20, 1.0 / 40, 1.0 / 80}, fem_h[4] = {1.0 / 16, 1.0 / 32, 1.0 / 40, 1.0 / 64};
+    static const double val_w[3] = {1.5, 6, 24}, fem_w[4] = {0.1, 0.4, 0.75, 3};
     char body[4096], *p = body;
-    sph_table *t;
+    val_table *t;
     int i;
     (void)state;
     for (i = 3; i-- > 0;)
-        p += sprintf(p, "conv,SPH corrected,%ld,%.17g,e_u,%.17g,%g\n", sph_n[i], sph_h[i], 2 * sph_h[i] * sph_h[i],
-                     sph_w[i]);
+        p += sprintf(p, "conv,SPH corrected,%ld,%.17g,e_u,%.17g,%g\n", val_n[i], val_h[i], 2 * val_h[i] * val_h[i],
+                     val_w[i]);
     for (i = 0; i < 4; i++)
         p += sprintf(p, "conv,FEM P2 newmark,%ld,%.17g,e_u,%.17g,%g\n", fem_n[i], fem_h[i],
                      2 * fem_h[i] * fem_h[i] * fem_h[i], fem_w[i]);
@@ -382,7 +377,7 @@ static void test_methods_side_by_side(void **state)
     assert_int_equal(t->groups[0].nres, 6);
     write_ok(t, "side", "Side by side", NULL);
     assert_line("side.md", "# ", "# Side by side");
-    assert_line("side.md", "- Input:", "- Input: `" SPH_TEST_TMPDIR "/side.csv`");
+    assert_line("side.md", "- Input:", "- Input: `" VAL_TEST_TMPDIR "/side.csv`");
     assert_line("side.md", "- Generated:", "- Generated: 2000-01-01T00:00:00Z");
     assert_line("side.md", "- Code version:", "- Code version: `test-version`");
     assert_line("side.md", "| resolution |",
@@ -397,14 +392,13 @@ static void test_methods_side_by_side(void **state)
     assert_line("side.md", "- FEM", "- FEM P2 newmark: slope 3.00 \xc2\xb1 0.00 (4 levels)");
     assert_line("side.md", "- SPH", "- SPH corrected: slope 2.00 \xc2\xb1 0.00 (3 levels)");
     assert_int_equal(count_prefix("side.md", "## Case `conv`, metric `e_u`"), 1);
-    sph_table_free(t);
+    val_table_free(t);
 }
 
 /* The same (case, method, resolution, metric) twice: an error naming both lines. */
 static void test_duplicate_row(void **state)
 {
-    sph_table *t = NULL;
-    sph_error err;
+    val_table *t = NULL;
     (void)state;
     write_file("dup.csv", "# written by a test\ncase,method,resolution,h,metric,value,wall_s\n"
                           "conv,SPH corrected,441,0.05,e_u,1e-3,1\n"
@@ -412,12 +406,12 @@ static void test_duplicate_row(void **state)
                           "conv,SPH standard,441,0.05,e_u,2e-3,1\n"
                           "conv,SPH corrected,1681,0.025,e_u,2.5e-4,4\n"
                           "conv,SPH corrected,441,0.05,e_u,1.1e-3,1\n");
-    sph_error_clear(&err);
-    assert_int_equal(sph_table_read(path_of("dup.csv"), &t, &err), SPH_EFORMAT);
+    sph_error_clear();
+    assert_int_equal(val_table_read(path_of("dup.csv"), &t), SPH_EFORMAT);
     assert_null(t);
-    assert_contains(err.msg, "dup.csv:7: duplicate row");
-    assert_contains(err.msg, "resolution 441");
-    assert_contains(err.msg, "already at line 3");
+    assert_contains(sph_error_message(), "dup.csv:7: duplicate row");
+    assert_contains(sph_error_message(), "resolution 441");
+    assert_contains(sph_error_message(), "already at line 3");
 }
 
 /* The other input errors name the file and line (and are the codes main maps to exit 1 or 3). */
@@ -445,43 +439,43 @@ static void test_input_errors(void **state)
          "h not decreasing", ":3: h = 0.05 at resolution 1681 is not smaller", SPH_EFORMAT},
         {"case,method,resolution,h,metric,value,wall_s\n", "no rows", ":1: no data rows", SPH_EEMPTY},
     };
-    sph_table *t = NULL;
-    sph_error err;
+    val_table *t = NULL;
     size_t k;
+    int rc;
     (void)state;
     for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         write_file("bad.csv", cases[k].text);
-        sph_error_clear(&err);
-        if (sph_table_read(path_of("bad.csv"), &t, &err) != cases[k].code)
-            fail_msg("%s: code %s, message \"%s\"", cases[k].code_name, sph_error_name(err.code), err.msg);
+        sph_error_clear();
+        rc = val_table_read(path_of("bad.csv"), &t);
+        if (rc != cases[k].code)
+            fail_msg("%s: code %s, message \"%s\"", cases[k].code_name, sph_error_name(rc), sph_error_message());
         assert_null(t);
-        assert_contains(err.msg, "bad.csv");
-        assert_contains(err.msg, cases[k].msg);
+        assert_contains(sph_error_message(), "bad.csv");
+        assert_contains(sph_error_message(), cases[k].msg);
     }
-    assert_int_equal(sph_table_read(path_of("no-such-file.csv"), &t, &err), SPH_EIO);
-    assert_contains(err.msg, "no-such-file.csv");
+    assert_int_equal(val_table_read(path_of("no-such-file.csv"), &t), SPH_EIO);
+    assert_contains(sph_error_message(), "no-such-file.csv");
 }
 
 static void test_expected_parse(void **state)
 {
     static const char *const bad[] = {"e_u", "e_u=", "e_u=two", "e_u=2,e_u=3", "=2", "e_u=2,,"};
-    sph_table_expected ex;
-    sph_error err;
+    val_table_expected ex;
     size_t k;
     (void)state;
-    sph_error_clear(&err);
-    assert_int_equal(sph_table_expected_parse("e_u=2, e_sigma = 1.5", &ex, &err), SPH_OK);
+    sph_error_clear();
+    assert_int_equal(val_table_expected_parse("e_u=2, e_sigma = 1.5", &ex), SPH_OK);
     assert_int_equal(ex.n, 2);
-    assert_near(sph_table_expected_get(&ex, "e_u"), 2.0, 0);
-    assert_near(sph_table_expected_get(&ex, "e_sigma"), 1.5, 0);
-    assert_true(isnan(sph_table_expected_get(&ex, "eu_max")));
-    assert_true(isnan(sph_table_expected_get(NULL, "e_u")));
-    assert_int_equal(sph_table_expected_parse(NULL, &ex, &err), SPH_OK);
+    assert_near(val_table_expected_get(&ex, "e_u"), 2.0, 0);
+    assert_near(val_table_expected_get(&ex, "e_sigma"), 1.5, 0);
+    assert_true(isnan(val_table_expected_get(&ex, "eu_max")));
+    assert_true(isnan(val_table_expected_get(NULL, "e_u")));
+    assert_int_equal(val_table_expected_parse(NULL, &ex), SPH_OK);
     assert_int_equal(ex.n, 0);
     for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
-        if (sph_table_expected_parse(bad[k], &ex, &err) != SPH_EUSAGE)
+        if (val_table_expected_parse(bad[k], &ex) != SPH_EUSAGE)
             fail_msg("--expected '%s' accepted", bad[k]);
-        assert_contains(err.msg, "--expected");
+        assert_contains(sph_error_message(), "--expected");
     }
 }
 
@@ -489,7 +483,7 @@ static void test_expected_parse(void **state)
 static void test_latex(void **state)
 {
     char body[2048], *p = body;
-    sph_table *t;
+    val_table *t;
     int i;
     (void)state;
     for (i = 0; i < 3; i++) {
@@ -515,7 +509,7 @@ static void test_latex(void **state)
     assert_int_equal(count_prefix("latex.tex", "121 & $1.000\\times10^{-2}$ & -- & 10 \\\\"), 1);
     assert_int_equal(count_prefix("latex.tex", "SPH corrected: slope $2.00 \\pm 0.00$ (3 levels)\\par"), 1);
     assert_int_equal(count_prefix("latex.tex", "SPH corrected: slope $1.00 \\pm 0.00$ (3 levels)\\par"), 1);
-    sph_table_free(t);
+    val_table_free(t);
 }
 
 /* The three files appear complete or not at all: no .tmp left, a failure leaves the previous files. */
@@ -523,9 +517,8 @@ static void test_atomic_write(void **state)
 {
     static const char *const ext[3] = {".md", ".csv", ".tex"};
     char name[256];
-    sph_table_info info;
-    sph_table *t;
-    sph_error err;
+    val_table_info info;
+    val_table *t;
     int k;
     (void)state;
     write_rows("atomic.csv", "conv,SPH corrected,441,0.05,e_u,1e-3,1\nconv,SPH corrected,1681,0.025,e_u,2.5e-4,4\n");
@@ -545,18 +538,18 @@ static void test_atomic_write(void **state)
     info.generated = "2000-01-01T00:00:00Z";
     info.code_version = "test-version";
     info.expected = NULL;
-    sph_error_clear(&err);
-    assert_int_equal(sph_table_write(t, path_of("atomic"), &info, &err), SPH_EIO);
-    assert_contains(err.msg, "atomic.tex.tmp");
+    sph_error_clear();
+    assert_int_equal(val_table_write(t, path_of("atomic"), &info), SPH_EIO);
+    assert_contains(sph_error_message(), "atomic.tex.tmp");
     assert_int_equal(count_prefix("atomic.md", "# Second"), 1);
     assert_false(file_exists("atomic.md.tmp"));
     assert_false(file_exists("atomic.csv.tmp"));
     assert_int_equal(remove(path_of("atomic.tex.tmp")), 0);
     /* an output directory that does not exist: an I/O error, no file */
-    assert_int_equal(sph_table_write(t, path_of("no-such-dir/conv"), &info, &err), SPH_EIO);
-    assert_contains(err.msg, "no-such-dir/conv.md.tmp");
+    assert_int_equal(val_table_write(t, path_of("no-such-dir/conv"), &info), SPH_EIO);
+    assert_contains(sph_error_message(), "no-such-dir/conv.md.tmp");
     assert_false(file_exists("no-such-dir/conv.md"));
-    sph_table_free(t);
+    val_table_free(t);
 }
 
 int main(void)

@@ -10,10 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sph_report.h"
-#include "sph_variant.h"
+#include "val_report.h"
+#include "val_variant.h"
 
-#define TEST_FILES_DIR SPH_TEST_TMPDIR
+#define TEST_FILES_DIR VAL_TEST_TMPDIR
 #include "test_files.h"
 
 /* Inputs are written with "%.17g" (exact) and each metric is a few flops on O(1) values. */
@@ -61,7 +61,6 @@ static sph_case *the_case;
 
 static int setup(void **state)
 {
-    sph_error err;
     char meta[512];
     (void)state;
     write_file("var.ini", "[case]\nname = var\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n");
@@ -71,9 +70,9 @@ static int setup(void **state)
     write_file("run-broken.csv.broken", breakdown_marker);
     remove(path_of("run-none.csv"));
     remove(path_of("run-none.csv.broken"));
-    sph_error_clear(&err);
-    if (sph_case_read(path_of("var.ini"), &the_case, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (sph_case_read(path_of("var.ini"), &the_case))
+        fail_msg("%s", sph_error_message());
     return 0;
 }
 
@@ -84,9 +83,9 @@ static int teardown(void **state)
     return 0;
 }
 
-static sph_variant_key key_of(const char *k, const char *d, const char *f)
+static val_variant_key key_of(const char *k, const char *d, const char *f)
 {
-    sph_variant_key key;
+    val_variant_key key;
     key.particles = 441;
     key.kernel = k;
     key.deformation = d;
@@ -97,14 +96,13 @@ static sph_variant_key key_of(const char *k, const char *d, const char *f)
 /* A completed variant: the known e_u, e_sigma, drift, balance, hg and the run's metadata. */
 static void test_measure_known(void **state)
 {
-    sph_variant_key key = key_of("corrected", "rate", "adjoint");
-    sph_variant v;
-    sph_error err;
+    val_variant_key key = key_of("corrected", "rate", "adjoint");
+    val_variant v;
     (void)state;
-    sph_error_clear(&err);
-    if (sph_variant_from_files(the_case, &key, path_of("run-ok.csv"), path_of("gold.csv"), &v, &err))
-        fail_msg("%s", err.msg);
-    assert_int_equal(v.status, SPH_VARIANT_OK);
+    sph_error_clear();
+    if (val_variant_from_files(the_case, &key, path_of("run-ok.csv"), path_of("gold.csv"), &v))
+        fail_msg("%s", sph_error_message());
+    assert_int_equal(v.status, VAL_VARIANT_OK);
     assert_string_equal(v.case_name, "var");
     assert_string_equal(v.deformation, "rate");
     assert_near(v.e_u, 0.1, TOL_ROUND);
@@ -124,10 +122,9 @@ static void test_measure_known(void **state)
    sxx += t - 0.5) has e_u = e_sigma = 0; a gold without the window keys is an input error. */
 static void test_measure_window(void **state)
 {
-    sph_variant_key key = key_of("corrected", "rate", "adjoint");
-    sph_variant v;
+    val_variant_key key = key_of("corrected", "rate", "adjoint");
+    val_variant v;
     sph_case *c;
-    sph_error err;
     char meta[512];
     FILE *f;
     int i;
@@ -151,31 +148,30 @@ static void test_measure_window(void **state)
         fprintf(f, "%.17g,%.17g,0,%.17g,0,0,0,0.5,0.5,0,0,1,0\n", t, t + d, 2.0 + d);
     }
     fclose(f);
-    sph_error_clear(&err);
-    if (sph_case_read(path_of("var-win.ini"), &c, &err))
-        fail_msg("%s", err.msg);
-    if (sph_variant_from_files(c, &key, path_of("run-win.csv"), path_of("gold-win.csv"), &v, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (sph_case_read(path_of("var-win.ini"), &c))
+        fail_msg("%s", sph_error_message());
+    if (val_variant_from_files(c, &key, path_of("run-win.csv"), path_of("gold-win.csv"), &v))
+        fail_msg("%s", sph_error_message());
     assert_near(v.e_u, 0.0, TOL_ROUND);
     assert_near(v.e_sigma, 0.0, TOL_ROUND);
-    sph_error_clear(&err);
-    assert_int_equal(sph_variant_from_files(c, &key, path_of("run-win.csv"), path_of("gold.csv"), &v, &err),
-                     SPH_EKEY);
-    assert_non_null(strstr(err.msg, "est_window_tmax"));
+    sph_error_clear();
+    assert_int_equal(val_variant_from_files(c, &key, path_of("run-win.csv"), path_of("gold.csv"), &v),
+                     SPH_EINVAL);
+    assert_non_null(strstr(sph_error_message(), "est_window_tmax"));
     sph_case_free(c);
 }
 
 /* A broken-down variant: no CSV, the marker of sph-run: a result with its time, step and reason. */
 static void test_breakdown_from_marker(void **state)
 {
-    sph_variant_key key = key_of("corrected", "referential", "collocation");
-    sph_variant v;
-    sph_error err;
+    val_variant_key key = key_of("corrected", "referential", "collocation");
+    val_variant v;
     (void)state;
-    sph_error_clear(&err);
-    if (sph_variant_from_files(the_case, &key, path_of("run-broken.csv"), path_of("gold.csv"), &v, &err))
-        fail_msg("%s", err.msg);
-    assert_int_equal(v.status, SPH_VARIANT_BROKE);
+    sph_error_clear();
+    if (val_variant_from_files(the_case, &key, path_of("run-broken.csv"), path_of("gold.csv"), &v))
+        fail_msg("%s", sph_error_message());
+    assert_int_equal(v.status, VAL_VARIANT_BROKE);
     assert_string_equal(v.force, "collocation");
     /* strtod of the solver's own "%g" text: exact */
     assert_near(v.t_break, 3.42681, 0.0);
@@ -188,73 +184,70 @@ static void test_breakdown_from_marker(void **state)
 /* The other messages of the solver: step and time inside the text, or neither. */
 static void test_breakdown_messages(void **state)
 {
-    sph_variant_key key = key_of("standard", "rate", "collocation");
-    sph_variant v;
-    sph_error err;
+    val_variant_key key = key_of("standard", "rate", "collocation");
+    val_variant v;
     (void)state;
-    sph_error_clear(&err);
-    sph_variant_init(&v, the_case, &key);
-    assert_int_equal(sph_variant_breakdown("reason: NaN/Inf in the solution at particle 5 (0.1, 0.2), step 12, "
-                                           "t = 0.3\n", &v, &err), SPH_OK);
+    sph_error_clear();
+    val_variant_init(&v, the_case, &key);
+    assert_int_equal(val_variant_breakdown("reason: NaN/Inf in the solution at particle 5 (0.1, 0.2), step 12, "
+                                           "t = 0.3\n", &v), SPH_OK);
     assert_int_equal(v.step_break, 12);
     assert_near(v.t_break, 0.3, 0.0);
     assert_non_null(strstr(v.reason, "NaN/Inf in the solution at particle 5"));
-    sph_variant_init(&v, the_case, &key);
-    assert_int_equal(sph_variant_breakdown("reason: singular kernel correction in the current configuration\n"
-                                           "wall_time_s: 1.5\n", &v, &err), SPH_OK);
-    assert_int_equal(v.status, SPH_VARIANT_BROKE);
+    val_variant_init(&v, the_case, &key);
+    assert_int_equal(val_variant_breakdown("reason: singular kernel correction in the current configuration\n"
+                                           "wall_time_s: 1.5\n", &v), SPH_OK);
+    assert_int_equal(v.status, VAL_VARIANT_BROKE);
     assert_true(isnan(v.t_break));
     assert_int_equal(v.step_break, 0);
     assert_string_equal(v.reason, "singular kernel correction in the current configuration");
     assert_near(v.wall_s, 1.5, 0.0);
-    sph_variant_init(&v, the_case, &key);
-    assert_int_equal(sph_variant_breakdown("exit_status: 2\n", &v, &err), SPH_EFORMAT);
+    val_variant_init(&v, the_case, &key);
+    assert_int_equal(val_variant_breakdown("exit_status: 2\n", &v), SPH_EFORMAT);
 }
 
 /* Neither a CSV nor a marker is an input error (the report lists it as missing), and so is a run whose
    metadata names another variant. */
 static void test_input_errors(void **state)
 {
-    sph_variant_key key = key_of("corrected", "rate", "adjoint");
-    sph_variant_key wrong = key_of("corrected", "referential", "adjoint");
-    sph_variant v;
-    sph_error err;
+    val_variant_key key = key_of("corrected", "rate", "adjoint");
+    val_variant_key wrong = key_of("corrected", "referential", "adjoint");
+    val_variant v;
     (void)state;
-    sph_error_clear(&err);
-    assert_int_equal(sph_variant_from_files(the_case, &key, path_of("run-none.csv"), path_of("gold.csv"), &v, &err),
+    sph_error_clear();
+    assert_int_equal(val_variant_from_files(the_case, &key, path_of("run-none.csv"), path_of("gold.csv"), &v),
                      SPH_EIO);
-    assert_non_null(strstr(err.msg, "run-none.csv: the run wrote neither its CSV nor a breakdown marker"));
-    assert_int_equal(sph_variant_from_files(the_case, &wrong, path_of("run-ok.csv"), path_of("gold.csv"), &v, &err),
+    assert_non_null(strstr(sph_error_message(), "run-none.csv: the run wrote neither its CSV nor a breakdown marker"));
+    assert_int_equal(val_variant_from_files(the_case, &wrong, path_of("run-ok.csv"), path_of("gold.csv"), &v),
                      SPH_EFORMAT);
-    assert_non_null(strstr(err.msg, "metadata says deformation rate, the variant expects referential"));
+    assert_non_null(strstr(sph_error_message(), "metadata says deformation rate, the variant expects referential"));
 }
 
 /* Rows survive the CSV: numbers to the "%.9e" text, the reason with its commas as ';'. */
 static void test_rows_roundtrip(void **state)
 {
-    sph_variant_key k1 = key_of("corrected", "rate", "adjoint"), k2 = key_of("corrected", "referential", "collocation");
-    sph_variant v[2], *back;
-    sph_error err;
+    val_variant_key k1 = key_of("corrected", "rate", "adjoint"), k2 = key_of("corrected", "referential", "collocation");
+    val_variant v[2], *back;
     size_t n;
     FILE *f;
     (void)state;
-    sph_error_clear(&err);
-    assert_int_equal(sph_variant_from_files(the_case, &k1, path_of("run-ok.csv"), path_of("gold.csv"), &v[0], &err),
+    sph_error_clear();
+    assert_int_equal(val_variant_from_files(the_case, &k1, path_of("run-ok.csv"), path_of("gold.csv"), &v[0]),
                      SPH_OK);
     assert_int_equal(
-        sph_variant_from_files(the_case, &k2, path_of("run-broken.csv"), path_of("gold.csv"), &v[1], &err), SPH_OK);
+        val_variant_from_files(the_case, &k2, path_of("run-broken.csv"), path_of("gold.csv"), &v[1]), SPH_OK);
     f = fopen(path_of("rows.csv"), "w");
     assert_non_null(f);
-    assert_int_equal(sph_variant_write(f, v, 2), SPH_OK);
+    assert_int_equal(val_variant_write(f, v, 2), SPH_OK);
     fclose(f);
-    if (sph_variant_read(path_of("rows.csv"), &back, &n, &err))
-        fail_msg("%s", err.msg);
+    if (val_variant_read(path_of("rows.csv"), &back, &n))
+        fail_msg("%s", sph_error_message());
     assert_int_equal(n, 2);
-    assert_int_equal(back[0].status, SPH_VARIANT_OK);
+    assert_int_equal(back[0].status, VAL_VARIANT_OK);
     assert_int_equal(back[0].particles, 441);
     assert_near(back[0].e_sigma, 0.25, TOL_TEXT);
     assert_near(back[0].balance, 2e-3, TOL_TEXT * 2e-3);
-    assert_int_equal(back[1].status, SPH_VARIANT_BROKE);
+    assert_int_equal(back[1].status, VAL_VARIANT_BROKE);
     assert_near(back[1].t_break, 3.42681, TOL_TEXT);
     assert_int_equal(back[1].step_break, 2263);
     assert_true(isnan(back[1].e_u));
@@ -262,20 +255,19 @@ static void test_rows_roundtrip(void **state)
     free(back);
 }
 
-/* End to end on synthetic inputs: rows from sph_variant's library, a manifest as sph-report writes it,
+/* End to end on synthetic inputs: rows from val_variant's library, a manifest as sph-report writes it,
    then the tables and the plot data of the report. */
 static void write_variant_row(const char *run, const char *k, const char *d, const char *fo, const char *rows)
 {
-    sph_variant_key key = key_of(k, d, fo);
-    sph_variant v;
-    sph_error err;
+    val_variant_key key = key_of(k, d, fo);
+    val_variant v;
     FILE *f;
-    sph_error_clear(&err);
-    if (sph_variant_from_files(the_case, &key, path_of(run), path_of("gold.csv"), &v, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_variant_from_files(the_case, &key, path_of(run), path_of("gold.csv"), &v))
+        fail_msg("%s", sph_error_message());
     f = fopen(path_of(rows), "w");
     assert_non_null(f);
-    assert_int_equal(sph_variant_write(f, &v, 1), SPH_OK);
+    assert_int_equal(val_variant_write(f, &v, 1), SPH_OK);
     fclose(f);
 }
 
@@ -285,10 +277,9 @@ static void test_report_variants(void **state)
         {"corrected", "referential", "adjoint", "ok"},     {"corrected", "rate", "adjoint", "ok"},
         {"corrected", "referential", "collocation", "broken"}, {"standard", "referential", "adjoint", "ok"},
         {"corrected-fd", "rate", "collocation", "ok"}};
-    static sph_report rep;
+    static val_report rep;
     char manifest[8192], *m = manifest, meta[512];
     double y[32];
-    sph_error err;
     size_t i;
     int n;
     (void)state;
@@ -314,16 +305,16 @@ static void test_report_variants(void **state)
     write_file("manifest.tsv", manifest);
 
     memset(&rep, 0, sizeof rep);
-    sph_error_clear(&err);
-    if (sph_report_manifest_read(path_of("manifest.tsv"), &rep, &err))
-        fail_msg("%s", err.msg);
+    sph_error_clear();
+    if (val_report_manifest_read(path_of("manifest.tsv"), &rep))
+        fail_msg("%s", sph_error_message());
     assert_int_equal(rep.nvariants, 5);
     assert_int_equal(rep.nrows, 0);
     assert_int_equal(rep.nmissing, 1);
     assert_non_null(strstr(rep.missing[0], "var 1681 corrected/rate/adjoint: no variant row"));
-    if (sph_report_orders(&rep, &err) || sph_report_tables_write(&rep, SPH_TEST_TMPDIR, &err) ||
-        sph_report_plots_write(&rep, SPH_TEST_TMPDIR, &err))
-        fail_msg("%s", err.msg);
+    if (val_report_orders(&rep) || val_report_tables_write(&rep, VAL_TEST_TMPDIR) ||
+        val_report_plots_write(&rep, VAL_TEST_TMPDIR))
+        fail_msg("%s", sph_error_message());
 
     /* summary.md: the section, one row per variant, values at "%.3g", the breakdown rendered as such */
     assert_int_equal(count_prefix("summary.md", "## Variants"), 1);
@@ -386,5 +377,5 @@ int main(void)
         cmocka_unit_test(test_report_variants),
     };
     gsl_set_error_handler_off();
-    return cmocka_run_group_tests_name("sph_variants", tests, setup, teardown);
+    return cmocka_run_group_tests_name("val_variants", tests, setup, teardown);
 }

@@ -1,0 +1,58 @@
+#include "val_cli.h"
+
+#include "sph_error.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+int val_cli_options(int argc, char **argv, const char *prog, const val_cli_opt *opts, int nopts, long *particles,
+                    void (*usage)(FILE *))
+{
+    int i, k;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            usage(stdout);
+            exit(0);
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "%s: %s needs a value\n", prog, a);
+            return 0;
+        }
+        if (strcmp(a, "--particles") == 0) {
+            char *end;
+            *particles = strtol(argv[++i], &end, 10);
+            if (*end || *particles <= 0) {
+                fprintf(stderr, "%s: --particles %s: not a positive integer\n", prog, argv[i]);
+                return 0;
+            }
+            continue;
+        }
+        for (k = 0; k < nopts && strcmp(a, opts[k].name) != 0; k++)
+            ;
+        if (k == nopts) {
+            fprintf(stderr, "%s: unknown option %s\n", prog, a);
+            return 0;
+        }
+        *opts[k].dst = argv[++i];
+    }
+    return 1;
+}
+
+void val_cli_error_file(const char *out, const char *msg)
+{
+    char path[4096];
+    FILE *f;
+    if (!out || snprintf(path, sizeof path, "%s.error", out) >= (int)sizeof path)
+        return;
+    if (!msg) {
+        remove(path);
+        return;
+    }
+    remove(out);
+    f = fopen(path, "w");
+    if (f) {
+        fprintf(f, "%s\n", msg);
+        fclose(f);
+    }
+}

@@ -1,0 +1,38 @@
+#ifndef VAL_COMPARE_H
+#define VAL_COMPARE_H
+
+#include <stddef.h>
+
+#include "sph_case.h"
+#include "val_rows.h"
+#include "val_series.h"
+
+typedef struct {
+    const sph_case *c;
+    const char *kernel;
+    long particles;
+    const val_series *run;
+    const val_series *gold;
+    const val_series *matched;
+    const char *matched_label;
+    const val_series *paper;
+    const char *paper_label;
+} val_compare_input;
+
+#define VAL_COMPARE_MAX_ROWS 32
+
+/* The gold reference's own errors: over the case's window t <= window (`# est_err_u_window`,
+   `# est_err_sigma_window`, valid up to `# est_window_tmax`) and over the full run (`# est_err_u`,
+   `# est_err_sigma`). Without a window (NaN) the windowed errors are the full ones. */
+typedef struct {
+    double window;
+    double est_u, est_sigma;
+    double est_u_full, est_sigma_full;
+} val_compare_errors;
+
+int val_compare_ref_errors(const val_series *gold, double *est_u, double *est_sigma);
+int val_compare_gold_errors(const val_series *gold, const sph_case *c, val_compare_errors *ge);
+int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n);
+size_t val_compare_count(const val_row *rows, size_t n, val_verdict v);
+
+#endif

@@ -1,0 +1,443 @@
+#include "val_report.h"
+
+#include "sph_file.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "val_compare.h"
+#include "val_csv.h"
+
+/* The report's files are written whole or not at all (sph_file). */
+static void val_report_path(char *path, size_t cap, const char *dir, const char *name)
+{
+    snprintf(path, cap, "%s/%s", dir, name);
+}
+
+FILE *val_report_open(const char *dir, const char *name)
+{
+    char path[2048];
+    val_report_path(path, sizeof path, dir, name);
+    return sph_file_open(path);
+}
+
+int val_report_close(FILE *f, const char *dir, const char *name)
+{
+    char path[2048];
+    val_report_path(path, sizeof path, dir, name);
+    return sph_file_commit(f, path, 1);
+}
+
+const char *val_report_num(char *buf, size_t cap, double x, const char *none)
+{
+    if (isnan(x))
+        snprintf(buf, cap, "%s", none);
+    else
+        snprintf(buf, cap, "%.3g", x);
+    return buf;
+}
+
+static void val_report_counts(const val_report *rep, size_t counts[5])
+{
+    int v;
+    for (v = 0; v < 5; v++)
+        counts[v] = val_compare_count(rep->rows, rep->nrows, (val_verdict)v);
+}
+
+/* Why a case compares over a window: the gold reference is converged only up to its est_window_tmax. */
+static void val_report_md_window(FILE *f, const sph_case *c, const val_csv *gold)
+{
+    static const char *const keys[] = {"est_window_tmax", "est_err_u_window", "est_err_sigma_window",
+                                       "est_err_u", "est_err_sigma"};
+    const char *v[5];
+    size_t k;
+    if (!c || isnan(c->window))
+        return;
+    for (k = 0; k < 5; k++) {
+        v[k] = val_csv_meta_get(gold, keys[k]);
+        if (!v[k])
+            v[k] = "(not stated)";
+    }
+    fprintf(f, "- **Window of `%s`: the accuracy metrics with thresholds (`e_u`, `e_u_rms`, `e_sigma` and the "
+               "stress components) are over t <= %g** (`[thresholds] window` of `%s`), because the gold reference "
+               "states its error only up to t = %s (`est_window_tmax`): there its error is %s in u and %s in sigma "
+               "(`est_err_u_window`, `est_err_sigma_window`), over the full run %s and %s (`est_err_u`, "
+               "`est_err_sigma`). The full-run values are the info rows `*_full`; drift, balance and hg are over the "
+               "full run.\n",
+            c->name, c->window, c->path, v[0], v[1], v[2], v[3], v[4]);
+}
+
+static void val_report_md_gold(FILE *f, const val_report *rep)
+{
+    static const char *const keys[] = {"mesh", "scheme", "steps", "est_err_u", "est_err_sigma"};
+    size_t i, k;
+    for (i = 0; i < rep->ne; i++) {
+        const val_manifest_entry *m = &rep->e[i];
+        val_csv *t;
+        if (strcmp(m->kind, "gold"))
+            continue;
+        fprintf(f, "- Gold reference of `%s`: `%s`", m->case_name, m->path);
+        if (val_csv_read(m->path, &t)) {
+            fprintf(f, " (unreadable: %s)\n", sph_error_message());
+            continue;
+        }
+        for (k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+            const char *v = val_csv_meta_get(t, keys[k]);
+            fprintf(f, "%s %s %s", k ? "," : ":", keys[k], v ? v : "(not stated)");
+        }
+        fputs(".\n", f);
+        val_report_md_window(f, val_report_case(rep, m->case_name), t);
+        val_csv_free(t);
+    }
+    fputc('\n', f);
+}
+
+static void val_report_md_rows(FILE *f, const val_report *rep, int judged_only)
+{
+    size_t i;
+    char b[8][32];
+    fputs("| case | resolution | kernel | metric | value | threshold | reference | reference error | verdict "
+          "| vs matched FEM | matched FEM | its error | vs paper FEM | paper FEM | its error |\n", f);
+    fputs("|---|--:|---|---|--:|--:|---|--:|---|--:|---|--:|--:|---|--:|\n", f);
+    for (i = 0; i < rep->nrows; i++) {
+        const val_row *r = &rep->rows[i];
+        if (judged_only && r->verdict == VAL_VERDICT_INFO)
+            continue;
+        fprintf(f, "| %s | %ld | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r->case_name,
+                r->particles, r->kernel, r->metric, val_report_num(b[0], 32, r->value, "n/a"),
+                val_report_num(b[1], 32, r->threshold, "-"), r->reference,
+                val_report_num(b[2], 32, r->ref_err, r->reference[0] == 'g' ? "unknown" : "-"),
+                val_verdict_name(r->verdict), val_report_num(b[3], 32, r->matched.value, "-"),
+                r->matched.ref[0] ? r->matched.ref : "-", val_report_num(b[4], 32, r->matched.ref_err, "-"),
+                val_report_num(b[5], 32, r->paper.value, "-"), r->paper.ref[0] ? r->paper.ref : "-",
+                val_report_num(b[6], 32, r->paper.ref_err, "-"));
+    }
+}
+
+static int val_report_md(const val_report *rep, const char *dir)
+{
+    FILE *f = val_report_open(dir, "summary.md");
+    size_t i, k, c[5];
+    char b[8][32];
+    if (!f)
+        return SPH_EIO;
+    val_report_counts(rep, c);
+    fputs("# sphsolid validation report\n\n", f);
+    fprintf(f, "Cases: %s. Code version `%s`, generated %s. How to read this table: `docs/harness.md`.\n\n",
+            rep->suite, rep->code_version, rep->generated);
+    fprintf(f, "**%zu rows: %zu PASS, %zu FAIL, %zu inconclusive, %zu expected-fail, %zu info.**%s\n\n",
+            rep->nrows, c[VAL_VERDICT_PASS], c[VAL_VERDICT_FAIL], c[VAL_VERDICT_INCONCLUSIVE],
+            c[VAL_VERDICT_XFAIL], c[VAL_VERDICT_INFO], rep->nmissing ? " **The report is incomplete.**" : "");
+    if (rep->nvariants) {
+        size_t nb = 0;
+        for (i = 0; i < rep->nvariants; i++)
+            nb += rep->variants[i].status == VAL_VARIANT_BROKE;
+        fprintf(f, "Variants study: %zu variants, %zu broke down before the end time (section \"Variants\").\n\n",
+                rep->nvariants, nb);
+    }
+    val_report_md_gold(f, rep);
+    if (rep->nmissing) {
+        fputs("## Missing comparisons\n\n", f);
+        for (i = 0; i < rep->nmissing; i++)
+            fprintf(f, "- %s\n", rep->missing[i]);
+        fputc('\n', f);
+    }
+    if (rep->nrows == 0) {
+        fputs("No pass/fail comparison ran in this invocation.\n", f);
+        if (rep->nvariants)
+            val_report_variants_md(f, rep);
+        fputs("\n## Plots\n\nPNG and PDF beside this file, each with its `.dat` data file", f);
+        fputs(rep->nvariants ? ": `<case>-variants-energy-<resolution>`.\n" : " (none).\n", f);
+        return val_report_close(f, dir, "summary.md");
+    }
+    fputs("## Pass/fail table (rows with a threshold)\n\n", f);
+    val_report_md_rows(f, rep, 1);
+    fputs("\n## All rows\n\n", f);
+    val_report_md_rows(f, rep, 0);
+    fputs("\n## Observed orders (against the gold reference)\n\n", f);
+    fputs("p = log(e_coarse/e_fine)/log(dx_coarse/dx_fine) for successive resolutions; the least-squares "
+          "slope of log e on log dx (with its standard error) where three or more resolutions exist.\n\n", f);
+    fputs("| case | kernel | metric | resolutions | e | p (pairs) | LS slope | std. error |\n", f);
+    fputs("|---|---|---|---|---|---|--:|--:|\n", f);
+    for (i = 0; i < rep->norders; i++) {
+        const val_report_order *o = &rep->orders[i];
+        if (o->n < 2)
+            continue;
+        fprintf(f, "| %s | %s | %s | ", o->case_name, o->kernel, o->metric);
+        for (k = 0; k < o->n; k++)
+            fprintf(f, "%s%ld", k ? ", " : "", o->particles[k]);
+        fputs(" | ", f);
+        for (k = 0; k < o->n; k++)
+            fprintf(f, "%s%.3g", k ? ", " : "", o->e[k]);
+        fputs(" | ", f);
+        for (k = 1; k < o->n; k++)
+            fprintf(f, "%s%s", k > 1 ? ", " : "", val_report_num(b[0], 32, o->pair[k], "n/a"));
+        fprintf(f, " | %s | %s |\n", o->n >= 3 && o->have_fit ? val_report_num(b[1], 32, o->fit.slope, "n/a") : "-",
+                o->n >= 3 && o->have_fit ? val_report_num(b[2], 32, o->fit.stderr_slope, "n/a") : "-");
+    }
+    if (rep->nvariants)
+        val_report_variants_md(f, rep);
+    fputs("\n## Plots\n\nPNG and PDF beside this file, each with its `.dat` data file: `<case>-corner`, "
+          "`<case>-displacement`, `<case>-stress`, `<case>-energy-<resolution>`, `<case>-convergence`", f);
+    fputs(rep->nvariants ? ", `<case>-variants-energy-<resolution>`.\n" : ".\n", f);
+    return val_report_close(f, dir, "summary.md");
+}
+
+static void val_report_csvnum(FILE *f, double x)
+{
+    if (isnan(x))
+        fputc(',', f);
+    else
+        fprintf(f, ",%.9e", x);
+}
+
+static int val_report_csv(const val_report *rep, const char *dir)
+{
+    FILE *f = val_report_open(dir, "summary.csv");
+    size_t i, k;
+    if (!f)
+        return SPH_EIO;
+    fputs("case,resolution,kernel,metric,value,threshold,reference,reference_error,verdict,"
+          "vs_matched,matched_reference,matched_reference_error,vs_paper,paper_reference,paper_reference_error\n", f);
+    for (i = 0; i < rep->nrows; i++) {
+        const val_row *r = &rep->rows[i];
+        fprintf(f, "%s,%ld,%s,%s", r->case_name, r->particles, r->kernel, r->metric);
+        val_report_csvnum(f, r->value);
+        val_report_csvnum(f, r->threshold);
+        fprintf(f, ",%s", r->reference);
+        val_report_csvnum(f, r->ref_err);
+        fprintf(f, ",%s", val_verdict_name(r->verdict));
+        val_report_csvnum(f, r->matched.value);
+        fprintf(f, ",%s", r->matched.ref);
+        val_report_csvnum(f, r->matched.ref_err);
+        val_report_csvnum(f, r->paper.value);
+        fprintf(f, ",%s", r->paper.ref);
+        val_report_csvnum(f, r->paper.ref_err);
+        fputc('\n', f);
+    }
+    if (val_report_close(f, dir, "summary.csv"))
+        return SPH_EIO;
+    f = val_report_open(dir, "convergence.csv");
+    if (!f)
+        return SPH_EIO;
+    fputs("case,kernel,metric,kind,particles_coarse,particles_fine,dx_coarse,dx_fine,p,stderr\n", f);
+    for (i = 0; i < rep->norders; i++) {
+        const val_report_order *o = &rep->orders[i];
+        for (k = 1; k < o->n; k++) {
+            fprintf(f, "%s,%s,%s,pair,%ld,%ld,%.9e,%.9e", o->case_name, o->kernel, o->metric, o->particles[k - 1],
+                    o->particles[k], o->dx[k - 1], o->dx[k]);
+            val_report_csvnum(f, o->pair[k]);
+            fputs(",\n", f);
+        }
+        if (o->n >= 3 && o->have_fit) {
+            fprintf(f, "%s,%s,%s,least-squares,%ld,%ld,%.9e,%.9e", o->case_name, o->kernel, o->metric,
+                    o->particles[0], o->particles[o->n - 1], o->dx[0], o->dx[o->n - 1]);
+            val_report_csvnum(f, o->fit.slope);
+            val_report_csvnum(f, o->fit.stderr_slope);
+            fputc('\n', f);
+        }
+    }
+    return val_report_close(f, dir, "convergence.csv");
+}
+
+void val_report_tex_str(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (strchr("_%&#$", *s))
+            fprintf(f, "\\%c", *s);
+        else if (*s == '<' || *s == '>') /* text-mode < > are other glyphs in OT1 (the window reference "gold t<=T") */
+            fputs(*s == '<' ? "\\textless{}" : "\\textgreater{}", f);
+        else
+            fputc(*s, f);
+    }
+}
+
+void val_report_tex_num(FILE *f, double x, const char *none)
+{
+    char buf[32], *e;
+    if (isnan(x)) {
+        fputs(none, f);
+        return;
+    }
+    snprintf(buf, sizeof buf, "%.3g", x);
+    e = strchr(buf, 'e');
+    if (!e) {
+        fprintf(f, "%s", buf);
+        return;
+    }
+    *e = '\0';
+    fprintf(f, "$%s\\times10^{%d}$", buf, (int)strtol(e + 1, NULL, 10));
+}
+
+static int val_report_tex(const val_report *rep, const char *dir)
+{
+    FILE *f = val_report_open(dir, "summary.tex");
+    size_t i;
+    if (!f)
+        return SPH_EIO;
+    fputs("% sphsolid validation table; needs \\usepackage{booktabs}\n", f);
+    fputs("\\begin{tabular}{llllrrlrlrr}\n\\toprule\n", f);
+    fputs("case & $N$ & kernel & metric & value & threshold & reference & ref.\\ error & verdict & "
+          "vs matched FEM & vs paper FEM \\\\\n\\midrule\n", f);
+    for (i = 0; i < rep->nrows; i++) {
+        const val_row *r = &rep->rows[i];
+        val_report_tex_str(f, r->case_name);
+        fprintf(f, " & %ld & ", r->particles);
+        val_report_tex_str(f, r->kernel);
+        fputs(" & ", f);
+        val_report_tex_str(f, r->metric);
+        fputs(" & ", f);
+        val_report_tex_num(f, r->value, "n/a");
+        fputs(" & ", f);
+        val_report_tex_num(f, r->threshold, "--");
+        fputs(" & ", f);
+        val_report_tex_str(f, r->reference);
+        fputs(" & ", f);
+        val_report_tex_num(f, r->ref_err, "--");
+        fprintf(f, " & %s & ", val_verdict_name(r->verdict));
+        val_report_tex_num(f, r->matched.value, "--");
+        fputs(" & ", f);
+        val_report_tex_num(f, r->paper.value, "--");
+        fputs(" \\\\\n", f);
+    }
+    fputs("\\bottomrule\n\\end{tabular}\n", f);
+    return val_report_close(f, dir, "summary.tex");
+}
+
+void val_report_json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\')
+            fprintf(f, "\\%c", ch);
+        else if (ch < 0x20)
+            fprintf(f, "\\u%04x", ch);
+        else
+            fputc(ch, f);
+    }
+    fputc('"', f);
+}
+
+void val_report_json_num(FILE *f, double x)
+{
+    if (isnan(x) || isinf(x))
+        fputs("null", f);
+    else
+        fprintf(f, "%.9g", x);
+}
+
+static void val_report_json_against(FILE *f, const char *key, const val_rows_against *a)
+{
+    fprintf(f, ", \"%s\": ", key);
+    if (!a->ref[0]) {
+        fputs("null", f);
+        return;
+    }
+    fputs("{\"value\": ", f);
+    val_report_json_num(f, a->value);
+    fputs(", \"reference\": ", f);
+    val_report_json_str(f, a->ref);
+    fputs(", \"reference_error\": ", f);
+    val_report_json_num(f, a->ref_err);
+    fputc('}', f);
+}
+
+static int val_report_json(const val_report *rep, const char *dir)
+{
+    FILE *f = val_report_open(dir, "metrics.json");
+    size_t i, k, c[5];
+    if (!f)
+        return SPH_EIO;
+    val_report_counts(rep, c);
+    fputs("{\n  \"cases\": ", f);
+    val_report_json_str(f, rep->suite);
+    fputs(",\n  \"code_version\": ", f);
+    val_report_json_str(f, rep->code_version);
+    fputs(",\n  \"generated\": ", f);
+    val_report_json_str(f, rep->generated);
+    fprintf(f, ",\n  \"complete\": %s,\n  \"counts\": {\"PASS\": %zu, \"FAIL\": %zu, \"inconclusive\": %zu, "
+               "\"expected-fail\": %zu, \"info\": %zu},\n  \"missing\": [",
+            rep->nmissing ? "false" : "true", c[VAL_VERDICT_PASS], c[VAL_VERDICT_FAIL],
+            c[VAL_VERDICT_INCONCLUSIVE], c[VAL_VERDICT_XFAIL], c[VAL_VERDICT_INFO]);
+    for (i = 0; i < rep->nmissing; i++) {
+        fputs(i ? ", " : "", f);
+        val_report_json_str(f, rep->missing[i]);
+    }
+    fputs("],\n  \"rows\": [\n", f);
+    for (i = 0; i < rep->nrows; i++) {
+        const val_row *r = &rep->rows[i];
+        fputs("    {\"case\": ", f);
+        val_report_json_str(f, r->case_name);
+        fprintf(f, ", \"resolution\": %ld, \"kernel\": ", r->particles);
+        val_report_json_str(f, r->kernel);
+        fputs(", \"metric\": ", f);
+        val_report_json_str(f, r->metric);
+        fputs(", \"value\": ", f);
+        val_report_json_num(f, r->value);
+        fputs(", \"threshold\": ", f);
+        val_report_json_num(f, r->threshold);
+        fputs(", \"reference\": ", f);
+        val_report_json_str(f, r->reference);
+        fputs(", \"reference_error\": ", f);
+        val_report_json_num(f, r->ref_err);
+        fputs(", \"verdict\": ", f);
+        val_report_json_str(f, val_verdict_name(r->verdict));
+        val_report_json_against(f, "matched", &r->matched);
+        val_report_json_against(f, "paper", &r->paper);
+        fprintf(f, "}%s\n", i + 1 < rep->nrows ? "," : "");
+    }
+    fputs("  ],\n  \"orders\": [\n", f);
+    for (i = 0; i < rep->norders; i++) {
+        const val_report_order *o = &rep->orders[i];
+        fputs("    {\"case\": ", f);
+        val_report_json_str(f, o->case_name);
+        fputs(", \"kernel\": ", f);
+        val_report_json_str(f, o->kernel);
+        fputs(", \"metric\": ", f);
+        val_report_json_str(f, o->metric);
+        fputs(", \"resolutions\": [", f);
+        for (k = 0; k < o->n; k++)
+            fprintf(f, "%s%ld", k ? ", " : "", o->particles[k]);
+        fputs("], \"dx\": [", f);
+        for (k = 0; k < o->n; k++) {
+            fputs(k ? ", " : "", f);
+            val_report_json_num(f, o->dx[k]);
+        }
+        fputs("], \"e\": [", f);
+        for (k = 0; k < o->n; k++) {
+            fputs(k ? ", " : "", f);
+            val_report_json_num(f, o->e[k]);
+        }
+        fputs("], \"p_pairs\": [", f);
+        for (k = 1; k < o->n; k++) {
+            fputs(k > 1 ? ", " : "", f);
+            val_report_json_num(f, o->pair[k]);
+        }
+        fputs("], \"ls_slope\": ", f);
+        val_report_json_num(f, o->n >= 3 && o->have_fit ? o->fit.slope : NAN);
+        fputs(", \"ls_stderr\": ", f);
+        val_report_json_num(f, o->n >= 3 && o->have_fit ? o->fit.stderr_slope : NAN);
+        fprintf(f, "}%s\n", i + 1 < rep->norders ? "," : "");
+    }
+    fputs("  ]", f);
+    val_report_variants_json(f, rep);
+    fputs("\n}\n", f);
+    return val_report_close(f, dir, "metrics.json");
+}
+
+int val_report_tables_write(const val_report *rep, const char *dir)
+{
+    int rc = val_report_md(rep, dir);
+    if (!rc)
+        rc = val_report_csv(rep, dir);
+    if (!rc)
+        rc = val_report_tex(rep, dir);
+    if (!rc)
+        rc = val_report_json(rep, dir);
+    if (!rc && rep->nvariants)
+        rc = val_report_variants_write(rep, dir);
+    return rc;
+}

@@ -1,0 +1,34 @@
+#ifndef VAL_ROWS_H
+#define VAL_ROWS_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "sph_error.h"
+#include "val_verdict.h"
+
+typedef struct {
+    double value;
+    char ref[64];
+    double ref_err;
+} val_rows_against;
+
+typedef struct {
+    char case_name[64];
+    long particles;
+    char kernel[32];
+    char metric[16];
+    double value;
+    double threshold;
+    char reference[64];
+    double ref_err;
+    val_verdict verdict;
+    val_rows_against matched;
+    val_rows_against paper;
+} val_row;
+
+void val_rows_init(val_row *r);
+int val_rows_write(FILE *f, const val_row *rows, size_t n);
+int val_rows_read(const char *path, val_row **rows, size_t *n);
+
+#endif

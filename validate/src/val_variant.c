@@ -1,0 +1,326 @@
+#include "val_variant.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "val_csv.h"
+#include "val_compare.h"
+#include "val_metrics.h"
+
+static const char *const val_variant_cols[] = {
+    "case", "particles", "kernel", "deformation", "force", "status", "e_u", "e_sigma", "drift", "balance", "hg",
+    "wall_time_s", "steps", "neighbour_rebuilds", "t_break", "step_break", "reason"};
+#define VAL_VARIANT_NCOLS 17
+
+static const char *const val_variant_status_names[] = {"ok", "broke-down"};
+
+void val_variant_init(val_variant *v, const sph_case *c, const val_variant_key *key)
+{
+    memset(v, 0, sizeof *v);
+    snprintf(v->case_name, sizeof v->case_name, "%s", c->name);
+    v->particles = key->particles;
+    snprintf(v->kernel, sizeof v->kernel, "%s", key->kernel);
+    snprintf(v->deformation, sizeof v->deformation, "%s", key->deformation);
+    snprintf(v->force, sizeof v->force, "%s", key->force);
+    v->status = VAL_VARIANT_OK;
+    v->e_u = v->e_sigma = v->drift = v->balance = v->hg = NAN;
+    v->wall_s = v->steps = v->rebuilds = v->t_break = NAN;
+}
+
+/* "# key: value" as a number; NaN if absent; an error if present and not a number */
+static int val_variant_meta_number(const val_series *s, const char *key, double *x)
+{
+    const char *m = val_series_meta(s, key);
+    char *end;
+    *x = NAN;
+    if (!m)
+        return SPH_OK;
+    errno = 0;
+    *x = strtod(m, &end);
+    if (end == m || *end != '\0' || errno || !isfinite(*x))
+        return sph_error(SPH_EFORMAT, "%s: metadata '# %s: %s' is not a number", val_series_path(s), key, m);
+    return SPH_OK;
+}
+
+static int val_variant_meta_is(const val_series *s, const char *key, const char *want)
+{
+    const char *m = val_series_meta(s, key);
+    if (m && strcmp(m, want) != 0)
+        return sph_error(SPH_EFORMAT, "%s: metadata says %s %s, the variant expects %s", val_series_path(s),
+                             key, m, want);
+    return SPH_OK;
+}
+
+static int val_variant_check_meta(const sph_case *c, const val_variant_key *key, const val_series *run,
+                                  const val_series *gold)
+{
+    const char *p = val_series_meta(run, "particles");
+    int rc = val_variant_meta_is(run, "case", c->name);
+    if (!rc)
+        rc = val_variant_meta_is(gold, "case", c->name);
+    if (!rc)
+        rc = val_variant_meta_is(run, "kernel", key->kernel);
+    if (!rc)
+        rc = val_variant_meta_is(run, "deformation", key->deformation);
+    if (!rc)
+        rc = val_variant_meta_is(run, "force", key->force);
+    if (!rc && p && strtol(p, NULL, 10) != key->particles)
+        rc = sph_error(SPH_EFORMAT, "%s: metadata says particles %s, the variant expects %ld",
+                           val_series_path(run), p, key->particles);
+    return rc;
+}
+
+int val_variant_measure(const sph_case *c, const val_variant_key *key, const val_series *run,
+                        const val_series *gold, val_variant *v)
+{
+    val_accuracy acc;
+    val_energy en;
+    val_compare_errors ge;
+    int rc;
+
+    val_variant_init(v, c, key);
+    rc = val_variant_check_meta(c, key, run, gold);
+    /* over the case's window as the pass/fail rows (the gold must state its error there) */
+    if (!rc)
+        rc = val_compare_gold_errors(gold, c, &ge);
+    if (!rc)
+        rc = val_metrics_compare_window(run, gold, c->dt_out, c->t_end, isnan(c->window) ? INFINITY : c->window,
+                                        &acc);
+    if (!rc)
+        rc = val_metrics_energy(run, &en);
+    if (!rc)
+        rc = val_variant_meta_number(run, "wall_time_s", &v->wall_s);
+    if (!rc)
+        rc = val_variant_meta_number(run, "steps", &v->steps);
+    if (!rc)
+        rc = val_variant_meta_number(run, "neighbour_rebuilds", &v->rebuilds);
+    if (rc)
+        return rc;
+    /* the definitions of SPEC section 7, shared with the pass/fail rows (val_metrics.c) */
+    v->e_u = acc.e_u;
+    v->e_sigma = acc.e_sigma;
+    v->drift = en.drift;
+    v->balance = en.balance;
+    v->hg = en.has_hg ? en.hg : NAN;
+    return SPH_OK;
+}
+
+/* The marker written by validate/sph-run --breakdown-status: "reason: ...", "wall_time_s: ...".
+   The solver's reason reads "step N, t = T: why" (or names "step N, t = T" inside, as the NaN
+   message does); the step and time are taken out, the rest kept as the reason. */
+int val_variant_breakdown(const char *marker, val_variant *v)
+{
+    const char *line = marker;
+    int have_reason = 0;
+    v->status = VAL_VARIANT_BROKE;
+    v->e_u = v->e_sigma = v->drift = v->balance = v->hg = NAN;
+    v->steps = v->rebuilds = NAN;
+    while (line && *line) {
+        const char *eol = strchr(line, '\n');
+        size_t n = eol ? (size_t)(eol - line) : strlen(line);
+        char buf[sizeof v->reason];
+        if (n >= sizeof buf)
+            n = sizeof buf - 1;
+        memcpy(buf, line, n);
+        buf[n] = '\0';
+        if (strncmp(buf, "reason:", 7) == 0) {
+            const char *r = buf + 7, *st = NULL, *tt;
+            while (*r == ' ')
+                r++;
+            have_reason = 1;
+            st = strstr(r, "step ");
+            tt = strstr(r, "t = ");
+            if (st)
+                v->step_break = strtol(st + 5, NULL, 10);
+            if (tt)
+                v->t_break = strtod(tt + 4, NULL);
+            /* "step N, t = T: why" -> "why" */
+            if (st == r && tt) {
+                const char *colon = strchr(tt, ':');
+                if (colon) {
+                    r = colon + 1;
+                    while (*r == ' ')
+                        r++;
+                }
+            }
+            snprintf(v->reason, sizeof v->reason, "%s", *r ? r : "no reason given");
+        } else if (strncmp(buf, "wall_time_s:", 12) == 0) {
+            char *end;
+            double x = strtod(buf + 12, &end);
+            v->wall_s = end != buf + 12 && isfinite(x) ? x : NAN;
+        }
+        line = eol ? eol + 1 : NULL;
+    }
+    if (!have_reason)
+        return sph_error(SPH_EFORMAT, "breakdown marker without a 'reason:' line");
+    return SPH_OK;
+}
+
+static int val_variant_slurp(const char *path, char *buf, size_t cap)
+{
+    FILE *f = fopen(path, "r");
+    size_t n;
+    if (!f)
+        return sph_error(SPH_EIO, "%s: cannot open: %s", path, strerror(errno));
+    n = fread(buf, 1, cap - 1, f);
+    buf[n] = '\0';
+    if (ferror(f)) {
+        fclose(f);
+        return sph_error(SPH_EIO, "%s: read error", path);
+    }
+    fclose(f);
+    return SPH_OK;
+}
+
+int val_variant_from_files(const sph_case *c, const val_variant_key *key, const char *run_path,
+                           const char *gold_path, val_variant *v)
+{
+    char marker[1100], text[4096];
+    val_series *run = NULL, *gold = NULL;
+    FILE *f;
+    int rc;
+
+    val_variant_init(v, c, key);
+    if (snprintf(marker, sizeof marker, "%s.broken", run_path) >= (int)sizeof marker)
+        return sph_error(SPH_EUSAGE, "%s: path too long", run_path);
+    f = fopen(marker, "r");
+    if (f) {
+        fclose(f);
+        rc = val_variant_slurp(marker, text, sizeof text);
+        if (!rc && val_variant_breakdown(text, v))
+            rc = sph_error(SPH_EFORMAT, "%s: breakdown marker without a 'reason:' line", marker);
+        return rc;
+    }
+    f = fopen(run_path, "r");
+    if (!f)
+        return sph_error(SPH_EIO, "%s: the run wrote neither its CSV nor a breakdown marker (%s)",
+                             run_path, marker);
+    fclose(f);
+    rc = val_series_read(run_path, &run);
+    if (!rc)
+        rc = val_series_read(gold_path, &gold);
+    if (!rc)
+        rc = val_variant_measure(c, key, run, gold, v);
+    val_series_free(run);
+    val_series_free(gold);
+    return rc;
+}
+
+static void val_variant_num(FILE *f, double x)
+{
+    if (isnan(x))
+        fputs(",", f);
+    else
+        fprintf(f, ",%.9e", x);
+}
+
+/* The reason is the last column; its commas become ';' (the CSV reader does not quote). */
+static void val_variant_text(FILE *f, const char *s)
+{
+    fputc(',', f);
+    for (; *s; s++)
+        fputc(*s == ',' ? ';' : (*s == '\n' || *s == '\r') ? ' ' : *s, f);
+}
+
+int val_variant_write(FILE *f, const val_variant *v, size_t n)
+{
+    size_t i, k;
+    for (k = 0; k < VAL_VARIANT_NCOLS; k++)
+        fprintf(f, "%s%s", k ? "," : "", val_variant_cols[k]);
+    fputc('\n', f);
+    for (i = 0; i < n; i++) {
+        const val_variant *r = &v[i];
+        fprintf(f, "%s,%ld,%s,%s,%s,%s", r->case_name, r->particles, r->kernel, r->deformation, r->force,
+                val_variant_status_names[r->status]);
+        val_variant_num(f, r->e_u);
+        val_variant_num(f, r->e_sigma);
+        val_variant_num(f, r->drift);
+        val_variant_num(f, r->balance);
+        val_variant_num(f, r->hg);
+        val_variant_num(f, r->wall_s);
+        val_variant_num(f, r->steps);
+        val_variant_num(f, r->rebuilds);
+        val_variant_num(f, r->t_break);
+        fprintf(f, ",%ld", r->step_break);
+        val_variant_text(f, r->status == VAL_VARIANT_BROKE ? r->reason : "");
+        fputc('\n', f);
+    }
+    return ferror(f) ? SPH_EIO : SPH_OK;
+}
+
+static int val_variant_row(const val_csv *t, size_t r, const int *c, val_variant *w)
+{
+    double x[11];
+    char status[32];
+    int k, rc;
+    memset(w, 0, sizeof *w);
+    rc = val_csv_cell_text(t, r, c[0], w->case_name, sizeof w->case_name);
+    if (!rc)
+        rc = val_csv_cell_text(t, r, c[2], w->kernel, sizeof w->kernel);
+    if (!rc)
+        rc = val_csv_cell_text(t, r, c[3], w->deformation, sizeof w->deformation);
+    if (!rc)
+        rc = val_csv_cell_text(t, r, c[4], w->force, sizeof w->force);
+    if (!rc)
+        rc = val_csv_cell_text(t, r, c[5], status, sizeof status);
+    if (!rc)
+        rc = val_csv_cell_text(t, r, c[16], w->reason, sizeof w->reason);
+    for (k = 0; k < 11 && !rc; k++)
+        rc = val_csv_cell_number(t, r, c[k < 1 ? 1 : k + 5], &x[k]);
+    if (rc)
+        return rc;
+    if (strcmp(status, val_variant_status_names[0]) == 0)
+        w->status = VAL_VARIANT_OK;
+    else if (strcmp(status, val_variant_status_names[1]) == 0)
+        w->status = VAL_VARIANT_BROKE;
+    else
+        return sph_error(SPH_EFORMAT, "%s:%d: unknown status '%s' (ok or broke-down)", t->path, t->lines[r],
+                             status);
+    w->particles = isnan(x[0]) ? 0 : (long)x[0];
+    w->e_u = x[1];
+    w->e_sigma = x[2];
+    w->drift = x[3];
+    w->balance = x[4];
+    w->hg = x[5];
+    w->wall_s = x[6];
+    w->steps = x[7];
+    w->rebuilds = x[8];
+    w->t_break = x[9];
+    w->step_break = isnan(x[10]) ? 0 : (long)x[10];
+    return SPH_OK;
+}
+
+int val_variant_read(const char *path, val_variant **v, size_t *n)
+{
+    val_csv *t;
+    int c[VAL_VARIANT_NCOLS], rc;
+    size_t r;
+    val_variant *out;
+    void *mem;
+
+    *v = NULL;
+    *n = 0;
+    rc = val_csv_read_records(path, val_variant_cols, VAL_VARIANT_NCOLS, c, sizeof *out, &t, &mem);
+    if (rc)
+        return rc;
+    out = mem;
+    for (r = 0; r < t->nrows && !rc; r++)
+        rc = val_variant_row(t, r, c, &out[r]);
+    if (rc) {
+        free(out);
+        val_csv_free(t);
+        return rc;
+    }
+    *v = out;
+    *n = t->nrows;
+    val_csv_free(t);
+    return SPH_OK;
+}
+
+const char *val_variant_label(const val_variant *v, char *buf, size_t cap)
+{
+    snprintf(buf, cap, "%s %s %s", v->kernel, v->deformation, v->force);
+    return buf;
+}

@@ -1,0 +1,16 @@
+#ifndef VAL_VERDICT_H
+#define VAL_VERDICT_H
+
+typedef enum {
+    VAL_VERDICT_INFO,
+    VAL_VERDICT_PASS,
+    VAL_VERDICT_FAIL,
+    VAL_VERDICT_INCONCLUSIVE,
+    VAL_VERDICT_XFAIL
+} val_verdict;
+
+const char *val_verdict_name(val_verdict v);
+int val_verdict_parse(const char *s, val_verdict *v);
+val_verdict val_verdict_decide(double value, double threshold, double ref_err, int ref_err_required, int expect_fail);
+
+#endif
