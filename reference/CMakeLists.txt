@@ -3,7 +3,9 @@
 
 set(FEM_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(FEM_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-set(FEM_ENV FF_LOADPATH=/usr/lib/freefem++ GMSH=${GMSH_EXE} FREEFEM=${FREEFEM_EXE})
+# femdiff (study, gold-two-level) computes with the harness's sph_compare --series
+set(FEM_ENV FF_LOADPATH=/usr/lib/freefem++ GMSH=${GMSH_EXE} FREEFEM=${FREEFEM_EXE}
+    SPH_COMPARE=${CMAKE_BINARY_DIR}/validate/sph_compare)
 
 # --- unit tests (label unit: fast, a few seconds each) --------------------------------
 # first Piola stress = dpsi/dF and tangent = dP/dF by central differences

@@ -72,16 +72,16 @@ typedef struct {
 static int val_compare_accuracy(const val_compare_input *in, double tmax, val_compare_acc *a)
 {
     const sph_case *c = in->c;
-    int rc = val_metrics_compare_window(in->run, in->gold, c->dt_out, c->t_end, tmax, &a->g);
+    int rc = val_metrics_compare(in->run, in->gold, c->dt_out, c->t_end, tmax, &a->g);
     if (!rc && in->matched) {
-        rc = val_metrics_compare_window(in->run, in->matched, c->dt_out, c->t_end, tmax, &a->m);
+        rc = val_metrics_compare(in->run, in->matched, c->dt_out, c->t_end, tmax, &a->m);
         if (!rc)
-            rc = val_metrics_compare_window(in->matched, in->gold, c->dt_out, -1.0, tmax, &a->mg);
+            rc = val_metrics_compare(in->matched, in->gold, c->dt_out, -1.0, tmax, &a->mg);
     }
     if (!rc && in->paper) {
-        rc = val_metrics_compare_window(in->run, in->paper, c->dt_out, c->t_end, tmax, &a->p);
+        rc = val_metrics_compare(in->run, in->paper, c->dt_out, c->t_end, tmax, &a->p);
         if (!rc)
-            rc = val_metrics_compare_window(in->paper, in->gold, c->dt_out, -1.0, tmax, &a->pg);
+            rc = val_metrics_compare(in->paper, in->gold, c->dt_out, -1.0, tmax, &a->pg);
     }
     return rc;
 }
@@ -185,7 +185,7 @@ int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n)
     if (!rc && windowed)
         rc = val_compare_accuracy(in, in->c->window, &win);
     if (!rc)
-        rc = val_metrics_energy(in->run, &en);
+        rc = val_metrics_energy(in->run, INFINITY, &en);
     if (rc)
         return rc;
 

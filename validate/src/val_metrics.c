@@ -16,17 +16,20 @@ static double val_metrics_frob2(double xx, double yy, double xy, double zz)
     return xx * xx + yy * yy + zz * zz + 2.0 * xy * xy;
 }
 
-int val_metrics_accuracy(const val_series *run, const val_series *ref, val_accuracy *acc)
+/* The rows at t <= tmax: an output time within the timegrid tolerance of tmax belongs to the window. */
+static size_t val_metrics_window_rows(const val_series *s, double tmax)
 {
-    return val_metrics_accuracy_window(run, ref, INFINITY, acc);
+    double t_last = tmax + VAL_TIMEGRID_RTOL * val_timegrid_median_step(s);
+    size_t n = 0;
+    while (n < s->nrows && val_series_time(s, n) <= t_last)
+        n++;
+    return n;
 }
 
-int val_metrics_accuracy_window(const val_series *run, const val_series *ref, double tmax, val_accuracy *acc)
+int val_metrics_accuracy(const val_series *run, const val_series *ref, double tmax, val_accuracy *acc)
 {
     int qc[VAL_NPROBE], rc_[VAL_NPROBE], rc;
-    size_t i, k, m = run->nrows, used = 0;
-    /* an output time within the timegrid tolerance of tmax belongs to the window */
-    double t_last = tmax + VAL_TIMEGRID_RTOL * val_timegrid_median_step(run);
+    size_t i, k, m = run->nrows, used = val_metrics_window_rows(run, tmax);
     double *r, du_max = 0, u_max = 0, du2 = 0, u2 = 0, ds_max = 0, s_max = 0;
     double dc_max[VAL_NSIGMA] = {0}, c_max[VAL_NSIGMA] = {0};
 
@@ -43,11 +46,8 @@ int val_metrics_accuracy_window(const val_series *run, const val_series *ref, do
         free(r);
         return rc;
     }
-    for (i = 0; i < m; i++) {
+    for (i = 0; i < used; i++) {
         double q[VAL_NPROBE], p[VAL_NPROBE], d[VAL_NPROBE], du2_i, u2_i;
-        if (val_series_time(run, i) > t_last)
-            break;
-        used++;
         for (k = 0; k < VAL_NPROBE; k++) {
             q[k] = val_series_get(run, i, qc[k]);
             p[k] = r[k * m + i];
@@ -89,11 +89,11 @@ int val_metrics_accuracy_window(const val_series *run, const val_series *ref, do
     return SPH_OK;
 }
 
-int val_metrics_energy(const val_series *run, val_energy *en)
+int val_metrics_energy(const val_series *run, double tmax, val_energy *en)
 {
     static const char *const cols[] = {"K", "U", "D", "Whg"};
     int c[4], hg, wext, rc;
-    size_t i;
+    size_t i, m = val_metrics_window_rows(run, tmax);
     double e0, scale;
 
     rc = val_series_columns(run, cols, c, 4);
@@ -112,14 +112,14 @@ int val_metrics_energy(const val_series *run, val_energy *en)
     en->has_hg = hg >= 0;
     /* a loaded body's energy scale is max_t E, not E(0) (a W_ext column of zeros: not loaded) */
     scale = e0;
-    for (i = 0; i < run->nrows && wext >= 0; i++)
+    for (i = 0; i < m && wext >= 0; i++)
         if (val_series_get(run, i, wext) != 0.0)
             break;
-    if (wext >= 0 && i == run->nrows)
+    if (wext >= 0 && i == m)
         wext = -1;
-    for (i = 0; i < run->nrows && wext >= 0; i++)
+    for (i = 0; i < m && wext >= 0; i++)
         scale = fmax(scale, val_series_get(run, i, c[0]) + val_series_get(run, i, c[1]));
-    for (i = 0; i < run->nrows; i++) {
+    for (i = 0; i < m; i++) {
         double e = val_series_get(run, i, c[0]) + val_series_get(run, i, c[1]);
         double d = val_series_get(run, i, c[2]), w = val_series_get(run, i, c[3]);
         double we = wext >= 0 ? val_series_get(run, i, wext) : 0.0;
@@ -154,18 +154,22 @@ int val_metrics_momentum(const val_series *run, val_momentum *mo)
 }
 
 int val_metrics_compare(const val_series *run, const val_series *ref, double dt_out, double t_end,
-                        val_accuracy *acc)
-{
-    return val_metrics_compare_window(run, ref, dt_out, t_end, INFINITY, acc);
-}
-
-int val_metrics_compare_window(const val_series *run, const val_series *ref, double dt_out, double t_end,
                                double tmax, val_accuracy *acc)
 {
     int rc = val_timegrid_check(run, dt_out, t_end);
     if (!rc)
         rc = val_timegrid_check(ref, dt_out, -1.0);
     if (!rc)
-        rc = val_metrics_accuracy_window(run, ref, tmax, acc);
+        rc = val_metrics_accuracy(run, ref, tmax, acc);
     return rc;
+}
+
+int val_metrics_diff(const val_series *a, const val_series *b, double tmax, val_accuracy *acc, val_energy *en)
+{
+    int rc;
+    if (!val_timegrid_same(a, b))
+        return sph_error(SPH_ETIME, "%s (%zu rows) and %s (%zu rows): the output times differ", val_series_path(a),
+                         a->nrows, val_series_path(b), b->nrows);
+    rc = val_metrics_accuracy(a, b, tmax, acc);
+    return rc ? rc : val_metrics_energy(a, tmax, en);
 }

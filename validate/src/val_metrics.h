@@ -31,16 +31,19 @@ typedef struct {
 
 extern const char *const val_metrics_sigma_names[VAL_NSIGMA];
 
-int val_metrics_accuracy(const val_series *run, const val_series *ref, val_accuracy *acc);
-/* The same over the run's output times t <= tmax only (INFINITY: every time). */
-int val_metrics_accuracy_window(const val_series *run, const val_series *ref, double tmax, val_accuracy *acc);
-int val_metrics_energy(const val_series *run, val_energy *en);
+/* SPEC section 7 of run against ref over the run's output times t <= tmax (INFINITY: every time), the
+   reference interpolated in time where the grids differ. */
+int val_metrics_accuracy(const val_series *run, const val_series *ref, double tmax, val_accuracy *acc);
+/* The energy drift, balance residual and hourglass indicator over t <= tmax. */
+int val_metrics_energy(const val_series *run, double tmax, val_energy *en);
 int val_metrics_momentum(const val_series *run, val_momentum *mo);
-int val_metrics_compare(const val_series *run, const val_series *ref, double dt_out, double t_end,
+/* val_metrics_accuracy after the time grid checks: the run from t = 0 to t_end (t_end < 0: any span)
+   without a gap wider than dt_out, the reference without such a gap (the grids are checked over the
+   whole run, the accuracy over t <= tmax). */
+int val_metrics_compare(const val_series *run, const val_series *ref, double dt_out, double t_end, double tmax,
                         val_accuracy *acc);
-/* val_metrics_compare with the accuracy metrics over t <= tmax (the time grids are still checked
-   over the whole run). */
-int val_metrics_compare_window(const val_series *run, const val_series *ref, double dt_out, double t_end,
-                               double tmax, val_accuracy *acc);
+/* Two series on the same output times (FEM with FEM, any two runs), over t <= tmax: the accuracy of a
+   against b and the energy metrics of a; SPH_ETIME when the times differ. */
+int val_metrics_diff(const val_series *a, const val_series *b, double tmax, val_accuracy *acc, val_energy *en);
 
 #endif

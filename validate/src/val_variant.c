@@ -86,10 +86,10 @@ int val_variant_measure(const sph_case *c, const val_variant_key *key, const val
     if (!rc)
         rc = val_compare_gold_errors(gold, c, &ge);
     if (!rc)
-        rc = val_metrics_compare_window(run, gold, c->dt_out, c->t_end, isnan(c->window) ? INFINITY : c->window,
+        rc = val_metrics_compare(run, gold, c->dt_out, c->t_end, isnan(c->window) ? INFINITY : c->window,
                                         &acc);
     if (!rc)
-        rc = val_metrics_energy(run, &en);
+        rc = val_metrics_energy(run, INFINITY, &en);
     if (!rc)
         rc = val_variant_meta_number(run, "wall_time_s", &v->wall_s);
     if (!rc)

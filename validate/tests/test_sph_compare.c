@@ -154,7 +154,7 @@ static void test_shifted_sine_known_max_error(void **state)
     (void)state;
     ref = read_ok(write_series("sine_ref.csv", NULL, 0.0, 0.05, 161, -1, sine_ref));
     run = read_ok(write_series("sine_run.csv", NULL, 0.0, 0.05, 161, -1, sine_shifted));
-    assert_int_equal(val_metrics_compare(run, ref, 0.05, 8.0, &acc), SPH_OK);
+    assert_int_equal(val_metrics_compare(run, ref, 0.05, 8.0, INFINITY, &acc), SPH_OK);
     /* the maxima of |sin(wt)| (t = 1) and of |cos(wt + phi/2)| (t = 1.8) are grid points: rounding only */
     assert_near(acc.e_u, 2.0 * sin(PHI / 2.0), TOL_ROUND);
     assert_near(acc.e_sigma, 2.0 * sin(PHI / 2.0), TOL_ROUND);
@@ -177,13 +177,13 @@ static void test_scaled_series(void **state)
     (void)state;
     ref = read_ok(write_series("smooth_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     run = read_ok(write_series("smooth_scaled.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
-    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, &acc), SPH_OK);
+    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, INFINITY, &acc), SPH_OK);
     assert_near(acc.e_u, 0.1, TOL_ROUND);
     assert_near(acc.e_u_rms, 0.1, TOL_ROUND);
     assert_near(acc.e_sigma, 0.1, TOL_ROUND);
     for (k = 0; k < VAL_NSIGMA; k++)
         assert_near(acc.e_comp[k], 0.1, TOL_ROUND);
-    assert_int_equal(val_metrics_compare(ref, ref, 0.05, 5.0, &acc), SPH_OK);
+    assert_int_equal(val_metrics_compare(ref, ref, 0.05, 5.0, INFINITY, &acc), SPH_OK);
     assert_true(acc.e_u == 0.0 && acc.e_sigma == 0.0 && acc.e_u_rms == 0.0);
     val_series_free(ref);
     val_series_free(run);
@@ -216,10 +216,10 @@ static void test_stress_frobenius_xy_twice_zz_included(void **state)
     ref = read_ok(write_series("sig_ref.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma));
     xy = read_ok(write_series("sig_xy.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma_xy));
     zz = read_ok(write_series("sig_zz.csv", NULL, 0.0, 0.5, 11, -1, constant_sigma_zz));
-    assert_int_equal(val_metrics_compare(xy, ref, 0.5, 5.0, &acc), SPH_OK);
+    assert_int_equal(val_metrics_compare(xy, ref, 0.5, 5.0, INFINITY, &acc), SPH_OK);
     assert_near(acc.e_sigma, sqrt(2.0) * 0.01, TOL_ROUND);
     assert_near(acc.e_u, 0.0, TOL_ROUND);
-    assert_int_equal(val_metrics_compare(zz, ref, 0.5, 5.0, &acc), SPH_OK);
+    assert_int_equal(val_metrics_compare(zz, ref, 0.5, 5.0, INFINITY, &acc), SPH_OK);
     assert_near(acc.e_sigma, 0.01, TOL_ROUND);
     val_series_free(ref);
     val_series_free(xy);
@@ -237,12 +237,12 @@ static void test_missing_time(void **state)
     gpath = write_series("mt_gap.csv", NULL, 0.0, 0.05, 101, 5, smooth_ref);
     gap = read_ok(gpath);
     sph_error_clear();
-    assert_int_equal(val_metrics_compare(gap, ref, 0.05, 5.0, &acc), SPH_ETIME);
+    assert_int_equal(val_metrics_compare(gap, ref, 0.05, 5.0, INFINITY, &acc), SPH_ETIME);
     assert_contains(sph_error_message(), gpath);
     assert_contains(sph_error_message(), ":7:"); /* header is line 1, t = 0.2 line 6, t = 0.3 line 7 */
     assert_contains(sph_error_message(), "missing output time");
     sph_error_clear();
-    assert_int_equal(val_metrics_compare(ref, gap, 0.05, 5.0, &acc), SPH_ETIME);
+    assert_int_equal(val_metrics_compare(ref, gap, 0.05, 5.0, INFINITY, &acc), SPH_ETIME);
     assert_contains(sph_error_message(), gpath);
     /* without an output interval a gap is judged against the median step */
     assert_int_equal(val_timegrid_check(gap, 0.0, -1.0), SPH_ETIME);
@@ -257,7 +257,7 @@ static void test_run_must_span_end_time(void **state)
     (void)state;
     ref = read_ok(write_series("sp_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     run = read_ok(write_series("sp_short.csv", NULL, 0.0, 0.05, 81, -1, smooth_ref));
-    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, &acc), SPH_ETIME);
+    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, INFINITY, &acc), SPH_ETIME);
     assert_contains(sph_error_message(), "end time");
     val_series_free(ref);
     val_series_free(run);
@@ -299,11 +299,11 @@ static void test_mismatched_columns(void **state)
     ref = read_ok(write_series("mc_ref.csv", NULL, 0.0, 0.05, 2, -1, constant_sigma));
     run = read_ok(noxy);
     sph_error_clear();
-    assert_int_equal(val_metrics_accuracy(run, ref, &acc), SPH_ECOLUMN);
+    assert_int_equal(val_metrics_accuracy(run, ref, INFINITY, &acc), SPH_ECOLUMN);
     assert_contains(sph_error_message(), noxy);
     assert_contains(sph_error_message(), "'sxy'");
     sph_error_clear();
-    assert_int_equal(val_metrics_accuracy(ref, run, &acc), SPH_ECOLUMN);
+    assert_int_equal(val_metrics_accuracy(ref, run, INFINITY, &acc), SPH_ECOLUMN);
     assert_contains(sph_error_message(), "'sxy'");
     expect_read_error(extra, SPH_EFORMAT, ":3:");
     expect_read_error(shortrow, SPH_EFORMAT, ":3:");
@@ -336,8 +336,8 @@ static void test_columns_read_by_name(void **state)
     ref = read_ok(write_series("cn_ref.csv", NULL, 0.0, 0.05, 101, -1, smooth_ref));
     run = read_ok(write_series("cn_run.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
     perm = read_ok(p);
-    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, &a), SPH_OK);
-    assert_int_equal(val_metrics_compare(perm, ref, 0.05, 5.0, &b), SPH_OK);
+    assert_int_equal(val_metrics_compare(run, ref, 0.05, 5.0, INFINITY, &a), SPH_OK);
+    assert_int_equal(val_metrics_compare(perm, ref, 0.05, 5.0, INFINITY, &b), SPH_OK);
     assert_near(a.e_u, b.e_u, 0.0);
     assert_near(a.e_sigma, b.e_sigma, 0.0);
     assert_near(b.e_u, 0.1, TOL_ROUND);
@@ -383,19 +383,19 @@ static void test_different_time_grids_spline(void **state)
     scaled = read_ok(write_series("grid_scaled.csv", NULL, 0.0, 0.05, 101, -1, smooth_scaled));
     far = read_ok(write_series("grid_far.csv", NULL, 10.0, 0.01, 501, -1, smooth_ref));
     part = read_ok(write_series("grid_part.csv", NULL, 0.0, 0.01, 401, -1, smooth_ref));
-    assert_int_equal(val_metrics_compare(coarse, fine, 0.05, 5.0, &acc), SPH_OK);
+    assert_int_equal(val_metrics_compare(coarse, fine, 0.05, 5.0, INFINITY, &acc), SPH_OK);
     assert_int_equal(acc.interpolated, 1);
     assert_true(acc.e_u < 1e-7);
     assert_true(acc.e_sigma < 1e-7);
-    assert_int_equal(val_metrics_compare(scaled, fine, 0.05, 5.0, &acc), SPH_OK);
+    assert_int_equal(val_metrics_compare(scaled, fine, 0.05, 5.0, INFINITY, &acc), SPH_OK);
     assert_near(acc.e_u, 0.1, 1e-7);
     assert_near(acc.e_sigma, 0.1, 1e-7);
     sph_error_clear();
-    assert_int_equal(val_metrics_compare(coarse, far, 0.05, 5.0, &acc), SPH_ERANGE);
+    assert_int_equal(val_metrics_compare(coarse, far, 0.05, 5.0, INFINITY, &acc), SPH_ERANGE);
     assert_contains(sph_error_message(), "do not overlap");
     assert_contains(sph_error_message(), val_series_path(far));
     sph_error_clear();
-    assert_int_equal(val_metrics_compare(coarse, part, 0.05, 5.0, &acc), SPH_ERANGE);
+    assert_int_equal(val_metrics_compare(coarse, part, 0.05, 5.0, INFINITY, &acc), SPH_ERANGE);
     assert_contains(sph_error_message(), val_series_path(part));
     val_series_free(fine);
     val_series_free(coarse);
@@ -421,7 +421,7 @@ static void test_energy_drift_balance_hg(void **state)
     val_energy en;
     (void)state;
     s = read_ok(write_series("energy.csv", NULL, 0.0, 0.05, 101, -1, energy_leak));
-    assert_int_equal(val_metrics_energy(s, &en), SPH_OK);
+    assert_int_equal(val_metrics_energy(s, INFINITY, &en), SPH_OK);
     assert_near(en.e0, 1.0, TOL_ROUND);
     assert_near(en.drift, 0.01, TOL_ROUND);
     assert_near(en.balance, 1e-4, TOL_ROUND);
@@ -448,7 +448,7 @@ static void test_energy_external_work(void **state)
                                     0.25 * e, 0.75 * e, e, w);
         }
         s = read_ok(write_text(k ? "loaded.csv" : "unloaded.csv", text));
-        assert_int_equal(val_metrics_energy(s, &en), SPH_OK);
+        assert_int_equal(val_metrics_energy(s, INFINITY, &en), SPH_OK);
         assert_near(en.balance, k ? 3e-3 / 1.5 : 3e-3, TOL_ROUND);
         val_series_free(s);
     }
@@ -943,6 +943,48 @@ static void test_metadata_mismatch_is_an_error(void **state)
     sph_case_free(c);
 }
 
+/* Two series on the same times (sph_compare --series, femdiff): e_u, e_sigma of a against b and the
+   energy drift of a, by hand: u_a - u_b = (0,0), (3,0), (0,-8) against |u_b| = 0, 4, 6; sigma_a -
+   sigma_b = 0, xy = 1 (counted twice: sqrt 2), zz = -2 against ||sigma_b|| = 1, 2, 2; E_a = 2, 3, 4. */
+static void test_two_series(void **state)
+{
+    const char *a = write_text("diff-a.csv", "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E\n"
+                                             "0,0,0,1,0,0,0,1,1,0,0,2\n1,3,4,0,2,1,0,1,2,0,0,3\n"
+                                             "2,6,8,0,0,0,0,2,2,0,0,4\n");
+    const char *b = write_text("diff-b.csv", "# case: any\nt,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E\n"
+                                             "0,0,0,1,0,0,0,1,1,0,0,2\n1,0,4,0,2,0,0,1,1,0,0,2\n"
+                                             "2,6,0,0,0,0,2,1,1,0,0,2\n");
+    const char *c = write_text("diff-c.csv", "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E\n"
+                                             "0,0,0,1,0,0,0,1,1,0,0,2\n1,0,4,0,2,0,0,1,1,0,0,2\n"
+                                             "2.5,6,0,0,0,0,2,1,1,0,0,2\n");
+    val_series *sa, *sb, *sc;
+    val_accuracy acc;
+    val_energy en;
+    (void)state;
+    assert_int_equal(val_series_read(a, &sa), SPH_OK);
+    assert_int_equal(val_series_read(b, &sb), SPH_OK);
+    assert_int_equal(val_series_read(c, &sc), SPH_OK);
+    assert_int_equal(val_metrics_diff(sa, sb, INFINITY, &acc, &en), SPH_OK);
+    assert_near(acc.e_u, 8.0 / 6.0, TOL_ROUND);
+    assert_near(acc.e_sigma, 1.0, TOL_ROUND);
+    assert_near(en.drift, 1.0, TOL_ROUND);
+    assert_int_equal(acc.interpolated, 0);
+    /* over t <= 1: the first two rows */
+    assert_int_equal(val_metrics_diff(sa, sb, 1.0, &acc, &en), SPH_OK);
+    assert_int_equal(acc.nrows, 2);
+    assert_near(acc.e_u, 0.75, TOL_ROUND);
+    assert_near(acc.e_sigma, sqrt(2.0) / 2.0, TOL_ROUND);
+    assert_near(en.drift, 0.5, TOL_ROUND);
+    /* other output times: an error naming both files, not an interpolation */
+    sph_error_clear();
+    assert_int_equal(val_metrics_diff(sa, sc, INFINITY, &acc, &en), SPH_ETIME);
+    assert_non_null(strstr(sph_error_message(), "diff-a.csv"));
+    assert_non_null(strstr(sph_error_message(), "diff-c.csv"));
+    val_series_free(sa);
+    val_series_free(sb);
+    val_series_free(sc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -974,6 +1016,7 @@ int main(void)
         cmocka_unit_test(test_window_beyond_gold_is_an_error),
         cmocka_unit_test(test_window_needs_gold_window_keys),
         cmocka_unit_test(test_thresholds_window),
+        cmocka_unit_test(test_two_series),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_compare", tests, NULL, NULL);
