@@ -285,3 +285,11 @@ int val_csv_read_records(const char *path, const char *const *names, int n, int 
     }
     return rc;
 }
+
+void val_csv_put_number(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, ",%.9e", x);
+    else
+        fputc(',', f);
+}

@@ -2,6 +2,7 @@
 #define VAL_CSV_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "sph_error.h"
 
@@ -34,6 +35,8 @@ int val_csv_columns(const val_csv *t, const char *const *names, int n, int *c);
  * *t after use); on an error nothing is left allocated. */
 int val_csv_read_records(const char *path, const char *const *names, int n, int *c, size_t elem, val_csv **t,
                          void **records);
+/* Writes ",x" (%.9e), or "," alone for NaN or an infinity: the number cell of the harness's CSV files. */
+void val_csv_put_number(FILE *f, double x);
 const char *val_csv_meta_get(const val_csv *t, const char *key);
 const char *val_csv_cell(const val_csv *t, size_t row, size_t col);
 /* A cell copied into dst (SPH_EFORMAT naming file, line and column if it does not fit). */

@@ -185,38 +185,13 @@ static int val_report_md(const val_report *rep, const char *dir)
     return val_report_close(f, dir, "summary.md");
 }
 
-static void val_report_csvnum(FILE *f, double x)
-{
-    if (isnan(x))
-        fputc(',', f);
-    else
-        fprintf(f, ",%.9e", x);
-}
-
 static int val_report_csv(const val_report *rep, const char *dir)
 {
     FILE *f = val_report_open(dir, "summary.csv");
     size_t i, k;
     if (!f)
         return SPH_EIO;
-    fputs("case,resolution,kernel,metric,value,threshold,reference,reference_error,verdict,"
-          "vs_matched,matched_reference,matched_reference_error,vs_paper,paper_reference,paper_reference_error\n", f);
-    for (i = 0; i < rep->nrows; i++) {
-        const val_row *r = &rep->rows[i];
-        fprintf(f, "%s,%ld,%s,%s", r->case_name, r->particles, r->kernel, r->metric);
-        val_report_csvnum(f, r->value);
-        val_report_csvnum(f, r->threshold);
-        fprintf(f, ",%s", r->reference);
-        val_report_csvnum(f, r->ref_err);
-        fprintf(f, ",%s", val_verdict_name(r->verdict));
-        val_report_csvnum(f, r->matched.value);
-        fprintf(f, ",%s", r->matched.ref);
-        val_report_csvnum(f, r->matched.ref_err);
-        val_report_csvnum(f, r->paper.value);
-        fprintf(f, ",%s", r->paper.ref);
-        val_report_csvnum(f, r->paper.ref_err);
-        fputc('\n', f);
-    }
+    val_rows_write(f, rep->rows, rep->nrows);
     if (val_report_close(f, dir, "summary.csv"))
         return SPH_EIO;
     f = val_report_open(dir, "convergence.csv");
@@ -228,14 +203,14 @@ static int val_report_csv(const val_report *rep, const char *dir)
         for (k = 1; k < o->n; k++) {
             fprintf(f, "%s,%s,%s,pair,%ld,%ld,%.9e,%.9e", o->case_name, o->kernel, o->metric, o->particles[k - 1],
                     o->particles[k], o->dx[k - 1], o->dx[k]);
-            val_report_csvnum(f, o->pair[k]);
+            val_csv_put_number(f, o->pair[k]);
             fputs(",\n", f);
         }
         if (o->n >= 3 && o->have_fit) {
             fprintf(f, "%s,%s,%s,least-squares,%ld,%ld,%.9e,%.9e", o->case_name, o->kernel, o->metric,
                     o->particles[0], o->particles[o->n - 1], o->dx[0], o->dx[o->n - 1]);
-            val_report_csvnum(f, o->fit.slope);
-            val_report_csvnum(f, o->fit.stderr_slope);
+            val_csv_put_number(f, o->fit.slope);
+            val_csv_put_number(f, o->fit.stderr_slope);
             fputc('\n', f);
         }
     }

@@ -22,14 +22,6 @@ void val_rows_init(val_row *r)
     r->verdict = VAL_VERDICT_INFO;
 }
 
-static void val_rows_num(FILE *f, double x)
-{
-    if (isnan(x))
-        fputs(",", f);
-    else
-        fprintf(f, ",%.9e", x);
-}
-
 int val_rows_write(FILE *f, const val_row *rows, size_t n)
 {
     size_t i, k;
@@ -39,17 +31,17 @@ int val_rows_write(FILE *f, const val_row *rows, size_t n)
     for (i = 0; i < n; i++) {
         const val_row *r = &rows[i];
         fprintf(f, "%s,%ld,%s,%s", r->case_name, r->particles, r->kernel, r->metric);
-        val_rows_num(f, r->value);
-        val_rows_num(f, r->threshold);
+        val_csv_put_number(f, r->value);
+        val_csv_put_number(f, r->threshold);
         fprintf(f, ",%s", r->reference);
-        val_rows_num(f, r->ref_err);
+        val_csv_put_number(f, r->ref_err);
         fprintf(f, ",%s", val_verdict_name(r->verdict));
-        val_rows_num(f, r->matched.value);
+        val_csv_put_number(f, r->matched.value);
         fprintf(f, ",%s", r->matched.ref);
-        val_rows_num(f, r->matched.ref_err);
-        val_rows_num(f, r->paper.value);
+        val_csv_put_number(f, r->matched.ref_err);
+        val_csv_put_number(f, r->paper.value);
         fprintf(f, ",%s", r->paper.ref);
-        val_rows_num(f, r->paper.ref_err);
+        val_csv_put_number(f, r->paper.ref_err);
         fputc('\n', f);
     }
     return ferror(f) ? SPH_EIO : SPH_OK;

@@ -536,36 +536,28 @@ static void val_table_md(FILE *f, const val_table *t, const val_table_info *info
 
 /* ---- PREFIX.csv ---- */
 
-static void val_table_csv_num(FILE *f, double x)
-{
-    if (isfinite(x))
-        fprintf(f, ",%.9e", x);
-    else
-        fputc(',', f);
-}
-
 static void val_table_csv_level(FILE *f, const val_table_row *r)
 {
     fprintf(f, "%s,%s,%s,level,%ld", r->case_name, r->metric, r->method, r->resolution);
-    val_table_csv_num(f, r->h);
-    val_table_csv_num(f, r->value);
-    val_table_csv_num(f, r->pair);
+    val_csv_put_number(f, r->h);
+    val_csv_put_number(f, r->value);
+    val_csv_put_number(f, r->pair);
     if (r->pair_resolution > 0)
         fprintf(f, ",%ld", r->pair_resolution);
     else
         fputc(',', f);
-    val_table_csv_num(f, r->wall_s);
+    val_csv_put_number(f, r->wall_s);
     fputs(",,,,,\n", f);
 }
 
 static void val_table_csv_fit(FILE *f, const val_table_row *r, const val_table_series *s, double expected)
 {
     fprintf(f, "%s,%s,%s,fit,,,,,,", r->case_name, r->metric, r->method);
-    val_table_csv_num(f, s->fit.slope);
-    val_table_csv_num(f, s->fit.stderr_slope);
-    val_table_csv_num(f, s->fit.intercept);
+    val_csv_put_number(f, s->fit.slope);
+    val_csv_put_number(f, s->fit.stderr_slope);
+    val_csv_put_number(f, s->fit.intercept);
     fprintf(f, ",%zu", s->fit.n);
-    val_table_csv_num(f, expected);
+    val_csv_put_number(f, expected);
     fputc('\n', f);
 }
 

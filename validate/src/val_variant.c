@@ -208,14 +208,6 @@ int val_variant_from_files(const sph_case *c, const val_variant_key *key, const 
     return rc;
 }
 
-static void val_variant_num(FILE *f, double x)
-{
-    if (isnan(x))
-        fputs(",", f);
-    else
-        fprintf(f, ",%.9e", x);
-}
-
 /* The reason is the last column; its commas become ';' (the CSV reader does not quote). */
 static void val_variant_text(FILE *f, const char *s)
 {
@@ -234,15 +226,15 @@ int val_variant_write(FILE *f, const val_variant *v, size_t n)
         const val_variant *r = &v[i];
         fprintf(f, "%s,%ld,%s,%s,%s,%s", r->case_name, r->particles, r->kernel, r->deformation, r->force,
                 val_variant_status_names[r->status]);
-        val_variant_num(f, r->e_u);
-        val_variant_num(f, r->e_sigma);
-        val_variant_num(f, r->drift);
-        val_variant_num(f, r->balance);
-        val_variant_num(f, r->hg);
-        val_variant_num(f, r->wall_s);
-        val_variant_num(f, r->steps);
-        val_variant_num(f, r->rebuilds);
-        val_variant_num(f, r->t_break);
+        val_csv_put_number(f, r->e_u);
+        val_csv_put_number(f, r->e_sigma);
+        val_csv_put_number(f, r->drift);
+        val_csv_put_number(f, r->balance);
+        val_csv_put_number(f, r->hg);
+        val_csv_put_number(f, r->wall_s);
+        val_csv_put_number(f, r->steps);
+        val_csv_put_number(f, r->rebuilds);
+        val_csv_put_number(f, r->t_break);
         fprintf(f, ",%ld", r->step_break);
         val_variant_text(f, r->status == VAL_VARIANT_BROKE ? r->reason : "");
         fputc('\n', f);
