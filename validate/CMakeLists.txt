@@ -17,10 +17,12 @@ target_link_libraries(sph_variant PRIVATE sph_validate)
 target_include_directories(sph_variant PRIVATE ${CMAKE_BINARY_DIR})
 add_dependencies(sph_variant sph_version)
 
+# metrics.json through jansson (libjansson-dev): a JSON writer made for it, no hand-escaped strings
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 add_library(sph_report_lib STATIC
   src/val_report_manifest.c src/val_report_orders.c src/val_report_tables.c src/val_report_plots.c
   src/val_report_variants.c)
-target_link_libraries(sph_report_lib PUBLIC sph_validate)
+target_link_libraries(sph_report_lib PUBLIC sph_validate PkgConfig::JANSSON)
 
 add_executable(sph_report src/val_report_main.c)
 target_link_libraries(sph_report PRIVATE sph_report_lib)

@@ -4,6 +4,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include <jansson.h>
+
 #include "sph_case.h"
 #include "sph_error.h"
 #include "val_order.h"
@@ -68,12 +70,11 @@ int val_report_close(FILE *f, const char *dir, const char *name);
 const char *val_report_num(char *buf, size_t cap, double x, const char *none);
 void val_report_tex_str(FILE *f, const char *s);
 void val_report_tex_num(FILE *f, double x, const char *none);
-void val_report_json_str(FILE *f, const char *s);
-void val_report_json_num(FILE *f, double x);
+json_t *val_report_json_num(double x);
 
 /* the variants study (val_report_variants.c) */
 void val_report_variants_md(FILE *f, const val_report *rep);
-void val_report_variants_json(FILE *f, const val_report *rep);
+json_t *val_report_variants_json(const val_report *rep);
 int val_report_variants_write(const val_report *rep, const char *dir);
 int val_report_variants_plots(const val_report *rep, const sph_case *c, const char *dir, FILE *list);
 

@@ -281,126 +281,84 @@ static int val_report_tex(const val_report *rep, const char *dir)
     return val_report_close(f, dir, "summary.tex");
 }
 
-void val_report_json_str(FILE *f, const char *s)
+/* A number of metrics.json: null for NaN or an infinity (JSON has neither). */
+json_t *val_report_json_num(double x)
 {
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            fprintf(f, "\\%c", ch);
-        else if (ch < 0x20)
-            fprintf(f, "\\u%04x", ch);
-        else
-            fputc(ch, f);
-    }
-    fputc('"', f);
+    return isfinite(x) ? json_real(x) : json_null();
 }
 
-void val_report_json_num(FILE *f, double x)
+static json_t *val_report_json_against(const val_rows_against *a)
 {
-    if (isnan(x) || isinf(x))
-        fputs("null", f);
-    else
-        fprintf(f, "%.9g", x);
+    if (!a->ref[0])
+        return json_null();
+    return json_pack("{s:o, s:s, s:o}", "value", val_report_json_num(a->value), "reference", a->ref,
+                     "reference_error", val_report_json_num(a->ref_err));
 }
 
-static void val_report_json_against(FILE *f, const char *key, const val_rows_against *a)
+static json_t *val_report_json_orders(const val_report *rep)
 {
-    fprintf(f, ", \"%s\": ", key);
-    if (!a->ref[0]) {
-        fputs("null", f);
-        return;
-    }
-    fputs("{\"value\": ", f);
-    val_report_json_num(f, a->value);
-    fputs(", \"reference\": ", f);
-    val_report_json_str(f, a->ref);
-    fputs(", \"reference_error\": ", f);
-    val_report_json_num(f, a->ref_err);
-    fputc('}', f);
-}
-
-static int val_report_json(const val_report *rep, const char *dir)
-{
-    FILE *f = val_report_open(dir, "metrics.json");
-    size_t i, k, c[5];
-    if (!f)
-        return SPH_EIO;
-    val_report_counts(rep, c);
-    fputs("{\n  \"cases\": ", f);
-    val_report_json_str(f, rep->suite);
-    fputs(",\n  \"code_version\": ", f);
-    val_report_json_str(f, rep->code_version);
-    fputs(",\n  \"generated\": ", f);
-    val_report_json_str(f, rep->generated);
-    fprintf(f, ",\n  \"complete\": %s,\n  \"counts\": {\"PASS\": %zu, \"FAIL\": %zu, \"inconclusive\": %zu, "
-               "\"expected-fail\": %zu, \"info\": %zu},\n  \"missing\": [",
-            rep->nmissing ? "false" : "true", c[VAL_VERDICT_PASS], c[VAL_VERDICT_FAIL],
-            c[VAL_VERDICT_INCONCLUSIVE], c[VAL_VERDICT_XFAIL], c[VAL_VERDICT_INFO]);
-    for (i = 0; i < rep->nmissing; i++) {
-        fputs(i ? ", " : "", f);
-        val_report_json_str(f, rep->missing[i]);
-    }
-    fputs("],\n  \"rows\": [\n", f);
-    for (i = 0; i < rep->nrows; i++) {
-        const val_row *r = &rep->rows[i];
-        fputs("    {\"case\": ", f);
-        val_report_json_str(f, r->case_name);
-        fprintf(f, ", \"resolution\": %ld, \"kernel\": ", r->particles);
-        val_report_json_str(f, r->kernel);
-        fputs(", \"metric\": ", f);
-        val_report_json_str(f, r->metric);
-        fputs(", \"value\": ", f);
-        val_report_json_num(f, r->value);
-        fputs(", \"threshold\": ", f);
-        val_report_json_num(f, r->threshold);
-        fputs(", \"reference\": ", f);
-        val_report_json_str(f, r->reference);
-        fputs(", \"reference_error\": ", f);
-        val_report_json_num(f, r->ref_err);
-        fputs(", \"verdict\": ", f);
-        val_report_json_str(f, val_verdict_name(r->verdict));
-        val_report_json_against(f, "matched", &r->matched);
-        val_report_json_against(f, "paper", &r->paper);
-        fprintf(f, "}%s\n", i + 1 < rep->nrows ? "," : "");
-    }
-    fputs("  ],\n  \"orders\": [\n", f);
+    json_t *orders = json_array();
+    size_t i, k;
     for (i = 0; i < rep->norders; i++) {
         const val_report_order *o = &rep->orders[i];
-        fputs("    {\"case\": ", f);
-        val_report_json_str(f, o->case_name);
-        fputs(", \"kernel\": ", f);
-        val_report_json_str(f, o->kernel);
-        fputs(", \"metric\": ", f);
-        val_report_json_str(f, o->metric);
-        fputs(", \"resolutions\": [", f);
-        for (k = 0; k < o->n; k++)
-            fprintf(f, "%s%ld", k ? ", " : "", o->particles[k]);
-        fputs("], \"dx\": [", f);
+        json_t *res = json_array(), *dx = json_array(), *e = json_array(), *pairs = json_array();
+        int fit = o->n >= 3 && o->have_fit;
         for (k = 0; k < o->n; k++) {
-            fputs(k ? ", " : "", f);
-            val_report_json_num(f, o->dx[k]);
+            json_array_append_new(res, json_integer(o->particles[k]));
+            json_array_append_new(dx, val_report_json_num(o->dx[k]));
+            json_array_append_new(e, val_report_json_num(o->e[k]));
+            if (k)
+                json_array_append_new(pairs, val_report_json_num(o->pair[k]));
         }
-        fputs("], \"e\": [", f);
-        for (k = 0; k < o->n; k++) {
-            fputs(k ? ", " : "", f);
-            val_report_json_num(f, o->e[k]);
-        }
-        fputs("], \"p_pairs\": [", f);
-        for (k = 1; k < o->n; k++) {
-            fputs(k > 1 ? ", " : "", f);
-            val_report_json_num(f, o->pair[k]);
-        }
-        fputs("], \"ls_slope\": ", f);
-        val_report_json_num(f, o->n >= 3 && o->have_fit ? o->fit.slope : NAN);
-        fputs(", \"ls_stderr\": ", f);
-        val_report_json_num(f, o->n >= 3 && o->have_fit ? o->fit.stderr_slope : NAN);
-        fprintf(f, "}%s\n", i + 1 < rep->norders ? "," : "");
+        json_array_append_new(orders, json_pack("{s:s, s:s, s:s, s:o, s:o, s:o, s:o, s:o, s:o}", "case", o->case_name,
+                                                "kernel", o->kernel, "metric", o->metric, "resolutions", res,
+                                                "dx", dx, "e", e, "p_pairs", pairs, "ls_slope",
+                                                val_report_json_num(fit ? o->fit.slope : NAN), "ls_stderr",
+                                                val_report_json_num(fit ? o->fit.stderr_slope : NAN)));
     }
-    fputs("  ]", f);
-    val_report_variants_json(f, rep);
-    fputs("\n}\n", f);
-    return val_report_close(f, dir, "metrics.json");
+    return orders;
+}
+
+/* metrics.json: the report in one object (jansson; numbers to 9 significant digits). */
+static int val_report_json(const val_report *rep, const char *dir)
+{
+    json_t *root, *missing = json_array(), *rows = json_array();
+    size_t i, c[5];
+    FILE *f;
+    int rc;
+    val_report_counts(rep, c);
+    for (i = 0; i < rep->nmissing; i++)
+        json_array_append_new(missing, json_string(rep->missing[i]));
+    for (i = 0; i < rep->nrows; i++) {
+        const val_row *r = &rep->rows[i];
+        json_array_append_new(rows, json_pack("{s:s, s:I, s:s, s:s, s:o, s:o, s:s, s:o, s:s, s:o, s:o}",
+                                              "case", r->case_name, "resolution", (json_int_t)r->particles,
+                                              "kernel", r->kernel, "metric", r->metric,
+                                              "value", val_report_json_num(r->value),
+                                              "threshold", val_report_json_num(r->threshold),
+                                              "reference", r->reference,
+                                              "reference_error", val_report_json_num(r->ref_err),
+                                              "verdict", val_verdict_name(r->verdict),
+                                              "matched", val_report_json_against(&r->matched),
+                                              "paper", val_report_json_against(&r->paper)));
+    }
+    root = json_pack("{s:s, s:s, s:s, s:b, s:{s:I, s:I, s:I, s:I, s:I}, s:o, s:o, s:o, s:o}", "cases", rep->suite,
+                     "code_version", rep->code_version, "generated", rep->generated, "complete", !rep->nmissing,
+                     "counts", "PASS", (json_int_t)c[VAL_VERDICT_PASS], "FAIL", (json_int_t)c[VAL_VERDICT_FAIL],
+                     "inconclusive", (json_int_t)c[VAL_VERDICT_INCONCLUSIVE], "expected-fail",
+                     (json_int_t)c[VAL_VERDICT_XFAIL], "info", (json_int_t)c[VAL_VERDICT_INFO], "missing", missing,
+                     "rows", rows, "orders", val_report_json_orders(rep), "variants", val_report_variants_json(rep));
+    if (!root)
+        return sph_error(SPH_ENOMEM, "%s/metrics.json: cannot build the JSON object", dir);
+    f = val_report_open(dir, "metrics.json");
+    if (!f) {
+        json_decref(root);
+        return SPH_EIO;
+    }
+    rc = json_dumpf(root, f, JSON_INDENT(2) | JSON_REAL_PRECISION(9));
+    fputc('\n', f);
+    json_decref(root);
+    return rc ? sph_error(SPH_EIO, "%s/metrics.json: write error", dir) : val_report_close(f, dir, "metrics.json");
 }
 
 int val_report_tables_write(const val_report *rep, const char *dir)

@@ -68,43 +68,27 @@ void val_report_variants_md(FILE *f, const val_report *rep)
     }
 }
 
-void val_report_variants_json(FILE *f, const val_report *rep)
+json_t *val_report_variants_json(const val_report *rep)
 {
+    static const char *const names[8] = {"e_u", "e_sigma", "drift", "balance", "hg", "wall_time_s", "steps",
+                                         "neighbour_rebuilds"};
+    json_t *all = json_array();
     size_t i;
-    fputs(",\n  \"variants\": [\n", f);
     for (i = 0; i < rep->nvariants; i++) {
         const val_variant *v = &rep->variants[i];
         const double x[8] = {v->e_u, v->e_sigma, v->drift, v->balance, v->hg, v->wall_s, v->steps, v->rebuilds};
-        static const char *const names[8] = {"e_u", "e_sigma", "drift", "balance", "hg", "wall_time_s", "steps",
-                                             "neighbour_rebuilds"};
+        json_t *o = json_pack("{s:s, s:I, s:s, s:s, s:s, s:s}", "case", v->case_name, "resolution",
+                              (json_int_t)v->particles, "kernel", v->kernel, "deformation", v->deformation, "force",
+                              v->force, "status", v->status == VAL_VARIANT_OK ? "completed" : "broke-down");
         int k;
-        fputs("    {\"case\": ", f);
-        val_report_json_str(f, v->case_name);
-        fprintf(f, ", \"resolution\": %ld, \"kernel\": ", v->particles);
-        val_report_json_str(f, v->kernel);
-        fputs(", \"deformation\": ", f);
-        val_report_json_str(f, v->deformation);
-        fputs(", \"force\": ", f);
-        val_report_json_str(f, v->force);
-        fputs(", \"status\": ", f);
-        val_report_json_str(f, v->status == VAL_VARIANT_OK ? "completed" : "broke-down");
-        for (k = 0; k < 8; k++) {
-            fprintf(f, ", \"%s\": ", names[k]);
-            val_report_json_num(f, x[k]);
-        }
-        fputs(", \"breakdown\": ", f);
-        if (v->status == VAL_VARIANT_OK)
-            fputs("null", f);
-        else {
-            fputs("{\"t\": ", f);
-            val_report_json_num(f, v->t_break);
-            fprintf(f, ", \"step\": %ld, \"reason\": ", v->step_break);
-            val_report_json_str(f, v->reason);
-            fputc('}', f);
-        }
-        fprintf(f, "}%s\n", i + 1 < rep->nvariants ? "," : "");
+        for (k = 0; k < 8; k++)
+            json_object_set_new(o, names[k], val_report_json_num(x[k]));
+        json_object_set_new(o, "breakdown", v->status == VAL_VARIANT_OK ? json_null()
+                                : json_pack("{s:o, s:I, s:s}", "t", val_report_json_num(v->t_break), "step",
+                                            (json_int_t)v->step_break, "reason", v->reason));
+        json_array_append_new(all, o);
     }
-    fputs("  ]", f);
+    return all;
 }
 
 static int val_report_variants_tex(const val_report *rep, const char *dir)

@@ -336,7 +336,23 @@ static void test_report_variants(void **state)
                      1);
     assert_int_equal(count_prefix("metrics.json", "  \"variants\": ["), 1);
     assert_int_equal(count_substr("metrics.json", "\"status\": \"broke-down\""), 1);
-    assert_int_equal(count_substr("metrics.json", "\"breakdown\": {\"t\": 3.42681, \"step\": 2263, \"reason\": "), 1);
+    /* the broken-down variant's breakdown object: t, step, reason */
+    {
+        json_t *root = json_load_file(path_of("metrics.json"), 0, NULL), *v, *b = NULL;
+        size_t i, nb = 0;
+        assert_non_null(root);
+        json_array_foreach(json_object_get(root, "variants"), i, v)
+            if (json_is_object(json_object_get(v, "breakdown"))) {
+                b = json_object_get(v, "breakdown");
+                nb++;
+            }
+        assert_int_equal(nb, 1);
+        assert_near(json_real_value(json_object_get(b, "t")), 3.42681, 0.0);
+        assert_int_equal(json_integer_value(json_object_get(b, "step")), 2263);
+        assert_true(json_is_string(json_object_get(b, "reason")));
+        assert_int_equal(json_object_size(b), 3);
+        json_decref(root);
+    }
     assert_int_equal(count_substr("metrics.json", "\"status\": \"completed\""), 4);
 
     /* plot data: the three completed main variants, the broken one noted, corrected-fd not a main one */
