@@ -1,6 +1,7 @@
 #include "val_cli.h"
 
 #include "sph_error.h"
+#include "sph_file.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -39,7 +40,7 @@ int val_cli_options(int argc, char **argv, const char *prog, const val_cli_opt *
     return 1;
 }
 
-void val_cli_error_file(const char *out, const char *msg)
+static void val_cli_error_file(const char *out, const char *msg)
 {
     char path[4096];
     FILE *f;
@@ -55,4 +56,19 @@ void val_cli_error_file(const char *out, const char *msg)
         fprintf(f, "%s\n", msg);
         fclose(f);
     }
+}
+
+int val_cli_commit(FILE *f, const char *out, int rc)
+{
+    int rc2 = sph_file_commit(f, out, rc == SPH_OK);
+    return rc ? rc : rc2;
+}
+
+int val_cli_finish(const char *prog, const char *out, int rc)
+{
+    val_cli_error_file(out, rc ? sph_error_message() : NULL);
+    if (!rc)
+        return 0;
+    fprintf(stderr, "%s: error (%s): %s\n", prog, sph_error_name(rc), sph_error_message());
+    return 2;
 }

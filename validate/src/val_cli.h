@@ -15,8 +15,13 @@ typedef struct {
 int val_cli_options(int argc, char **argv, const char *prog, const val_cli_opt *opts, int nopts, long *particles,
                     void (*usage)(FILE *));
 
-/* OUT.error holds the message of a comparison that could not be made (read by the report); msg NULL:
- * the comparison was made, a stale OUT.error is removed. With a message OUT itself is removed. */
-void val_cli_error_file(const char *out, const char *msg);
+/* Closes f, opened by sph_file_open(out) and written with the result rc: renamed to OUT when rc is SPH_OK,
+   else removed; returns rc, or the error of the commit. */
+int val_cli_commit(FILE *f, const char *out, int rc);
+
+/* The end of a program's run with the result rc: after an error OUT.error holds its message (read by the
+   report), OUT is removed and stderr says "PROG: error (name): message"; else a stale OUT.error is removed.
+   Returns 2 after an error, else 0. */
+int val_cli_finish(const char *prog, const char *out, int rc);
 
 #endif

@@ -98,9 +98,7 @@ static int val_compare_write(const char *path, const val_compare_args *o, const 
     fprintf(f, "# comparator: sph_compare %s\n# case_file: %s\n# run: %s\n# gold: %s\n# matched: %s\n# paper: %s\n",
             SPH_CODE_VERSION, o->case_path, o->run, o->gold, o->matched ? o->matched : "",
             o->paper ? o->paper : "");
-    int rc = val_rows_write(f, rows, n);
-    int rc2 = sph_file_commit(f, path, rc == SPH_OK);
-    return rc ? rc : rc2;
+    return val_cli_commit(f, path, val_rows_write(f, rows, n));
 }
 
 /* The two-series mode: A against B over t <= --tmax. */
@@ -122,10 +120,8 @@ static int val_compare_series(const val_compare_args *o)
         rc = val_metrics_diff(a, b, tmax, &acc, &en);
     val_series_free(a);
     val_series_free(b);
-    if (rc) {
-        fprintf(stderr, "sph_compare: error (%s): %s\n", sph_error_name(rc), sph_error_message());
+    if (val_cli_finish("sph_compare", NULL, rc))
         return 2;
-    }
     printf("%.6e %.6e %.6e\n", acc.e_u, acc.e_sigma, en.drift);
     return 0;
 }
@@ -180,18 +176,15 @@ int main(int argc, char **argv)
     if (!rc && o.verdicts && !strcmp(o.verdicts, "info"))
         for (size_t i = 0; i < n; i++)
             rows[i].verdict = VAL_VERDICT_INFO;
-    if (!rc && o.out && val_compare_write(o.out, &o, rows, n) != SPH_OK)
-        rc = sph_error(SPH_EIO, "%s: cannot write the rows file", o.out);
+    if (!rc && o.out)
+        rc = val_compare_write(o.out, &o, rows, n);
     val_series_free(run);
     val_series_free(gold);
     val_series_free(matched);
     val_series_free(paper);
     sph_case_free(c);
-    val_cli_error_file(o.out, rc ? sph_error_message() : NULL);
-    if (rc) {
-        fprintf(stderr, "sph_compare: error (%s): %s\n", sph_error_name(rc), sph_error_message());
+    if (val_cli_finish("sph_compare", o.out, rc))
         return 2;
-    }
     val_compare_print(stdout, rows, n);
     nfail = val_compare_count(rows, n, VAL_VERDICT_FAIL);
     printf("%zu rows: %zu PASS, %zu FAIL, %zu inconclusive, %zu expected-fail, %zu info\n", n,

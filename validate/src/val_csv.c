@@ -269,27 +269,106 @@ int val_csv_columns(const val_csv *t, const char *const *names, int n, int *c)
     return SPH_OK;
 }
 
-int val_csv_read_records(const char *path, const char *const *names, int n, int *c, size_t elem, val_csv **t,
-                         void **records)
+static void val_csv_put_real(FILE *f, double x)
 {
-    int rc = val_csv_read(path, t);
-    *records = NULL;
-    if (rc)
-        return rc;
-    rc = val_csv_columns(*t, names, n, c);
-    if (!rc && !(*records = calloc((*t)->nrows ? (*t)->nrows : 1, elem)))
-        rc = sph_error(SPH_ENOMEM, "out of memory");
-    if (rc) {
-        val_csv_free(*t);
-        *t = NULL;
-    }
-    return rc;
+    if (isfinite(x))
+        fprintf(f, "%.9e", x);
 }
 
 void val_csv_put_number(FILE *f, double x)
 {
-    if (isfinite(x))
-        fprintf(f, ",%.9e", x);
-    else
-        fputc(',', f);
+    fputc(',', f);
+    val_csv_put_real(f, x);
+}
+
+int val_csv_write_records(FILE *f, const val_field *fields, size_t nfields, const void *records, size_t elem,
+                          size_t n)
+{
+    size_t i, k;
+    for (k = 0; k < nfields; k++)
+        fprintf(f, "%s%s", k ? "," : "", fields[k].column);
+    fputc('\n', f);
+    for (i = 0; i < n; i++) {
+        const char *rec = (const char *)records + i * elem;
+        for (k = 0; k < nfields; k++) {
+            const val_field *d = &fields[k];
+            const void *p = rec + d->offset;
+            const char *s;
+            if (k)
+                fputc(',', f);
+            if (d->type == VAL_FIELD_REAL)
+                val_csv_put_real(f, *(const double *)p);
+            else if (d->type == VAL_FIELD_LONG)
+                fprintf(f, "%ld", *(const long *)p);
+            else if (d->type == VAL_FIELD_NAME)
+                fputs(d->names[*(const int *)p], f);
+            else
+                for (s = p; *s; s++)
+                    fputc(*s == ',' ? ';' : (*s == '\n' || *s == '\r') ? ' ' : *s, f);
+        }
+        fputc('\n', f);
+    }
+    return ferror(f) ? SPH_EIO : SPH_OK;
+}
+
+static int val_csv_field_read(const val_csv *t, size_t r, int c, const val_field *d, char *rec)
+{
+    void *p = rec + d->offset;
+    const char *cell = val_csv_cell(t, r, (size_t)c);
+    double x;
+    int rc = SPH_OK, k;
+    switch (d->type) {
+    case VAL_FIELD_TEXT:
+        return val_csv_cell_text(t, r, c, p, d->size);
+    case VAL_FIELD_REAL:
+        return val_csv_cell_number(t, r, c, p);
+    case VAL_FIELD_LONG:
+        rc = val_csv_cell_number(t, r, c, &x);
+        *(long *)p = isnan(x) ? 0 : (long)x;
+        return rc;
+    case VAL_FIELD_NAME:
+        for (k = 0; d->names[k]; k++)
+            if (strcmp(cell, d->names[k]) == 0) {
+                *(int *)p = k;
+                return SPH_OK;
+            }
+        return sph_error(SPH_EFORMAT, "%s:%d: column '%s': unknown value '%s'", t->path, t->lines[r], d->column,
+                         cell);
+    }
+    return SPH_OK;
+}
+
+int val_csv_read_records(const char *path, const val_field *fields, size_t nfields, size_t elem, void **records,
+                         size_t *n)
+{
+    val_csv *t;
+    int c[32], rc;
+    size_t r, k;
+    char *out = NULL;
+
+    *records = NULL;
+    *n = 0;
+    if (nfields > sizeof c / sizeof c[0])
+        return sph_error(SPH_EINVAL, "%s: more than %zu columns in a record", path, sizeof c / sizeof c[0]);
+    rc = val_csv_read(path, &t);
+    if (rc)
+        return rc;
+    for (k = 0; k < nfields && !rc; k++) {
+        c[k] = val_csv_column(t, fields[k].column);
+        if (c[k] < 0)
+            rc = sph_error(SPH_ECOLUMN, "%s:%d: missing column '%s'", path, t->header_line, fields[k].column);
+    }
+    if (!rc && !(out = calloc(t->nrows ? t->nrows : 1, elem)))
+        rc = sph_error(SPH_ENOMEM, "%s: out of memory", path);
+    for (r = 0; r < t->nrows && !rc; r++)
+        for (k = 0; k < nfields && !rc; k++)
+            rc = val_csv_field_read(t, r, c[k], &fields[k], out + r * elem);
+    if (rc)
+        free(out);
+    else {
+        *records = out;
+        *n = t->nrows;
+    }
+    val_csv_free(t);
+    return rc;
 }

@@ -31,10 +31,6 @@ void val_csv_free(val_csv *t);
 int val_csv_column(const val_csv *t, const char *name);
 /* The indices of n required columns into c; SPH_ECOLUMN naming the file, line and first missing column. */
 int val_csv_columns(const val_csv *t, const char *const *names, int n, int *c);
-/* val_csv_read, then val_csv_columns, then a zeroed array of nrows records of size elem (free it and
- * *t after use); on an error nothing is left allocated. */
-int val_csv_read_records(const char *path, const char *const *names, int n, int *c, size_t elem, val_csv **t,
-                         void **records);
 /* Writes ",x" (%.9e), or "," alone for NaN or an infinity: the number cell of the harness's CSV files. */
 void val_csv_put_number(FILE *f, double x);
 const char *val_csv_meta_get(const val_csv *t, const char *key);
@@ -43,5 +39,29 @@ const char *val_csv_cell(const val_csv *t, size_t row, size_t col);
 int val_csv_cell_text(const val_csv *t, size_t row, int col, char *dst, size_t cap);
 /* A cell as a number: NaN for an empty cell, SPH_EFORMAT naming file, line and column otherwise. */
 int val_csv_cell_number(const val_csv *t, size_t row, int col, double *x);
+
+/* Records in named CSV columns (the comparison rows, the variant rows): each field a column of one type,
+   text (char[size]; commas written as ';', line breaks as ' '), a whole number (long; an empty cell reads
+   0), a real (double; empty: NaN, written by val_csv_put_number) or one of the NULL-terminated names (an
+   enum stored as int). */
+typedef enum { VAL_FIELD_TEXT, VAL_FIELD_LONG, VAL_FIELD_REAL, VAL_FIELD_NAME } val_field_type;
+
+typedef struct {
+    const char *column;
+    val_field_type type;
+    size_t offset, size;
+    const char *const *names;
+} val_field;
+
+#define VAL_FIELD(column, type, record, member) {column, type, offsetof(record, member), sizeof(((record *)0)->member), NULL}
+#define VAL_FIELD_ENUM(column, record, member, names) {column, VAL_FIELD_NAME, offsetof(record, member), 0, names}
+
+/* The header row, then one line per record; SPH_EIO on a write error. */
+int val_csv_write_records(FILE *f, const val_field *fields, size_t nfields, const void *records, size_t elem,
+                          size_t n);
+/* Every record of the file at path into a new array of *n records of size elem (free it); the columns found
+   by name, errors naming the file, line and column. */
+int val_csv_read_records(const char *path, const val_field *fields, size_t nfields, size_t elem, void **records,
+                         size_t *n);
 
 #endif

@@ -49,6 +49,57 @@ int val_order_fit_loglog(const double *dx, const double *e, size_t n, val_order_
     return SPH_OK;
 }
 
+static int val_order_usable(double dx, double e)
+{
+    return isfinite(dx) && dx > 0.0 && isfinite(e) && e > 0.0;
+}
+
+void val_order_pairs(const double *dx, const double *e, size_t n, double *pair, size_t *prev)
+{
+    size_t i, last = n;
+    for (i = 0; i < n; i++) {
+        pair[i] = NAN;
+        prev[i] = n;
+        if (!val_order_usable(dx[i], e[i]))
+            continue;
+        if (last < n) {
+            pair[i] = val_order_pair(e[last], e[i], dx[last], dx[i]);
+            prev[i] = last;
+        }
+        last = i;
+    }
+}
+
+int val_order_fit_levels(const double *dx, const double *e, size_t n, val_order_fit *fit)
+{
+    double *x, *y;
+    size_t i, m = 0;
+    int rc;
+
+    fit->slope = fit->stderr_slope = fit->intercept = NAN;
+    for (i = 0; i < n; i++)
+        m += (size_t)val_order_usable(dx[i], e[i]);
+    fit->n = m;
+    if (m < 2)
+        return SPH_OK;
+    x = malloc(m * sizeof *x);
+    y = malloc(m * sizeof *y);
+    if (!x || !y) {
+        free(x);
+        free(y);
+        return sph_error(SPH_ENOMEM, "out of memory");
+    }
+    for (i = 0, m = 0; i < n; i++)
+        if (val_order_usable(dx[i], e[i])) {
+            x[m] = dx[i];
+            y[m++] = e[i];
+        }
+    rc = val_order_fit_loglog(x, y, m, fit);
+    free(x);
+    free(y);
+    return rc;
+}
+
 /* Grid nx x ny with W = (nx-1) dx, H = (ny-1) dx: (W/dx + 1)(H/dx + 1) = N, solved for 1/dx */
 double val_order_dx(double w, double h, double particles)
 {

@@ -114,7 +114,7 @@ int val_report_manifest_read(const char *path, val_report *rep)
         if (len == 0 || line[0] == '#')
             continue;
         if (strncmp(line, "suite\t", 6) == 0) {
-            snprintf(rep->suite, sizeof rep->suite, "%s", line + 6);
+            snprintf(rep->suite, sizeof rep->suite, "%.*s", (int)sizeof rep->suite - 1, line + 6);
             continue;
         }
         if (rep->ne == cap) {

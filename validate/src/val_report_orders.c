@@ -57,13 +57,12 @@ int val_report_orders(val_report *rep)
         val_report_order *o = &rep->orders[i];
         const sph_case *c = val_report_case(rep, o->case_name);
         double w = c && !isnan(c->w) ? c->w : 1.0, h = c && !isnan(c->h) ? c->h : 1.0;
+        size_t prev[sizeof o->e / sizeof o->e[0]];
         val_report_order_sort(o);
         for (k = 0; k < o->n; k++)
             o->dx[k] = val_order_dx(w, h, (double)o->particles[k]);
-        o->pair[0] = NAN;
-        for (k = 1; k < o->n; k++)
-            o->pair[k] = val_order_pair(o->e[k - 1], o->e[k], o->dx[k - 1], o->dx[k]);
-        o->have_fit = o->n >= 2 && val_order_fit_loglog(o->dx, o->e, o->n, &o->fit) == SPH_OK;
+        val_order_pairs(o->dx, o->e, o->n, o->pair, prev);
+        o->have_fit = val_order_fit_levels(o->dx, o->e, o->n, &o->fit) == SPH_OK && o->fit.n >= 2;
     }
     return SPH_OK;
 }

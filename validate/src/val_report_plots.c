@@ -33,29 +33,6 @@ static void val_report_title(const val_manifest_entry *m, char *buf, size_t cap)
         snprintf(buf, cap, "gold reference");
 }
 
-static int val_report_block(FILE *f, const val_report_series *rs, const char *const *cols, size_t ncols)
-{
-    int c[16];
-    size_t i, k;
-    char title[160];
-    if (val_series_columns(rs->s, cols, c, ncols)) {
-        fprintf(f, "# skipped %s: %s\n", rs->m->path, sph_error_message());
-        return 0;
-    }
-    val_report_title(rs->m, title, sizeof title);
-    fprintf(f, "\"%s\"", title);
-    for (k = 1; k < ncols; k++)
-        fprintf(f, " %s", cols[k]);
-    fputc('\n', f);
-    for (i = 0; i < rs->s->nrows; i++) {
-        for (k = 0; k < ncols; k++)
-            fprintf(f, "%s%.9e", k ? " " : "", val_series_get(rs->s, i, c[k]));
-        fputc('\n', f);
-    }
-    fputs("\n\n", f);
-    return 1;
-}
-
 /* Only runs whose comparison rows are in this report are drawn (never a stale CSV of a run that was
    not selected in this invocation). */
 static int val_report_has_rows(const val_report *rep, const val_manifest_entry *m)
@@ -72,58 +49,60 @@ static int val_report_has_rows(const val_report *rep, const val_manifest_entry *
 static void val_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat,
                                  const char *title, int nblocks, const char *extra)
 {
-    fprintf(list, "%s\t%s\tdatafile='%s'; plottitle='%s'; nblocks=%d%s\n", script, stem, dat, title, nblocks,
-            extra);
+    fprintf(list, "%s\t%s\t", script, stem);
+    if (dat)
+        fprintf(list, "datafile='%s'; ", dat);
+    fprintf(list, "plottitle='%s'; nblocks=%d%s\n", title, nblocks, extra);
 }
 
-static int val_report_series_plots(const val_report *rep, const sph_case *c, const char *dir, FILE *list)
+/* The corner and stress plots read the run CSVs themselves (columns by name): plots.list names them as
+   fileI and titleI, I = 1..nblocks: SPH (kernels not expected to fail), FEM, gold. */
+static int val_report_series_plots(const val_report *rep, const sph_case *c, FILE *list)
 {
     static const char *const cols[] = {"t", "ux", "uy", "sxx", "syy", "sxy", "szz"};
-    char name[320];
-    FILE *f;
-    size_t i;
-    int nb = 0, nsph = 0, pass;
+    char vars[8192] = "", stem[256];
+    size_t i, len = 0;
+    int nb = 0, nsph = 0, pass, idx[7];
     for (i = 0; i < rep->ne; i++)
         nsph += !strcmp(rep->e[i].kind, "sph") && !strcmp(rep->e[i].case_name, c->name) &&
                 val_report_has_rows(rep, &rep->e[i]);
     if (nsph == 0)
         return SPH_OK;
-    snprintf(name, sizeof name, "%s-series.dat", c->name);
-    f = val_report_open(dir, name);
-    if (!f)
-        return SPH_EIO;
-    fprintf(f, "# case %s: corner displacement and centre stress; blocks: SPH (kernels not expected to fail), "
-               "FEM, gold\n# columns: title/t ux uy sxx syy sxy szz (the first column of each block's header "
-               "row is its title; data rows start with t)\n", c->name);
     for (pass = 0; pass < 3; pass++)
         for (i = 0; i < rep->ne; i++) {
             const val_manifest_entry *m = &rep->e[i];
             const char *kind = pass == 0 ? "sph" : pass == 1 ? "fem" : "gold";
-            val_report_series rs;
+            char title[160];
+            val_series *s;
+            int ok;
             if (strcmp(m->kind, kind) || strcmp(m->case_name, c->name))
                 continue;
             if (pass == 0 && (sph_case_expect_fail(c, m->b) || !val_report_has_rows(rep, m)))
                 continue;
-            if (!val_report_series_load(m, &rs, f))
+            ok = val_series_read(m->path, &s) == SPH_OK && val_series_columns(s, cols, idx, 7) == SPH_OK;
+            val_series_free(s);
+            if (!ok) {
+                fprintf(stderr, "sph_report: the plots of %s leave out %s: %s\n", c->name, m->path,
+                        sph_error_message());
                 continue;
-            nb += val_report_block(f, &rs, cols, 7);
-            val_series_free(rs.s);
+            }
+            val_report_title(m, title, sizeof title);
+            len += (size_t)snprintf(vars + len, sizeof vars - len, "; file%d='%s'; title%d='%s'", nb + 1, m->path,
+                                    nb + 1, title);
+            if (len >= sizeof vars)
+                return sph_error(SPH_ENOMEM, "%s: too many runs for one plot", c->name);
+            nb++;
         }
-    if (val_report_close(f, dir, name))
-        return SPH_EIO;
     if (nb == 0)
         return SPH_OK;
-    {
-        char stem[256], extra[64];
-        snprintf(stem, sizeof stem, "%s-corner", c->name);
-        val_report_plot_line(list, "corner.gp", stem, name, c->name, nb, "");
-        /* the time plots mark the case's comparison window (0: none) */
-        snprintf(extra, sizeof extra, "; window=%.17g", isnan(c->window) ? 0.0 : c->window);
-        snprintf(stem, sizeof stem, "%s-displacement", c->name);
-        val_report_plot_line(list, "displacement.gp", stem, name, c->name, nb, extra);
-        snprintf(stem, sizeof stem, "%s-stress", c->name);
-        val_report_plot_line(list, "stress.gp", stem, name, c->name, nb, extra);
-    }
+    snprintf(stem, sizeof stem, "%s-corner", c->name);
+    val_report_plot_line(list, "corner.gp", stem, NULL, c->name, nb, vars);
+    /* the time plots mark the case's comparison window (0: none) */
+    snprintf(vars + len, sizeof vars - len, "; window=%.17g", isnan(c->window) ? 0.0 : c->window);
+    snprintf(stem, sizeof stem, "%s-displacement", c->name);
+    val_report_plot_line(list, "displacement.gp", stem, NULL, c->name, nb, vars);
+    snprintf(stem, sizeof stem, "%s-stress", c->name);
+    val_report_plot_line(list, "stress.gp", stem, NULL, c->name, nb, vars);
     return SPH_OK;
 }
 
@@ -295,7 +274,7 @@ int val_report_plots_write(const val_report *rep, const char *dir)
     if (!list)
         return SPH_EIO;
     for (i = 0; i < rep->ncases && !rc; i++) {
-        rc = val_report_series_plots(rep, rep->cases[i], dir, list);
+        rc = val_report_series_plots(rep, rep->cases[i], list);
         if (!rc)
             rc = val_report_energy_plots(rep, rep->cases[i], dir, list);
         if (!rc)

@@ -25,45 +25,6 @@ enum {
 static const char *const val_table_columns[VAL_TABLE_COL_NCOLS] = {"case",   "method", "resolution", "h",
                                                                    "metric", "value",  "wall_s"};
 
-/* ---- the fit ---- */
-
-static int val_table_usable(double h, double e)
-{
-    return isfinite(h) && h > 0.0 && isfinite(e) && e > 0.0;
-}
-
-int val_table_fit(const double *h, const double *e, size_t n, val_order_fit *fit)
-{
-    double *hh, *ee;
-    size_t i, m = 0;
-    int rc;
-
-    fit->slope = fit->stderr_slope = fit->intercept = NAN;
-    fit->n = 0;
-    for (i = 0; i < n; i++)
-        m += (size_t)val_table_usable(h[i], e[i]);
-    if (m < 2) {
-        fit->n = m;
-        return SPH_OK;
-    }
-    hh = malloc(m * sizeof *hh);
-    ee = malloc(m * sizeof *ee);
-    if (!hh || !ee) {
-        free(hh);
-        free(ee);
-        return sph_error(SPH_ENOMEM, "out of memory");
-    }
-    for (i = 0, m = 0; i < n; i++)
-        if (val_table_usable(h[i], e[i])) {
-            hh[m] = h[i];
-            ee[m++] = e[i];
-        }
-    rc = val_order_fit_loglog(hh, ee, m, fit);
-    free(hh);
-    free(ee);
-    return rc;
-}
-
 /* ---- reading the rows ---- */
 
 static int val_table_cell_name(const val_csv *c, size_t r, int col, char *dst, size_t cap)
@@ -206,44 +167,35 @@ static int val_table_rows_read(const val_csv *c, val_table *t)
 
 /* ---- series, pair orders, fits, groups ---- */
 
-/* Each finite level against the previous finite level of its method. */
-static void val_table_pairs(val_table_row *r, size_t n)
-{
-    size_t i, prev = n;
-    for (i = 0; i < n; i++) {
-        if (!val_table_usable(r[i].h, r[i].value))
-            continue;
-        if (prev < n) {
-            r[i].pair = val_order_pair(r[prev].value, r[i].value, r[prev].h, r[i].h);
-            r[i].pair_resolution = r[prev].resolution;
-        }
-        prev = i;
-    }
-}
-
+/* The pair orders of the series' levels and its fit (val_order). */
 static int val_table_series_fit(const val_table *t, val_table_series *s)
 {
-    const val_table_row *r = &t->rows[s->first];
-    double *h = malloc(s->n * sizeof *h), *e = malloc(s->n * sizeof *e);
-    size_t i;
-    int rc;
-    if (!h || !e) {
-        free(h);
-        free(e);
-        return sph_error(SPH_ENOMEM, "%s: out of memory", t->path);
+    val_table_row *r = &t->rows[s->first];
+    double *h = malloc(s->n * sizeof *h), *e = malloc(s->n * sizeof *e), *pair = malloc(s->n * sizeof *pair);
+    size_t i, *prev = malloc(s->n * sizeof *prev);
+    int rc = SPH_ENOMEM;
+    if (h && e && pair && prev) {
+        for (i = 0; i < s->n; i++) {
+            h[i] = r[i].h;
+            e[i] = r[i].value;
+        }
+        val_order_pairs(h, e, s->n, pair, prev);
+        for (i = 0; i < s->n; i++) {
+            r[i].pair = pair[i];
+            r[i].pair_resolution = prev[i] < s->n ? r[prev[i]].resolution : 0;
+        }
+        rc = val_order_fit_levels(h, e, s->n, &s->fit);
     }
-    for (i = 0; i < s->n; i++) {
-        h[i] = r[i].h;
-        e[i] = r[i].value;
-    }
-    rc = val_table_fit(h, e, s->n, &s->fit);
     free(h);
     free(e);
-    if (rc) {
-        rc = sph_error(rc, "%s: case '%s', metric '%s', method '%s': %s", t->path, r->case_name, r->metric,
-                           r->method, sph_error_message());
-    }
-    return rc;
+    free(pair);
+    free(prev);
+    if (rc == SPH_ENOMEM)
+        return sph_error(rc, "%s: out of memory", t->path);
+    if (rc)
+        return sph_error(rc, "%s: case '%s', metric '%s', method '%s': %s", t->path, r->case_name, r->metric,
+                         r->method, sph_error_message());
+    return SPH_OK;
 }
 
 static int val_table_series_build(val_table *t)
@@ -264,7 +216,6 @@ static int val_table_series_build(val_table *t)
         t->series[k].n++;
     }
     for (k = 0; k < t->nseries; k++) {
-        val_table_pairs(&t->rows[t->series[k].first], t->series[k].n);
         rc = val_table_series_fit(t, &t->series[k]);
         if (rc)
             return rc;

@@ -15,7 +15,7 @@
  *   first such level, or when this level's error is not finite and > 0); slope..expected_order empty.
  * kind=fit, one line per (case, metric, method): resolution..wall_s empty; log(error) = intercept +
  *   slope log(h) (natural logarithms) by least squares over the method's levels with a finite error > 0
- *   (gsl_fit_linear, val_order_fit_loglog); stderr the standard error of the slope (empty with fewer than
+ *   (gsl_fit_linear, val_order_fit_levels); stderr the standard error of the slope (empty with fewer than
  *   3 levels), levels how many levels the fit used (slope and intercept empty with fewer than 2),
  *   expected_order the order given by --expected for that metric (empty if none).
  * Reals are written "%.9e". */
@@ -81,11 +81,6 @@ typedef struct {
     const char *code_version;
     const val_table_expected *expected; /* may be NULL */
 } val_table_info;
-
-/* The least-squares fit of log e on log h over the entries with h and e finite and > 0 (the others are
-   skipped): SPH_OK with fit->n the entries used, slope and intercept NaN if fewer than 2, stderr_slope NaN
-   if fewer than 3; SPH_EMATH if GSL fails (equal h). */
-int val_table_fit(const double *h, const double *e, size_t n, val_order_fit *fit);
 
 /* Reads and checks the rows (errors name the file and line), sorts them, computes the pair orders and the
    fits. */

@@ -9,12 +9,28 @@
 #include "val_compare.h"
 #include "val_metrics.h"
 
-static const char *const val_variant_cols[] = {
-    "case", "particles", "kernel", "deformation", "force", "status", "e_u", "e_sigma", "drift", "balance", "hg",
-    "wall_time_s", "steps", "neighbour_rebuilds", "t_break", "step_break", "reason"};
-#define VAL_VARIANT_NCOLS 17
+static const char *const val_variant_status_names[] = {"ok", "broke-down", NULL};
 
-static const char *const val_variant_status_names[] = {"ok", "broke-down"};
+/* The columns of a variant row (sph_variant -o, the report's variants.csv). */
+static const val_field val_variant_fields[] = {
+    VAL_FIELD("case", VAL_FIELD_TEXT, val_variant, case_name),
+    VAL_FIELD("particles", VAL_FIELD_LONG, val_variant, particles),
+    VAL_FIELD("kernel", VAL_FIELD_TEXT, val_variant, kernel),
+    VAL_FIELD("deformation", VAL_FIELD_TEXT, val_variant, deformation),
+    VAL_FIELD("force", VAL_FIELD_TEXT, val_variant, force),
+    VAL_FIELD_ENUM("status", val_variant, status, val_variant_status_names),
+    VAL_FIELD("e_u", VAL_FIELD_REAL, val_variant, e_u),
+    VAL_FIELD("e_sigma", VAL_FIELD_REAL, val_variant, e_sigma),
+    VAL_FIELD("drift", VAL_FIELD_REAL, val_variant, drift),
+    VAL_FIELD("balance", VAL_FIELD_REAL, val_variant, balance),
+    VAL_FIELD("hg", VAL_FIELD_REAL, val_variant, hg),
+    VAL_FIELD("wall_time_s", VAL_FIELD_REAL, val_variant, wall_s),
+    VAL_FIELD("steps", VAL_FIELD_REAL, val_variant, steps),
+    VAL_FIELD("neighbour_rebuilds", VAL_FIELD_REAL, val_variant, rebuilds),
+    VAL_FIELD("t_break", VAL_FIELD_REAL, val_variant, t_break),
+    VAL_FIELD("step_break", VAL_FIELD_LONG, val_variant, step_break),
+    VAL_FIELD("reason", VAL_FIELD_TEXT, val_variant, reason)};
+#define VAL_VARIANT_NFIELDS (sizeof val_variant_fields / sizeof val_variant_fields[0])
 
 void val_variant_init(val_variant *v, const sph_case *c, const val_variant_key *key)
 {
@@ -208,107 +224,17 @@ int val_variant_from_files(const sph_case *c, const val_variant_key *key, const 
     return rc;
 }
 
-/* The reason is the last column; its commas become ';' (the CSV reader does not quote). */
-static void val_variant_text(FILE *f, const char *s)
-{
-    fputc(',', f);
-    for (; *s; s++)
-        fputc(*s == ',' ? ';' : (*s == '\n' || *s == '\r') ? ' ' : *s, f);
-}
-
 int val_variant_write(FILE *f, const val_variant *v, size_t n)
 {
-    size_t i, k;
-    for (k = 0; k < VAL_VARIANT_NCOLS; k++)
-        fprintf(f, "%s%s", k ? "," : "", val_variant_cols[k]);
-    fputc('\n', f);
-    for (i = 0; i < n; i++) {
-        const val_variant *r = &v[i];
-        fprintf(f, "%s,%ld,%s,%s,%s,%s", r->case_name, r->particles, r->kernel, r->deformation, r->force,
-                val_variant_status_names[r->status]);
-        val_csv_put_number(f, r->e_u);
-        val_csv_put_number(f, r->e_sigma);
-        val_csv_put_number(f, r->drift);
-        val_csv_put_number(f, r->balance);
-        val_csv_put_number(f, r->hg);
-        val_csv_put_number(f, r->wall_s);
-        val_csv_put_number(f, r->steps);
-        val_csv_put_number(f, r->rebuilds);
-        val_csv_put_number(f, r->t_break);
-        fprintf(f, ",%ld", r->step_break);
-        val_variant_text(f, r->status == VAL_VARIANT_BROKE ? r->reason : "");
-        fputc('\n', f);
-    }
-    return ferror(f) ? SPH_EIO : SPH_OK;
-}
-
-static int val_variant_row(const val_csv *t, size_t r, const int *c, val_variant *w)
-{
-    double x[11];
-    char status[32];
-    int k, rc;
-    memset(w, 0, sizeof *w);
-    rc = val_csv_cell_text(t, r, c[0], w->case_name, sizeof w->case_name);
-    if (!rc)
-        rc = val_csv_cell_text(t, r, c[2], w->kernel, sizeof w->kernel);
-    if (!rc)
-        rc = val_csv_cell_text(t, r, c[3], w->deformation, sizeof w->deformation);
-    if (!rc)
-        rc = val_csv_cell_text(t, r, c[4], w->force, sizeof w->force);
-    if (!rc)
-        rc = val_csv_cell_text(t, r, c[5], status, sizeof status);
-    if (!rc)
-        rc = val_csv_cell_text(t, r, c[16], w->reason, sizeof w->reason);
-    for (k = 0; k < 11 && !rc; k++)
-        rc = val_csv_cell_number(t, r, c[k < 1 ? 1 : k + 5], &x[k]);
-    if (rc)
-        return rc;
-    if (strcmp(status, val_variant_status_names[0]) == 0)
-        w->status = VAL_VARIANT_OK;
-    else if (strcmp(status, val_variant_status_names[1]) == 0)
-        w->status = VAL_VARIANT_BROKE;
-    else
-        return sph_error(SPH_EFORMAT, "%s:%d: unknown status '%s' (ok or broke-down)", t->path, t->lines[r],
-                             status);
-    w->particles = isnan(x[0]) ? 0 : (long)x[0];
-    w->e_u = x[1];
-    w->e_sigma = x[2];
-    w->drift = x[3];
-    w->balance = x[4];
-    w->hg = x[5];
-    w->wall_s = x[6];
-    w->steps = x[7];
-    w->rebuilds = x[8];
-    w->t_break = x[9];
-    w->step_break = isnan(x[10]) ? 0 : (long)x[10];
-    return SPH_OK;
+    return val_csv_write_records(f, val_variant_fields, VAL_VARIANT_NFIELDS, v, sizeof *v, n);
 }
 
 int val_variant_read(const char *path, val_variant **v, size_t *n)
 {
-    val_csv *t;
-    int c[VAL_VARIANT_NCOLS], rc;
-    size_t r;
-    val_variant *out;
-    void *mem;
-
-    *v = NULL;
-    *n = 0;
-    rc = val_csv_read_records(path, val_variant_cols, VAL_VARIANT_NCOLS, c, sizeof *out, &t, &mem);
-    if (rc)
-        return rc;
-    out = mem;
-    for (r = 0; r < t->nrows && !rc; r++)
-        rc = val_variant_row(t, r, c, &out[r]);
-    if (rc) {
-        free(out);
-        val_csv_free(t);
-        return rc;
-    }
-    *v = out;
-    *n = t->nrows;
-    val_csv_free(t);
-    return SPH_OK;
+    void *records;
+    int rc = val_csv_read_records(path, val_variant_fields, VAL_VARIANT_NFIELDS, sizeof **v, &records, n);
+    *v = records;
+    return rc;
 }
 
 const char *val_variant_label(const val_variant *v, char *buf, size_t cap)

@@ -49,9 +49,7 @@ static int val_variant_cli_write(const val_variant_cli *o, const val_variant *v)
         return SPH_EIO;
     fprintf(f, "# comparator: sph_variant %s\n# case_file: %s\n# run: %s\n# gold: %s\n", SPH_CODE_VERSION,
             o->case_path, o->run, o->gold);
-    int rc = val_variant_write(f, v, 1);
-    int rc2 = sph_file_commit(f, o->out, rc == SPH_OK);
-    return rc ? rc : rc2;
+    return val_cli_commit(f, o->out, val_variant_write(f, v, 1));
 }
 
 int main(int argc, char **argv)
@@ -75,14 +73,11 @@ int main(int argc, char **argv)
     rc = sph_case_read(o.case_path, &c);
     if (!rc)
         rc = val_variant_from_files(c, &key, o.run, o.gold, &v);
-    if (!rc && val_variant_cli_write(&o, &v) != SPH_OK)
-        rc = sph_error(SPH_EIO, "%s: cannot write the rows file", o.out);
+    if (!rc)
+        rc = val_variant_cli_write(&o, &v);
     sph_case_free(c);
-    val_cli_error_file(o.out, rc ? sph_error_message() : NULL);
-    if (rc) {
-        fprintf(stderr, "sph_variant: error (%s): %s\n", sph_error_name(rc), sph_error_message());
+    if (val_cli_finish("sph_variant", o.out, rc))
         return 2;
-    }
     if (v.status == VAL_VARIANT_BROKE)
         printf("%s %ld %s %s %s: broke down at t = %.4g (step %ld): %s\n", v.case_name, v.particles, v.kernel,
                v.deformation, v.force, v.t_break, v.step_break, v.reason);

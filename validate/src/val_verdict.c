@@ -3,22 +3,11 @@
 #include <math.h>
 #include <string.h>
 
-static const char *const val_verdict_names[] = {"info", "PASS", "FAIL", "inconclusive", "expected-fail"};
+const char *const val_verdict_names[] = {"info", "PASS", "FAIL", "inconclusive", "expected-fail", NULL};
 
 const char *val_verdict_name(val_verdict v)
 {
     return val_verdict_names[v];
-}
-
-int val_verdict_parse(const char *s, val_verdict *v)
-{
-    int i;
-    for (i = 0; i < 5; i++)
-        if (strcmp(s, val_verdict_names[i]) == 0) {
-            *v = (val_verdict)i;
-            return 1;
-        }
-    return 0;
 }
 
 /* With |e_true - value| <= ref_err: inconclusive if value < ref_err or value - ref_err <= threshold < value + ref_err,

@@ -9,8 +9,9 @@ typedef enum {
     VAL_VERDICT_XFAIL
 } val_verdict;
 
+/* The names of the verdicts, in the order of the enum, NULL-terminated. */
+extern const char *const val_verdict_names[];
 const char *val_verdict_name(val_verdict v);
-int val_verdict_parse(const char *s, val_verdict *v);
 val_verdict val_verdict_decide(double value, double threshold, double ref_err, int ref_err_required, int expect_fail);
 
 #endif

@@ -496,6 +496,37 @@ static void test_order_recovers_p(void **state)
     assert_true(isnan(val_order_pair(1.0, 0.0, 0.1, 0.05)));
 }
 
+/* The ladder with a failed level (NaN) and a zero error: the pair orders skip them (each level against the
+   previous usable one), the fit over the usable levels recovers p; fewer than two usable levels: no slope. */
+static void test_order_pairs_skip_unusable(void **state)
+{
+    double dx[5] = {0.1, 0.05, 0.025, 0.0125, 0.00625}, e[5], pair[5], p = 2.0;
+    size_t prev[5], i;
+    val_order_fit fit;
+    (void)state;
+    for (i = 0; i < 5; i++)
+        e[i] = 0.5 * pow(dx[i], p);
+    e[1] = NAN;
+    e[3] = 0.0;
+    val_order_pairs(dx, e, 5, pair, prev);
+    assert_true(isnan(pair[0]) && isnan(pair[1]) && isnan(pair[3]));
+    assert_int_equal(prev[0], 5);
+    assert_int_equal(prev[1], 5);
+    assert_int_equal(prev[3], 5);
+    assert_near(pair[2], p, TOL_ROUND);
+    assert_int_equal(prev[2], 0);
+    assert_near(pair[4], p, TOL_ROUND);
+    assert_int_equal(prev[4], 2);
+    assert_int_equal(val_order_fit_levels(dx, e, 5, &fit), SPH_OK);
+    assert_int_equal(fit.n, 3);
+    assert_near(fit.slope, p, TOL_ROUND);
+    assert_near(fit.intercept, log(0.5), 1e-11);
+    assert_true(fit.stderr_slope < 1e-10);
+    assert_int_equal(val_order_fit_levels(dx, e, 2, &fit), SPH_OK);
+    assert_int_equal(fit.n, 1);
+    assert_true(isnan(fit.slope) && isnan(fit.intercept) && isnan(fit.stderr_slope));
+}
+
 static void test_order_dx_from_particles(void **state)
 {
     (void)state;
@@ -1003,6 +1034,7 @@ int main(void)
         cmocka_unit_test(test_energy_external_work),
         cmocka_unit_test(test_compare_field_errors),
         cmocka_unit_test(test_order_recovers_p),
+        cmocka_unit_test(test_order_pairs_skip_unusable),
         cmocka_unit_test(test_order_dx_from_particles),
         cmocka_unit_test(test_thresholds_parse),
         cmocka_unit_test(test_thresholds_reject_unknown_key),

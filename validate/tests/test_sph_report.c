@@ -205,12 +205,16 @@ static void test_plot_data(void **state)
     sph_error_clear();
     if (val_report_plots_write(&rep, dir))
         fail_msg("%s", sph_error_message());
-    /* series: SPH 441 corrected (standard is expect_fail, left out) and the gold reference */
-    assert_int_equal(count_prefix("conv-series.dat", "\""), 2);
-    assert_int_equal(count_prefix("conv-series.dat", "\"SPH 441 corrected\" ux uy"), 1);
-    n = read_block("conv-series.dat", 0, 1, y, 32);
-    assert_int_equal(n, 11);
-    assert_near(y[10], 1.1 * sin(1.0), TOL_TEXT);
+    /* series: gnuplot reads the runs' CSVs, SPH 441 corrected (standard is expect_fail, left out) and the
+       gold reference, in that order, on each of the three time plots */
+    {
+        char want[1400];
+        snprintf(want, sizeof want, "nblocks=2; file1='%s'; title1='SPH 441 corrected'; file2='%s'; "
+                                    "title2='gold reference'", path_of("sph-441-corrected.csv"), path_of("gold.csv"));
+        assert_int_equal(count_substr("plots.list", want), 3);
+        assert_int_equal(count_substr("plots.list", "sph-441-standard.csv"), 0);
+        assert_int_equal(count_prefix("plots.list", "corner.gp\tconv-corner\tplottitle='conv'; nblocks=2; "), 1);
+    }
     /* energy at 441: both kernels; balance = 2e-3 at t = 0.5 only, drift = 0.01 t */
     assert_int_equal(count_prefix("conv-energy-441.dat", "\""), 2);
     n = read_block("conv-energy-441.dat", 1, 4, y, 32);

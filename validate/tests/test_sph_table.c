@@ -192,18 +192,18 @@ static void test_exact_order(void **state)
     assert_true(s->fit.stderr_slope < 1e-10);
     /* the library function on the same levels */
     sph_error_clear();
-    assert_int_equal(val_table_fit(h, e, 4, &fit), SPH_OK);
+    assert_int_equal(val_order_fit_levels(h, e, 4, &fit), SPH_OK);
     assert_int_equal(fit.n, 4);
     assert_near(fit.slope, 2.0, TOL_ROUND);
     assert_near(fit.intercept, log(3.0), 1e-11);
     assert_true(fit.stderr_slope < 1e-10);
     /* two levels: the slope is the pair order, no standard error */
-    assert_int_equal(val_table_fit(h, e, 2, &fit), SPH_OK);
+    assert_int_equal(val_order_fit_levels(h, e, 2, &fit), SPH_OK);
     assert_int_equal(fit.n, 2);
     assert_near(fit.slope, 2.0, TOL_ROUND);
     assert_true(isnan(fit.stderr_slope));
     /* one level: no fit */
-    assert_int_equal(val_table_fit(h, e, 1, &fit), SPH_OK);
+    assert_int_equal(val_order_fit_levels(h, e, 1, &fit), SPH_OK);
     assert_int_equal(fit.n, 1);
     assert_true(isnan(fit.slope));
     val_table_free(t);
@@ -255,7 +255,7 @@ static void test_noise_stderr(void **state)
     closed_form(x, y, N, &b, &se, &a);
     assert_true(se > 0.01); /* the noise is visible: this is not a rounding-level check */
     sph_error_clear();
-    assert_int_equal(val_table_fit(h, e, N, &fit), SPH_OK);
+    assert_int_equal(val_order_fit_levels(h, e, N, &fit), SPH_OK);
     assert_int_equal(fit.n, N);
     assert_near(fit.slope, b, TOL_ROUND);
     assert_near(fit.stderr_slope, se, TOL_ROUND);
@@ -274,7 +274,7 @@ static void test_noise_stderr(void **state)
         }
         assert_int_equal(k, N);
     }
-    assert_int_equal(val_table_fit(hj, ej, N + 5, &fit), SPH_OK);
+    assert_int_equal(val_order_fit_levels(hj, ej, N + 5, &fit), SPH_OK);
     assert_int_equal(fit.n, N);
     assert_near(fit.slope, b, TOL_ROUND);
     assert_near(fit.stderr_slope, se, TOL_ROUND);
@@ -333,7 +333,7 @@ static void test_nan_row_left_out(void **state)
         e[i] = (1.0 + 0.1 * k) * h_of(k) * h_of(k);
     }
     sph_error_clear();
-    assert_int_equal(val_table_fit(h, e, 3, &fit), SPH_OK);
+    assert_int_equal(val_order_fit_levels(h, e, 3, &fit), SPH_OK);
     assert_near(s->fit.slope, fit.slope, TOL_ROUND);
     assert_near(s->fit.stderr_slope, fit.stderr_slope, TOL_ROUND);
     assert_true(isnan(t->rows[s->first + 2].pair));
