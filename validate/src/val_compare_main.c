@@ -98,7 +98,7 @@ static int val_compare_write(const char *path, const val_compare_args *o, const 
     fprintf(f, "# comparator: sph_compare %s\n# case_file: %s\n# run: %s\n# gold: %s\n# matched: %s\n# paper: %s\n",
             SPH_CODE_VERSION, o->case_path, o->run, o->gold, o->matched ? o->matched : "",
             o->paper ? o->paper : "");
-    return val_cli_commit(f, path, val_rows_write(f, rows, n));
+    return val_cli_commit(f, path, val_csv_write_records(f, &val_rows_record, rows, n));
 }
 
 /* The two-series mode: A against B over t <= --tmax. */

@@ -281,15 +281,15 @@ void val_csv_put_number(FILE *f, double x)
     val_csv_put_real(f, x);
 }
 
-int val_csv_write_records(FILE *f, const val_field *fields, size_t nfields, const void *records, size_t elem,
-                          size_t n)
+int val_csv_write_records(FILE *f, const val_record *type, const void *records, size_t n)
 {
-    size_t i, k;
+    const val_field *fields = type->fields;
+    size_t i, k, nfields = type->nfields;
     for (k = 0; k < nfields; k++)
         fprintf(f, "%s%s", k ? "," : "", fields[k].column);
     fputc('\n', f);
     for (i = 0; i < n; i++) {
-        const char *rec = (const char *)records + i * elem;
+        const char *rec = (const char *)records + i * type->size;
         for (k = 0; k < nfields; k++) {
             const val_field *d = &fields[k];
             const void *p = rec + d->offset;
@@ -338,9 +338,10 @@ static int val_csv_field_read(const val_csv *t, size_t r, int c, const val_field
     return SPH_OK;
 }
 
-int val_csv_read_records(const char *path, const val_field *fields, size_t nfields, size_t elem, void **records,
-                         size_t *n)
+int val_csv_read_records(const char *path, const val_record *type, void **records, size_t *n)
 {
+    const val_field *fields = type->fields;
+    size_t nfields = type->nfields, elem = type->size;
     val_csv *t;
     int c[32], rc;
     size_t r, k;

@@ -56,12 +56,17 @@ typedef struct {
 #define VAL_FIELD(column, type, record, member) {column, type, offsetof(record, member), sizeof(((record *)0)->member), NULL}
 #define VAL_FIELD_ENUM(column, record, member, names) {column, VAL_FIELD_NAME, offsetof(record, member), 0, names}
 
+/* A record type: its fields and the size of one record. */
+typedef struct {
+    const val_field *fields;
+    size_t nfields;
+    size_t size;
+} val_record;
+
 /* The header row, then one line per record; SPH_EIO on a write error. */
-int val_csv_write_records(FILE *f, const val_field *fields, size_t nfields, const void *records, size_t elem,
-                          size_t n);
-/* Every record of the file at path into a new array of *n records of size elem (free it); the columns found
-   by name, errors naming the file, line and column. */
-int val_csv_read_records(const char *path, const val_field *fields, size_t nfields, size_t elem, void **records,
-                         size_t *n);
+int val_csv_write_records(FILE *f, const val_record *type, const void *records, size_t n);
+/* Every record of the file at path into a new array of *n records (free it); the columns found by name,
+   errors naming the file, line and column. */
+int val_csv_read_records(const char *path, const val_record *type, void **records, size_t *n);
 
 #endif

@@ -41,6 +41,32 @@ static void val_report_missing(val_report *rep, const char *msg)
     }
 }
 
+/* Appends the records of m's file to all (n of them); a file that cannot be read is a missing comparison
+   (what: why, in the report's list). */
+static int val_report_append(val_report *rep, const val_manifest_entry *m, const val_record *type, const char *what,
+                             void **all, size_t *n)
+{
+    void *got;
+    char *grown;
+    size_t k;
+    if (val_csv_read_records(m->path, type, &got, &k)) {
+        char msg[1400];
+        snprintf(msg, sizeof msg, "%s %s %s: %s (%s)", m->case_name, m->a, m->b, what, sph_error_message());
+        val_report_missing(rep, msg);
+        return SPH_OK;
+    }
+    grown = realloc(*all, (*n + k + 1) * type->size);
+    if (!grown) {
+        free(got);
+        return sph_error(SPH_ENOMEM, "out of memory");
+    }
+    memcpy(grown + *n * type->size, got, k * type->size);
+    *all = grown;
+    *n += k;
+    free(got);
+    return SPH_OK;
+}
+
 static int val_report_load(val_report *rep, const val_manifest_entry *m)
 {
     if (strcmp(m->kind, "case") == 0) {
@@ -57,42 +83,17 @@ static int val_report_load(val_report *rep, const val_manifest_entry *m)
         char msg[1400];
         snprintf(msg, sizeof msg, "%s %s %s: %s", m->case_name, m->a, m->b, m->path);
         val_report_missing(rep, msg);
-    } else if (strcmp(m->kind, "rows") == 0) {
-        val_row *rows, *grown;
-        size_t n;
-        if (val_rows_read(m->path, &rows, &n)) {
-            char msg[1400];
-            snprintf(msg, sizeof msg, "%s %s %s: no comparison rows (%s)", m->case_name, m->a, m->b, sph_error_message());
-            val_report_missing(rep, msg);
-            return SPH_OK;
-        }
-        grown = realloc(rep->rows, (rep->nrows + n + 1) * sizeof *grown);
-        if (!grown) {
-            free(rows);
-            return sph_error(SPH_ENOMEM, "out of memory");
-        }
-        rep->rows = grown;
-        memcpy(rep->rows + rep->nrows, rows, n * sizeof *rows);
-        rep->nrows += n;
-        free(rows);
-    } else if (strcmp(m->kind, "variant") == 0) {
-        val_variant *v, *grown;
-        size_t n;
-        if (val_variant_read(m->path, &v, &n)) {
-            char msg[1400];
-            snprintf(msg, sizeof msg, "%s %s %s: no variant row (%s)", m->case_name, m->a, m->b, sph_error_message());
-            val_report_missing(rep, msg);
-            return SPH_OK;
-        }
-        grown = realloc(rep->variants, (rep->nvariants + n + 1) * sizeof *grown);
-        if (!grown) {
-            free(v);
-            return sph_error(SPH_ENOMEM, "out of memory");
-        }
-        rep->variants = grown;
-        memcpy(rep->variants + rep->nvariants, v, n * sizeof *v);
-        rep->nvariants += n;
-        free(v);
+    } else if (strcmp(m->kind, "rows") == 0 || strcmp(m->kind, "variant") == 0) {
+        int rows = strcmp(m->kind, "rows") == 0;
+        void *all = rows ? (void *)rep->rows : (void *)rep->variants;
+        int rc = val_report_append(rep, m, rows ? &val_rows_record : &val_variant_record,
+                                   rows ? "no comparison rows" : "no variant row", &all,
+                                   rows ? &rep->nrows : &rep->nvariants);
+        if (rows)
+            rep->rows = all;
+        else
+            rep->variants = all;
+        return rc;
     }
     return SPH_OK;
 }

@@ -179,8 +179,9 @@ static int val_report_md(const val_report *rep, const char *dir)
     }
     if (rep->nvariants)
         val_report_variants_md(f, rep);
-    fputs("\n## Plots\n\nPNG and PDF beside this file, each with its `.dat` data file: `<case>-corner`, "
-          "`<case>-displacement`, `<case>-stress`, `<case>-energy-<resolution>`, `<case>-convergence`", f);
+    fputs("\n## Plots\n\nPNG and PDF beside this file: `<case>-corner`, `<case>-displacement`, `<case>-stress` "
+          "(drawn from the runs' CSV files, which `plots.list` names), and with its `.dat` data file each of "
+          "`<case>-energy-<resolution>`, `<case>-convergence`", f);
     fputs(rep->nvariants ? ", `<case>-variants-energy-<resolution>`.\n" : ".\n", f);
     return val_report_close(f, dir, "summary.md");
 }
@@ -191,7 +192,7 @@ static int val_report_csv(const val_report *rep, const char *dir)
     size_t i, k;
     if (!f)
         return SPH_EIO;
-    val_rows_write(f, rep->rows, rep->nrows);
+    val_csv_write_records(f, &val_rows_record, rep->rows, rep->nrows);
     if (val_report_close(f, dir, "summary.csv"))
         return SPH_EIO;
     f = val_report_open(dir, "convergence.csv");

@@ -137,7 +137,7 @@ int val_report_variants_write(const val_report *rep, const char *dir)
     int rc;
     if (!f)
         return SPH_EIO;
-    rc = val_variant_write(f, rep->variants, rep->nvariants);
+    rc = val_csv_write_records(f, &val_variant_record, rep->variants, rep->nvariants);
     if (val_report_close(f, dir, "variants.csv") || rc)
         return rc ? sph_error(rc, "%s/variants.csv: write error", dir) : SPH_EIO;
     return val_report_variants_tex(rep, dir);

@@ -24,8 +24,6 @@ static const val_field val_rows_fields[] = {
     VAL_FIELD("paper_value", VAL_FIELD_REAL, val_row, paper.value),
     VAL_FIELD("paper_reference", VAL_FIELD_TEXT, val_row, paper.ref),
     VAL_FIELD("paper_reference_error", VAL_FIELD_REAL, val_row, paper.ref_err)};
-#define VAL_ROWS_NFIELDS (sizeof val_rows_fields / sizeof val_rows_fields[0])
-
 void val_rows_init(val_row *r)
 {
     memset(r, 0, sizeof *r);
@@ -35,15 +33,5 @@ void val_rows_init(val_row *r)
     r->verdict = VAL_VERDICT_INFO;
 }
 
-int val_rows_write(FILE *f, const val_row *rows, size_t n)
-{
-    return val_csv_write_records(f, val_rows_fields, VAL_ROWS_NFIELDS, rows, sizeof *rows, n);
-}
-
-int val_rows_read(const char *path, val_row **rows, size_t *n)
-{
-    void *records;
-    int rc = val_csv_read_records(path, val_rows_fields, VAL_ROWS_NFIELDS, sizeof **rows, &records, n);
-    *rows = records;
-    return rc;
-}
+const val_record val_rows_record = {val_rows_fields, sizeof val_rows_fields / sizeof val_rows_fields[0],
+                                    sizeof(val_row)};

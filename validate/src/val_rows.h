@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "sph_error.h"
+#include "val_csv.h"
 #include "val_verdict.h"
 
 typedef struct {
@@ -28,7 +29,7 @@ typedef struct {
 } val_row;
 
 void val_rows_init(val_row *r);
-int val_rows_write(FILE *f, const val_row *rows, size_t n);
-int val_rows_read(const char *path, val_row **rows, size_t *n);
+/* The columns of a rows file and of summary.csv (val_csv_read_records, val_csv_write_records). */
+extern const val_record val_rows_record;
 
 #endif

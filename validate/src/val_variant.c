@@ -30,8 +30,6 @@ static const val_field val_variant_fields[] = {
     VAL_FIELD("t_break", VAL_FIELD_REAL, val_variant, t_break),
     VAL_FIELD("step_break", VAL_FIELD_LONG, val_variant, step_break),
     VAL_FIELD("reason", VAL_FIELD_TEXT, val_variant, reason)};
-#define VAL_VARIANT_NFIELDS (sizeof val_variant_fields / sizeof val_variant_fields[0])
-
 void val_variant_init(val_variant *v, const sph_case *c, const val_variant_key *key)
 {
     memset(v, 0, sizeof *v);
@@ -224,18 +222,8 @@ int val_variant_from_files(const sph_case *c, const val_variant_key *key, const 
     return rc;
 }
 
-int val_variant_write(FILE *f, const val_variant *v, size_t n)
-{
-    return val_csv_write_records(f, val_variant_fields, VAL_VARIANT_NFIELDS, v, sizeof *v, n);
-}
-
-int val_variant_read(const char *path, val_variant **v, size_t *n)
-{
-    void *records;
-    int rc = val_csv_read_records(path, val_variant_fields, VAL_VARIANT_NFIELDS, sizeof **v, &records, n);
-    *v = records;
-    return rc;
-}
+const val_record val_variant_record = {val_variant_fields,
+                                       sizeof val_variant_fields / sizeof val_variant_fields[0], sizeof(val_variant)};
 
 const char *val_variant_label(const val_variant *v, char *buf, size_t cap)
 {

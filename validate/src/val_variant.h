@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "sph_case.h"
+#include "val_csv.h"
 #include "sph_error.h"
 #include "val_series.h"
 
@@ -42,8 +43,8 @@ int val_variant_measure(const sph_case *c, const val_variant_key *key, const val
 int val_variant_breakdown(const char *marker, val_variant *v);
 int val_variant_from_files(const sph_case *c, const val_variant_key *key, const char *run_path,
                            const char *gold_path, val_variant *v);
-int val_variant_write(FILE *f, const val_variant *v, size_t n);
-int val_variant_read(const char *path, val_variant **v, size_t *n);
+/* The columns of a variant row (sph_variant -o, the report's variants.csv). */
+extern const val_record val_variant_record;
 const char *val_variant_label(const val_variant *v, char *buf, size_t cap);
 
 #endif

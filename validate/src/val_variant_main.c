@@ -49,7 +49,7 @@ static int val_variant_cli_write(const val_variant_cli *o, const val_variant *v)
         return SPH_EIO;
     fprintf(f, "# comparator: sph_variant %s\n# case_file: %s\n# run: %s\n# gold: %s\n", SPH_CODE_VERSION,
             o->case_path, o->run, o->gold);
-    return val_cli_commit(f, o->out, val_variant_write(f, v, 1));
+    return val_cli_commit(f, o->out, val_csv_write_records(f, &val_variant_record, v, 1));
 }
 
 int main(int argc, char **argv)

@@ -770,9 +770,13 @@ static void test_rows_roundtrip(void **state)
     run_compare("# est_err_u: 1e-4\n# est_err_sigma: 1e-4\n", "corrected", rows, &n);
     f = fopen(p, "w");
     assert_non_null(f);
-    assert_int_equal(val_rows_write(f, rows, n), SPH_OK);
+    assert_int_equal(val_csv_write_records(f, &val_rows_record, rows, n), SPH_OK);
     fclose(f);
-    assert_int_equal(val_rows_read(p, &back, &m), SPH_OK);
+    {
+        void *mem;
+        assert_int_equal(val_csv_read_records(p, &val_rows_record, &mem, &m), SPH_OK);
+        back = mem;
+    }
     assert_int_equal(m, n);
     for (i = 0; i < n; i++) {
         assert_string_equal(back[i].metric, rows[i].metric);

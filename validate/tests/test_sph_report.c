@@ -68,7 +68,7 @@ static void write_rows_of(const char *case_name, const char *name, long n, const
     r[1].value = scale * 3.0 * dx;
     for (k = 0; k < 2; k++)
         r[k].verdict = val_verdict_decide(r[k].value, r[k].threshold, r[k].ref_err, 1, scale > 1.0);
-    assert_int_equal(val_rows_write(f, r, 2), SPH_OK);
+    assert_int_equal(val_csv_write_records(f, &val_rows_record, r, 2), SPH_OK);
     fclose(f);
 }
 
@@ -183,9 +183,11 @@ static void test_tables(void **state)
     assert_int_equal(count_prefix("summary.tex", "conv & 1681 & standard & e\\_u"), 1);
     assert_int_equal(count_prefix("metrics.json", "  \"complete\": false,"), 1);
     {
+        void *mem;
         val_row *rows;
         size_t n, i, xfail = 0, pass = 0;
-        assert_int_equal(val_rows_read(path_of("rows-441-standard.csv"), &rows, &n), SPH_OK);
+        assert_int_equal(val_csv_read_records(path_of("rows-441-standard.csv"), &val_rows_record, &mem, &n), SPH_OK);
+        rows = mem;
         for (i = 0; i < n; i++) {
             xfail += rows[i].verdict == VAL_VERDICT_XFAIL;
             pass += rows[i].verdict == VAL_VERDICT_PASS;
@@ -196,7 +198,7 @@ static void test_tables(void **state)
     }
 }
 
-/* The plots are checked through their data files. */
+/* The plots are checked through their data files and, for the time plots, the run CSVs plots.list names. */
 static void test_plot_data(void **state)
 {
     double x[32], y[32], fit[32];

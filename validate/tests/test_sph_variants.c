@@ -228,6 +228,7 @@ static void test_rows_roundtrip(void **state)
 {
     val_variant_key k1 = key_of("corrected", "rate", "adjoint"), k2 = key_of("corrected", "referential", "collocation");
     val_variant v[2], *back;
+    void *mem;
     size_t n;
     FILE *f;
     (void)state;
@@ -238,10 +239,11 @@ static void test_rows_roundtrip(void **state)
         val_variant_from_files(the_case, &k2, path_of("run-broken.csv"), path_of("gold.csv"), &v[1]), SPH_OK);
     f = fopen(path_of("rows.csv"), "w");
     assert_non_null(f);
-    assert_int_equal(val_variant_write(f, v, 2), SPH_OK);
+    assert_int_equal(val_csv_write_records(f, &val_variant_record, v, 2), SPH_OK);
     fclose(f);
-    if (val_variant_read(path_of("rows.csv"), &back, &n))
+    if (val_csv_read_records(path_of("rows.csv"), &val_variant_record, &mem, &n))
         fail_msg("%s", sph_error_message());
+    back = mem;
     assert_int_equal(n, 2);
     assert_int_equal(back[0].status, VAL_VARIANT_OK);
     assert_int_equal(back[0].particles, 441);
@@ -267,7 +269,7 @@ static void write_variant_row(const char *run, const char *k, const char *d, con
         fail_msg("%s", sph_error_message());
     f = fopen(path_of(rows), "w");
     assert_non_null(f);
-    assert_int_equal(val_variant_write(f, &v, 1), SPH_OK);
+    assert_int_equal(val_csv_write_records(f, &val_variant_record, &v, 1), SPH_OK);
     fclose(f);
 }
 
