@@ -68,6 +68,11 @@ int val_report_close(FILE *f, const char *dir, const char *name);
 
 /* formatting shared by the tables (val_report_tables.c) */
 const char *val_report_num(char *buf, size_t cap, double x, const char *none);
+/* A booktabs table: the comment line naming what it is, \begin{tabular}{columns}, the header row; closed
+   with \bottomrule. */
+FILE *val_report_tex_open(const char *dir, const char *name, const char *what, const char *columns,
+                          const char *header);
+int val_report_tex_close(FILE *f, const char *dir, const char *name);
 void val_report_tex_str(FILE *f, const char *s);
 void val_report_tex_num(FILE *f, double x, const char *none);
 json_t *val_report_json_num(double x);

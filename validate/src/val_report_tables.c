@@ -247,16 +247,30 @@ void val_report_tex_num(FILE *f, double x, const char *none)
     fprintf(f, "$%s\\times10^{%d}$", buf, (int)strtol(e + 1, NULL, 10));
 }
 
+FILE *val_report_tex_open(const char *dir, const char *name, const char *what, const char *columns,
+                          const char *header)
+{
+    FILE *f = val_report_open(dir, name);
+    if (f)
+        fprintf(f, "%% sphsolid %s; needs \\usepackage{booktabs}\n\\begin{tabular}{%s}\n\\toprule\n%s \\\\\n\\midrule\n",
+                what, columns, header);
+    return f;
+}
+
+int val_report_tex_close(FILE *f, const char *dir, const char *name)
+{
+    fputs("\\bottomrule\n\\end{tabular}\n", f);
+    return val_report_close(f, dir, name);
+}
+
 static int val_report_tex(const val_report *rep, const char *dir)
 {
-    FILE *f = val_report_open(dir, "summary.tex");
+    FILE *f = val_report_tex_open(dir, "summary.tex", "validation table", "llllrrlrlrr",
+                                  "case & $N$ & kernel & metric & value & threshold & reference & ref.\\ error & "
+                                  "verdict & vs matched FEM & vs paper FEM");
     size_t i;
     if (!f)
         return SPH_EIO;
-    fputs("% sphsolid validation table; needs \\usepackage{booktabs}\n", f);
-    fputs("\\begin{tabular}{llllrrlrlrr}\n\\toprule\n", f);
-    fputs("case & $N$ & kernel & metric & value & threshold & reference & ref.\\ error & verdict & "
-          "vs matched FEM & vs paper FEM \\\\\n\\midrule\n", f);
     for (i = 0; i < rep->nrows; i++) {
         const val_row *r = &rep->rows[i];
         val_report_tex_str(f, r->case_name);
@@ -278,8 +292,7 @@ static int val_report_tex(const val_report *rep, const char *dir)
         val_report_tex_num(f, r->paper.value, "--");
         fputs(" \\\\\n", f);
     }
-    fputs("\\bottomrule\n\\end{tabular}\n", f);
-    return val_report_close(f, dir, "summary.tex");
+    return val_report_tex_close(f, dir, "summary.tex");
 }
 
 /* A number of metrics.json: null for NaN or an infinity (JSON has neither). */

@@ -93,15 +93,13 @@ json_t *val_report_variants_json(const val_report *rep)
 
 static int val_report_variants_tex(const val_report *rep, const char *dir)
 {
-    FILE *f = val_report_open(dir, "variants.tex");
+    FILE *f = val_report_tex_open(dir, "variants.tex", "formulation variants against the gold reference",
+                                  "lllllrrrrrrl", "case & $N$ & kernel & deformation & force & $e_u$ & $e_\\sigma$ & "
+                                  "drift & balance & hg & wall (s) & outcome");
     size_t i;
     char out[700];
     if (!f)
         return SPH_EIO;
-    fputs("% sphsolid formulation variants against the gold reference; needs \\usepackage{booktabs}\n", f);
-    fputs("\\begin{tabular}{lllllrrrrrrl}\n\\toprule\n", f);
-    fputs("case & $N$ & kernel & deformation & force & $e_u$ & $e_\\sigma$ & drift & balance & hg & wall (s) & "
-          "outcome \\\\\n\\midrule\n", f);
     for (i = 0; i < rep->nvariants; i++) {
         const val_variant *v = &rep->variants[i];
         const double x[6] = {v->e_u, v->e_sigma, v->drift, v->balance, v->hg, v->wall_s};
@@ -127,8 +125,7 @@ static int val_report_variants_tex(const val_report *rep, const char *dir)
         }
         fputs(" \\\\\n", f);
     }
-    fputs("\\bottomrule\n\\end{tabular}\n", f);
-    return val_report_close(f, dir, "variants.tex");
+    return val_report_tex_close(f, dir, "variants.tex");
 }
 
 int val_report_variants_write(const val_report *rep, const char *dir)
