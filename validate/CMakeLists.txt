@@ -50,6 +50,11 @@ add_test(NAME validate_unit_variants COMMAND test_sph_variants)
 set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants PROPERTIES
   LABELS unit TIMEOUT 60)
 
+# the two-series mode (sph_compare --series, what reference/femdiff runs) on known inputs
+add_test(NAME validate_unit_compare_series COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-compare-series.sh
+         $<TARGET_FILE:sph_compare> ${CMAKE_SOURCE_DIR}/reference/femdiff ${SPH_VALIDATE_TESTDATA}/compare-series)
+set_tests_properties(validate_unit_compare_series PROPERTIES LABELS unit TIMEOUT 60)
+
 # Convergence tables for papers: the ladder rows -> PREFIX.{md,csv,tex} (sph_table).
 add_library(sph_table_lib STATIC src/val_table.c)
 target_link_libraries(sph_table_lib PUBLIC sph_report_lib)
