@@ -110,8 +110,11 @@ static int val_compare_series(const val_compare_args *o)
     double tmax = INFINITY;
     char *end;
     int rc = SPH_OK;
-    if (o->tmax && (tmax = strtod(o->tmax, &end), *end || end == o->tmax || isnan(tmax)))
-        rc = sph_error(SPH_EUSAGE, "--tmax %s: not a number", o->tmax);
+    if (o->tmax) {
+        tmax = strtod(o->tmax, &end);
+        if (end == o->tmax || *end || isnan(tmax))
+            rc = sph_error(SPH_EUSAGE, "--tmax %s: not a number", o->tmax);
+    }
     if (!rc)
         rc = val_series_read(o->series, &a);
     if (!rc)
