@@ -74,7 +74,8 @@ FILE *val_report_tex_open(const char *dir, const char *name, const char *what, c
                           const char *header);
 int val_report_tex_close(FILE *f, const char *dir, const char *name);
 void val_report_tex_str(FILE *f, const char *s);
-void val_report_tex_num(FILE *f, double x, const char *none);
+/* x printed with fmt (%e or %g), an exponent as $m\times10^{e}$; none for NaN or an infinity. */
+void val_report_tex_num(FILE *f, double x, const char *fmt, const char *none);
 json_t *val_report_json_num(double x);
 
 /* the variants study (val_report_variants.c) */

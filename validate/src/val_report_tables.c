@@ -230,14 +230,14 @@ void val_report_tex_str(FILE *f, const char *s)
     }
 }
 
-void val_report_tex_num(FILE *f, double x, const char *none)
+void val_report_tex_num(FILE *f, double x, const char *fmt, const char *none)
 {
     char buf[32], *e;
-    if (isnan(x)) {
+    if (!isfinite(x)) {
         fputs(none, f);
         return;
     }
-    snprintf(buf, sizeof buf, "%.3g", x);
+    snprintf(buf, sizeof buf, fmt, x);
     e = strchr(buf, 'e');
     if (!e) {
         fprintf(f, "%s", buf);
@@ -279,17 +279,17 @@ static int val_report_tex(const val_report *rep, const char *dir)
         fputs(" & ", f);
         val_report_tex_str(f, r->metric);
         fputs(" & ", f);
-        val_report_tex_num(f, r->value, "n/a");
+        val_report_tex_num(f, r->value, "%.3g", "n/a");
         fputs(" & ", f);
-        val_report_tex_num(f, r->threshold, "--");
+        val_report_tex_num(f, r->threshold, "%.3g", "--");
         fputs(" & ", f);
         val_report_tex_str(f, r->reference);
         fputs(" & ", f);
-        val_report_tex_num(f, r->ref_err, "--");
+        val_report_tex_num(f, r->ref_err, "%.3g", "--");
         fprintf(f, " & %s & ", val_verdict_name(r->verdict));
-        val_report_tex_num(f, r->matched.value, "--");
+        val_report_tex_num(f, r->matched.value, "%.3g", "--");
         fputs(" & ", f);
-        val_report_tex_num(f, r->paper.value, "--");
+        val_report_tex_num(f, r->paper.value, "%.3g", "--");
         fputs(" \\\\\n", f);
     }
     return val_report_tex_close(f, dir, "summary.tex");

@@ -113,7 +113,7 @@ static int val_report_variants_tex(const val_report *rep, const char *dir)
         val_report_tex_str(f, v->force);
         for (k = 0; k < 6; k++) {
             fputs(" & ", f);
-            val_report_tex_num(f, x[k], "--");
+            val_report_tex_num(f, x[k], "%.3g", "--");
         }
         fputs(" & ", f);
         if (v->status == VAL_VARIANT_OK)

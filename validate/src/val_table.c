@@ -530,23 +530,6 @@ static void val_table_csv(FILE *f, const val_table *t, const val_table_info *inf
 
 /* ---- PREFIX.tex ---- */
 
-static void val_table_tex_sci(FILE *f, double x)
-{
-    char buf[32], *e;
-    if (!isfinite(x)) {
-        fputs("--", f);
-        return;
-    }
-    snprintf(buf, sizeof buf, "%.3e", x);
-    e = strchr(buf, 'e');
-    if (!e) {
-        fputs(buf, f);
-        return;
-    }
-    *e = '\0';
-    fprintf(f, "$%s\\times10^{%d}$", buf, (int)strtol(e + 1, NULL, 10));
-}
-
 static void val_table_tex_fixed(FILE *f, double x)
 {
     if (isfinite(x))
@@ -562,11 +545,11 @@ static void val_table_tex_cells(FILE *f, const val_table_row *r)
         return;
     }
     fputs(" & ", f);
-    val_table_tex_sci(f, r->value);
+    val_report_tex_num(f, r->value, "%.3e", "--");
     fputs(" & ", f);
     val_table_tex_fixed(f, r->pair);
     fputs(" & ", f);
-    val_report_tex_num(f, isfinite(r->wall_s) ? r->wall_s : NAN, "--");
+    val_report_tex_num(f, r->wall_s, "%.3g", "--");
 }
 
 static void val_table_tex_head(FILE *f, const val_table *t, const val_table_group *g)
@@ -638,7 +621,7 @@ static void val_table_tex_group(FILE *f, const val_table *t, const val_table_gro
 static void val_table_tex(FILE *f, const val_table *t, const val_table_info *info)
 {
     size_t k;
-    fputs("% sphsolid convergence tables (val_table); needs \\usepackage{booktabs}\n", f);
+    fputs("% sphsolid convergence tables (sph_table); needs \\usepackage{booktabs}\n", f);
     fprintf(f, "%% input: %s\n%% generated: %s, code version %s\n", t->path, info->generated, info->code_version);
     for (k = 0; k < t->ngroups; k++)
         val_table_tex_group(f, t, &t->groups[k], info);

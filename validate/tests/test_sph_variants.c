@@ -395,5 +395,5 @@ int main(void)
         cmocka_unit_test(test_report_variants),
     };
     gsl_set_error_handler_off();
-    return cmocka_run_group_tests_name("val_variants", tests, setup, teardown);
+    return cmocka_run_group_tests_name("sph_variants", tests, setup, teardown);
 }
