@@ -23,13 +23,13 @@ typedef struct {
   const char *choices; /* K_STR/K_LIST: "a|b|c"; NULL: any */
   double lo, hi;     /* K_REAL/K_INT: allowed range */
   int lo_open;       /* 1: lo excluded */
-  size_t count;      /* K_INTLIST: offset of its length */
+  size_t count;      /* K_INTLIST: offset of its length; K_STR: the field's size if not SPH_CASE_STR */
 } case_key;
 
 #define OFF(f) offsetof(sph_case, f)
 #define INF HUGE_VAL
 static const case_key keys[] = {
-  {"case", "name", K_STR, OFF(name), NULL, NULL, 0, 0, 0, 0},
+  {"case", "name", K_STR, OFF(name), NULL, NULL, 0, 0, 0, sizeof ((sph_case *)0)->name},
   {"case", "description", K_STR, OFF(description), "", NULL, 0, 0, 0, 0},
   {"case", "suites", K_LIST, OFF(suites), "", "quick|nightly|paper", 0, 0, 0, 0},
   {"geometry", "W", K_REAL, OFF(W), NULL, NULL, 0, INF, 1, 0},
@@ -217,6 +217,9 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     return SPH_OK;
   }
   case K_STR:
+    if (k->count && strlen(v) >= k->count)
+      return sph_error(SPH_EINVAL, "%s: [%s] %s: longer than %zu characters", WHERE(ctx), k->section, k->key,
+                       k->count - 1);
     if (k->choices && !in_choices(k->choices, v, strlen(v)))
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected one of %s", WHERE(ctx), k->section,
                        k->key, v, k->choices);
@@ -503,8 +506,8 @@ static int check_case(parse_ctx *ctx)
   c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
   c->rate_exp = !strcmp(c->rate_update_str, "exp");
   c->traction_operator = !strcmp(c->traction_str, "operator");
-  if (strlen(c->name) >= 64 || strpbrk(c->name, ", \t/"))
-    return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word of at most 63 characters",
+  if (strpbrk(c->name, ", \t/"))
+    return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word (no spaces, commas or slashes)",
                      key_where(ctx, "case", "name"), c->name);
   const double *pr[2] = {c->probe_u, c->probe_s};
   const char *pk[2] = {"displacement", "stress"};

@@ -29,7 +29,8 @@ typedef struct {
 typedef struct {
   char path[SPH_CASE_STR];
   /* [case] */
-  char name[SPH_CASE_STR], description[SPH_CASE_STR], suites[SPH_CASE_STR];
+  char name[64]; /* one word */
+  char description[SPH_CASE_STR], suites[SPH_CASE_STR];
   /* [geometry] */
   double W, H;
   char clamped_str[SPH_CASE_STR];

@@ -19,8 +19,6 @@ execute_process(COMMAND dpkg-query -W -f=\${Version} freefem++ OUTPUT_VARIABLE S
 
 file(GLOB SPH_CASE_FILES CONFIGURE_DEPENDS ${SPH_CASES}/*.ini)
 list(SORT SPH_CASE_FILES)
-string(REPLACE ";" "|" sph_case_files_joined "${SPH_CASE_FILES}")
-target_compile_definitions(test_sph_compare PRIVATE SPH_CASE_FILES="${sph_case_files_joined}")
 
 # No comparison and no report from a comparator that fails its own tests.
 set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants PROPERTIES

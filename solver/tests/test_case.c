@@ -144,6 +144,14 @@ static void test_harness_keys(void **state)
   expect_error(text, NULL, "e_u set twice");
   snprintf(text, sizeof text, "%s[thresholds]\nwindow = -1\n", test_base_case);
   expect_error(text, NULL, "window = '-1': expected a positive time");
+  snprintf(text, sizeof text, "%s[thresholds]\nwindow = 0\n", test_base_case);
+  expect_error(text, NULL, "window = '0': expected a positive time");
+  snprintf(text, sizeof text, "%s[thresholds]\nwindow = 1\nwindow = 2\n", test_base_case);
+  expect_error(text, NULL, "window set twice");
+  snprintf(text, sizeof text, "%s[thresholds]\ne_u.abc = 0.1\n", test_base_case);
+  expect_error(text, NULL, "unknown key 'e_u.abc'");
+  snprintf(text, sizeof text, "%s[thresholds]\nbalance = lots\n", test_base_case);
+  expect_error(text, NULL, "balance = 'lots': expected a positive number");
   snprintf(text, sizeof text, "%s[thresholds]\nexpect_fail = fancy\n", test_base_case);
   expect_error(text, NULL, "'fancy' is not one of");
   snprintf(text, sizeof text, "%s[ladder]\nexpected = eu_l2 2\n", test_base_case);

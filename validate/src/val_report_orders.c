@@ -56,7 +56,7 @@ int val_report_orders(val_report *rep)
     for (i = 0; i < rep->norders; i++) {
         val_report_order *o = &rep->orders[i];
         const sph_case *c = val_report_case(rep, o->case_name);
-        double w = c && !isnan(c->w) ? c->w : 1.0, h = c && !isnan(c->h) ? c->h : 1.0;
+        double w = c ? c->W : 1.0, h = c ? c->H : 1.0;
         size_t prev[sizeof o->e / sizeof o->e[0]];
         val_report_order_sort(o);
         for (k = 0; k < o->n; k++)

@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "test_case_text.h"
+
 #define assert_near(a, b, tol) assert_near_impl((a), (b), (tol), #a, __FILE__, __LINE__)
 static inline void assert_near_impl(double a, double b, double tol, const char *expr, const char *file, int line)
 {

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "sph_case.h"
+#include "test_case_text.h"
 #include "val_compare.h"
 #include "val_metrics.h"
 #include "val_order.h"
@@ -538,77 +539,7 @@ static void test_order_dx_from_particles(void **state)
 static const char *case_text =
     "[case]\nname = synth\n\n[time]\nend = 5\noutput = 0.05 ; interval\n\n"
     "[thresholds]\ne_u.441 = 0.06\ne_u.1681 = 0.03\ne_sigma = 0.25\nbalance = 1e-5\n"
-    "expect_fail = standard, corrected-fd\n";
-
-static void test_thresholds_parse(void **state)
-{
-    sph_case *c;
-    (void)state;
-    assert_int_equal(sph_case_read(write_text("synth.ini", case_text), &c), SPH_OK);
-    assert_string_equal(c->name, "synth");
-    assert_near(c->t_end, 5.0, 0.0);
-    assert_near(c->dt_out, 0.05, 0.0);
-    assert_near(sph_case_threshold(c, "e_u", 441), 0.06, 0.0);
-    assert_near(sph_case_threshold(c, "e_u", 1681), 0.03, 0.0);
-    assert_true(isnan(sph_case_threshold(c, "e_u", 6561)));
-    assert_near(sph_case_threshold(c, "e_sigma", 1681), 0.25, 0.0);
-    assert_near(sph_case_threshold(c, "balance", 441), 1e-5, 0.0);
-    assert_true(isnan(sph_case_threshold(c, "drift", 441)));
-    assert_true(sph_case_expect_fail(c, "standard"));
-    assert_true(sph_case_expect_fail(c, "corrected-fd"));
-    assert_false(sph_case_expect_fail(c, "corrected"));
-    sph_case_free(c);
-}
-
-static void expect_case_error(const char *name, const char *text, int code, const char *line, const char *key)
-{
-    sph_case *c = NULL;
-    const char *p = write_text(name, text);
-    sph_error_clear();
-    assert_int_equal(sph_case_read(p, &c), code);
-    assert_null(c);
-    assert_contains(sph_error_message(), p);
-    assert_contains(sph_error_message(), line);
-    assert_contains(sph_error_message(), key);
-}
-
-static void test_thresholds_reject_unknown_key(void **state)
-{
-    (void)state;
-    expect_case_error("bad1.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\ne_u = 0.1\ne_uu = 0.2\n",
-                      SPH_EINVAL, ":6:", "e_uu");
-    expect_case_error("bad2.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\ne_u.abc = 0.1\n",
-                      SPH_EINVAL, ":5:", "e_u.abc");
-    expect_case_error("bad3.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nbalance = lots\n",
-                      SPH_EFORMAT, ":5:", "balance");
-    expect_case_error("bad4.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nhg = 1\nhg = 2\n",
-                      SPH_EINVAL, ":6:", "duplicate");
-    expect_case_error("bad5.ini", "[thresholds]\ne_u = 0.1\n", SPH_EINVAL, "bad5.ini", "[time]");
-}
-
-/* Every case file shipped in cases/ (SPH_CASE_FILES, '|'-separated) has valid thresholds. */
-static void test_shipped_cases_parse(void **state)
-{
-    const char *p = SPH_CASE_FILES;
-    int n = 0;
-    (void)state;
-    while (*p) {
-        char path[1024];
-        size_t len = strcspn(p, "|");
-        sph_case *c;
-        assert_true(len < sizeof path);
-        memcpy(path, p, len);
-        path[len] = '\0';
-        sph_error_clear();
-        if (sph_case_read(path, &c) != SPH_OK)
-            fail_msg("%s", sph_error_message());
-        assert_true(c->t_end > 0.0 && c->dt_out > 0.0);
-        sph_case_free(c);
-        n++;
-        p += len + (p[len] == '|');
-    }
-    assert_true(n > 0);
-}
+    "expect_fail = standard, corrected-fd\n" VAL_TEST_CASE_WH;
 
 /* The true error lies within ref_err of the measured one: a verdict is given only where that band
    does not straddle the threshold, and never PASS below the reference's own error. */
@@ -684,7 +615,7 @@ static void test_compare_field_errors(void **state)
     val_row rows[VAL_COMPARE_MAX_ROWS];
     (void)state;
     assert_int_equal(sph_case_read(write_text("exact.ini", "[case]\nname = ex\n[time]\nend = 1\noutput = 0.05\n"
-                                                            "[thresholds]\neu_l2 = 0.05\nes_max = 0.2\n"),
+                                                            "[thresholds]\neu_l2 = 0.05\nes_max = 0.2\n" VAL_TEST_CASE_WH),
                                    &c),
                      SPH_OK);
     len = (size_t)snprintf(text, sizeof text, "# case: ex\nt,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,Wext,eu_l2,eu_max,ev_l2,"
@@ -836,7 +767,7 @@ static const char *window_case(const char *name, const char *window)
     char text[512];
     snprintf(text, sizeof text,
              "[case]\nname = synth\n\n[time]\nend = 5\noutput = 0.05\n\n"
-             "[thresholds]\nwindow = %s\ne_u = 0.06\ne_sigma = 0.25\n",
+             "[thresholds]\nwindow = %s\ne_u = 0.06\ne_sigma = 0.25\n" VAL_TEST_CASE_WH,
              window);
     return write_text(name, text);
 }
@@ -945,12 +876,6 @@ static void test_thresholds_window(void **state)
     assert_int_equal(sph_case_read(write_text("nowin.ini", case_text), &c), SPH_OK);
     assert_true(isnan(c->window));
     sph_case_free(c);
-    expect_case_error("win_neg.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = -1\n", SPH_EFORMAT,
-                      ":5:", "window");
-    expect_case_error("win_zero.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = 0\n", SPH_EFORMAT,
-                      ":5:", "window");
-    expect_case_error("win_dup.ini", "[time]\nend = 1\noutput = 0.1\n[thresholds]\nwindow = 1\nwindow = 2\n",
-                      SPH_EINVAL, ":6:", "duplicate");
 }
 
 static void test_metadata_mismatch_is_an_error(void **state)
@@ -1040,9 +965,6 @@ int main(void)
         cmocka_unit_test(test_order_recovers_p),
         cmocka_unit_test(test_order_pairs_skip_unusable),
         cmocka_unit_test(test_order_dx_from_particles),
-        cmocka_unit_test(test_thresholds_parse),
-        cmocka_unit_test(test_thresholds_reject_unknown_key),
-        cmocka_unit_test(test_shipped_cases_parse),
         cmocka_unit_test(test_verdicts),
         cmocka_unit_test(test_compare_rows_verdicts),
         cmocka_unit_test(test_rows_roundtrip),

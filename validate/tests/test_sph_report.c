@@ -91,7 +91,7 @@ static int setup(void **state)
     (void)state;
     snprintf(dir, sizeof dir, "%s/report", VAL_TEST_TMPDIR);
     write_file("conv.ini", "[case]\nname = conv\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n"
-                           "[thresholds]\ne_u = 0.004\nexpect_fail = standard\n");
+                           "[thresholds]\ne_u = 0.004\nexpect_fail = standard\n" VAL_TEST_CASE_REST);
     write_energy_series("sph-441-corrected.csv", 1.1);
     write_energy_series("sph-441-standard.csv", 1.5);
     write_energy_series("gold.csv", 1.0);
@@ -282,7 +282,7 @@ static void test_decay_plot(void **state)
     size_t k;
     int n;
     (void)state;
-    write_file("dec2.ini", "[case]\nname = dec2\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n");
+    write_file("dec2.ini", "[case]\nname = dec2\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n" VAL_TEST_CASE_REST);
     write_energy_series("sph-441-dec2.csv", 2.0);
     write_rows_of("dec2", "rows-441-dec2.csv", 441, "corrected");
     m += sprintf(m, "suite\tconv\ncase\tconv\t%s\ngold\tconv\t%s\n", path_of("conv.ini"), path_of("gold.csv"));

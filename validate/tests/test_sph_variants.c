@@ -63,7 +63,7 @@ static int setup(void **state)
 {
     char meta[512];
     (void)state;
-    write_file("var.ini", "[case]\nname = var\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n");
+    write_file("var.ini", "[case]\nname = var\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n" VAL_TEST_CASE_REST);
     write_series("gold.csv", "# case: var\n# est_err_u: 1e-4\n", 0);
     write_series("run-ok.csv", run_meta("corrected", "rate", "adjoint", meta, sizeof meta), 1);
     remove(path_of("run-broken.csv"));
@@ -130,7 +130,7 @@ static void test_measure_window(void **state)
     int i;
     (void)state;
     write_file("var-win.ini", "[case]\nname = var\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.1\n"
-                              "[thresholds]\nwindow = 0.5\n");
+                              "[thresholds]\nwindow = 0.5\n" VAL_TEST_CASE_REST);
     write_file("gold-win.csv", "# case: var\n# est_window_tmax: 0.5\n# est_err_u_window: 1e-4\n"
                                "# est_err_sigma_window: 1e-4\n# est_err_u: 1e-3\n# est_err_sigma: 1e-3\n");
     f = fopen(path_of("gold-win.csv"), "a");
