@@ -1,3 +1,7 @@
+/* The case schema: one table of every key (section, type, field, default, choices, range), the INI
+ * parser that reads it (inih) with the checks of each type, the cross-key checks, and the queries of
+ * the harness (thresholds, expected failures, given keys). Longer than 400 lines because the table
+ * and the code that interprets it belong together: a key is added in one line here. */
 #include "sph_case.h"
 
 #include <ctype.h>

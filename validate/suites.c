@@ -13,7 +13,9 @@
  * for a case with [ladder] (labels nightly, paper; long levels: paper, long):
  *   lsph_, lcmp_, lfem_, lfcmp_, ladder_<case>, ladder_long_<case>
  * and around them validate_begin / validate_report (one report per CTest invocation).
- * The fem_, sph_ and cmp_ tests carry the case's other suites (quick, nightly) only. */
+ * The fem_, sph_ and cmp_ tests carry the case's other suites (quick, nightly) only.
+ * Longer than 400 lines: every test of a case and the fixtures that tie them are written here in one
+ * pass, so that the suites can be read in one place. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

@@ -15,22 +15,26 @@ static inline void force_hourglass(const sph_force_terms *t, int c, double h[2])
   }
 }
 
-/* du/dt = v, dv/dt = (f + f_hg) / m at particle c (not fixed); returns v . f_hg */
-static inline double force_store(const sph_force_terms *t, int c, const double f[2], const double h[2],
-                                 const double *v, double *dydt)
+/* f += the penalty's direct force; then du/dt = v, dv/dt = (f + f_hg) / m at particle c, or 0 for a
+ * fixed particle; returns v . f_hg (0 when fixed) */
+static inline double force_finish(const sph_force_terms *t, int c, double f[2], const double h[2],
+                                  const double *v, double *dydt)
 {
   const int nb = t->nb;
+  if (t->penalty) {
+    f[0] += t->penalty[2 * c];
+    f[1] += t->penalty[2 * c + 1];
+  }
+  if (t->fixed[c]) {
+    dydt[2 * c] = dydt[2 * c + 1] = 0.0;
+    dydt[2 * nb + 2 * c] = dydt[2 * nb + 2 * c + 1] = 0.0;
+    return 0.0;
+  }
   dydt[2 * c] = v[2 * c];
   dydt[2 * c + 1] = v[2 * c + 1];
   dydt[2 * nb + 2 * c] = (f[0] + h[0]) / t->mass[c];
   dydt[2 * nb + 2 * c + 1] = (f[1] + h[1]) / t->mass[c];
   return v[2 * c] * h[0] + v[2 * c + 1] * h[1];
-}
-
-static inline void force_fixed(int nb, int c, double *dydt)
-{
-  dydt[2 * c] = dydt[2 * c + 1] = 0.0;
-  dydt[2 * nb + 2 * c] = dydt[2 * nb + 2 * c + 1] = 0.0;
 }
 
 /* ganz: with the hourglass force; fused: the operator's lists are the reference lists, so one pass
@@ -61,15 +65,7 @@ static inline double force_adjoint(const sph_force_terms *t, const double *v, do
     f[1] += s[1];
     if (ganz && !fused)
       force_hourglass(t, c, h);
-    if (t->penalty) {
-      f[0] += t->penalty[2 * c];
-      f[1] += t->penalty[2 * c + 1];
-    }
-    if (t->fixed[c]) {
-      force_fixed(nb, c, dydt);
-      continue;
-    }
-    whg -= force_store(t, c, f, h, v, dydt); /* dW_hg/dt = -sum v . f_hg */
+    whg -= force_finish(t, c, f, h, v, dydt); /* dW_hg/dt = -sum v . f_hg */
   }
   return whg;
 }
@@ -119,15 +115,7 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
     f[1] -= s[1];
     if (t->hg_scalar)
       force_hourglass(t, c, h);
-    if (t->penalty) {
-      f[0] += t->penalty[2 * c];
-      f[1] += t->penalty[2 * c + 1];
-    }
-    if (t->fixed[c]) {
-      force_fixed(nb, c, dydt);
-      continue;
-    }
-    whg -= force_store(t, c, f, h, v, dydt);
+    whg -= force_finish(t, c, f, h, v, dydt);
   }
   return whg;
 }

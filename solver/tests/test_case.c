@@ -140,24 +140,21 @@ static void test_harness_keys(void **state)
   const char *none[] = {"geometry.clamped=none", NULL};
   assert_int_equal(test_load(&c, test_base_case, none), 0);
   assert_true(c.free_body);
-  snprintf(text, sizeof text, "%s[thresholds]\ne_u = 0.1\ne_u = 0.2\n", test_base_case);
-  expect_error(text, NULL, "e_u set twice");
-  snprintf(text, sizeof text, "%s[thresholds]\nwindow = -1\n", test_base_case);
-  expect_error(text, NULL, "window = '-1': expected a positive time");
-  snprintf(text, sizeof text, "%s[thresholds]\nwindow = 0\n", test_base_case);
-  expect_error(text, NULL, "window = '0': expected a positive time");
-  snprintf(text, sizeof text, "%s[thresholds]\nwindow = 1\nwindow = 2\n", test_base_case);
-  expect_error(text, NULL, "window set twice");
-  snprintf(text, sizeof text, "%s[thresholds]\ne_u.abc = 0.1\n", test_base_case);
-  expect_error(text, NULL, "unknown key 'e_u.abc'");
-  snprintf(text, sizeof text, "%s[thresholds]\nbalance = lots\n", test_base_case);
-  expect_error(text, NULL, "balance = 'lots': expected a positive number");
-  snprintf(text, sizeof text, "%s[thresholds]\nexpect_fail = fancy\n", test_base_case);
-  expect_error(text, NULL, "'fancy' is not one of");
-  snprintf(text, sizeof text, "%s[ladder]\nexpected = eu_l2 2\n", test_base_case);
-  expect_error(text, NULL, "is not metric=order");
-  snprintf(text, sizeof text, "%s[ladder]\nparticles = 441, x\n", test_base_case);
-  expect_error(text, NULL, "[ladder] particles: 'x' is not an integer");
+  static const char *const bad[][2] = {
+      {"[thresholds]\ne_u = 0.1\ne_u = 0.2\n", "e_u set twice"},
+      {"[thresholds]\nwindow = -1\n", "window = '-1': expected a positive time"},
+      {"[thresholds]\nwindow = 0\n", "window = '0': expected a positive time"},
+      {"[thresholds]\nwindow = 1\nwindow = 2\n", "window set twice"},
+      {"[thresholds]\ne_u.abc = 0.1\n", "unknown key 'e_u.abc'"},
+      {"[thresholds]\nbalance = lots\n", "balance = 'lots': expected a positive number"},
+      {"[thresholds]\nexpect_fail = fancy\n", "'fancy' is not one of"},
+      {"[ladder]\nexpected = eu_l2 2\n", "is not metric=order"},
+      {"[ladder]\nparticles = 441, x\n", "[ladder] particles: 'x' is not an integer"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    snprintf(text, sizeof text, "%s%s", test_base_case, bad[i][0]);
+    expect_error(text, NULL, bad[i][1]);
+  }
   const char *badname[] = {"case.name=two words", NULL};
   expect_error(test_base_case, badname, "a case name is one word");
 }

@@ -1,3 +1,6 @@
+/* sph_table's tables (val_table.h): reading the ladder rows, the per-(case, metric) tables with their
+ * orders and fits, and the three writers (Markdown, CSV, LaTeX). Longer than 400 lines because the
+ * three formats show the same table and share its layout code. */
 #include "val_table.h"
 
 #include <errno.h>
