@@ -71,7 +71,7 @@ sanitize: deps
 	@cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tools/lsan.supp \
 	  UBSAN_OPTIONS=print_stacktrace=1 ctest -L 'unit|short' -j $(JOBS) --output-on-failure
 
-# libFuzzer on the case parser (and the other fuzz/ targets) for FUZZ_SECONDS each; a failing input is
+# libFuzzer on the case parser and the command line (fuzz/) for FUZZ_SECONDS each; a failing input is
 # kept in fuzz/regress/<target>/, replayed from then on by the unit test fuzz.<target>.regress.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
@@ -80,7 +80,7 @@ fuzz: deps
 	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DSPH_FUZZ=ON \
 	  "-DCMAKE_C_FLAGS=-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" \
 	  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null
-	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_case
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_case fuzz_cli
 	@LSAN_OPTIONS=suppressions=$(CURDIR)/tools/lsan.supp tools/run-fuzz $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 clean:

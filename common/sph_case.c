@@ -596,14 +596,18 @@ int sph_case_load_stream(sph_case *c, FILE *f, const char *path, int n_set, char
 
 int sph_case_grid(const sph_case *c, int n, int *nx, int *ny)
 {
-  for (int x = 2; x <= n / 2; x++) {
-    if (n % x)
+  /* dx = W/(x-1) = H/(y-1) with x y = n: r x^2 + (1 - r) x - n = 0, r = H/W; the spacing of x columns
+   * falls and that of y = n/x rows grows with x, so the root is the only candidate (and its
+   * neighbours, for rounding) */
+  const double r = c->H / c->W, root = (r - 1.0 + sqrt((1.0 - r) * (1.0 - r) + 4.0 * r * n)) / (2.0 * r);
+  for (long x = (long)floor(root) - 2; x <= (long)floor(root) + 2; x++) {
+    if (x < 2 || x > n / 2 || n % x)
       continue;
-    const int y = n / x;
-    const double dx = c->W / (x - 1), dy = c->H / (y - 1);
-    if (fabs(dx - dy) <= 1e-10 * dx) {
-      *nx = x;
-      *ny = y;
+    const long y = n / x;
+    const double dx = c->W / (double)(x - 1), dy = c->H / (double)(y - 1);
+    if (y >= 2 && fabs(dx - dy) <= 1e-10 * dx) {
+      *nx = (int)x;
+      *ny = (int)y;
       return SPH_OK;
     }
   }

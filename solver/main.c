@@ -1,13 +1,11 @@
 /* sphsolid: run one case at one resolution, or export a case for the FEM reference. */
-#include <ctype.h>
-#include <errno.h>
-#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "sph_case.h"
+#include "sph_cli.h"
 #include "sph_error.h"
 #include "sph_file.h"
 #include "sph_freefem.h"
@@ -66,18 +64,6 @@ static int vtk_snapshot(void *ctx, int k, const sph_model *m, const double *y, d
   return sph_output_vtk(ctx, k, m, y, t);
 }
 
-/* A whole number of an option, checked in full: digits only, no overflow, within [lo, hi]. */
-static int parse_count(const char *opt, const char *text, long lo, long hi, long *out)
-{
-  char *end;
-  errno = 0;
-  const long x = strtol(text, &end, 10);
-  if (end == text || *end || errno == ERANGE || x < lo || x > hi || !isdigit((unsigned char)text[0]))
-    return sph_error(SPH_EINVAL, "%s %s: expected a whole number in [%ld, %ld]", opt, text, lo, hi);
-  *out = x;
-  return SPH_OK;
-}
-
 /* sphsolid's exit code of an error code (the usage text above) */
 static int exit_code(int code)
 {
@@ -97,73 +83,6 @@ static int exit_code(int code)
   }
 }
 
-typedef struct {
-  const char *cmd, *casefile, *out, *vtk;
-  long particles, vtk_every, threads;
-  int quiet, nset;
-  char **set, **owned; /* the --set overrides; owned: the ones built from shortcuts */
-} cli_args;
-
-static void cli_free(cli_args *a)
-{
-  for (int i = 0; a->owned && i < a->nset; i++)
-    free(a->owned[i]);
-  free(a->owned);
-  free(a->set);
-}
-
-static int cli_parse(int argc, char **argv, cli_args *a)
-{
-  static const char *const shortcut[][2] = {{"--kernel", "sph.kernel"}, {"--hourglass", "sph.hourglass"},
-                                            {"--kh", "sph.kh"},         {"--cfl", "time.cfl"},
-                                            {"--end", "time.end"},      {"--dt", "time.dt"}};
-  a->set = calloc((size_t)argc, sizeof *a->set);
-  a->owned = calloc((size_t)argc, sizeof *a->owned);
-  if (!a->set || !a->owned)
-    return sph_error(SPH_ENOMEM, "out of memory");
-  for (int i = 2; i < argc; i++) {
-    const char *opt = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-    size_t s = 0;
-    while (s < sizeof shortcut / sizeof shortcut[0] && strcmp(opt, shortcut[s][0]))
-      s++;
-    int rc = SPH_OK;
-    if (s < sizeof shortcut / sizeof shortcut[0] && val) {
-      const size_t len = strlen(shortcut[s][1]) + strlen(val) + 2;
-      if (!(a->owned[a->nset] = malloc(len)))
-        return sph_error(SPH_ENOMEM, "out of memory");
-      snprintf(a->owned[a->nset], len, "%s=%s", shortcut[s][1], val);
-      a->set[a->nset] = a->owned[a->nset];
-      a->nset++;
-    } else if (!strcmp(opt, "--set") && val)
-      a->set[a->nset++] = (char *)val;
-    else if (!strcmp(opt, "-o") && val)
-      a->out = val;
-    else if (!strcmp(opt, "--particles") && val)
-      rc = parse_count(opt, val, 4, INT_MAX, &a->particles);
-    else if (!strcmp(opt, "--vtk") && val)
-      a->vtk = val;
-    else if (!strcmp(opt, "--vtk-every") && val)
-      rc = parse_count(opt, val, 1, INT_MAX, &a->vtk_every);
-    else if (!strcmp(opt, "--threads") && val)
-      rc = parse_count(opt, val, 1, 4096, &a->threads);
-    else if (!strcmp(opt, "--quiet")) {
-      a->quiet = 1;
-      continue;
-    } else if (opt[0] == '-' || a->casefile)
-      return sph_error(SPH_EUSAGE, "unexpected argument '%s' (or its value is missing); see sphsolid --help", opt);
-    else {
-      a->casefile = opt;
-      continue;
-    }
-    if (rc)
-      return rc;
-    i++; /* the option's value */
-  }
-  if (!a->casefile)
-    return sph_error(SPH_EUSAGE, "%s needs a case file; see sphsolid --help", a->cmd);
-  return SPH_OK;
-}
-
 /* the command line, recorded in the run's metadata */
 static void cli_line(int argc, char **argv, char *buf, size_t len)
 {
@@ -175,7 +94,7 @@ static void cli_line(int argc, char **argv, char *buf, size_t len)
 }
 
 /* check, export-freefem, exact or run of a loaded case */
-static int cli_command(const cli_args *a, const sph_case *c, const char *cmdline)
+static int cli_command(const sph_cli_args *a, const sph_case *c, const char *cmdline)
 {
   if (!strcmp(a->cmd, "check")) {
     sph_case_print(c, stdout);
@@ -235,12 +154,12 @@ int main(int argc, char **argv)
     printf("sphsolid %s\n", SPH_CODE_VERSION);
     return 0;
   }
-  cli_args a = {.cmd = argv[1], .vtk_every = 1};
+  sph_cli_args a = {.cmd = argv[1], .vtk_every = 1};
   int rc = SPH_OK;
   if (strcmp(a.cmd, "run") && strcmp(a.cmd, "export-freefem") && strcmp(a.cmd, "check") && strcmp(a.cmd, "exact"))
     rc = sph_error(SPH_EUSAGE, "unknown command '%s'; see sphsolid --help", a.cmd);
   if (!rc)
-    rc = cli_parse(argc, argv, &a);
+    rc = sph_cli_parse(argc, argv, &a);
   sph_case *c = rc ? NULL : malloc(sizeof *c); /* about 40 kB: not on the stack */
   if (!rc)
     rc = c ? sph_case_load(c, a.casefile, a.nset, a.set) : sph_error(SPH_ENOMEM, "out of memory");
@@ -252,6 +171,6 @@ int main(int argc, char **argv)
   if (rc)
     fprintf(stderr, "sphsolid: error: %s\n", sph_error_message());
   sph_case_free(c);
-  cli_free(&a);
+  sph_cli_free(&a);
   return exit_code(rc);
 }
