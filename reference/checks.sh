@@ -1,0 +1,31 @@
+# Checks shared by the reference's scripts (run-fem, study, gold-two-level), sourced after $prog is
+# set: one-line errors with the exit codes 1 (input), 2 (a failed run), 3 (I/O); whole numbers and
+# reals checked in full before anything runs; outputs only over regular files, written as .tmp and
+# synced before the rename.
+die() { echo "$prog: error: $*" >&2; exit "${rc:-1}"; }
+fail() { rc=2 die "$@"; }
+ioerr() { rc=3 die "$@"; }
+int_in() { # name value lo hi
+  [[ "$2" =~ ^[0-9]{1,9}$ ]] && [ "$((10#$2))" -ge "$3" ] && [ "$((10#$2))" -le "$4" ] \
+    || die "$1 $2: expected a whole number in [$3, $4]"
+}
+real_in() { # name value lo hi [1: lo excluded]
+  local b='['
+  [ "${5:-0}" = 1 ] && b='('
+  [[ "$2" =~ ^[0-9]+([.][0-9]*)?([eE][-+]?[0-9]+)?$|^[.][0-9]+([eE][-+]?[0-9]+)?$ ]] \
+    && awk -v x="$2" -v lo="$3" -v hi="$4" -v open="${5:-0}" 'BEGIN { exit !((open ? x > lo : x >= lo) && x <= hi) }' \
+    || die "$1 $2: expected a number in $b$3, $4]"
+}
+out_check() { # path: absent or a regular file (not a link, a device, a directory), in a writable directory
+  local f
+  for f in "$1" "$1.tmp"; do
+    { [ ! -L "$f" ] && { [ ! -e "$f" ] || [ -f "$f" ]; }; } || ioerr "$f exists and is not a regular file; refusing to replace it"
+  done
+  local d
+  d=$(dirname -- "$1")
+  [ -d "$d" ] && [ -w "$d" ] || ioerr "output directory $d does not exist or is not writable"
+}
+commit_tmp() { # path: $path.tmp, complete, becomes $path
+  sync -- "$1.tmp" 2>/dev/null || true
+  mv -f -- "$1.tmp" "$1" || ioerr "cannot rename $1.tmp to $1"
+}
