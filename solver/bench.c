@@ -1,8 +1,11 @@
 /* sph_bench: particle-steps per second of the SPH right-hand side on a case, per resolution and
  * thread count, with the time split by phase. Prints figures; never fails on speed. */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 
 #include "sph_case.h"
 #include "sph_error.h"
@@ -13,6 +16,20 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+
+/* a number of the command line, read in full: finite, within [lo, hi] */
+static int bench_number(const char *what, const char *text, double lo, double hi, double *out)
+{
+  char *end;
+  errno = 0;
+  const double x = strtod(text, &end);
+  if (end == text || *end || errno == ERANGE || !isfinite(x) || x < lo || x > hi) {
+    fprintf(stderr, "sph_bench: %s '%s': expected a number in [%g, %g]\n", what, text, lo, hi);
+    return 1;
+  }
+  *out = x;
+  return 0;
+}
 
 int main(int argc, char **argv)
 {
@@ -27,12 +44,20 @@ int main(int argc, char **argv)
   char *set[32];
   int nset = 0;
   for (int i = 2; i < argc; i++) {
+    double x;
     if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 30)
       set[nset++] = argv[++i];
-    else if (!strcmp(argv[i], "--budget") && i + 1 < argc)
-      budget = atof(argv[++i]);
-    else if (nres < 16)
-      res[nres++] = atoi(argv[i]);
+    else if (!strcmp(argv[i], "--budget") && i + 1 < argc) {
+      if (bench_number("--budget", argv[++i], 1, 1e15, &budget))
+        return 1;
+    } else if (nres < 16 && argv[i][0] != '-') {
+      if (bench_number("particle count", argv[i], 4, 1e9, &x) || x != floor(x))
+        return 1;
+      res[nres++] = (int)x;
+    } else {
+      fprintf(stderr, "sph_bench: unexpected argument '%s'\n", argv[i]);
+      return 1;
+    }
   }
   if (!nres) {
     const int d[4] = {441, 1681, 6561, 25921};
@@ -50,11 +75,11 @@ int main(int argc, char **argv)
 #endif
   printf("# sph_bench %s, case %s, kernel %s, hourglass %s, deformation %s\n", SPH_CODE_VERSION, c.name, c.kernel_str,
          c.hourglass_str, c.deformation_str);
-  printf("%9s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s\n", "particles", "threads", "steps", "wall_s", "p-steps/s",
-         "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%");
+  printf("%9s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s %8s\n", "particles", "threads", "steps", "wall_s", "p-steps/s",
+         "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%", "B/p_est");
   for (int r = 0; r < nres; r++) {
     int nx, ny;
-    if (sph_case_grid(&c, res[r], &nx, &ny)) {
+    if (sph_case_grid(&c, res[r], &nx, &ny) || sph_run_check(&c, nx, ny)) {
       fprintf(stderr, "sph_bench: %s\n", sph_error_message());
       return 1;
     }
@@ -81,16 +106,20 @@ int main(int argc, char **argv)
       const sph_timers *tm = &s.timers;
       const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
       const double rate = (double)res[r] * (double)s.steps / tm->step;
-      printf("%9d %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f\n", res[r], t, s.steps, tm->step, rate,
-             rate / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step, 100 * tm->force / tm->step,
-             100 * tm->hourglass / tm->step, 100 * upd / tm->step);
+      printf("%9d %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f %8.0f\n", res[r], t, s.steps, tm->step,
+             rate, rate / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step, 100 * tm->force / tm->step,
+             100 * tm->hourglass / tm->step, 100 * upd / tm->step, sph_run_bytes(&cc, nx, ny) / res[r]);
       fflush(stdout);
       sph_series_free(&s);
     }
   }
+  struct rusage ru;
+  if (!getrusage(RUSAGE_SELF, &ru))
+    printf("# peak resident memory of the process: %.1f MiB (the largest run's)\n", ru.ru_maxrss / 1024.0);
   printf("# p-steps/s = particles x RK3 steps / wall seconds in the integrator (3 right-hand sides a step);\n"
          "# F%%: deformation gradient (rate form: current kernels, L); force%%: internal force and the\n"
          "# hourglass force's gather; hg%%: the hourglass pair pass (Ganzenmueller scalars or penalty);\n"
-         "# upd%%: the integrator's vector updates.\n");
+         "# upd%%: the integrator's vector updates; B/p_est: the run's memory estimate per particle, the\n"
+         "# figure sphsolid checks against the machine's memory before allocating.\n");
   return 0;
 }

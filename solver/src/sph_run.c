@@ -137,8 +137,9 @@ static int state_scan(const sph_model *m, const double *y, double *vmax, int *fa
   return b >= 0 ? SPH_ENAN : SPH_OK;
 }
 
-/* kernel neighbours within radius r dx of a lattice point: the lattice points of a disc */
-static double lattice_disc(double r) { return M_PI * r * r + 2.0 * M_PI * r + 1.0; }
+/* kernel neighbours within radius r dx of a lattice point: the lattice points of a disc, pi r^2 and
+ * a margin of its order-r error term */
+static double lattice_disc(double r) { return M_PI * r * r + 2.0 * r + 1.0; }
 
 double sph_run_bytes(const sph_case *c, int nx, int ny)
 {
