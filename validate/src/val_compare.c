@@ -129,10 +129,10 @@ static int val_compare_check_meta(const val_compare_input *in)
         rc = val_compare_check_case(in->paper, in->c->name);
     if (rc)
         return rc;
-    if (p && strtol(p, NULL, 10) != in->particles)
+    if (p && (!in->grade || in->particles > 0) && strtol(p, NULL, 10) != in->particles)
         return sph_error(SPH_EFORMAT, "%s: metadata says particles %s, the comparison expects %ld",
                              val_series_path(in->run), p, in->particles);
-    if (k && strcmp(k, in->kernel) != 0)
+    if (k && !in->grade && strcmp(k, in->kernel) != 0)
         return sph_error(SPH_EFORMAT, "%s: metadata says kernel %s, the comparison expects %s",
                              val_series_path(in->run), k, in->kernel);
     return SPH_OK;
@@ -145,7 +145,7 @@ static void val_compare_acc_rows(const val_compare_input *in, const val_compare_
 {
     static const char *const names[3 + VAL_NSIGMA] = {"e_u",   "e_u_rms", "e_sigma", "e_sxx",
                                                       "e_syy", "e_sxy",   "e_szz"};
-    int k, xf = sph_case_expect_fail(in->c, in->kernel);
+    int k, xf = !in->grade && sph_case_expect_fail(in->c, in->kernel);
     for (k = 0; k < 3 + VAL_NSIGMA; k++) {
         char metric[sizeof rows[0].metric];
         val_row *r;
@@ -174,7 +174,7 @@ int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n)
     val_compare_acc win, full;
     val_compare_errors ge;
     val_energy en;
-    int rc, xf = sph_case_expect_fail(in->c, in->kernel), k, windowed = !isnan(in->c->window);
+    int rc, xf = !in->grade && sph_case_expect_fail(in->c, in->kernel), k, windowed = !isnan(in->c->window);
 
     *n = 0;
     rc = val_compare_check_meta(in);
@@ -185,7 +185,8 @@ int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n)
     if (!rc && windowed)
         rc = val_compare_accuracy(in, in->c->window, &win);
     if (!rc)
-        rc = val_metrics_energy(in->run, INFINITY, &en);
+        rc = in->grade ? val_metrics_energy_present(in->run, INFINITY, &en)
+                       : val_metrics_energy(in->run, INFINITY, &en);
     if (rc)
         return rc;
 
@@ -203,8 +204,10 @@ int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n)
         for (k = 0; k < 3; k++) {
             val_row *r;
             double th = sph_case_threshold(in->c, en_names[k], in->particles);
+            if ((k == 0 && !en.has_drift) || (k == 1 && !en.has_balance))
+                continue; /* only in grade mode: the run has no K, U (D, Whg) columns */
             if (k == 2 && !en.has_hg) {
-                if (!isnan(th))
+                if (!isnan(th) && !in->grade)
                     return sph_error(SPH_ECOLUMN, "%s:%d: missing column 'hg' needed by the hg threshold of %s",
                                          val_series_path(in->run), in->run->csv->header_line, in->c->path);
                 continue;
@@ -243,7 +246,7 @@ int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n)
             r->verdict = val_verdict_decide(r->value, r->threshold, 0.0, 1, xf);
         }
     }
-    if (in->c->free_body) {
+    if (in->c->free_body && !(in->grade && val_csv_column(in->run->csv, "Px") < 0)) {
         val_momentum mo;
         val_row *r;
         rc = val_metrics_momentum(in->run, &mo);

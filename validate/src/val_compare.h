@@ -17,6 +17,10 @@ typedef struct {
     const char *matched_label;
     const val_series *paper;
     const char *paper_label;
+    /* 1: the run comes from another code (sph_compare --grade, validate/sph-grade): kernel holds the
+       code's name (no kernel check, no expected-fail), particles 0 means unknown (the generic
+       thresholds), and the energy, hg and momentum rows come only where the run has their columns. */
+    int grade;
 } val_compare_input;
 
 #define VAL_COMPARE_MAX_ROWS 32

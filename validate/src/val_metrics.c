@@ -89,16 +89,28 @@ int val_metrics_accuracy(const val_series *run, const val_series *ref, double tm
     return SPH_OK;
 }
 
-int val_metrics_energy(const val_series *run, double tmax, val_energy *en)
+/* need_all: K, U, D and Whg required (an error when one is missing); else the rows of what is present. */
+static int val_metrics_energy_cols(const val_series *run, double tmax, val_energy *en, int need_all)
 {
     static const char *const cols[] = {"K", "U", "D", "Whg"};
-    int c[4], hg, wext, rc;
+    int c[4], hg, wext, rc, k;
     size_t i, m = val_metrics_window_rows(run, tmax);
     double e0, scale;
 
-    rc = val_series_columns(run, cols, c, 4);
-    if (rc)
-        return rc;
+    en->drift = en->balance = en->hg = NAN;
+    en->has_drift = en->has_balance = en->has_hg = 0;
+    if (need_all) {
+        rc = val_series_columns(run, cols, c, 4);
+        if (rc)
+            return rc;
+    } else {
+        for (k = 0; k < 4; k++)
+            c[k] = val_csv_column(run->csv, cols[k]);
+        if (c[0] < 0 || c[1] < 0)
+            return SPH_OK;
+    }
+    en->has_drift = 1;
+    en->has_balance = c[2] >= 0 && c[3] >= 0;
     hg = val_csv_column(run->csv, "hg");
     wext = val_csv_column(run->csv, "Wext"); /* external work of a loaded (exact) case */
     e0 = val_series_get(run, 0, c[0]) + val_series_get(run, 0, c[1]);
@@ -107,7 +119,7 @@ int val_metrics_energy(const val_series *run, double tmax, val_energy *en)
                              val_series_path(run), val_series_line(run, 0), e0);
     en->e0 = e0;
     en->drift = 0.0;
-    en->balance = 0.0;
+    en->balance = en->has_balance ? 0.0 : NAN;
     en->hg = 0.0;
     en->has_hg = hg >= 0;
     /* a loaded body's energy scale is max_t E, not E(0) (a W_ext column of zeros: not loaded) */
@@ -121,16 +133,28 @@ int val_metrics_energy(const val_series *run, double tmax, val_energy *en)
         scale = fmax(scale, val_series_get(run, i, c[0]) + val_series_get(run, i, c[1]));
     for (i = 0; i < m; i++) {
         double e = val_series_get(run, i, c[0]) + val_series_get(run, i, c[1]);
-        double d = val_series_get(run, i, c[2]), w = val_series_get(run, i, c[3]);
+        double d = en->has_balance ? val_series_get(run, i, c[2]) : 0.0;
+        double w = en->has_balance ? val_series_get(run, i, c[3]) : 0.0;
         double we = wext >= 0 ? val_series_get(run, i, wext) : 0.0;
         /* d_E = max_t |E - E0| / E0, E = K + U */
         en->drift = fmax(en->drift, fabs(e - e0) / e0);
         /* balance = max_t |E + D + W_hg - W_ext - E0| / E0 (loaded: / max_t E) */
-        en->balance = fmax(en->balance, fabs(e + d + w - we - e0) / scale);
+        if (en->has_balance)
+            en->balance = fmax(en->balance, fabs(e + d + w - we - e0) / scale);
         if (hg >= 0)
             en->hg = fmax(en->hg, val_series_get(run, i, hg));
     }
     return SPH_OK;
+}
+
+int val_metrics_energy(const val_series *run, double tmax, val_energy *en)
+{
+    return val_metrics_energy_cols(run, tmax, en, 1);
+}
+
+int val_metrics_energy_present(const val_series *run, double tmax, val_energy *en)
+{
+    return val_metrics_energy_cols(run, tmax, en, 0);
 }
 
 int val_metrics_momentum(const val_series *run, val_momentum *mo)

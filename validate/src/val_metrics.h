@@ -22,6 +22,8 @@ typedef struct {
     double balance;
     double hg;
     int has_hg;
+    int has_drift;   /* K and U present (val_metrics_energy_present) */
+    int has_balance; /* D and Whg present too */
 } val_energy;
 
 typedef struct {
@@ -36,6 +38,9 @@ extern const char *const val_metrics_sigma_names[VAL_NSIGMA];
 int val_metrics_accuracy(const val_series *run, const val_series *ref, double tmax, val_accuracy *acc);
 /* The energy drift, balance residual and hourglass indicator over t <= tmax. */
 int val_metrics_energy(const val_series *run, double tmax, val_energy *en);
+/* The same for a series from another code (sph-grade): the drift only with K and U, the balance only
+   with D and Whg too (has_drift, has_balance); a missing column is no error and never read as 0. */
+int val_metrics_energy_present(const val_series *run, double tmax, val_energy *en);
 int val_metrics_momentum(const val_series *run, val_momentum *mo);
 /* val_metrics_accuracy after the time grid checks: the run from t = 0 to t_end (t_end < 0: any span)
    without a gap wider than dt_out, the reference without such a gap (the grids are checked over the

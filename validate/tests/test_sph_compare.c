@@ -576,7 +576,7 @@ static void run_compare(const char *gold_meta, const char *kernel, val_row *rows
 {
     sph_case *c;
     val_series *run, *gold, *matched;
-    val_compare_input in;
+    val_compare_input in = {0};
     assert_int_equal(sph_case_read(write_text("cmp.ini", case_text), &c), SPH_OK);
     run = read_ok(write_series("cmp_run.csv", "# method: sph\n# particles: 441\n", 0.0, 0.05, 101, -1,
                                smooth_scaled));
@@ -611,7 +611,7 @@ static void test_compare_field_errors(void **state)
     int i, k;
     sph_case *c;
     val_series *run;
-    val_compare_input in;
+    val_compare_input in = {0};
     val_row rows[VAL_COMPARE_MAX_ROWS];
     (void)state;
     assert_int_equal(sph_case_read(write_text("exact.ini", "[case]\nname = ex\n[time]\nend = 1\noutput = 0.05\n"
@@ -776,7 +776,7 @@ static int window_compare(const char *window, const char *gold_meta, val_row *ro
 {
     sph_case *c;
     val_series *run, *gold, *matched;
-    val_compare_input in;
+    val_compare_input in = {0};
     int rc;
     assert_int_equal(sph_case_read(window_case("win.ini", window), &c), SPH_OK);
     run = read_ok(write_series("win_run.csv", "# particles: 441\n", 0.0, 0.05, 101, -1, window_depart));
@@ -882,7 +882,7 @@ static void test_metadata_mismatch_is_an_error(void **state)
 {
     sph_case *c;
     val_series *run, *gold;
-    val_compare_input in;
+    val_compare_input in = {0};
     val_row rows[VAL_COMPARE_MAX_ROWS];
     size_t n;
     (void)state;
