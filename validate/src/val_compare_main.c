@@ -1,3 +1,5 @@
+#include <ctype.h>
+#include <errno.h>
 #include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,7 +15,10 @@
 typedef struct {
     const char *case_path, *run, *gold, *matched, *matched_label, *paper, *paper_label, *kernel, *out, *verdicts;
     const char *series, *against, *tmax; /* the two-series mode */
+    const char *name;                    /* the grade mode: the graded code's name */
+    int grade, strict;
     long particles;
+    char gold_buf[4096], name_buf[32];
 } val_compare_args;
 
 static void val_compare_usage(FILE *f)
@@ -27,24 +32,64 @@ static void val_compare_usage(FILE *f)
           "(a refinement study measures, the default suite judges).\n"
           "usage: sph_compare --series A.csv --against B.csv [--tmax T]\n"
           "Two series on the same output times (FEM with FEM, any two runs), over t <= T: prints\n"
-          "e_u e_sigma drift (SPEC section 7: A against B, the energy drift of A) as %.6e. Exit 2: an error.\n", f);
+          "e_u e_sigma drift (SPEC section 7: A against B, the energy drift of A) as %.6e. Exit 2: an error.\n"
+          "usage: sph_compare --grade --case CASE.ini --run RUN.csv [--name NAME] [--particles N]\n"
+          "                   [--gold GOLD.csv] [--strict] [-o ROWS.csv]   (validate/sph-grade)\n"
+          "Grades a series from any code (docs/csv-format.md) against the case's gold reference\n"
+          "(default: reference/gold/<case>.csv beside the case's directory; an exact case: --gold with\n"
+          "`sphsolid exact` output). Thresholds at N particles (--particles, else '# particles:'), else the\n"
+          "generic ones. Exit 0: graded (the verdicts in the table; --strict: 1 when a row FAILs);\n"
+          "2: an input error; 3: a file cannot be read or written.\n", f);
 }
+
+#define VAL_COMPARE_MAX_ARGS 64
 
 static int val_compare_parse(int argc, char **argv, val_compare_args *o)
 {
+    char *av[VAL_COMPARE_MAX_ARGS];
+    int i, ac = 0;
     memset(o, 0, sizeof *o);
     o->matched_label = "fem matched";
     o->paper_label = "fem paper";
+    /* the flags without a value: --grade, --strict */
+    for (i = 0; i < argc; i++) {
+        if (i > 0 && (!strcmp(argv[i], "--grade") || !strcmp(argv[i], "--strict"))) {
+            *(argv[i][2] == 'g' ? &o->grade : &o->strict) = 1;
+            continue;
+        }
+        if (ac == VAL_COMPARE_MAX_ARGS) {
+            fprintf(stderr, "sph_compare: more than %d arguments\n", VAL_COMPARE_MAX_ARGS);
+            return 0;
+        }
+        av[ac++] = argv[i];
+    }
+    argc = ac;
+    argv = av;
     {
         const val_cli_opt opts[] = {{"--case", &o->case_path},       {"--run", &o->run},
                                     {"--gold", &o->gold},            {"--matched", &o->matched},
                                     {"--matched-label", &o->matched_label}, {"--paper", &o->paper},
                                     {"--paper-label", &o->paper_label}, {"--kernel", &o->kernel},
                                     {"--verdicts", &o->verdicts}, {"-o", &o->out},
-                                    {"--series", &o->series}, {"--against", &o->against}, {"--tmax", &o->tmax}};
+                                    {"--series", &o->series}, {"--against", &o->against}, {"--tmax", &o->tmax},
+                                    {"--name", &o->name}};
         if (!val_cli_options(argc, argv, "sph_compare", opts, (int)(sizeof opts / sizeof opts[0]), &o->particles,
                              val_compare_usage))
             return 0;
+    }
+    if (o->grade) {
+        if (o->series || o->against || o->tmax || o->matched || o->paper || o->kernel || o->verdicts) {
+            fputs("sph_compare: --grade takes --case, --run, --name, --particles, --gold and -o only\n", stderr);
+            return 0;
+        }
+        if (o->case_path && o->run)
+            return 1;
+        fputs("sph_compare: --grade needs --case and --run\n", stderr);
+        return 0;
+    }
+    if (o->strict || o->name) {
+        fputs("sph_compare: --strict and --name go with --grade\n", stderr);
+        return 0;
     }
     if (o->series || o->against || o->tmax) {
         if (o->series && o->against)
@@ -98,6 +143,8 @@ static int val_compare_write(const char *path, const val_compare_args *o, const 
     fprintf(f, "# comparator: sph_compare %s\n# case_file: %s\n# run: %s\n# gold: %s\n# matched: %s\n# paper: %s\n",
             SPH_CODE_VERSION, o->case_path, o->run, o->gold, o->matched ? o->matched : "",
             o->paper ? o->paper : "");
+    if (o->grade)
+        fprintf(f, "# graded: %s (its name in the kernel column; particles 0: no particle count)\n", o->name);
     return val_cli_commit(f, path, val_csv_write_records(f, &val_rows_record, rows, n));
 }
 
@@ -129,6 +176,156 @@ static int val_compare_series(const val_compare_args *o)
     return 0;
 }
 
+/* The grade mode (validate/sph-grade): a series from any code in the format of docs/csv-format.md. */
+static const char *const val_compare_required[] = {"t", "ux", "uy", "sxx", "syy", "sxy", "szz"};
+
+/* --particles N, else the run's '# particles: N', else 0 (unknown: the generic thresholds) */
+static int val_compare_grade_particles(val_compare_args *o, const val_series *run)
+{
+    const char *p = val_series_meta(run, "particles");
+    char *end;
+    long n;
+    if (o->particles > 0 || !p)
+        return SPH_OK;
+    errno = 0;
+    n = strtol(p, &end, 10);
+    if (end == p || *end || errno || n <= 0)
+        return sph_error(SPH_EFORMAT, "%s: metadata '# particles: %s' is not a positive integer",
+                         val_series_path(run), p);
+    o->particles = n;
+    return SPH_OK;
+}
+
+/* --name, else the first word of the run's '# code:', else the run file's name without .csv; characters
+   other than letters, digits and ._+- become '_' (the name is a CSV field of the rows). */
+static int val_compare_grade_name(val_compare_args *o, const val_series *run)
+{
+    const char *src = o->name, *code = val_series_meta(run, "code"), *base = strrchr(o->run, '/');
+    size_t i, len;
+    if (src)
+        len = strlen(src);
+    else if (code && *code) {
+        src = code;
+        len = strcspn(code, " \t");
+    } else {
+        src = base ? base + 1 : o->run;
+        len = strlen(src);
+        if (len > 4 && !strcmp(src + len - 4, ".csv"))
+            len -= 4;
+    }
+    if (len == 0 || len >= sizeof o->name_buf)
+        return sph_error(SPH_EUSAGE, "--name '%.*s': 1 to %zu characters", (int)len, src, sizeof o->name_buf - 1);
+    for (i = 0; i < len; i++) {
+        char ch = src[i];
+        o->name_buf[i] = isalnum((unsigned char)ch) || strchr("._+-", ch) ? ch : '_';
+    }
+    o->name_buf[len] = '\0';
+    o->name = o->name_buf;
+    return SPH_OK;
+}
+
+/* --gold, else reference/gold/<case>.csv beside the case file's directory (DIR/../reference/gold) */
+static int val_compare_grade_gold(val_compare_args *o, const sph_case *c)
+{
+    const char *slash = strrchr(c->path, '/');
+    FILE *g;
+    if (!o->gold && c->exact_modes)
+        return sph_error(SPH_EINVAL, "%s: an exact case has no gold file: give --gold EXACT.csv, written by "
+                                     "`sphsolid exact %s -o EXACT.csv`", c->path, c->path);
+    if (!o->gold) {
+        int len = slash ? (int)(slash - c->path) : 1;
+        if (snprintf(o->gold_buf, sizeof o->gold_buf, "%.*s/../reference/gold/%s.csv", len,
+                     slash ? c->path : ".", c->name) >= (int)sizeof o->gold_buf)
+            return sph_error(SPH_EUSAGE, "%s: the case's path is too long", c->path);
+        o->gold = o->gold_buf;
+    }
+    g = fopen(o->gold, "r");
+    if (!g)
+        return sph_error(SPH_EIO, "%s: cannot open the gold reference of case %s: %s (give --gold GOLD.csv)",
+                         o->gold, c->name, strerror(errno));
+    fclose(g);
+    return SPH_OK;
+}
+
+static void val_compare_grade_print(FILE *f, const val_compare_args *o, const sph_case *c, const val_series *run,
+                                    const val_row *rows, size_t n)
+{
+    size_t i;
+    if (o->particles > 0)
+        fprintf(f, "case %s, code %s, %ld particles: thresholds of [thresholds] at %ld\n", c->name, o->name,
+                o->particles, o->particles);
+    else
+        fprintf(f, "case %s, code %s, no particle count (--particles or '# particles:'): the generic thresholds\n",
+                c->name, o->name);
+    fprintf(f, "run %s against the gold %s\n", o->run, o->gold);
+    fprintf(f, "%-13s %6s %10s %10s %-12s %10s %s\n", "metric", "N", "value", "threshold", "reference", "ref.err",
+            "verdict");
+    for (i = 0; i < n; i++) {
+        const val_row *r = &rows[i];
+        fprintf(f, "%-13s", r->metric);
+        if (r->particles > 0)
+            fprintf(f, " %6ld", r->particles);
+        else
+            fprintf(f, " %6s", "-");
+        val_compare_num(f, r->value, 10);
+        val_compare_num(f, r->threshold, 10);
+        fprintf(f, " %-12s", r->reference);
+        val_compare_num(f, r->ref_err, 10);
+        fprintf(f, " %s\n", val_verdict_name(r->verdict));
+    }
+    if (val_csv_column(run->csv, "K") < 0 || val_csv_column(run->csv, "U") < 0)
+        fputs("no drift or balance row: the run has no K and U columns\n", f);
+    else if (val_csv_column(run->csv, "D") < 0 || val_csv_column(run->csv, "Whg") < 0)
+        fputs("no balance row: the run has no D and Whg columns\n", f);
+}
+
+static int val_compare_grade(val_compare_args *o)
+{
+    sph_case *c = NULL;
+    val_series *run = NULL, *gold = NULL;
+    val_row rows[VAL_COMPARE_MAX_ROWS];
+    int idx[sizeof val_compare_required / sizeof val_compare_required[0]], rc;
+    size_t n = 0, nfail;
+
+    rc = sph_case_read(o->case_path, &c);
+    if (!rc)
+        rc = val_series_read(o->run, &run);
+    if (!rc)
+        rc = val_series_columns(run, val_compare_required, idx, sizeof idx / sizeof idx[0]);
+    if (!rc)
+        rc = val_compare_grade_particles(o, run);
+    if (!rc)
+        rc = val_compare_grade_name(o, run);
+    if (!rc)
+        rc = val_compare_grade_gold(o, c);
+    if (!rc)
+        rc = val_series_read(o->gold, &gold);
+    if (!rc) {
+        val_compare_input in = {0};
+        in.c = c;
+        in.kernel = o->name;
+        in.particles = o->particles;
+        in.run = run;
+        in.gold = gold;
+        in.grade = 1;
+        rc = val_compare_rows(&in, rows, &n);
+    }
+    if (!rc && o->out)
+        rc = val_compare_write(o->out, o, rows, n);
+    if (!rc)
+        val_compare_grade_print(stdout, o, c, run, rows, n);
+    val_series_free(run);
+    val_series_free(gold);
+    sph_case_free(c);
+    if (val_cli_finish("sph_compare", o->out, rc))
+        return rc == SPH_EIO ? 3 : 2;
+    nfail = val_compare_count(rows, n, VAL_VERDICT_FAIL);
+    printf("%zu rows: %zu PASS, %zu FAIL, %zu inconclusive, %zu info\n", n,
+           val_compare_count(rows, n, VAL_VERDICT_PASS), nfail, val_compare_count(rows, n, VAL_VERDICT_INCONCLUSIVE),
+           val_compare_count(rows, n, VAL_VERDICT_INFO));
+    return o->strict && nfail ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
     val_compare_args o;
@@ -147,6 +344,8 @@ int main(int argc, char **argv)
     }
     if (o.series)
         return val_compare_series(&o);
+    if (o.grade)
+        return val_compare_grade(&o);
     rc = sph_case_read(o.case_path, &c);
     if (!rc)
         rc = val_series_read(o.run, &run);
