@@ -945,10 +945,152 @@ static void test_two_series(void **state)
     val_series_free(sc);
 }
 
+/* The grade mode (sph_compare --grade, validate/sph-grade): a series from another code, named "other". */
+static const char *const grade_gold_meta = "# est_err_u: 0\n# est_err_sigma: 0\n";
+
+static int grade_rows(const char *run_path, const char *gold_path, long particles, val_row *rows, size_t *n)
+{
+    sph_case *c;
+    val_series *run, *gold;
+    val_compare_input in = {0};
+    int rc;
+    assert_int_equal(sph_case_read(write_text("grade.ini", case_text), &c), SPH_OK);
+    run = read_ok(run_path);
+    gold = read_ok(gold_path);
+    in.c = c;
+    in.kernel = "other";
+    in.particles = particles;
+    in.run = run;
+    in.gold = gold;
+    in.grade = 1;
+    sph_error_clear();
+    rc = val_compare_rows(&in, rows, n);
+    val_series_free(run);
+    val_series_free(gold);
+    sph_case_free(c);
+    return rc;
+}
+
+static void smooth_ux_shift(double t, double *v)
+{
+    smooth_ref(t, v);
+    v[0] += 0.01;
+}
+
+/* ux + 0.01 at every t: |u - u_gold| = 0.01 at every t, so e_u = 0.01 / max_t |u_gold| over the same
+   output times; the stress is untouched (e_sigma = 0 exactly). */
+static void test_grade_known_shift(void **state)
+{
+    val_row rows[VAL_COMPARE_MAX_ROWS];
+    size_t n, i;
+    double umax = 0.0;
+    const char *gold = write_series("grade_gold.csv", grade_gold_meta, 0.0, 0.05, 101, -1, smooth_ref);
+    const char *run = write_series("grade_shift.csv", "# code: other 1.0\n", 0.0, 0.05, 101, -1, smooth_ux_shift);
+    (void)state;
+    for (i = 0; i < 101; i++) {
+        double v[12];
+        smooth_ref(i * 0.05, v);
+        umax = fmax(umax, hypot(v[0], v[1]));
+    }
+    assert_int_equal(grade_rows(run, gold, 441, rows, &n), SPH_OK);
+    /* TOL_ROUND: the values go through "%.17g", the shift 0.01 comes back to a few ulps of |u| ~ 1 */
+    assert_near(find_row(rows, n, "e_u")->value, 0.01 / umax, TOL_ROUND);
+    assert_near(find_row(rows, n, "e_sigma")->value, 0.0, 0.0);
+    assert_int_equal(find_row(rows, n, "e_u")->verdict, VAL_VERDICT_PASS); /* 0.0095 + 0 <= 0.06 */
+    assert_string_equal(find_row(rows, n, "e_u")->kernel, "other");
+    assert_int_equal(find_row(rows, n, "e_u")->particles, 441);
+}
+
+/* Only t, ux, uy, sxx, syy, sxy, szz: the accuracy rows, no drift, balance or hg row (never a 0). */
+static void test_grade_required_columns_only(void **state)
+{
+    val_row rows[VAL_COMPARE_MAX_ROWS];
+    size_t n, i;
+    const char *gold = write_series("grade_gold.csv", grade_gold_meta, 0.0, 0.05, 101, -1, smooth_ref);
+    const char *path = tmp_path("grade_min.csv");
+    FILE *f = fopen(path, "w");
+    (void)state;
+    assert_non_null(f);
+    fputs("t,ux,uy,sxx,syy,sxy,szz\n", f);
+    for (i = 0; i < 101; i++) {
+        double v[12];
+        int k;
+        smooth_ux_shift(i * 0.05, v);
+        fprintf(f, "%.17g", i * 0.05);
+        for (k = 0; k < 6; k++)
+            fprintf(f, ",%.17g", v[k]);
+        fputc('\n', f);
+    }
+    fclose(f);
+    assert_int_equal(grade_rows(path, gold, 441, rows, &n), SPH_OK);
+    assert_int_equal(n, 3 + VAL_NSIGMA); /* e_u, e_u_rms, e_sigma and the four components */
+    for (i = 0; i < n; i++)
+        assert_true(strcmp(rows[i].metric, "drift") && strcmp(rows[i].metric, "balance") &&
+                    strcmp(rows[i].metric, "hg"));
+    assert_true(find_row(rows, n, "e_u")->value > 0.0);
+}
+
+/* The gold graded against itself: every error exactly 0 (the same numbers subtracted), every row with a
+   threshold PASS (the gold's stated error is 0 here: a non-zero one makes 0 < ref_err inconclusive);
+   without a particle count only the generic thresholds apply (e_u has none in case_text). */
+static void test_grade_same_series(void **state)
+{
+    val_row rows[VAL_COMPARE_MAX_ROWS];
+    size_t n, i, judged = 0;
+    const char *gold = write_series("grade_gold.csv", grade_gold_meta, 0.0, 0.05, 101, -1, smooth_ref);
+    (void)state;
+    assert_int_equal(grade_rows(gold, gold, 441, rows, &n), SPH_OK);
+    for (i = 0; i < n; i++) {
+        if (!strcmp(rows[i].metric, "drift") || !strcmp(rows[i].metric, "balance") || !strcmp(rows[i].metric, "hg"))
+            continue;
+        if (!isnan(rows[i].value))
+            assert_near(rows[i].value, 0.0, 0.0);
+        if (!isnan(rows[i].threshold)) {
+            assert_int_equal(rows[i].verdict, VAL_VERDICT_PASS);
+            judged++;
+        }
+    }
+    assert_int_equal(judged, 2); /* e_u.441, e_sigma */
+    assert_int_equal(find_row(rows, n, "balance")->verdict, VAL_VERDICT_PASS); /* E = K + U = 1, D = Whg = 0 */
+    assert_int_equal(grade_rows(gold, gold, 0, rows, &n), SPH_OK);
+    assert_true(isnan(find_row(rows, n, "e_u")->threshold));
+    assert_near(find_row(rows, n, "e_sigma")->threshold, 0.25, 0.0);
+    assert_int_equal(find_row(rows, n, "e_sigma")->particles, 0);
+}
+
+/* A code named like an expected-fail kernel is not excused: grading knows no kernels. */
+static void test_grade_no_expected_fail(void **state)
+{
+    val_row rows[VAL_COMPARE_MAX_ROWS];
+    size_t n;
+    sph_case *c;
+    val_series *run, *gold;
+    val_compare_input in = {0};
+    (void)state;
+    assert_int_equal(sph_case_read(write_text("grade.ini", case_text), &c), SPH_OK);
+    gold = read_ok(write_series("grade_gold.csv", grade_gold_meta, 0.0, 0.05, 101, -1, smooth_ref));
+    run = read_ok(write_series("grade_scaled.csv", "# kernel: corrected\n", 0.0, 0.05, 101, -1, smooth_scaled));
+    in.c = c;
+    in.kernel = "standard";
+    in.particles = 441;
+    in.run = run;
+    in.gold = gold;
+    in.grade = 1;
+    assert_int_equal(val_compare_rows(&in, rows, &n), SPH_OK);
+    assert_int_equal(find_row(rows, n, "e_u")->verdict, VAL_VERDICT_FAIL); /* 0.1 > 0.06 */
+    val_series_free(run);
+    val_series_free(gold);
+    sph_case_free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shifted_sine_known_max_error),
+        cmocka_unit_test(test_grade_known_shift),
+        cmocka_unit_test(test_grade_required_columns_only),
+        cmocka_unit_test(test_grade_same_series),
+        cmocka_unit_test(test_grade_no_expected_fail),
         cmocka_unit_test(test_scaled_series),
         cmocka_unit_test(test_stress_frobenius_xy_twice_zz_included),
         cmocka_unit_test(test_missing_time),
