@@ -55,6 +55,11 @@ add_test(NAME validate_unit_compare_series COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/t
          $<TARGET_FILE:sph_compare> ${CMAKE_SOURCE_DIR}/reference/femdiff ${SPH_VALIDATE_TESTDATA}/compare-series)
 set_tests_properties(validate_unit_compare_series PROPERTIES LABELS unit TIMEOUT 60)
 
+# the grade mode (validate/sph-grade, sph_compare --grade) on series with known errors and the error paths
+add_test(NAME validate_unit_grade COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-grade.sh
+         ${CMAKE_CURRENT_SOURCE_DIR}/sph-grade $<TARGET_FILE:sph_compare> ${SPH_VALIDATE_TESTDATA}/grade)
+set_tests_properties(validate_unit_grade PROPERTIES LABELS unit TIMEOUT 60)
+
 # Convergence tables for papers: the ladder rows -> PREFIX.{md,csv,tex} (sph_table).
 add_library(sph_table_lib STATIC src/val_table.c)
 target_link_libraries(sph_table_lib PUBLIC sph_report_lib)

@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# test-grade.sh SPH_GRADE SPH_COMPARE WORKDIR: validate/sph-grade (sph_compare --grade) on series whose
+# errors are known. A synthetic case and gold (cases/synth.ini, reference/gold/synth.csv: found from the
+# case's path), a FEM-like "matched-mesh" series graded as if from another code: its e_u, e_sigma
+# (window t <= 3 and full run) and drift equal what `sph_compare --series FEM --against GOLD` prints,
+# the same metric code. Then a ux shift, --strict, and the error paths (exit code, message fragment).
+set -u
+grade=$1 compare=$2 work=$3
+export SPH_COMPARE=$compare
+rm -rf "$work"; mkdir -p "$work/cases" "$work/reference/gold"
+cat >"$work/cases/synth.ini" <<'INI'
+[case]
+name = synth
+[geometry]
+W = 1
+H = 1
+clamped = bottom
+[material]
+model = neo-hooke
+rho0 = 1
+mu = 1
+k = 1
+[initial]
+vx = 0
+vy = 0
+[probes]
+displacement = 1, 1
+stress = 0.5, 0.5
+[sph]
+particles = 441
+[time]
+end = 5
+output = 0.05
+[thresholds]
+window = 3
+e_u.441 = 0.06
+e_sigma = 0.25
+balance = 1e-3
+INI
+# series(A, B, C): ux = A sin(wt), uy = 0.5 sin(2wt), stresses likewise with a phase C, E = K + U = 1 - B t/5
+series() {
+  awk -v a="$1" -v b="$2" -v c="$3" 'BEGIN {
+    w = 2 * 3.141592653589793 / 5
+    print "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E"
+    for (i = 0; i <= 100; i++) {
+      t = i * 0.05; k = 0.6 + 0.2 * cos(t); u = 0.4 - 0.2 * cos(t) - b * t / 5
+      printf "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,0,%.17g\n", t, a * sin(w * t),
+        0.5 * sin(2 * w * t), 3 * sin(w * t + c), -sin(w * t), 0.7 * sin(3 * w * t + c), 0.2 * sin(w * t), k, u, b * t / 5, k + u
+    }
+  }'
+}
+{ printf '# code: sphsolid FEM reference\n# case: synth\n# est_err_u: 2e-3\n# est_err_sigma: 5e-3\n'
+  printf '# est_window_tmax: 3\n# est_err_u_window: 1e-3\n# est_err_sigma_window: 4e-3\n'; series 1 0 0; } \
+  >"$work/reference/gold/synth.csv"
+{ printf '# code: sphsolid FEM reference (matched mesh m=10)\n# method: fem\n# case: synth\n'; series 1.03 0.002 0.05; } \
+  >"$work/fem.csv"
+fails=0
+ok() { echo "ok $1"; }
+bad() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+# the value of metric $2 in rows file $1
+row() { awk -F, -v m="$2" '!/^#/ && $4 == m { print $5 }' "$1"; }
+row_verdict() { awk -F, -v m="$2" '!/^#/ && $4 == m { print $9 }' "$1"; }
+# near NAME GOT WANT RTOL
+near() {
+  if awk -v g="$2" -v w="$3" -v r="$4" 'BEGIN { d = g - w; if (d < 0) d = -d; s = w < 0 ? -w : w; exit !(g != "" && d <= r * s) }'; then
+    ok "$1"
+  else bad "$1" "got '$2', want '$3' (rtol $4)"; fi
+}
+
+# 1. the FEM's matched-mesh series graded as if from another code. Tolerance 1e-6 relative: the rows file
+# holds %.9e (5e-10 relative), --series prints %.6e (5e-7 relative); the numbers come from the same code.
+"$grade" "$work/cases/synth.ini" "$work/fem.csv" --name femish --particles 441 -o "$work/fem-rows.csv" >"$work/fem.out" 2>&1
+rc=$?; [ $rc -eq 0 ] && ok fem_exit || bad fem_exit "exit $rc: $(cat "$work/fem.out")"
+read -r wu ws wd <<<"$("$compare" --series "$work/fem.csv" --against "$work/reference/gold/synth.csv" --tmax 3)"
+read -r fu fs fd <<<"$("$compare" --series "$work/fem.csv" --against "$work/reference/gold/synth.csv")"
+near fem_e_u "$(row "$work/fem-rows.csv" e_u)" "$wu" 1e-6
+near fem_e_sigma "$(row "$work/fem-rows.csv" e_sigma)" "$ws" 1e-6
+near fem_e_u_full "$(row "$work/fem-rows.csv" e_u_full)" "$fu" 1e-6
+near fem_e_sigma_full "$(row "$work/fem-rows.csv" e_sigma_full)" "$fs" 1e-6
+near fem_drift "$(row "$work/fem-rows.csv" drift)" "$fd" 1e-6
+# balance: E + D - E(0) = 0 by construction (D = the energy lost): a few ulps of E(0) = 1 (1e-14)
+awk -v b="$(row "$work/fem-rows.csv" balance)" 'BEGIN { exit !(b != "" && b >= 0 && b < 1e-14) }' && ok fem_balance ||
+  bad fem_balance "$(row "$work/fem-rows.csv" balance)"
+grep -q '^e_u  *441 ' "$work/fem.out" && grep -q 'code femish, 441 particles' "$work/fem.out" && ok fem_table ||
+  bad fem_table "$(cat "$work/fem.out")"
+[ "$(awk -F, '!/^#/ && $4 == "e_u" { print $1 "," $2 "," $3 }' "$work/fem-rows.csv")" = "synth,441,femish" ] &&
+  ok fem_rows_schema || bad fem_rows_schema "$(grep ',e_u,' "$work/fem-rows.csv")"
+
+# 2. the gold with ux + 0.01 at every t: e_u = 0.01 / max_t |u_gold| (u_gold = (sin wt, 0.5 sin 2wt)),
+# max over the 101 output times computed here; 1e-8 relative: the %.9e of the rows file.
+awk -F, 'BEGIN { OFS = "," } /^#/ || $1 == "t" { print; next } { $2 = sprintf("%.17g", $2 + 0.01); print }' \
+  "$work/reference/gold/synth.csv" | sed 's/^# code: .*/# code: othercode 2.1/' >"$work/shift.csv"
+want=$(awk 'BEGIN { w = 2 * 3.141592653589793 / 5; m = 0
+  for (i = 0; i <= 100; i++) { t = i * 0.05; if (t > 3 + 1e-9) break; x = sin(w * t); y = 0.5 * sin(2 * w * t); n = sqrt(x * x + y * y); if (n > m) m = n }
+  printf "%.17g", 0.01 / m }')
+"$grade" "$work/cases/synth.ini" "$work/shift.csv" -o "$work/shift-rows.csv" >"$work/shift.out" 2>&1
+rc=$?; [ $rc -eq 0 ] && ok shift_exit || bad shift_exit "exit $rc: $(cat "$work/shift.out")"
+near shift_e_u "$(row "$work/shift-rows.csv" e_u)" "$want" 1e-8
+near shift_e_sigma "$(row "$work/shift-rows.csv" e_sigma)" 0 0
+# no --particles, no '# particles:': the generic thresholds (e_u has none: info), said in the table
+[ "$(row_verdict "$work/shift-rows.csv" e_u)" = info ] && grep -q 'code othercode, no particle count' "$work/shift.out" &&
+  ok shift_generic || bad shift_generic "$(cat "$work/shift.out")"
+# '# particles: 441' in the run's header counts as --particles 441: e_u = 0.0101 + 0.001 <= 0.06
+sed '1i # particles: 441' "$work/shift.csv" >"$work/shift441.csv"
+"$grade" "$work/cases/synth.ini" "$work/shift441.csv" -o "$work/shift441-rows.csv" >/dev/null 2>&1
+[ "$(row_verdict "$work/shift441-rows.csv" e_u)" = PASS ] && ok shift_particles_meta ||
+  bad shift_particles_meta "$(row_verdict "$work/shift441-rows.csv" e_u)"
+
+# 3. --strict: exit 1 on a FAIL row (ux + 0.2: e_u ~ 0.2 > 0.06), 0 without it
+awk -F, 'BEGIN { OFS = "," } /^#/ || $1 == "t" { print; next } { $2 = sprintf("%.17g", $2 + 0.2); print }' \
+  "$work/reference/gold/synth.csv" >"$work/far.csv"
+"$grade" "$work/cases/synth.ini" "$work/far.csv" --particles 441 >/dev/null 2>&1; rc0=$?
+"$grade" "$work/cases/synth.ini" "$work/far.csv" --particles 441 --strict >"$work/far.out" 2>&1; rc1=$?
+[ $rc0 -eq 0 ] && [ $rc1 -eq 1 ] && grep -q '^e_u .* FAIL$' "$work/far.out" && ok strict || bad strict "exit $rc0, $rc1"
+
+# 4. error paths: exit code and a fragment of the one-line message
+err() { # NAME WANT_RC FRAGMENT ARGS...
+  local name=$1 want=$2 frag=$3; shift 3
+  msg=$("$grade" "$@" 2>&1 >/dev/null); rc=$?
+  if [ $rc -eq "$want" ] && grep -qF -- "$frag" <<<"$msg"; then ok "$name"; else bad "$name" "exit $rc (want $want): $msg"; fi
+}
+cut -d, -f1-4,6- "$work/fem.csv" >"$work/nosyy.csv"
+err missing_column 2 "nosyy.csv:4: missing column 'syy'" "$work/cases/synth.ini" "$work/nosyy.csv"
+sed '10s/^\([^,]*\),[^,]*,/\1,nan,/' "$work/fem.csv" >"$work/nan.csv"
+err nan 2 "nan.csv:10: column 'ux' is NaN" "$work/cases/synth.ini" "$work/nan.csv"
+sed '12{h;d};13G' "$work/fem.csv" >"$work/order.csv"
+err time_order 2 "order.csv:13: t = 0.35000000000000003 does not follow t = 0.40000000000000002" \
+  "$work/cases/synth.ini" "$work/order.csv"
+head -64 "$work/fem.csv" >"$work/short.csv"
+err short_range 2 "short.csv:64: last row is at t = 2.95, expected the end time 5" "$work/cases/synth.ini" "$work/short.csv"
+err unknown_option 2 "unknown option --bogus" "$work/cases/synth.ini" "$work/fem.csv" --bogus 1
+err with_kernel 2 "--grade takes" "$work/cases/synth.ini" "$work/fem.csv" --kernel corrected
+err bad_particles 2 "--particles x: not a positive integer" "$work/cases/synth.ini" "$work/fem.csv" --particles x
+sed '1i # particles: 44x' "$work/fem.csv" >"$work/badp.csv"
+err bad_particles_meta 2 "metadata '# particles: 44x' is not a positive integer" "$work/cases/synth.ini" "$work/badp.csv"
+err unreadable_run 3 "missing.csv: cannot open" "$work/cases/synth.ini" "$work/missing.csv"
+err unreadable_gold 3 "nogold.csv: cannot open the gold reference of case synth" "$work/cases/synth.ini" "$work/fem.csv" \
+  --gold "$work/nogold.csv"
+err unreadable_case 3 "nocase.ini" "$work/cases/nocase.ini" "$work/fem.csv"
+err usage 2 "usage: sph-grade" "$work/cases/synth.ini"
+[ $fails -eq 0 ]
