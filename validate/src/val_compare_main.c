@@ -185,13 +185,16 @@ static int val_compare_grade_particles(val_compare_args *o, const val_series *ru
     const char *p = val_series_meta(run, "particles");
     char *end;
     long n;
-    if (o->particles > 0 || !p)
+    if (!p)
         return SPH_OK;
     errno = 0;
     n = strtol(p, &end, 10);
     if (end == p || *end || errno || n <= 0)
         return sph_error(SPH_EFORMAT, "%s: metadata '# particles: %s' is not a positive integer",
                          val_series_path(run), p);
+    if (o->particles > 0 && n != o->particles)
+        return sph_error(SPH_EFORMAT, "%s: metadata says particles %ld, --particles %ld",
+                         val_series_path(run), n, o->particles);
     o->particles = n;
     return SPH_OK;
 }

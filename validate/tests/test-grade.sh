@@ -133,6 +133,11 @@ err with_kernel 2 "--grade takes" "$work/cases/synth.ini" "$work/fem.csv" --kern
 err bad_particles 2 "--particles x: not a positive integer" "$work/cases/synth.ini" "$work/fem.csv" --particles x
 sed '1i # particles: 44x' "$work/fem.csv" >"$work/badp.csv"
 err bad_particles_meta 2 "metadata '# particles: 44x' is not a positive integer" "$work/cases/synth.ini" "$work/badp.csv"
+sed '1i # particles: 441x' "$work/fem.csv" >"$work/badp2.csv"
+err bad_particles_meta_given 2 "metadata '# particles: 441x' is not a positive integer" "$work/cases/synth.ini" \
+  "$work/badp2.csv" --particles 441
+err particles_disagree 2 "metadata says particles 441, --particles 1681" "$work/cases/synth.ini" \
+  "$work/shift441.csv" --particles 1681
 err unreadable_run 3 "missing.csv: cannot open" "$work/cases/synth.ini" "$work/missing.csv"
 err unreadable_gold 3 "nogold.csv: cannot open the gold reference of case synth" "$work/cases/synth.ini" "$work/fem.csv" \
   --gold "$work/nogold.csv"
