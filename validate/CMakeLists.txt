@@ -57,7 +57,8 @@ set_tests_properties(validate_unit_compare_series PROPERTIES LABELS unit TIMEOUT
 
 # the grade mode (validate/sph-grade, sph_compare --grade) on series with known errors and the error paths
 add_test(NAME validate_unit_grade COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-grade.sh
-         ${CMAKE_CURRENT_SOURCE_DIR}/sph-grade $<TARGET_FILE:sph_compare> ${SPH_VALIDATE_TESTDATA}/grade)
+         ${CMAKE_CURRENT_SOURCE_DIR}/sph-grade $<TARGET_FILE:sph_compare> ${SPH_VALIDATE_TESTDATA}/grade
+         $<TARGET_FILE:sphsolid> ${CMAKE_SOURCE_DIR})
 set_tests_properties(validate_unit_grade PROPERTIES LABELS unit TIMEOUT 60)
 
 # Convergence tables for papers: the ladder rows -> PREFIX.{md,csv,tex} (sph_table).

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# test-grade.sh SPH_GRADE SPH_COMPARE WORKDIR: validate/sph-grade (sph_compare --grade) on series whose
+# test-grade.sh SPH_GRADE SPH_COMPARE WORKDIR [SPHSOLID SOURCE]: validate/sph-grade (sph_compare --grade) on series whose
 # errors are known. A synthetic case and gold (cases/synth.ini, reference/gold/synth.csv: found from the
 # case's path), a FEM-like "matched-mesh" series graded as if from another code: its e_u, e_sigma
 # (window t <= 3 and full run) and drift equal what `sph_compare --series FEM --against GOLD` prints,
 # the same metric code. Then a ux shift, --strict, and the error paths (exit code, message fragment).
+# With SPHSOLID and SOURCE: sphsolid's own swing and mms runs at 441 particles (a second) graded with
+# --grade give the rows of sph_compare's own mode (case, N, metric, value ... verdict: every field equal).
 set -u
-grade=$1 compare=$2 work=$3
+grade=$1 compare=$2 work=$3 solver=${4:-} source=${5:-}
 export SPH_COMPARE=$compare
 rm -rf "$work"; mkdir -p "$work/cases" "$work/reference/gold"
 cat >"$work/cases/synth.ini" <<'INI'
@@ -143,4 +145,22 @@ err unreadable_gold 3 "nogold.csv: cannot open the gold reference of case synth"
   --gold "$work/nogold.csv"
 err unreadable_case 3 "nocase.ini" "$work/cases/nocase.ini" "$work/fem.csv"
 err usage 2 "usage: sph-grade" "$work/cases/synth.ini"
+
+# 5. sphsolid's own runs: the same rows through --grade as through the harness's own comparison
+if [ -n "$solver" ]; then
+  same() { # NAME CASE GOLD(empty: the default) RUN
+    local name=$1 ini=$2 gold=$3 run=$4
+    "$compare" --case "$ini" --run "$run" --gold "${gold:-$source/reference/gold/swing.csv}" --particles 441 \
+      --kernel corrected -o "$work/$name-own.csv" >/dev/null 2>&1
+    "$grade" "$ini" "$run" ${gold:+--gold "$gold"} -o "$work/$name-graded.csv" >/dev/null 2>&1 || { bad "$name" "grade failed"; return; }
+    if [ -s "$work/$name-own.csv" ] && diff <(grep -v '^#' "$work/$name-own.csv" | cut -d, -f1,2,4-9) \
+      <(grep -v '^#' "$work/$name-graded.csv" | cut -d, -f1,2,4-9) >"$work/$name.diff"; then ok "$name"
+    else bad "$name" "$(head -5 "$work/$name.diff")"; fi
+  }
+  "$solver" run "$source/cases/swing.ini" --particles 441 -o "$work/swing441.csv" >/dev/null 2>&1 &&
+    same own_swing "$source/cases/swing.ini" "" "$work/swing441.csv" || bad own_swing "the run failed"
+  "$solver" exact "$source/cases/mms.ini" -o "$work/exact.csv" >/dev/null 2>&1 &&
+    "$solver" run "$source/cases/mms.ini" --particles 441 -o "$work/mms441.csv" >/dev/null 2>&1 &&
+    same own_mms "$source/cases/mms.ini" "$work/exact.csv" "$work/mms441.csv" || bad own_mms "the runs failed"
+fi
 [ $fails -eq 0 ]
