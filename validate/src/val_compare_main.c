@@ -335,7 +335,7 @@ int main(int argc, char **argv)
     sph_case *c = NULL;
     val_series *run = NULL, *gold = NULL, *matched = NULL, *paper = NULL;
     val_row rows[VAL_COMPARE_MAX_ROWS];
-    val_compare_input in;
+    val_compare_input in = {0};
     size_t n = 0, nfail;
     int rc;
 
