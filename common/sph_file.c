@@ -21,6 +21,13 @@ static int regular_or_absent(const char *path)
   return SPH_OK;
 }
 
+void sph_file_remove(const char *path)
+{
+  struct stat st;
+  if (lstat(path, &st) == 0 && S_ISREG(st.st_mode))
+    remove(path);
+}
+
 int sph_file_check(const char *path)
 {
   if (regular_or_absent(path))

@@ -13,6 +13,8 @@ FILE *sph_file_open(const char *path);
 /* Closes f; with ok, syncs it and renames PATH.tmp to PATH, else removes PATH.tmp.
  * SPH_OK, or SPH_EIO with the message set (PATH.tmp removed). */
 int sph_file_commit(FILE *f, const char *path, int ok);
+/* Removes PATH if it is a regular file (a stale output); anything else is left alone. */
+void sph_file_remove(const char *path);
 /* SPH_OK when PATH may be written: it is absent or a regular file, and its directory is writable. */
 int sph_file_check(const char *path);
 

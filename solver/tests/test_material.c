@@ -1,4 +1,4 @@
-/* Neo-Hooke: P = dpsi/dF, stress-free reference, objectivity, Cauchy = P F^T / J. */
+/* Materials: P = dpsi/dF for every table entry (test_table_piola_is_energy_derivative), stress-free reference, objectivity, Cauchy = P F^T / J. */
 #include "test_util.h"
 
 #include <math.h>
@@ -13,36 +13,6 @@ static const sph_material mxw = {&sph_material_maxwell, 1.25, 68.0, 0.2};
 /* inelastic states with det Ci = 1 (the 33 entry closes the determinant) */
 static const double Cis[][4] = {{1, 0, 1, 1}, {1.2, 0.1, 0.9, 1.0 / (1.2 * 0.9 - 0.01)}, {0.8, -0.2, 1.1, 1.0 / (0.88 - 0.04)}};
 static const double Fs[][4] = {{1.1, 0.3, -0.2, 0.95}, {0.8, -0.4, 0.25, 1.2}, {1.0, 0.7, 0.0, 1.0}, {1.3, 0.0, 0.0, 0.85}};
-
-static double psi_of(const double F[4])
-{
-  double P[4], psi;
-  sph_material_piola(&mat, 1, F, NULL, NULL, P, &psi);
-  return psi;
-}
-
-static void test_piola_is_derivative(void **state)
-{
-  (void)state;
-  /* central differences, eps = 1e-6: truncation O(eps^2 psi''') ~ 1e-10 k, rounding
-   * ~ 1e-16 psi / eps ~ 1e-9: tolerance 1e-7 relative to |P| */
-  const double eps = 1e-6;
-  for (size_t s = 0; s < sizeof Fs / sizeof Fs[0]; s++) {
-    double P[4], psi, pmax = 0;
-    assert_int_equal(sph_material_piola(&mat, 1, Fs[s], NULL, NULL, P, &psi), 0);
-    for (int i = 0; i < 4; i++)
-      pmax = fmax(pmax, fabs(P[i]));
-    for (int i = 0; i < 4; i++) {
-      double Fp[4], Fm[4];
-      memcpy(Fp, Fs[s], sizeof Fp);
-      memcpy(Fm, Fs[s], sizeof Fm);
-      Fp[i] += eps;
-      Fm[i] -= eps;
-      const double fd = (psi_of(Fp) - psi_of(Fm)) / (2 * eps);
-      assert_true(fabs(fd - P[i]) < 1e-7 * pmax);
-    }
-  }
-}
 
 static void test_reference_state(void **state)
 {
@@ -282,7 +252,7 @@ static void test_table_piola_is_energy_derivative(void **state)
 int main(void)
 {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_piola_is_derivative), cmocka_unit_test(test_reference_state),
+      cmocka_unit_test(test_reference_state),
       cmocka_unit_test(test_objectivity),         cmocka_unit_test(test_cauchy_consistent),
       cmocka_unit_test(test_bad_jacobian),
       cmocka_unit_test(test_maxwell_piola_is_derivative),

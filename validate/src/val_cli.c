@@ -47,14 +47,14 @@ static void val_cli_error_file(const char *out, const char *msg)
     if (!out || snprintf(path, sizeof path, "%s.error", out) >= (int)sizeof path)
         return;
     if (!msg) {
-        remove(path);
+        sph_file_remove(path);
         return;
     }
-    remove(out);
-    f = fopen(path, "w");
+    sph_file_remove(out);
+    f = sph_file_open(path);
     if (f) {
         fprintf(f, "%s\n", msg);
-        fclose(f);
+        sph_file_commit(f, path, 1);
     }
 }
 
