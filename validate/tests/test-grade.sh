@@ -145,6 +145,10 @@ err unreadable_gold 3 "nogold.csv: cannot open the gold reference of case synth"
   --gold "$work/nogold.csv"
 err unreadable_case 3 "nocase.ini" "$work/cases/nocase.ini" "$work/fem.csv"
 err usage 2 "usage: sph-grade" "$work/cases/synth.ini"
+# a failed comparison removes a stale output only when it is a regular file: a pipe given as -o stays
+mkfifo "$work/pipe.csv"
+err pipe_output 3 "missing.csv: cannot open" "$work/cases/synth.ini" "$work/missing.csv" -o "$work/pipe.csv"
+if [ -p "$work/pipe.csv" ] && [ -f "$work/pipe.csv.error" ]; then ok pipe_left; else bad pipe_left "the pipe was replaced"; fi
 
 # 5. sphsolid's own runs: the same rows through --grade as through the harness's own comparison
 if [ -n "$solver" ]; then
