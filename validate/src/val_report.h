@@ -41,7 +41,8 @@ typedef struct {
 } val_report_order;
 
 typedef struct {
-    char suite[32];
+    char suite[512];
+    char root[1024]; /* the repository: paths below it are shown relative to it ("" shows them as given) */
     char code_version[128];
     char generated[32];
     val_manifest_entry *e;
@@ -65,6 +66,38 @@ int val_report_tables_write(const val_report *rep, const char *dir);
 int val_report_plots_write(const val_report *rep, const char *dir);
 FILE *val_report_open(const char *dir, const char *name);
 int val_report_close(FILE *f, const char *dir, const char *name);
+
+/* path relative to rep->root when it lies below it, else path itself */
+const char *val_report_rel(const val_report *rep, const char *path);
+/* the case names of the manifest, in its order, joined by sep */
+void val_report_case_list(const val_report *rep, char *buf, size_t cap, const char *sep);
+
+/* The headline of one case (val_report_headline.c): one line per resolution x kernel (code), the rows of
+   e_u, e_sigma, balance and period; a column is shown only when the case has a row of its metric. */
+#define VAL_REPORT_NHEAD 4
+extern const char *const val_report_head_metrics[VAL_REPORT_NHEAD];
+typedef struct {
+    long particles;
+    char kernel[32];
+    const val_row *r[VAL_REPORT_NHEAD];
+} val_report_head_line;
+/* Fills lines (at most cap, by resolution, kernels in the order of the rows) and have[] (a row of that
+   metric exists); returns the number of lines. */
+size_t val_report_headline(const val_report *rep, const char *case_name, val_report_head_line *lines, size_t cap,
+                           int have[VAL_REPORT_NHEAD]);
+void val_report_headline_md(FILE *f, const val_report *rep);
+
+/* The web page (val_report_html.c): DIR/index.html, the headline tables with the verdicts coloured, the
+   rows, every plot of DIR/plots.list inline and links to the report's files. */
+int val_report_html_write(const val_report *rep, const char *dir);
+/* HTML text with & < > " ' escaped; a relative URL percent-encoded (safe in an attribute too) */
+void val_report_html_text(FILE *f, const char *s);
+void val_report_html_url(FILE *f, const char *s);
+/* <!DOCTYPE html> ... <body> with the shared style sheet; the closing tags */
+void val_report_html_begin(FILE *f, const char *title);
+void val_report_html_end(FILE *f);
+/* the nightly overview (val_report_nightly.c): LIST (tab-separated lines, see the file) -> DIR/index.html */
+int val_report_nightly_write(const char *list, const char *dir);
 
 /* formatting shared by the tables (val_report_tables.c) */
 const char *val_report_num(char *buf, size_t cap, double x, const char *none);

@@ -47,7 +47,7 @@ static void val_report_counts(const val_report *rep, size_t counts[5])
 }
 
 /* Why a case compares over a window: the gold reference is converged only up to its est_window_tmax. */
-static void val_report_md_window(FILE *f, const sph_case *c, const val_csv *gold)
+static void val_report_md_window(FILE *f, const val_report *rep, const sph_case *c, const val_csv *gold)
 {
     static const char *const keys[] = {"est_window_tmax", "est_err_u_window", "est_err_sigma_window",
                                        "est_err_u", "est_err_sigma"};
@@ -66,7 +66,7 @@ static void val_report_md_window(FILE *f, const sph_case *c, const val_csv *gold
                "(`est_err_u_window`, `est_err_sigma_window`), over the full run %s and %s (`est_err_u`, "
                "`est_err_sigma`). The full-run values are the info rows `*_full`; drift, balance and hg are over the "
                "full run.\n",
-            c->name, c->window, c->path, v[0], v[1], v[2], v[3], v[4]);
+            c->name, c->window, val_report_rel(rep, c->path), v[0], v[1], v[2], v[3], v[4]);
 }
 
 static void val_report_md_gold(FILE *f, const val_report *rep)
@@ -78,7 +78,7 @@ static void val_report_md_gold(FILE *f, const val_report *rep)
         val_csv *t;
         if (strcmp(m->kind, "gold"))
             continue;
-        fprintf(f, "- Gold reference of `%s`: `%s`", m->case_name, m->path);
+        fprintf(f, "- Gold reference of `%s`: `%s`", m->case_name, val_report_rel(rep, m->path));
         if (val_csv_read(m->path, &t)) {
             fprintf(f, " (unreadable: %s)\n", sph_error_message());
             continue;
@@ -88,13 +88,14 @@ static void val_report_md_gold(FILE *f, const val_report *rep)
             fprintf(f, "%s %s %s", k ? "," : ":", keys[k], v ? v : "(not stated)");
         }
         fputs(".\n", f);
-        val_report_md_window(f, val_report_case(rep, m->case_name), t);
+        val_report_md_window(f, rep, val_report_case(rep, m->case_name), t);
         val_csv_free(t);
     }
     fputc('\n', f);
 }
 
-static void val_report_md_rows(FILE *f, const val_report *rep, int judged_only)
+/* judged: the rows with a threshold (1) or the info rows (0) */
+static void val_report_md_rows(FILE *f, const val_report *rep, int judged)
 {
     size_t i;
     char b[8][32];
@@ -103,7 +104,7 @@ static void val_report_md_rows(FILE *f, const val_report *rep, int judged_only)
     fputs("|---|--:|---|---|--:|--:|---|--:|---|--:|---|--:|--:|---|--:|\n", f);
     for (i = 0; i < rep->nrows; i++) {
         const val_row *r = &rep->rows[i];
-        if (judged_only && r->verdict == VAL_VERDICT_INFO)
+        if (judged == (r->verdict == VAL_VERDICT_INFO))
             continue;
         fprintf(f, "| %s | %ld | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r->case_name,
                 r->particles, r->kernel, r->metric, val_report_num(b[0], 32, r->value, "n/a"),
@@ -120,13 +121,14 @@ static int val_report_md(const val_report *rep, const char *dir)
 {
     FILE *f = val_report_open(dir, "summary.md");
     size_t i, k, c[5];
-    char b[8][32];
+    char b[8][32], cases[2048];
     if (!f)
         return SPH_EIO;
     val_report_counts(rep, c);
+    val_report_case_list(rep, cases, sizeof cases, ", ");
     fputs("# sphsolid validation report\n\n", f);
     fprintf(f, "Cases: %s. Code version `%s`, generated %s. How to read this table: `docs/harness.md`.\n\n",
-            rep->suite, rep->code_version, rep->generated);
+            cases, rep->code_version, rep->generated);
     fprintf(f, "**%zu rows: %zu PASS, %zu FAIL, %zu inconclusive, %zu expected-fail, %zu info.**%s\n\n",
             rep->nrows, c[VAL_VERDICT_PASS], c[VAL_VERDICT_FAIL], c[VAL_VERDICT_INCONCLUSIVE],
             c[VAL_VERDICT_XFAIL], c[VAL_VERDICT_INFO], rep->nmissing ? " **The report is incomplete.**" : "");
@@ -136,6 +138,12 @@ static int val_report_md(const val_report *rep, const char *dir)
             nb += rep->variants[i].status == VAL_VARIANT_BROKE;
         fprintf(f, "Variants study: %zu variants, %zu broke down before the end time (section \"Variants\").\n\n",
                 rep->nvariants, nb);
+    }
+    if (rep->nrows) {
+        fputs("## Headline: per case, resolution x kernel\n\n", f);
+        fputs("Each cell: the value (its threshold, `-` for none) and the verdict. The other metrics are in the "
+              "tables below and in `summary.csv`.\n\n", f);
+        val_report_headline_md(f, rep);
     }
     val_report_md_gold(f, rep);
     if (rep->nmissing) {
@@ -154,7 +162,8 @@ static int val_report_md(const val_report *rep, const char *dir)
     }
     fputs("## Pass/fail table (rows with a threshold)\n\n", f);
     val_report_md_rows(f, rep, 1);
-    fputs("\n## All rows\n\n", f);
+    fprintf(f, "\n## Info rows (no threshold)\n\n%zu rows: reported, not judged (also in `summary.csv` and "
+               "`metrics.json`).\n\n", c[VAL_VERDICT_INFO]);
     val_report_md_rows(f, rep, 0);
     fputs("\n## Observed orders (against the gold reference)\n\n", f);
     fputs("p = log(e_coarse/e_fine)/log(dx_coarse/dx_fine) for successive resolutions; the least-squares "

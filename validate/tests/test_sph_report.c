@@ -169,15 +169,29 @@ static void test_tables(void **state)
 {
     (void)state;
     sph_error_clear();
+    snprintf(rep.root, sizeof rep.root, "%s", dir); /* paths below the repository relative to it */
     if (val_report_tables_write(&rep, dir))
         fail_msg("%s", sph_error_message());
+    rep.root[0] = '\0';
+    assert_int_equal(count_prefix("summary.md", "- Gold reference of `conv`: `gold.csv`: "), 1);
     assert_int_equal(count_prefix("summary.csv", "conv,"), 12);
     assert_int_equal(count_prefix("summary.csv", "conv,441,corrected,e_u,"), 1);
     assert_int_equal(count_prefix("convergence.csv", "conv,corrected,e_u,pair,"), 2);
     assert_int_equal(count_prefix("convergence.csv", "conv,corrected,e_u,least-squares,"), 1);
-    /* judged rows appear in the pass/fail table and in the full table, info rows only in the latter */
-    assert_int_equal(count_prefix("summary.md", "| conv | 441 | standard | e_u |"), 2);
+    /* judged rows in the pass/fail table, info rows in the info table: each row once */
+    assert_int_equal(count_prefix("summary.md", "| conv | 441 | standard | e_u |"), 1);
     assert_int_equal(count_prefix("summary.md", "| conv | 441 | corrected | e_sigma |"), 1);
+    /* every case in the header; the headline: one table per case, a line per resolution x kernel with
+       e_u and e_sigma (the rows' metrics), no balance or period column (no such rows) */
+    assert_int_equal(count_prefix("summary.md", "Cases: conv. "), 1);
+    assert_int_equal(count_prefix("summary.md", "### conv"), 1);
+    assert_int_equal(count_prefix("summary.md", "| resolution | kernel | e_u (threshold) | verdict | e_sigma "
+                                                "(threshold) | verdict |\n"), 1);
+    assert_int_equal(count_prefix("summary.md", "| 441 | standard | 0.05 (0.004) | expected-fail | 1.5 (-) | "
+                                                "info |"), 1);
+    assert_int_equal(count_prefix("summary.md", "| 6561 | corrected | "), 1);
+    assert_int_equal(count_substr("summary.md", "balance (threshold)"), 0);
+    assert_int_equal(count_substr("summary.md", "period (threshold)"), 0);
     assert_int_equal(count_prefix("summary.md", "- conv 25921 corrected: SPH run failed"), 1);
     assert_int_equal(count_prefix("summary.tex", "\\toprule"), 1);
     assert_int_equal(count_prefix("summary.tex", "conv & 1681 & standard & e\\_u"), 1);
