@@ -3,6 +3,9 @@ BUILD ?= build
 JOBS  ?= 2
 BENCH_CASE ?= cases/swing.ini
 CMAKE_ARGS ?= -DCMAKE_BUILD_TYPE=Release
+# make validate RUNS="CASE.ini:RUN.csv[:NAME] ...": runs of other codes graded in the report (README)
+RUNS ?=
+override CMAKE_ARGS += "-DSPH_GRADE_RUNS=$(RUNS)"
 export FF_LOADPATH ?= /usr/lib/freefem++
 
 .PHONY: all deps configure build test validate bench nightly paper reference baseline-update sanitize fuzz clean
@@ -22,7 +25,7 @@ build: configure
 test: build
 	@cd $(BUILD) && ctest -L 'unit|short' -j $(JOBS) --output-on-failure
 
-# The default validation suite (label quick) and its report.
+# The default validation suite (label quick) and its report; with RUNS, those runs graded beside it.
 validate: build
 	@cd $(BUILD) && ctest -L quick -j $(JOBS) --output-on-failure
 
@@ -33,14 +36,17 @@ bench: build
 	  t1=$$(date +%s.%N); echo "default suite (ctest -L quick, FEM cache as it is): $$(awk -v a=$$t0 -v b=$$t1 "BEGIN{printf \"%.1f\", b - a}") s wall, exit $$rc"
 
 # The nightly study: default suite, variants, ladders with their order checks, the FEM golds
-# regenerated (label regen, on its own core: the swing study is ~35 min of one); then reports/nightly/<date>-<hash>/, reports/history.csv, the baseline check, trends;
+# regenerated (label regen, on its own core: the swing study is ~35 min of one); then reports/nightly/<date>-<hash>/, reports/history.csv, the baseline check, trends,
+# reports/nightly/index.html checked in chromium (installed here: the nightly label's browser tests need it);
 # then three minutes of fuzzing per fuzz target (make fuzz).
 nightly: build
+	@bash tools/install-deps chromium
 	@t0=$$(date +%s); rc=0; b=$(abspath $(BUILD)); \
 	  ( cd $$b && ctest -L regen --output-on-failure --output-log $$b/regen.log >/dev/null 2>&1; echo $$? >$$b/regen.rc ) & \
 	  ( cd $$b && ctest -L 'quick|nightly|paper' -LE 'long|regen' -j $$(( $(JOBS) > 1 ? $(JOBS) - 1 : 1 )) --output-on-failure ) || rc=$$?; \
 	  wait; grep -E 'Passed|Failed|gold-check' $$b/regen.log || true; [ "$$(cat $$b/regen.rc)" = 0 ] || rc=1; \
 	  validate/sph-collect nightly --build $(BUILD) --reports reports --source . || rc=$$?; \
+	  validate/sph-html-check reports/nightly/index.html --browser chromium || rc=1; \
 	  $(MAKE) --no-print-directory fuzz FUZZ_SECONDS=180 || rc=1; \
 	  echo "make nightly: $$(( $$(date +%s) - t0 )) s wall, exit $$rc"; exit $$rc
 

@@ -55,8 +55,9 @@ add_test(NAME validate_unit_compare_series COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/t
          $<TARGET_FILE:sph_compare> ${CMAKE_SOURCE_DIR}/reference/femdiff ${SPH_VALIDATE_TESTDATA}/compare-series)
 set_tests_properties(validate_unit_compare_series PROPERTIES LABELS unit TIMEOUT 60)
 
-# the grade mode (validate/sph-grade, sph_compare --grade) on series with known errors and the error paths
-add_test(NAME validate_unit_grade COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-grade.sh
+# the grade mode (validate/sph-grade, sph_compare --grade) on series with known errors and the error paths,
+# and the grade tests and manifest lines sph_suites writes for make validate RUNS=...
+add_test(NAME validate_unit_grade COMMAND env SPH_SUITES=$<TARGET_FILE:sph_suites> bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-grade.sh
          ${CMAKE_CURRENT_SOURCE_DIR}/sph-grade $<TARGET_FILE:sph_compare> ${SPH_VALIDATE_TESTDATA}/grade
          $<TARGET_FILE:sphsolid> ${CMAKE_SOURCE_DIR})
 set_tests_properties(validate_unit_grade PROPERTIES LABELS unit TIMEOUT 60)
@@ -88,6 +89,25 @@ foreach(t history regress baseline trend)
             ${SPH_VALIDATE_TESTDATA}/nightly/${t} ${GNUPLOT_EXE})
   set_tests_properties(validate_unit_nightly_${t} PROPERTIES LABELS unit TIMEOUT 60)
 endforeach()
+
+# The report's web pages (sph_report's index.html, sph-collect's nightly page) built from synthetic runs
+# through sph-report and sph-collect: well formed, valid, every link a file (xmllint, tidy); under the
+# nightly label the same pages in Debian's chromium (headless: a screenshot, every image decoded), and the
+# report of the invocation itself (reports/latest, after validate_report; its screenshot beside it).
+foreach(t unit nightly)
+  if(t STREQUAL unit)
+    set(browser "")
+  else()
+    set(browser chromium)
+  endif()
+  add_test(NAME validate_${t}_html COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-html.sh
+           ${CMAKE_CURRENT_SOURCE_DIR} $<TARGET_FILE:sph_compare> $<TARGET_FILE:sph_report> ${GNUPLOT_EXE}
+           ${SPH_VALIDATE_TESTDATA}/html-${t} ${CMAKE_SOURCE_DIR} ${browser})
+  set_tests_properties(validate_${t}_html PROPERTIES LABELS ${t} TIMEOUT 180)
+endforeach()
+add_test(NAME validate_nightly_html_report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sph-html-check
+         ${CMAKE_SOURCE_DIR}/reports/latest/index.html --browser chromium)
+set_tests_properties(validate_nightly_html_report PROPERTIES LABELS nightly DEPENDS validate_report TIMEOUT 300)
 
 # the ladder's order check on known inputs (validate/sph-ladder)
 add_test(NAME validate_unit_ladder COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-ladder.sh

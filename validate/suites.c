@@ -13,6 +13,11 @@
  * for a case with [ladder] (labels nightly, paper; long levels: paper, long):
  *   lsph_, lcmp_, lfem_, lfcmp_, ladder_<case>, ladder_long_<case>
  * and around them validate_begin / validate_report (one report per CTest invocation).
+ *   gradefem_<case>_m<M>  (nightly) the FEM run on mesh M graded by sph-grade as if from another code: its
+ *                        rows equal sph_compare --series against the gold (tests/test-grade-series.sh)
+ * Each run of another code named in --grade-runs (make validate RUNS=...; CASE.ini:RUN.csv[:NAME]):
+ *   grade_<case>_<NAME>   validate/sph-grade of that series (labels quick, nightly, grade), its rows in the
+ *                        report beside sphsolid's (manifest lines rows and graded).
  * The fem_, sph_ and cmp_ tests carry the case's other suites (quick, nightly) only.
  * Longer than 400 lines: every test of a case and the fixtures that tie them are written here in one
  * pass, so that the suites can be read in one place. */
@@ -32,7 +37,7 @@
 /* paths of the programs and directories the tests use */
 typedef struct {
   const char *solver, *compare, *variant, *table, *report, *run_fem, *validate, *runs, *cache, *reports, *source,
-      *binary, *freefem, *gmsh, *ff_version, *ff_loadpath, *gnuplot, *out, *manifest;
+      *binary, *freefem, *gmsh, *ff_version, *ff_loadpath, *gnuplot, *out, *manifest, *grade_runs;
 } suites_paths;
 
 typedef struct {
@@ -306,6 +311,30 @@ static int write_ladder(FILE *f, const suites_paths *P, const sph_case *c, const
   return SPH_OK;
 }
 
+/* the cases whose manifest lines (case, gold) are written */
+static char manifest_cases[2 * SPH_CASE_LIST * 16][64];
+static int n_manifest_cases;
+
+static int manifest_has_case(const char *name)
+{
+  for (int i = 0; i < n_manifest_cases; i++)
+    if (!strcmp(manifest_cases[i], name))
+      return 1;
+  return 0;
+}
+
+static void manifest_case(FILE *man, const char *name, const char *ini, const char *gold)
+{
+  if (manifest_has_case(name))
+    return;
+  if (n_manifest_cases == (int)(sizeof manifest_cases / sizeof manifest_cases[0])) {
+    fprintf(stderr, "sph_suites: too many cases\n");
+    exit(1);
+  }
+  str(manifest_cases[n_manifest_cases++], sizeof manifest_cases[0], "%s", name);
+  fprintf(man, "case\t%s\t%s\ngold\t%s\t%s\n", name, ini, name, gold);
+}
+
 /* The tests of one case; its labels are appended to all_labels, its manifest lines to man. */
 static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case *c, const char *ini,
                       char *all_labels)
@@ -343,7 +372,7 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
     set_props(f, gold_fixture, "FIXTURES_SETUP", gold_fixture, "LABELS", "quick;nightly;paper", "TIMEOUT", "120",
               (char *)NULL);
   }
-  fprintf(man, "case\t%s\t%s\ngold\t%s\t%s\n", cs, ini, cs, gold);
+  manifest_case(man, cs, ini, gold);
   /* FEM: matched meshes, then the paper's configuration */
   for (int i = 0; i < n_meshes + paper_fem; i++) {
     const int paper = i == n_meshes, m = paper ? c->paper_mesh : c->meshes[i];
@@ -374,6 +403,21 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
     set_props(f, name, "ENVIRONMENT", fem_env, "FIXTURES_REQUIRED", "validate_report", "FIXTURES_SETUP", name,
               "LABELS", tmp, "TIMEOUT", "3600", (char *)NULL);
     fprintf(man, "fem\t%s\t%s\t%s\n", cs, title, out);
+    if (!paper && has_word(c->suites, "nightly")) { /* the FEM run graded as if from another code */
+      char gname[ARGLEN], gfix[3 * ARGLEN], window[32], n[32], gn[64];
+      str(window, sizeof window, isnan(c->window) ? "none" : "%.17g", c->window);
+      str(n, sizeof n, "%d", (2 * m + 1) * (2 * m + 1));
+      str(gn, sizeof gn, "fem-m%d", m);
+      str(gname, sizeof gname, "gradefem_%s_m%d", cs, m);
+      arglist g = {0};
+      arg(&g, "bash"), arg(&g, "%s/tests/test-grade-series.sh", P->validate), arg(&g, "%s/sph-grade", P->validate);
+      arg(&g, "%s", P->compare), arg(&g, "%s", ini), arg(&g, "%s", out), arg(&g, "%s", gold), arg(&g, "%s", window);
+      arg(&g, "%s", n), arg(&g, "%s", gn), arg(&g, "%s/grade-fem", dir);
+      add_test(f, gname, &g);
+      str(gfix, sizeof gfix, "%s;validate_comparator", name);
+      join(gfix, sizeof gfix, gfix, gold_fixture);
+      set_props(f, gname, "FIXTURES_REQUIRED", gfix, "LABELS", "nightly;grade", "TIMEOUT", "120", (char *)NULL);
+    }
   }
   for (int i = 0; i < c->n_particles; i++) {
     const int n = c->particles[i];
@@ -486,12 +530,103 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
   return rc;
 }
 
+/* One run of another code, "CASE.ini:RUN.csv[:NAME]" (paths relative to the source directory unless
+   absolute; NAME, default the run's file name without .csv, names it in the rows): its grade test and
+   manifest lines. */
+static int write_grade(FILE *f, FILE *man, const suites_paths *P, const char *spec)
+{
+  char ini[ARGLEN], run[ARGLEN], name[64], field[3][ARGLEN] = {"", "", ""}, dir[ARGLEN], rows[ARGLEN], test[ARGLEN];
+  int nf = 0;
+  for (const char *p = spec; nf < 3;) {
+    const size_t n = strcspn(p, ":");
+    str(field[nf++], ARGLEN, "%.*s", (int)n, p);
+    if (!p[n])
+      break;
+    p += n + 1;
+  }
+  int colons = 0;
+  for (const char *p = spec; *p; p++)
+    colons += *p == ':';
+  if (nf < 2 || colons > 2 || !*field[0] || !*field[1])
+    return sph_error(SPH_EINVAL, "RUNS: '%s': expected CASE.ini:RUN.csv[:NAME]", spec);
+  str(ini, sizeof ini, "%s%s%s", field[0][0] == '/' ? "" : P->source, field[0][0] == '/' ? "" : "/", field[0]);
+  str(run, sizeof run, "%s%s%s", field[1][0] == '/' ? "" : P->source, field[1][0] == '/' ? "" : "/", field[1]);
+  if (*field[2])
+    str(name, sizeof name, "%s", field[2]);
+  else {
+    const char *b = strrchr(field[1], '/');
+    b = b ? b + 1 : field[1];
+    const size_t n = strlen(b) > 4 && !strcmp(b + strlen(b) - 4, ".csv") ? strlen(b) - 4 : strlen(b);
+    if (n >= sizeof name)
+      return sph_error(SPH_EINVAL, "RUNS: '%s': the name '%.*s' is longer than %zu characters", spec, (int)n, b,
+                       sizeof name - 1);
+    str(name, sizeof name, "%.*s", (int)n, b);
+  }
+  if (!*name || strlen(name) > 31 || strspn(name, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") !=
+                                          strlen(name))
+    return sph_error(SPH_EINVAL, "RUNS: '%s': the name '%s' is not 1 to 31 letters, digits, '.', '_' or '-'", spec,
+                     name);
+  FILE *t = fopen(run, "r");
+  if (!t)
+    return sph_error(SPH_EIO, "RUNS: '%s': %s: cannot open", spec, run);
+  fclose(t);
+  sph_case *c;
+  int rc = sph_case_read(ini, &c);
+  if (rc)
+    return rc;
+  char gold[ARGLEN], fixtures[ARGLEN] = "validate_report;validate_comparator";
+  str(dir, sizeof dir, "%s/%s", P->runs, c->name);
+  str(rows, sizeof rows, "%s/grade-%s.rows.csv", dir, name);
+  str(test, sizeof test, "grade_%s_%s", c->name, name);
+  arglist cmd = {0};
+  arg(&cmd, "sh"), arg(&cmd, "-c"), arg(&cmd, "mkdir -p \"$0\" && exec \"$@\""), arg(&cmd, "%s", dir);
+  arg(&cmd, "%s/sph-grade", P->validate), arg(&cmd, "%s", ini), arg(&cmd, "%s", run), arg(&cmd, "--name");
+  arg(&cmd, "%s", name), arg(&cmd, "-o"), arg(&cmd, "%s", rows);
+  if (c->exact_modes) { /* an exact case's gold is its exact solution (the exact_<case> test writes it) */
+    str(gold, sizeof gold, "%s/exact.csv", dir);
+    arg(&cmd, "--gold"), arg(&cmd, "%s", gold);
+    char tmp[ARGLEN];
+    str(tmp, sizeof tmp, "exact_%s", c->name);
+    join(fixtures, sizeof fixtures, fixtures, tmp);
+  } else {
+    const char *slash = strrchr(ini, '/');
+    str(gold, sizeof gold, "%.*s/../reference/gold/%s.csv", slash ? (int)(slash - ini) : 1, slash ? ini : ".",
+        c->name);
+  }
+  add_test(f, test, &cmd);
+  char env[ARGLEN];
+  str(env, sizeof env, "SPH_COMPARE=%s", P->compare);
+  set_props(f, test, "ENVIRONMENT", env, "FIXTURES_REQUIRED", fixtures, "LABELS", "quick;nightly;grade", "TIMEOUT",
+            "120", (char *)NULL);
+  manifest_case(man, c->name, ini, gold);
+  fprintf(man, "graded\t%s\t-\t%s\t%s\n", c->name, name, run);
+  fprintf(man, "rows\t%s\t-\t%s\t%s\n", c->name, name, rows);
+  sph_case_free(c);
+  return SPH_OK;
+}
+
+/* the words of the --grade-runs file (one run each, blank-separated) */
+static int write_grades(FILE *f, FILE *man, const suites_paths *P)
+{
+  FILE *in = fopen(P->grade_runs, "r");
+  char word[3 * ARGLEN];
+  int rc = SPH_OK;
+  if (!in)
+    return sph_error(SPH_EIO, "%s: cannot open", P->grade_runs);
+  while (rc == SPH_OK && fscanf(in, " %3071s", word) == 1)
+    rc = write_grade(f, man, P, word);
+  fclose(in);
+  return rc;
+}
+
 static void usage(FILE *f)
 {
   fputs("usage: sph_suites --out FILE.cmake --manifest FILE.tsv --solver P --compare P --variant P --table P\n"
         "       --report P --run-fem P --validate DIR --runs DIR --cache DIR --reports DIR --source DIR\n"
-        "       --binary DIR --freefem P --gmsh P --ff-version V --ff-loadpath DIR --gnuplot P CASE.ini...\n"
-        "Writes the CTest script of the validation suites of the case files (and the report's manifest).\n",
+        "       --binary DIR --freefem P --gmsh P --ff-version V --ff-loadpath DIR --gnuplot P --grade-runs FILE\n"
+        "       CASE.ini...\n"
+        "Writes the CTest script of the validation suites of the case files (and the report's manifest);\n"
+        "FILE lists runs of other codes to grade, CASE.ini:RUN.csv[:NAME] each (may be empty).\n",
         f);
 }
 
@@ -506,7 +641,7 @@ int main(int argc, char **argv)
               {"--reports", &P.reports},     {"--source", &P.source},     {"--binary", &P.binary},
               {"--freefem", &P.freefem},     {"--gmsh", &P.gmsh},         {"--ff-version", &P.ff_version},
               {"--ff-loadpath", &P.ff_loadpath}, {"--gnuplot", &P.gnuplot}, {"--out", &P.out},
-              {"--manifest", &P.manifest}};
+              {"--manifest", &P.manifest}, {"--grade-runs", &P.grade_runs}};
   const int nopts = (int)(sizeof opts / sizeof opts[0]);
   int i = 1;
   for (; i < argc && !strncmp(argv[i], "--", 2); i += 2) {
@@ -544,6 +679,8 @@ int main(int argc, char **argv)
       sph_case_free(c);
     }
   }
+  if (!rc)
+    rc = write_grades(f, man, &P);
   if (!rc && *all_labels) { /* one report per CTest invocation, of the comparisons that ran */
     arglist cmd = {0};
     arg(&cmd, "%s/sph-report", P.validate), arg(&cmd, "--begin"), arg(&cmd, "--manifest"), arg(&cmd, "%s", P.manifest);

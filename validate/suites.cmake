@@ -27,6 +27,13 @@ set_tests_properties(validate_unit_compare validate_unit_report validate_unit_va
 add_executable(sph_suites suites.c)
 target_link_libraries(sph_suites PRIVATE sph_common)
 
+# Runs of other codes graded beside sphsolid's (make validate RUNS="CASE.ini:RUN.csv[:NAME] ..."): written
+# only when the list changes, so that a new list regenerates the suites.
+set(SPH_GRADE_RUNS "" CACHE STRING "runs of other codes to grade: CASE.ini:RUN.csv[:NAME], blank-separated")
+set(SPH_GRADE_RUNS_FILE ${CMAKE_CURRENT_BINARY_DIR}/grade-runs.txt)
+string(REPLACE ";" " " SPH_GRADE_RUNS_TEXT "${SPH_GRADE_RUNS}")
+file(CONFIGURE OUTPUT ${SPH_GRADE_RUNS_FILE} CONTENT "${SPH_GRADE_RUNS_TEXT}\n")
+
 set(SPH_SUITES_TESTS ${CMAKE_CURRENT_BINARY_DIR}/suites-tests.cmake)
 set(SPH_MANIFEST ${CMAKE_CURRENT_BINARY_DIR}/manifest.tsv)
 add_custom_command(OUTPUT ${SPH_SUITES_TESTS} ${SPH_MANIFEST}
@@ -36,8 +43,8 @@ add_custom_command(OUTPUT ${SPH_SUITES_TESTS} ${SPH_MANIFEST}
           --validate ${SPH_VALIDATE_DIR} --runs ${CMAKE_CURRENT_BINARY_DIR}/runs --cache ${CMAKE_CURRENT_BINARY_DIR}/cache
           --reports ${CMAKE_SOURCE_DIR}/reports --source ${CMAKE_SOURCE_DIR} --binary ${CMAKE_CURRENT_BINARY_DIR}
           --freefem ${FREEFEM_EXE} --gmsh ${GMSH_EXE} --ff-version "${SPH_FF_VERSION}" --ff-loadpath ${SPH_FF_LOADPATH}
-          --gnuplot ${GNUPLOT_EXE} ${SPH_CASE_FILES}
-  DEPENDS sph_suites ${SPH_CASE_FILES}
+          --gnuplot ${GNUPLOT_EXE} --grade-runs ${SPH_GRADE_RUNS_FILE} ${SPH_CASE_FILES}
+  DEPENDS sph_suites ${SPH_CASE_FILES} ${SPH_GRADE_RUNS_FILE}
   COMMENT "Generating the validation suites from the case files"
   VERBATIM)
 add_custom_target(sph_suites_tests ALL DEPENDS ${SPH_SUITES_TESTS})

@@ -17,7 +17,8 @@
    sph <case> <particles> <kernel> <csv>; rows <case> <particles> <kernel> <csv>;
    missing <case> <particles> <kernel> <why the rows are missing>;
    variant <case> <particles> <kernel/deformation/force> <variant row csv>;
-   vsph <case> <particles> <kernel/deformation/force> <csv of that variant's run>. */
+   vsph <case> <particles> <kernel/deformation/force> <csv of that variant's run>;
+   graded <case> - <name> <csv of another code's run> (its rows: rows <case> - <name> <csv>). */
 typedef struct {
     char kind[8];
     char case_name[64];

@@ -27,6 +27,7 @@ static int val_report_entry(char *line, int lineno, val_manifest_entry *m)
         return val_report_field(&p, m->a, sizeof m->a) && val_report_field(&p, m->path, sizeof m->path) &&
                m->path[0];
     if (strcmp(m->kind, "sph") == 0 || strcmp(m->kind, "rows") == 0 || strcmp(m->kind, "missing") == 0 ||
+        strcmp(m->kind, "graded") == 0 ||
         strcmp(m->kind, "variant") == 0 || strcmp(m->kind, "vsph") == 0)
         return val_report_field(&p, m->a, sizeof m->a) && val_report_field(&p, m->b, sizeof m->b) &&
                val_report_field(&p, m->path, sizeof m->path) && m->path[0];

@@ -27,6 +27,8 @@ static void val_report_title(const val_manifest_entry *m, char *buf, size_t cap)
 {
     if (!strcmp(m->kind, "sph"))
         snprintf(buf, cap, "SPH %s %s", m->a, m->b);
+    else if (!strcmp(m->kind, "graded"))
+        snprintf(buf, cap, "%s (graded)", m->b);
     else if (!strcmp(m->kind, "fem"))
         snprintf(buf, cap, "FEM %s", m->a);
     else
@@ -39,8 +41,9 @@ static int val_report_has_rows(const val_report *rep, const val_manifest_entry *
 {
     size_t i;
     long n = strtol(m->a, NULL, 10);
+    int any_n = !strcmp(m->kind, "graded"); /* another code's run: its rows carry the count it states */
     for (i = 0; i < rep->nrows; i++)
-        if (!strcmp(rep->rows[i].case_name, m->case_name) && rep->rows[i].particles == n &&
+        if (!strcmp(rep->rows[i].case_name, m->case_name) && (any_n || rep->rows[i].particles == n) &&
             !strcmp(rep->rows[i].kernel, m->b))
             return 1;
     return 0;
@@ -56,7 +59,7 @@ static void val_report_plot_line(FILE *list, const char *script, const char *ste
 }
 
 /* The corner and stress plots read the run CSVs themselves (columns by name): plots.list names them as
-   fileI and titleI, I = 1..nblocks: SPH (kernels not expected to fail), FEM, gold. */
+   fileI and titleI, I = 1..nblocks: SPH (kernels not expected to fail), other codes' graded runs, FEM, gold. */
 static int val_report_series_plots(const val_report *rep, const sph_case *c, FILE *list)
 {
     static const char *const cols[] = {"t", "ux", "uy", "sxx", "syy", "sxy", "szz"};
@@ -68,16 +71,16 @@ static int val_report_series_plots(const val_report *rep, const sph_case *c, FIL
                 val_report_has_rows(rep, &rep->e[i]);
     if (nsph == 0)
         return SPH_OK;
-    for (pass = 0; pass < 3; pass++)
+    for (pass = 0; pass < 4; pass++)
         for (i = 0; i < rep->ne; i++) {
             const val_manifest_entry *m = &rep->e[i];
-            const char *kind = pass == 0 ? "sph" : pass == 1 ? "fem" : "gold";
+            const char *kind = pass == 0 ? "sph" : pass == 1 ? "graded" : pass == 2 ? "fem" : "gold";
             char title[160];
             val_series *s;
             int ok;
             if (strcmp(m->kind, kind) || strcmp(m->case_name, c->name))
                 continue;
-            if (pass == 0 && (sph_case_expect_fail(c, m->b) || !val_report_has_rows(rep, m)))
+            if ((pass == 0 && sph_case_expect_fail(c, m->b)) || (pass < 2 && !val_report_has_rows(rep, m)))
                 continue;
             ok = val_series_read(m->path, &s) == SPH_OK && val_series_columns(s, cols, idx, 7) == SPH_OK;
             val_series_free(s);

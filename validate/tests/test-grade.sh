@@ -56,37 +56,19 @@ series() {
   >"$work/reference/gold/synth.csv"
 { printf '# code: sphsolid FEM reference (matched mesh m=10)\n# method: fem\n# case: synth\n'; series 1.03 0.002 0.05; } \
   >"$work/fem.csv"
-fails=0
-ok() { echo "ok $1"; }
-bad() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
-# the value of metric $2 in rows file $1
-row() { awk -F, -v m="$2" '!/^#/ && $4 == m { print $5 }' "$1"; }
-row_verdict() { awk -F, -v m="$2" '!/^#/ && $4 == m { print $9 }' "$1"; }
-# near NAME GOT WANT RTOL
-near() {
-  if awk -v g="$2" -v w="$3" -v r="$4" 'BEGIN { d = g - w; if (d < 0) d = -d; s = w < 0 ? -w : w; exit !(g != "" && d <= r * s) }'; then
-    ok "$1"
-  else bad "$1" "got '$2', want '$3' (rtol $4)"; fi
-}
+. "$(dirname "$0")/grade-test-lib.sh"
 
-# 1. the FEM's matched-mesh series graded as if from another code. Tolerance 1e-6 relative: the rows file
-# holds %.9e (5e-10 relative), --series prints %.6e (5e-7 relative); the numbers come from the same code.
-"$grade" "$work/cases/synth.ini" "$work/fem.csv" --name femish --particles 441 -o "$work/fem-rows.csv" >"$work/fem.out" 2>&1
-rc=$?; [ $rc -eq 0 ] && ok fem_exit || bad fem_exit "exit $rc: $(cat "$work/fem.out")"
-read -r wu ws wd <<<"$("$compare" --series "$work/fem.csv" --against "$work/reference/gold/synth.csv" --tmax 3)"
-read -r fu fs fd <<<"$("$compare" --series "$work/fem.csv" --against "$work/reference/gold/synth.csv")"
-near fem_e_u "$(row "$work/fem-rows.csv" e_u)" "$wu" 1e-6
-near fem_e_sigma "$(row "$work/fem-rows.csv" e_sigma)" "$ws" 1e-6
-near fem_e_u_full "$(row "$work/fem-rows.csv" e_u_full)" "$fu" 1e-6
-near fem_e_sigma_full "$(row "$work/fem-rows.csv" e_sigma_full)" "$fs" 1e-6
-near fem_drift "$(row "$work/fem-rows.csv" drift)" "$fd" 1e-6
+# 1. the FEM's matched-mesh series graded as if from another code (tests/test-grade-series.sh: the rows
+# equal those of the two-series comparison, over the window t <= 3 and the full run)
+bash "$(dirname "$0")/test-grade-series.sh" "$grade" "$compare" "$work/cases/synth.ini" "$work/fem.csv" \
+  "$work/reference/gold/synth.csv" 3 441 femish "$work/series" || fails=$((fails + 1))
+cp "$work/series/femish-rows.csv" "$work/fem-rows.csv"
+"$grade" "$work/cases/synth.ini" "$work/fem.csv" --name femish --particles 441 >"$work/fem.out" 2>&1
 # balance: E + D - E(0) = 0 by construction (D = the energy lost): a few ulps of E(0) = 1 (1e-14)
 awk -v b="$(row "$work/fem-rows.csv" balance)" 'BEGIN { exit !(b != "" && b >= 0 && b < 1e-14) }' && ok fem_balance ||
   bad fem_balance "$(row "$work/fem-rows.csv" balance)"
 grep -q '^e_u  *441 ' "$work/fem.out" && grep -q 'code femish, 441 particles' "$work/fem.out" && ok fem_table ||
   bad fem_table "$(cat "$work/fem.out")"
-[ "$(awk -F, '!/^#/ && $4 == "e_u" { print $1 "," $2 "," $3 }' "$work/fem-rows.csv")" = "synth,441,femish" ] &&
-  ok fem_rows_schema || bad fem_rows_schema "$(grep ',e_u,' "$work/fem-rows.csv")"
 
 # 2. the gold with ux + 0.01 at every t: e_u = 0.01 / max_t |u_gold| (u_gold = (sin wt, 0.5 sin 2wt)),
 # max over the 101 output times computed here; 1e-8 relative: the %.9e of the rows file.
@@ -166,5 +148,38 @@ if [ -n "$solver" ]; then
   "$solver" exact "$source/cases/mms.ini" -o "$work/exact.csv" >/dev/null 2>&1 &&
     "$solver" run "$source/cases/mms.ini" --particles 441 -o "$work/mms441.csv" >/dev/null 2>&1 &&
     same own_mms "$source/cases/mms.ini" "$work/exact.csv" "$work/mms441.csv" || bad own_mms "the runs failed"
+fi
+# 6. make validate RUNS=...: sph_suites writes a grade test per run and the report's manifest lines for
+# its rows (SPH_SUITES, the program; the other paths are not run here)
+if [ -n "${SPH_SUITES:-}" ]; then
+  suites() { # RUNS-FILE-CONTENT -> exit status; writes $work/suites.cmake, $work/manifest.tsv, $work/suites.err
+    printf '%s\n' "$1" >"$work/grade-runs.txt"
+    local o=() k
+    for k in solver compare variant table report run-fem validate runs cache reports binary freefem gmsh ff-version \
+      ff-loadpath gnuplot; do o+=("--$k" "/x/$k"); done
+    "$SPH_SUITES" "${o[@]}" --source "$work" --out "$work/suites.cmake" --manifest "$work/manifest.tsv" \
+      --grade-runs "$work/grade-runs.txt" "$work/cases/synth.ini" 2>"$work/suites.err"
+  }
+  if suites "cases/synth.ini:shift.csv:othercode $work/cases/synth.ini:$work/fem.csv"; then ok suites_exit
+  else bad suites_exit "$(cat "$work/suites.err")"; fi
+  # synth has no [case] suites: its case and gold lines come with the runs, once
+  [ "$(grep -c "^case	synth	$work/cases/synth.ini$" "$work/manifest.tsv")" = 1 ] &&
+    grep -q "^gold	synth	$work/cases/../reference/gold/synth.csv$" "$work/manifest.tsv" &&
+    grep -q "^graded	synth	-	othercode	$work/shift.csv$" "$work/manifest.tsv" &&
+    grep -q "^rows	synth	-	othercode	/x/runs/synth/grade-othercode.rows.csv$" "$work/manifest.tsv" &&
+    grep -q "^rows	synth	-	fem	/x/runs/synth/grade-fem.rows.csv$" "$work/manifest.tsv" && ok suites_manifest ||
+    bad suites_manifest "$(cat "$work/manifest.tsv")"
+  grep -q '^add_test(\[=\[grade_synth_othercode\]=\] .*"/x/validate/sph-grade" "'"$work"'/cases/synth.ini" "'"$work"'/shift.csv" "--name" "othercode" "-o" "/x/runs/synth/grade-othercode.rows.csv")$' \
+    "$work/suites.cmake" && grep -q 'grade_synth_othercode\]=\] PROPERTIES .*LABELS "quick;nightly;grade"' "$work/suites.cmake" &&
+    ok suites_test || bad suites_test "$(grep grade_ "$work/suites.cmake")"
+  serr() { # NAME FRAGMENT RUNS
+    if suites "$3"; then bad "$1" "exit 0"
+    elif grep -qF -- "$2" "$work/suites.err"; then ok "$1"; else bad "$1" "$(cat "$work/suites.err")"; fi
+  }
+  serr suites_spec "'cases/synth.ini:shift.csv:a:b': expected CASE.ini:RUN.csv[:NAME]" "cases/synth.ini:shift.csv:a:b"
+  serr suites_spec_short "expected CASE.ini:RUN.csv[:NAME]" "cases/synth.ini"
+  serr suites_name "the name 'b@d' is not 1 to 31 letters" "cases/synth.ini:shift.csv:b@d"
+  serr suites_run "$work/none.csv: cannot open" "cases/synth.ini:none.csv"
+  serr suites_case "nocase.ini" "cases/nocase.ini:shift.csv"
 fi
 [ $fails -eq 0 ]

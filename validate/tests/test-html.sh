@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# test-html.sh VALIDATE_DIR SPH_COMPARE SPH_REPORT GNUPLOT WORKDIR SOURCE [BROWSER]
+# The report's web pages, built the way make validate and make nightly build them: a synthetic case
+# and gold, an "SPH" run and another code's run graded (sph-grade), validate/sph-report (sph_report and
+# gnuplot) on their manifest, then validate/sph-collect nightly on a build tree holding those rows (the
+# history, the trend plots, reports/nightly/index.html). Checks: both pages well formed and valid
+# (xmllint, tidy), every src and href a file (validate/sph-html-check); the headline table of the case
+# with both codes and their verdicts, every case in the header, a hostile message escaped, paths relative
+# to the repository. With BROWSER (the nightly label): both pages loaded in it, a screenshot beside each,
+# every image decoded.
+set -u
+V=$1 compare=$2 report=$3 gnuplot=$4 work=$5 source=$6 browser=${7:-}
+export SPH_COMPARE=$compare
+rm -rf "$work"; mkdir -p "$work/repo/cases" "$work/repo/reference/gold" "$work/build/validate/runs/synth" "$work/repo/reports"
+fails=0
+ok() { echo "ok $1"; }
+bad() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+cat >"$work/repo/cases/synth.ini" <<'INI'
+[case]
+name = synth
+[geometry]
+W = 1
+H = 1
+clamped = bottom
+[material]
+model = neo-hooke
+rho0 = 1
+mu = 1
+k = 1
+[initial]
+vx = 0
+vy = 0
+[probes]
+displacement = 1, 1
+stress = 0.5, 0.5
+[sph]
+particles = 441
+[time]
+end = 5
+output = 0.05
+[thresholds]
+e_u = 0.06
+e_sigma = 0.25
+balance = 1e-3
+INI
+# series(A, B): ux = A sin(wt), uy = 0.5 sin(2wt), the stresses, E = K + U = 1 - B t/5, D = B t/5
+series() {
+  awk -v a="$1" -v b="$2" 'BEGIN {
+    w = 2 * 3.141592653589793 / 5
+    print "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg"
+    for (i = 0; i <= 100; i++) {
+      t = i * 0.05; k = 0.6 + 0.2 * cos(t); u = 0.4 - 0.2 * cos(t) - b * t / 5
+      printf "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,0\n", t, a * sin(w * t), 0.5 * sin(2 * w * t),
+        3 * sin(w * t), -sin(w * t), 0.7 * sin(3 * w * t), 0.2 * sin(w * t), k, u, b * t / 5
+    }
+  }'
+}
+runs=$work/build/validate/runs/synth
+{ printf '# code: sphsolid FEM reference\n# case: synth\n# est_err_u: 1e-3\n# est_err_sigma: 4e-3\n'; series 1 0; } \
+  >"$work/repo/reference/gold/synth.csv"
+{ printf '# code: sphsolid\n# particles: 441\n'; series 1.02 0.0005; } >"$runs/sph-441-corrected.csv"
+{ printf '# code: othercode 2.1\n# particles: 441\n'; series 1.2 0.0001; } >"$work/othercode.csv"
+"$V/sph-grade" "$work/repo/cases/synth.ini" "$runs/sph-441-corrected.csv" --name corrected \
+  -o "$runs/cmp-441-corrected.rows.csv" >/dev/null 2>&1 || bad grade_sph "sph-grade failed"
+"$V/sph-grade" "$work/repo/cases/synth.ini" "$work/othercode.csv" -o "$runs/grade-othercode.rows.csv" >/dev/null 2>&1 ||
+  bad grade_other "sph-grade failed"
+ini=$work/repo/cases/synth.ini gold=$work/repo/reference/gold/synth.csv
+printf 'case\tsynth\t%s\ngold\tsynth\t%s\nsph\tsynth\t441\tcorrected\t%s\nrows\tsynth\t441\tcorrected\t%s\n' \
+  "$ini" "$gold" "$runs/sph-441-corrected.csv" "$runs/cmp-441-corrected.rows.csv" >"$work/manifest.tsv"
+printf 'graded\tsynth\t-\tothercode\t%s\nrows\tsynth\t-\tothercode\t%s\n' "$work/othercode.csv" \
+  "$runs/grade-othercode.rows.csv" >>"$work/manifest.tsv"
+# a failed comparison whose message has markup in it: text on the page, never a tag
+printf 'rows\tsynth\t1681\tcorrected\t%s\n' "$runs/cmp-1681-corrected.rows.csv" >>"$work/manifest.tsv"
+printf '%s\n' 'sph_compare: <img src="x.png"> & "quotes" '"'"'too'"'" >"$runs/cmp-1681-corrected.rows.csv.error"
+git -C "$work/repo" init -q && git -C "$work/repo" -c user.name=t -c user.email=t@t commit -q --allow-empty -m t
+"$V/sph-report" --manifest "$work/manifest.tsv" --reports "$work/repo/reports" --source "$work/repo" --exe "$report" \
+  --gnuplot "$gnuplot" --plots "$V/plots" >"$work/report.out" 2>&1
+rc=$?
+[ $rc -eq 3 ] && ok report_exit || bad report_exit "exit $rc (want 3: a comparison is missing): $(tail -3 "$work/report.out")"
+out=$work/repo/reports/latest
+page=$out/index.html
+[ -f "$page" ] || { bad page "no $page"; exit 1; }
+# the headline of synth: both codes, their e_u and verdicts (e_u = 0.02 and 0.2 of max|u| = 1.0 + ..., threshold 0.06)
+grep -Eq '^\| 441 \| corrected \| 0\.0[12][0-9]* \(0\.06\) \| PASS \|' "$out/summary.md" &&
+  grep -q '^| 441 | othercode | 0.2 (0.06) | FAIL |' "$out/summary.md" && ok headline_md ||
+  bad headline_md "$(grep '^| 441 |' "$out/summary.md")"
+grep -q '<td>othercode</td><td class="n">0.2</td><td class="n">0.06</td><td class="FAIL">FAIL</td>' "$page" &&
+  grep -q '<td>corrected</td><td class="n">0.02</td><td class="n">0.06</td><td class="PASS">PASS</td>' "$page" &&
+  ok headline_html || bad headline_html "$(grep -c 'class="FAIL"' "$page") FAIL cells"
+grep -q '^Cases: synth\. ' "$out/summary.md" && grep -q '<p>Cases: synth\. ' "$page" && ok case_list || bad case_list "header"
+grep -qF -- '- Gold reference of `synth`: `reference/gold/synth.csv`' "$out/summary.md" && ok relative_paths ||
+  bad relative_paths "$(grep 'Gold reference' "$out/summary.md")"
+grep -qF '&lt;img src=&quot;x.png&quot;&gt; &amp; &quot;quotes&quot; &#39;too&#39;' "$page" && ok escaped ||
+  bad escaped "$(grep -F 'SPH run failed' "$page")"
+grep -q 'src="synth-corner.png"' "$page" && grep -q 'href="summary.csv"' "$page" && grep -q 'href="metrics.json"' "$page" &&
+  ok plots_and_links || bad plots_and_links "$(grep -o 'src="[^"]*"' "$page" | tr '\n' ' ')"
+grep -q "title2='othercode (graded)'" "$out/plots.list" && ok graded_plotted || bad graded_plotted "$(head -1 "$out/plots.list")"
+
+# the nightly: sph-collect on a build tree with the rows above, its sph_report, and the report just written
+ln -s "$report" "$work/build/validate/sph_report"
+(cd "$work/repo" && "$V/sph-collect" nightly --build "$work/build" --reports reports --source .) >"$work/collect.out" 2>&1
+rc=$?
+[ $rc -eq 0 ] && ok collect_exit || bad collect_exit "exit $rc: $(tail -3 "$work/collect.out")"
+nightly=$work/repo/reports/nightly/index.html
+grep -q '<td class="n PASS">' "$nightly" 2>/dev/null && grep -q 'href="../history.csv"' "$nightly" &&
+  grep -q '/trends/trend-e_u.png"' "$nightly" && grep -q '/report/index.html"' "$nightly" && ok nightly_page ||
+  bad nightly_page "$(cat "$work/collect.out")"
+
+check=("$V/sph-html-check" "$page" "$nightly")
+[ -n "$browser" ] && check+=(--browser "$browser")
+"${check[@]}" && ok html_check || bad html_check "see above"
+if [ -n "$browser" ]; then
+  for s in "$out/index-screenshot.png" "$work/repo/reports/nightly/index-screenshot.png"; do
+    [ "$(head -c 4 "$s" 2>/dev/null | od -An -tx1 | tr -d ' ')" = 89504e47 ] && ok "screenshot $(basename "$(dirname "$s")")" ||
+      bad screenshot "$s is not a PNG"
+  done
+fi
+# the checker fails on a missing image, a link out of the report and markup that is not well formed
+sed 's#src="synth-corner.png"#src="synth-nothere.png"#' "$page" >"$out/broken.html"
+sed 's#href="summary.csv"#href="/etc/passwd"#' "$page" >"$out/absolute.html"
+sed 's#<h1>#<h1><b>#' "$page" >"$out/unclosed.html"
+for b in broken absolute unclosed; do
+  if "$V/sph-html-check" "$out/$b.html" >"$work/$b.out" 2>&1; then bad "check_$b" "passed"; else ok "check_$b"; fi
+done
+grep -q 'synth-nothere.png.*is not a file' "$work/broken.out" && grep -q 'not a relative path' "$work/absolute.out" &&
+  grep -q 'not well formed' "$work/unclosed.out" && ok check_messages || bad check_messages "$(cat "$work"/{broken,absolute,unclosed}.out)"
+rm -f "$out"/{broken,absolute,unclosed}.html
+[ $fails -eq 0 ]
