@@ -94,6 +94,12 @@ int val_report_html_write(const val_report *rep, const char *dir);
 /* HTML text with & < > " ' escaped; a relative URL percent-encoded (safe in an attribute too) */
 void val_report_html_text(FILE *f, const char *s);
 void val_report_html_url(FILE *f, const char *s);
+/* <a href="href">text</a>; whether DIR/NAME can be opened */
+void val_report_html_link(FILE *f, const char *href, const char *text);
+int val_report_exists(const char *dir, const char *name);
+/* A plot: STEM.png inline, linked to STEM.pdf, the caption linking PNG, PDF and STEM.dat where it exists
+   in DIR (the PNG and PDF come from gnuplot after the page is written) */
+void val_report_html_figure(FILE *f, const char *dir, const char *stem);
 /* <!DOCTYPE html> ... <body> with the shared style sheet; the closing tags */
 void val_report_html_begin(FILE *f, const char *title);
 void val_report_html_end(FILE *f);

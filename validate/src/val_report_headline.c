@@ -95,7 +95,10 @@ void val_report_headline_md(FILE *f, const val_report *rep)
                 fputs("--:|---|", f);
         fputc('\n', f);
         for (k = 0; k < n; k++) {
-            fprintf(f, "| %ld | %s |", lines[k].particles, lines[k].kernel);
+            if (lines[k].particles > 0) /* 0: a graded run that states no particle count */
+                fprintf(f, "| %ld | %s |", lines[k].particles, lines[k].kernel);
+            else
+                fprintf(f, "| - | %s |", lines[k].kernel);
             for (m = 0; m < VAL_REPORT_NHEAD; m++) {
                 const val_row *r = lines[k].r[m];
                 if (!have[m])

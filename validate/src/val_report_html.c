@@ -57,7 +57,7 @@ void val_report_html_end(FILE *f)
     fputs("</body>\n</html>\n", f);
 }
 
-static void val_report_html_link(FILE *f, const char *href, const char *text)
+void val_report_html_link(FILE *f, const char *href, const char *text)
 {
     fputs("<a href=\"", f);
     val_report_html_url(f, href);
@@ -93,7 +93,10 @@ static void val_report_html_headline(FILE *f, const val_report *rep, const char 
             fprintf(f, "<th>%s</th><th>threshold</th><th>verdict</th>", val_report_head_metrics[m]);
     fputs("</tr>\n", f);
     for (k = 0; k < n; k++) {
-        fprintf(f, "<tr><td class=\"n\">%ld</td><td>", lines[k].particles);
+        if (lines[k].particles > 0) /* 0: a graded run that states no particle count */
+            fprintf(f, "<tr><td class=\"n\">%ld</td><td>", lines[k].particles);
+        else
+            fputs("<tr><td class=\"n\">-</td><td>", f);
         val_report_html_text(f, lines[k].kernel);
         fputs("</td>", f);
         for (m = 0; m < VAL_REPORT_NHEAD; m++) {
@@ -197,9 +200,9 @@ static const char *val_report_stem_case(const val_report *rep, const char *stem)
     return best;
 }
 
-static int val_report_exists(const char *dir, const char *name)
+int val_report_exists(const char *dir, const char *name)
 {
-    char path[2048];
+    char path[2400];
     FILE *t;
     snprintf(path, sizeof path, "%s/%s", dir, name);
     t = fopen(path, "r");
@@ -208,37 +211,43 @@ static int val_report_exists(const char *dir, const char *name)
     return t != NULL;
 }
 
-/* Each plot of the case (case_name NULL: those of all cases): the PNG inline, linked to the PDF, and its
-   data file where sph_report wrote one (the others read the runs' CSV files). */
+void val_report_html_figure(FILE *f, const char *dir, const char *stem)
+{
+    const char *base = strrchr(stem, '/');
+    char png[1100], pdf[1100], dat[1100];
+    base = base ? base + 1 : stem;
+    snprintf(png, sizeof png, "%s.png", stem);
+    snprintf(pdf, sizeof pdf, "%s.pdf", stem);
+    snprintf(dat, sizeof dat, "%s.dat", stem);
+    fputs("<figure><a href=\"", f);
+    val_report_html_url(f, pdf);
+    fputs("\"><img src=\"", f);
+    val_report_html_url(f, png);
+    fputs("\" alt=\"", f);
+    val_report_html_text(f, base);
+    fputs("\"/></a><figcaption>", f);
+    val_report_html_text(f, base);
+    fputs(": ", f);
+    val_report_html_link(f, png, "PNG");
+    fputs(", ", f);
+    val_report_html_link(f, pdf, "PDF");
+    if (val_report_exists(dir, dat)) {
+        fputs(", ", f);
+        val_report_html_link(f, dat, "data");
+    }
+    fputs("</figcaption></figure>\n", f);
+}
+
+/* Each plot of the case (case_name NULL: those of all cases). */
 static void val_report_html_plots(FILE *f, const val_report *rep, const val_report_stems *s, const char *case_name,
                                   const char *dir)
 {
     size_t i;
-    char png[300], pdf[300], dat[300];
     for (i = 0; i < s->n; i++) {
         const char *c = val_report_stem_case(rep, s->stem[i]);
         if (case_name ? !c || strcmp(c, case_name) : c != NULL)
             continue;
-        snprintf(png, sizeof png, "%s.png", s->stem[i]);
-        snprintf(pdf, sizeof pdf, "%s.pdf", s->stem[i]);
-        snprintf(dat, sizeof dat, "%s.dat", s->stem[i]);
-        fputs("<figure><a href=\"", f);
-        val_report_html_url(f, pdf);
-        fputs("\"><img src=\"", f);
-        val_report_html_url(f, png);
-        fputs("\" alt=\"", f);
-        val_report_html_text(f, s->stem[i]);
-        fputs("\"/></a><figcaption>", f);
-        val_report_html_text(f, s->stem[i]);
-        fputs(": ", f);
-        val_report_html_link(f, png, "PNG");
-        fputs(", ", f);
-        val_report_html_link(f, pdf, "PDF");
-        if (val_report_exists(dir, dat)) {
-            fputs(", ", f);
-            val_report_html_link(f, dat, "data");
-        }
-        fputs("</figcaption></figure>\n", f);
+        val_report_html_figure(f, dir, s->stem[i]);
     }
 }
 

@@ -13,26 +13,6 @@ typedef struct {
     char kind[8], a[1024], b[256], c[256];
 } val_nightly_line;
 
-static int val_nightly_exists(const char *dir, const char *rel)
-{
-    char path[2400];
-    FILE *t;
-    snprintf(path, sizeof path, "%s/%s", dir, rel);
-    t = fopen(path, "r");
-    if (t)
-        fclose(t);
-    return t != NULL;
-}
-
-static void val_nightly_link(FILE *f, const char *href, const char *text)
-{
-    fputs("<a href=\"", f);
-    val_report_html_url(f, href);
-    fputs("\">", f);
-    val_report_html_text(f, text);
-    fputs("</a>", f);
-}
-
 /* "a", "a b", "a b c" split on tabs into the line's fields; 0 when a field is too long or the kind unknown */
 static int val_nightly_parse(char *s, val_nightly_line *l)
 {
@@ -112,39 +92,23 @@ static void val_nightly_run(FILE *f, const char *dir, const val_nightly_line *l)
     for (k = 0; k < sizeof files / sizeof files[0]; k++) {
         char rel[1400];
         snprintf(rel, sizeof rel, "%s/%s", l->a, files[k][0]);
-        if (!val_nightly_exists(dir, rel))
+        if (!val_report_exists(dir, rel))
             continue;
         fputs(n++ ? ", " : "", f);
-        val_nightly_link(f, rel, files[k][1]);
+        val_report_html_link(f, rel, files[k][1]);
     }
     fputs("</td></tr>\n", f);
 }
 
+/* a trend plot, PATH.png: the figure of the report's plots */
 static void val_nightly_trend(FILE *f, const char *dir, const char *png)
 {
-    char pdf[1100], dat[1100];
+    char stem[1100];
     size_t n = strlen(png);
-    const char *base = strrchr(png, '/');
-    if (n < 4 || strcmp(png + n - 4, ".png"))
+    if (n < 4 || strcmp(png + n - 4, ".png") || n - 4 >= sizeof stem)
         return;
-    snprintf(pdf, sizeof pdf, "%.*s.pdf", (int)(n - 4), png);
-    snprintf(dat, sizeof dat, "%.*s.dat", (int)(n - 4), png);
-    base = base ? base + 1 : png;
-    fputs("<figure><img src=\"", f);
-    val_report_html_url(f, png);
-    fputs("\" alt=\"", f);
-    val_report_html_text(f, base);
-    fputs("\"/><figcaption>", f);
-    val_report_html_text(f, base);
-    if (val_nightly_exists(dir, pdf)) {
-        fputs(": ", f);
-        val_nightly_link(f, pdf, "PDF");
-    }
-    if (val_nightly_exists(dir, dat)) {
-        fputs(", ", f);
-        val_nightly_link(f, dat, "data");
-    }
-    fputs("</figcaption></figure>\n", f);
+    snprintf(stem, sizeof stem, "%.*s", (int)(n - 4), png);
+    val_report_html_figure(f, dir, stem);
 }
 
 int val_report_nightly_write(const char *list, const char *dir)
@@ -189,7 +153,7 @@ int val_report_nightly_write(const char *list, const char *dir)
                 continue;
             if (pass == 0) {
                 fputs(" ", f);
-                val_nightly_link(f, l.a, l.b);
+                val_report_html_link(f, l.a, l.b);
                 fputs(".", f);
             } else if (pass == 1)
                 val_nightly_run(f, dir, &l);

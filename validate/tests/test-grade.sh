@@ -10,53 +10,11 @@ set -u
 grade=$1 compare=$2 work=$3 solver=${4:-} source=${5:-}
 export SPH_COMPARE=$compare
 rm -rf "$work"; mkdir -p "$work/cases" "$work/reference/gold"
-cat >"$work/cases/synth.ini" <<'INI'
-[case]
-name = synth
-[geometry]
-W = 1
-H = 1
-clamped = bottom
-[material]
-model = neo-hooke
-rho0 = 1
-mu = 1
-k = 1
-[initial]
-vx = 0
-vy = 0
-[probes]
-displacement = 1, 1
-stress = 0.5, 0.5
-[sph]
-particles = 441
-[time]
-end = 5
-output = 0.05
-[thresholds]
-window = 3
-e_u.441 = 0.06
-e_sigma = 0.25
-balance = 1e-3
-INI
-# series(A, B, C): ux = A sin(wt), uy = 0.5 sin(2wt), stresses likewise with a phase C, E = K + U = 1 - B t/5
-series() {
-  awk -v a="$1" -v b="$2" -v c="$3" 'BEGIN {
-    w = 2 * 3.141592653589793 / 5
-    print "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E"
-    for (i = 0; i <= 100; i++) {
-      t = i * 0.05; k = 0.6 + 0.2 * cos(t); u = 0.4 - 0.2 * cos(t) - b * t / 5
-      printf "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,0,%.17g\n", t, a * sin(w * t),
-        0.5 * sin(2 * w * t), 3 * sin(w * t + c), -sin(w * t), 0.7 * sin(3 * w * t + c), 0.2 * sin(w * t), k, u, b * t / 5, k + u
-    }
-  }'
-}
-{ printf '# code: sphsolid FEM reference\n# case: synth\n# est_err_u: 2e-3\n# est_err_sigma: 5e-3\n'
-  printf '# est_window_tmax: 3\n# est_err_u_window: 1e-3\n# est_err_sigma_window: 4e-3\n'; series 1 0 0; } \
-  >"$work/reference/gold/synth.csv"
+. "$(dirname "$0")/grade-test-lib.sh"
+synth_case "$work"
+synth_gold "$work"
 { printf '# code: sphsolid FEM reference (matched mesh m=10)\n# method: fem\n# case: synth\n'; series 1.03 0.002 0.05; } \
   >"$work/fem.csv"
-. "$(dirname "$0")/grade-test-lib.sh"
 
 # 1. the FEM's matched-mesh series graded as if from another code (tests/test-grade-series.sh: the rows
 # equal those of the two-series comparison, over the window t <= 3 and the full run)

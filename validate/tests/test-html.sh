@@ -11,55 +11,13 @@
 set -u
 V=$1 compare=$2 report=$3 gnuplot=$4 work=$5 source=$6 browser=${7:-}
 export SPH_COMPARE=$compare
-rm -rf "$work"; mkdir -p "$work/repo/cases" "$work/repo/reference/gold" "$work/build/validate/runs/synth" "$work/repo/reports"
-fails=0
-ok() { echo "ok $1"; }
-bad() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
-cat >"$work/repo/cases/synth.ini" <<'INI'
-[case]
-name = synth
-[geometry]
-W = 1
-H = 1
-clamped = bottom
-[material]
-model = neo-hooke
-rho0 = 1
-mu = 1
-k = 1
-[initial]
-vx = 0
-vy = 0
-[probes]
-displacement = 1, 1
-stress = 0.5, 0.5
-[sph]
-particles = 441
-[time]
-end = 5
-output = 0.05
-[thresholds]
-e_u = 0.06
-e_sigma = 0.25
-balance = 1e-3
-INI
-# series(A, B): ux = A sin(wt), uy = 0.5 sin(2wt), the stresses, E = K + U = 1 - B t/5, D = B t/5
-series() {
-  awk -v a="$1" -v b="$2" 'BEGIN {
-    w = 2 * 3.141592653589793 / 5
-    print "t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg"
-    for (i = 0; i <= 100; i++) {
-      t = i * 0.05; k = 0.6 + 0.2 * cos(t); u = 0.4 - 0.2 * cos(t) - b * t / 5
-      printf "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,0\n", t, a * sin(w * t), 0.5 * sin(2 * w * t),
-        3 * sin(w * t), -sin(w * t), 0.7 * sin(3 * w * t), 0.2 * sin(w * t), k, u, b * t / 5
-    }
-  }'
-}
+rm -rf "$work"; mkdir -p "$work/build/validate/runs/synth" "$work/repo/reports"
+. "$(dirname "$0")/grade-test-lib.sh"
+synth_case "$work/repo"
+synth_gold "$work/repo"
 runs=$work/build/validate/runs/synth
-{ printf '# code: sphsolid FEM reference\n# case: synth\n# est_err_u: 1e-3\n# est_err_sigma: 4e-3\n'; series 1 0; } \
-  >"$work/repo/reference/gold/synth.csv"
-{ printf '# code: sphsolid\n# particles: 441\n'; series 1.02 0.0005; } >"$runs/sph-441-corrected.csv"
-{ printf '# code: othercode 2.1\n# particles: 441\n'; series 1.2 0.0001; } >"$work/othercode.csv"
+{ printf '# code: sphsolid\n# particles: 441\n'; series 1.02 0.0005 0; } >"$runs/sph-441-corrected.csv"
+{ printf '# code: othercode 2.1\n# particles: 441\n'; series 1.2 0.0001 0; } >"$work/othercode.csv"
 "$V/sph-grade" "$work/repo/cases/synth.ini" "$runs/sph-441-corrected.csv" --name corrected \
   -o "$runs/cmp-441-corrected.rows.csv" >/dev/null 2>&1 || bad grade_sph "sph-grade failed"
 "$V/sph-grade" "$work/repo/cases/synth.ini" "$work/othercode.csv" -o "$runs/grade-othercode.rows.csv" >/dev/null 2>&1 ||
@@ -69,6 +27,12 @@ printf 'case\tsynth\t%s\ngold\tsynth\t%s\nsph\tsynth\t441\tcorrected\t%s\nrows\t
   "$ini" "$gold" "$runs/sph-441-corrected.csv" "$runs/cmp-441-corrected.rows.csv" >"$work/manifest.tsv"
 printf 'graded\tsynth\t-\tothercode\t%s\nrows\tsynth\t-\tothercode\t%s\n' "$work/othercode.csv" \
   "$runs/grade-othercode.rows.csv" >>"$work/manifest.tsv"
+# a run that states no particle count: graded with the generic thresholds, its line without a resolution
+{ printf '# code: nocount\n'; series 1.01 0 0; } >"$work/nocount.csv"
+"$V/sph-grade" "$work/repo/cases/synth.ini" "$work/nocount.csv" -o "$runs/grade-nocount.rows.csv" >/dev/null 2>&1 ||
+  bad grade_nocount "sph-grade failed"
+printf 'graded\tsynth\t-\tnocount\t%s\nrows\tsynth\t-\tnocount\t%s\n' "$work/nocount.csv" \
+  "$runs/grade-nocount.rows.csv" >>"$work/manifest.tsv"
 # a failed comparison whose message has markup in it: text on the page, never a tag
 printf 'rows\tsynth\t1681\tcorrected\t%s\n' "$runs/cmp-1681-corrected.rows.csv" >>"$work/manifest.tsv"
 printf '%s\n' 'sph_compare: <img src="x.png"> & "quotes" '"'"'too'"'" >"$runs/cmp-1681-corrected.rows.csv.error"
@@ -80,12 +44,15 @@ rc=$?
 out=$work/repo/reports/latest
 page=$out/index.html
 [ -f "$page" ] || { bad page "no $page"; exit 1; }
-# the headline of synth: both codes, their e_u and verdicts (e_u = 0.02 and 0.2 of max|u| = 1.0 + ..., threshold 0.06)
+# the headline of synth: both codes, their e_u and verdicts (ux scaled by 1.02 and 1.2: e_u = 0.02 and 0.2
+# of max|ux|/max|u| = 1 at t = 1.25, threshold e_u.441 = 0.06)
 grep -Eq '^\| 441 \| corrected \| 0\.0[12][0-9]* \(0\.06\) \| PASS \|' "$out/summary.md" &&
-  grep -q '^| 441 | othercode | 0.2 (0.06) | FAIL |' "$out/summary.md" && ok headline_md ||
+  grep -Eq '^\| 441 \| othercode \| 0\.(19|2)[0-9]* \(0\.06\) \| FAIL \|' "$out/summary.md" && ok headline_md ||
   bad headline_md "$(grep '^| 441 |' "$out/summary.md")"
-grep -q '<td>othercode</td><td class="n">0.2</td><td class="n">0.06</td><td class="FAIL">FAIL</td>' "$page" &&
-  grep -q '<td>corrected</td><td class="n">0.02</td><td class="n">0.06</td><td class="PASS">PASS</td>' "$page" &&
+grep -q '^| - | nocount | ' "$out/summary.md" && grep -q '<tr><td class="n">-</td><td>nocount</td>' "$page" &&
+  ok headline_no_count || bad headline_no_count "$(grep nocount "$out/summary.md")"
+grep -Eq '<td>othercode</td><td class="n">0\.(19|2)[0-9]*</td><td class="n">0.06</td><td class="FAIL">FAIL</td>' "$page" &&
+  grep -Eq '<td>corrected</td><td class="n">0\.0[12][0-9]*</td><td class="n">0.06</td><td class="PASS">PASS</td>' "$page" &&
   ok headline_html || bad headline_html "$(grep -c 'class="FAIL"' "$page") FAIL cells"
 grep -q '^Cases: synth\. ' "$out/summary.md" && grep -q '<p>Cases: synth\. ' "$page" && ok case_list || bad case_list "header"
 grep -qF -- '- Gold reference of `synth`: `reference/gold/synth.csv`' "$out/summary.md" && ok relative_paths ||

@@ -329,6 +329,56 @@ static void test_decay_plot(void **state)
     free(r2.rows);
 }
 
+static void headline_row(val_row *r, const char *case_name, long n, const char *kernel, const char *metric,
+                         double value, val_verdict v)
+{
+    val_rows_init(r);
+    strcpy(r->case_name, case_name);
+    r->particles = n;
+    strcpy(r->kernel, kernel);
+    strcpy(r->metric, metric);
+    r->value = value;
+    r->verdict = v;
+}
+
+/* The headline of a case: lines by resolution (kernels in the order of the rows), a column per headline
+   metric that has a row (period here, no balance), the judged row of a metric with two (a second
+   reference), other cases and other metrics left out. */
+static void test_headline(void **state)
+{
+    static val_row rows[8];
+    static val_report r;
+    val_report_head_line lines[8];
+    int have[VAL_REPORT_NHEAD];
+    size_t n;
+    (void)state;
+    headline_row(&rows[0], "osc", 1681, "corrected", "e_u", 0.01, VAL_VERDICT_PASS);
+    headline_row(&rows[1], "osc", 441, "corrected", "period", 0.27, VAL_VERDICT_INFO);
+    headline_row(&rows[2], "osc", 441, "corrected", "period", 0.28, VAL_VERDICT_FAIL);
+    headline_row(&rows[3], "osc", 441, "othercode", "e_u", 0.5, VAL_VERDICT_FAIL);
+    headline_row(&rows[4], "osc", 441, "corrected", "e_u", 0.04, VAL_VERDICT_PASS);
+    headline_row(&rows[5], "osc", 441, "corrected", "drift", 0.1, VAL_VERDICT_INFO);
+    headline_row(&rows[6], "other", 441, "corrected", "balance", 0.1, VAL_VERDICT_PASS);
+    r.rows = rows;
+    r.nrows = 7;
+    n = val_report_headline(&r, "osc", lines, 8, have);
+    assert_int_equal(n, 3);
+    assert_int_equal(have[0], 1); /* e_u */
+    assert_int_equal(have[1], 0); /* e_sigma */
+    assert_int_equal(have[2], 0); /* balance: only in the other case */
+    assert_int_equal(have[3], 1); /* period */
+    assert_int_equal(lines[0].particles, 441);
+    assert_string_equal(lines[0].kernel, "corrected");
+    assert_ptr_equal(lines[0].r[0], &rows[4]);
+    assert_ptr_equal(lines[0].r[3], &rows[2]);
+    assert_string_equal(lines[1].kernel, "othercode");
+    assert_null(lines[1].r[3]);
+    assert_int_equal(lines[2].particles, 1681);
+    assert_ptr_equal(lines[2].r[0], &rows[0]);
+    /* more lines than room: the first ones kept */
+    assert_int_equal(val_report_headline(&r, "osc", lines, 1, have), 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -338,6 +388,7 @@ int main(void)
         cmocka_unit_test(test_plot_data),
         cmocka_unit_test(test_window_note),
         cmocka_unit_test(test_decay_plot),
+        cmocka_unit_test(test_headline),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_report", tests, setup, teardown);
