@@ -306,17 +306,25 @@ int val_report_html_write(const val_report *rep, const char *dir)
         }
         fputs("</ul>\n", f);
     }
+    /* the headline tables of every case first (the verdicts in one screen), then each case's plots */
+    fputs("<section>\n<h2>Headline: per case, resolution x kernel</h2>\n", f);
     for (i = 0; i < rep->ncases; i++) {
-        fputs("<section>\n<h2>", f);
+        fputs("<h3>", f);
+        val_report_html_text(f, rep->cases[i]->name);
+        fputs("</h3>\n", f);
+        val_report_html_headline(f, rep, rep->cases[i]->name);
+    }
+    fputs("</section>\n", f);
+    for (i = 0; i < rep->ncases; i++) {
+        fputs("<section>\n<h2>Plots: ", f);
         val_report_html_text(f, rep->cases[i]->name);
         fputs("</h2>\n", f);
-        val_report_html_headline(f, rep, rep->cases[i]->name);
         val_report_html_plots(f, rep, &stems, rep->cases[i]->name, dir);
         fputs("</section>\n", f);
     }
-    fputs("<section>\n<h2>All cases</h2>\n", f);
+    fputs("<section>\n<h2>Plots: all cases</h2>\n", f);
     val_report_html_plots(f, rep, &stems, NULL, dir);
-    fputs("<h3>Rows with a threshold</h3>\n", f);
+    fputs("</section>\n<section>\n<h2>Rows with a threshold</h2>\n", f);
     val_report_html_rows(f, rep, 1);
     fprintf(f, "<details><summary>Info rows (%zu, no threshold)</summary>\n", c[VAL_VERDICT_INFO]);
     val_report_html_rows(f, rep, 0);
