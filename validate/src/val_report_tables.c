@@ -349,7 +349,9 @@ static int val_report_json(const val_report *rep, const char *dir)
     size_t i, c[5];
     FILE *f;
     int rc;
+    char cases[2048];
     val_report_counts(rep, c);
+    val_report_case_list(rep, cases, sizeof cases, " "); /* every case, in the manifest's order */
     for (i = 0; i < rep->nmissing; i++)
         json_array_append_new(missing, json_string(rep->missing[i]));
     for (i = 0; i < rep->nrows; i++) {
@@ -365,7 +367,7 @@ static int val_report_json(const val_report *rep, const char *dir)
                                               "matched", val_report_json_against(&r->matched),
                                               "paper", val_report_json_against(&r->paper)));
     }
-    root = json_pack("{s:s, s:s, s:s, s:b, s:{s:I, s:I, s:I, s:I, s:I}, s:o, s:o, s:o, s:o}", "cases", rep->suite,
+    root = json_pack("{s:s, s:s, s:s, s:b, s:{s:I, s:I, s:I, s:I, s:I}, s:o, s:o, s:o, s:o}", "cases", cases,
                      "code_version", rep->code_version, "generated", rep->generated, "complete", !rep->nmissing,
                      "counts", "PASS", (json_int_t)c[VAL_VERDICT_PASS], "FAIL", (json_int_t)c[VAL_VERDICT_FAIL],
                      "inconclusive", (json_int_t)c[VAL_VERDICT_INCONCLUSIVE], "expected-fail",

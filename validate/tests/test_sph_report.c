@@ -196,6 +196,7 @@ static void test_tables(void **state)
     assert_int_equal(count_prefix("summary.tex", "\\toprule"), 1);
     assert_int_equal(count_prefix("summary.tex", "conv & 1681 & standard & e\\_u"), 1);
     assert_int_equal(count_prefix("metrics.json", "  \"complete\": false,"), 1);
+    assert_int_equal(count_prefix("metrics.json", "  \"cases\": \"conv\","), 1);
     {
         void *mem;
         val_row *rows;
