@@ -169,19 +169,34 @@ static void test_tables(void **state)
 {
     (void)state;
     sph_error_clear();
+    snprintf(rep.root, sizeof rep.root, "%s", dir); /* paths below the repository relative to it */
     if (val_report_tables_write(&rep, dir))
         fail_msg("%s", sph_error_message());
+    rep.root[0] = '\0';
+    assert_int_equal(count_prefix("summary.md", "- Gold reference of `conv`: `gold.csv`: "), 1);
     assert_int_equal(count_prefix("summary.csv", "conv,"), 12);
     assert_int_equal(count_prefix("summary.csv", "conv,441,corrected,e_u,"), 1);
     assert_int_equal(count_prefix("convergence.csv", "conv,corrected,e_u,pair,"), 2);
     assert_int_equal(count_prefix("convergence.csv", "conv,corrected,e_u,least-squares,"), 1);
-    /* judged rows appear in the pass/fail table and in the full table, info rows only in the latter */
-    assert_int_equal(count_prefix("summary.md", "| conv | 441 | standard | e_u |"), 2);
+    /* judged rows in the pass/fail table, info rows in the info table: each row once */
+    assert_int_equal(count_prefix("summary.md", "| conv | 441 | standard | e_u |"), 1);
     assert_int_equal(count_prefix("summary.md", "| conv | 441 | corrected | e_sigma |"), 1);
+    /* every case in the header; the headline: one table per case, a line per resolution x kernel with
+       e_u and e_sigma (the rows' metrics), no balance or period column (no such rows) */
+    assert_int_equal(count_prefix("summary.md", "Cases: conv. "), 1);
+    assert_int_equal(count_prefix("summary.md", "### conv"), 1);
+    assert_int_equal(count_prefix("summary.md", "| resolution | kernel | e_u (threshold) | verdict | e_sigma "
+                                                "(threshold) | verdict |\n"), 1);
+    assert_int_equal(count_prefix("summary.md", "| 441 | standard | 0.05 (0.004) | expected-fail | 1.5 (-) | "
+                                                "info |"), 1);
+    assert_int_equal(count_prefix("summary.md", "| 6561 | corrected | "), 1);
+    assert_int_equal(count_substr("summary.md", "balance (threshold)"), 0);
+    assert_int_equal(count_substr("summary.md", "period (threshold)"), 0);
     assert_int_equal(count_prefix("summary.md", "- conv 25921 corrected: SPH run failed"), 1);
     assert_int_equal(count_prefix("summary.tex", "\\toprule"), 1);
     assert_int_equal(count_prefix("summary.tex", "conv & 1681 & standard & e\\_u"), 1);
     assert_int_equal(count_prefix("metrics.json", "  \"complete\": false,"), 1);
+    assert_int_equal(count_prefix("metrics.json", "  \"cases\": \"conv\","), 1);
     {
         void *mem;
         val_row *rows;
@@ -315,6 +330,56 @@ static void test_decay_plot(void **state)
     free(r2.rows);
 }
 
+static void headline_row(val_row *r, const char *case_name, long n, const char *kernel, const char *metric,
+                         double value, val_verdict v)
+{
+    val_rows_init(r);
+    strcpy(r->case_name, case_name);
+    r->particles = n;
+    strcpy(r->kernel, kernel);
+    strcpy(r->metric, metric);
+    r->value = value;
+    r->verdict = v;
+}
+
+/* The headline of a case: lines by resolution (kernels in the order of the rows), a column per headline
+   metric that has a row (period here, no balance), the judged row of a metric with two (a second
+   reference), other cases and other metrics left out. */
+static void test_headline(void **state)
+{
+    static val_row rows[8];
+    static val_report r;
+    val_report_head_line lines[8];
+    int have[VAL_REPORT_NHEAD];
+    size_t n;
+    (void)state;
+    headline_row(&rows[0], "osc", 1681, "corrected", "e_u", 0.01, VAL_VERDICT_PASS);
+    headline_row(&rows[1], "osc", 441, "corrected", "period", 0.27, VAL_VERDICT_INFO);
+    headline_row(&rows[2], "osc", 441, "corrected", "period", 0.28, VAL_VERDICT_FAIL);
+    headline_row(&rows[3], "osc", 441, "othercode", "e_u", 0.5, VAL_VERDICT_FAIL);
+    headline_row(&rows[4], "osc", 441, "corrected", "e_u", 0.04, VAL_VERDICT_PASS);
+    headline_row(&rows[5], "osc", 441, "corrected", "drift", 0.1, VAL_VERDICT_INFO);
+    headline_row(&rows[6], "other", 441, "corrected", "balance", 0.1, VAL_VERDICT_PASS);
+    r.rows = rows;
+    r.nrows = 7;
+    n = val_report_headline(&r, "osc", lines, 8, have);
+    assert_int_equal(n, 3);
+    assert_int_equal(have[0], 1); /* e_u */
+    assert_int_equal(have[1], 0); /* e_sigma */
+    assert_int_equal(have[2], 0); /* balance: only in the other case */
+    assert_int_equal(have[3], 1); /* period */
+    assert_int_equal(lines[0].particles, 441);
+    assert_string_equal(lines[0].kernel, "corrected");
+    assert_ptr_equal(lines[0].r[0], &rows[4]);
+    assert_ptr_equal(lines[0].r[3], &rows[2]);
+    assert_string_equal(lines[1].kernel, "othercode");
+    assert_null(lines[1].r[3]);
+    assert_int_equal(lines[2].particles, 1681);
+    assert_ptr_equal(lines[2].r[0], &rows[0]);
+    /* more lines than room: the first ones kept */
+    assert_int_equal(val_report_headline(&r, "osc", lines, 1, have), 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -324,6 +389,7 @@ int main(void)
         cmocka_unit_test(test_plot_data),
         cmocka_unit_test(test_window_note),
         cmocka_unit_test(test_decay_plot),
+        cmocka_unit_test(test_headline),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_report", tests, setup, teardown);
