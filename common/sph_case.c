@@ -69,6 +69,7 @@ static const case_key keys[] = {
    "standard|corrected|corrected-fd", 0, 0, 0, 0},
   {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate", "referential|rate", 0, 0, 0, 0},
   {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0, 0},
+  {"sph", "operator", K_STR, OFF(operator_str), "auto", "auto|general", 0, 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},
   {"sph", "traction", K_STR, OFF(traction_str), "operator", "operator|trapezoid", 0, 0, 0, 0},
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0, OFF(n_meshes)},
@@ -509,6 +510,7 @@ static int check_case(parse_ctx *ctx)
   c->deformation = !strcmp(c->deformation_str, "rate") ? SPH_DEFORMATION_RATE : SPH_DEFORMATION_REFERENTIAL;
   c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
   c->rate_exp = !strcmp(c->rate_update_str, "exp");
+  c->operator_general = !strcmp(c->operator_str, "general");
   c->traction_operator = !strcmp(c->traction_str, "operator");
   if (strpbrk(c->name, ", \t/"))
     return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word (no spaces, commas or slashes)",
@@ -631,6 +633,7 @@ void sph_case_print(const sph_case *c, void *file)
           c->kernel_str, c->kh, c->fd_dh, c->hourglass_str, c->hg_coeff, c->clamp_layers);
   fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n", c->deformation_str, c->force_str,
           c->skin, c->rate_update_str);
+  fprintf(f, "# operator: %s\n", c->operator_str);
   if (c->exact_modes)
     fprintf(f, "# traction: %s\n", c->traction_str);
   for (int i = 0; i < c->exact_modes; i++) {

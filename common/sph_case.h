@@ -57,6 +57,8 @@ typedef struct {
   int deformation, force; /* enum sph_deformation, enum sph_force_form */
   double skin;            /* rate form: Verlet skin as a fraction of h */
   char rate_update_str[SPH_CASE_STR];
+  char operator_str[SPH_CASE_STR]; /* referential form: auto (the lattice stencil where it applies) | general (CSR rows) */
+  int operator_general;            /* 1: the general CSR operator everywhere */
   char traction_str[SPH_CASE_STR]; /* exact cases: how the traction becomes nodal forces */
   int traction_operator;           /* 1: operator (the gradient's own boundary flux), 0: trapezoid */
   /* the variants study (harness, label paper): lists of kernels, deformation and force forms */

@@ -4,7 +4,9 @@
 #ifndef SPH_FORCE_H
 #define SPH_FORCE_H
 
+#include "sph_lattice.h"
 #include "sph_operator.h"
+#include "sph_stencil.h"
 
 typedef struct {
   int nb;                     /* body particles */
@@ -17,11 +19,22 @@ typedef struct {
   const double *x;            /* current positions, 2 per particle */
   const double *mass;
   const unsigned char *fixed; /* fixed particles get no acceleration */
+  /* sph_force_lattice only: */
+  const double *hg_stiffness; /* per reference entry: the Ganzenmueller stiffness; NULL: no such force */
+  const double *F;            /* per particle: the deformation gradient, 4 each (the pair mismatch) */
+  const sph_lattice *lat;     /* the pairs' reference offsets (sph_lattice_offset) */
 } sph_force_terms;
 
 /* f_c = -sum_a T_a g_ac + T_c S_c (eq. 5) plus the hourglass forces; writes du/dt = v and
  * dv/dt = f / m into dydt (state [u, v, ...]) and returns dW_hg/dt = -sum v . f_hg. */
 double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt);
+
+/* sph_force_adjoint on the lattice with the referential operator (t->op = t->ref): the stencil rows'
+ * sums by the stencil st, the others by their rows, and the Ganzenmueller scalars of each pair computed
+ * in the sweep from t->hg_stiffness (the same value from both sides), nothing stored per pair. Equal to
+ * sph_force_adjoint to rounding (on the general rows bit for bit). */
+double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
+                         double *dydt);
 
 /* f_c = V_c sum_a (T_a / V_a - T_c / V_c) g_ca over body neighbours (V_c Div at x_c), plus the
  * hourglass forces; same outputs. ratio_in_sum: the referential form's association,

@@ -1,46 +1,141 @@
-/* The referential form (SPEC section 2): F from u by the reference operator (eq. 8), the
- * internal force its adjoint (eq. 5) or the collocation form. */
+/* The referential form (SPEC section 2): F from u by the reference operator (eq. 8), the internal
+ * force its adjoint (eq. 5) or the collocation form. On a lattice with stencil rows (sph_stencil.h)
+ * and the adjoint force without the penalty, the right-hand side runs the lattice path: F and the
+ * stress fused per lattice row, then the force with the hourglass scalars in the same sweep. */
+#include <limits.h>
 #include <stdlib.h>
 
 #include "sph_clock.h"
 #include "sph_error.h"
 #include "sph_force.h"
+#include "sph_kernel.h"
 #include "sph_model.h"
 #include "sph_pair.h"
 #include "sph_parallel.h"
+#include "sph_stencil.h"
 
+/* form_data: the lattice stencil, NULL for the general path */
 static int referential_alloc(sph_model *m)
 {
   m->form_data = NULL;
-  return SPH_OK;
+  if (m->p.operator_general || m->p.force != SPH_FORCE_ADJOINT || m->p.hourglass == SPH_HG_PENALTY)
+    return SPH_OK;
+  int applies;
+  m->form_data = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, SPH_KERNEL_SUPPORT * m->h, &applies);
+  return !m->form_data && applies ? SPH_ENOMEM : SPH_OK;
 }
 
-static void referential_free(void *data) { (void)data; }
+static void referential_free(void *data) { sph_stencil_free(data); }
 
-/* F_a = 1 + sum_b V_b (u_b - u_a) (x) grad W~_b(X_a)  (eq. 8) */
-static void referential_deformation(sph_model *m, const double *u)
+/* F_a = 1 + G - u_a (x) S_a with G = sum_b V_b u_b (x) grad W~_b(X_a) (eq. 8), and x_a = X_a + u_a */
+static inline void referential_finish(sph_model *m, int a, const double *u, const double G[4], double s0, double s1)
 {
-  const int nb = m->nb;
+  const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
+  m->x[2 * a] = m->lat->X[2 * a] + ua0;
+  m->x[2 * a + 1] = m->lat->X[2 * a + 1] + ua1;
+  m->F[4 * a] = 1.0 + G[0] - ua0 * s0;
+  m->F[4 * a + 1] = G[1] - ua0 * s1;
+  m->F[4 * a + 2] = G[2] - ua1 * s0;
+  m->F[4 * a + 3] = 1.0 + G[3] - ua1 * s1;
+}
+
+/* F and x at particles a0 <= a < a1 by their general rows */
+static inline void referential_general(sph_model *m, const double *u, int a0, int a1)
+{
   const sph_operator *op = m->ref;
-#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (int a = 0; a < nb; a++) {
+  for (int a = a0; a < a1; a++) {
     double G[4] = {0, 0, 0, 0};
     for (int e = op->start[a]; e < op->start[a + 1]; e++) {
       const int b = op->idx[e];
       sph_pair_gradient(u[2 * b], u[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
     }
-    const double ua0 = u[2 * a], ua1 = u[2 * a + 1], s0 = op->S[2 * a], s1 = op->S[2 * a + 1];
-    m->x[2 * a] = m->lat->X[2 * a] + ua0;
-    m->x[2 * a + 1] = m->lat->X[2 * a + 1] + ua1;
-    m->F[4 * a] = 1.0 + G[0] - ua0 * s0;
-    m->F[4 * a + 1] = G[1] - ua0 * s1;
-    m->F[4 * a + 2] = G[2] - ua1 * s0;
-    m->F[4 * a + 3] = 1.0 + G[3] - ua1 * s1;
+    referential_finish(m, a, u, G, op->S[2 * a], op->S[2 * a + 1]);
   }
+}
+
+/* the same by the stencil: neighbours a + off[k], entries g[k] */
+static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1)
+{
+  const int K = st->K;
+  for (int a = a0; a < a1; a++) {
+    double G[4] = {0, 0, 0, 0};
+    for (int k = 0; k < K; k++) {
+      const int b = a + st->off[k];
+      sph_pair_gradient(u[2 * b], u[2 * b + 1], st->g[2 * k], st->g[2 * k + 1], G);
+    }
+    referential_finish(m, a, u, G, st->S[0], st->S[1]);
+  }
+}
+
+/* F and x of lattice row j: its stencil rows by the stencil, the rest by their rows */
+static void referential_row(sph_model *m, const sph_stencil *st, const double *u, int j)
+{
+  const int nx = m->lat->nx, row = j * nx;
+  if (j < st->f0[1] || j > st->f1[1]) {
+    referential_general(m, u, row, row + nx);
+    return;
+  }
+  referential_general(m, u, row, row + st->f0[0]);
+  referential_stencil(m, st, u, row + st->f0[0], row + st->f1[0] + 1);
+  referential_general(m, u, row + st->f1[0] + 1, row + nx);
+}
+
+static void referential_deformation(sph_model *m, const double *u)
+{
+  const int nb = m->nb;
+  const sph_stencil *st = m->form_data;
+  if (st) {
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+    for (int j = 0; j < m->lat->ny; j++)
+      referential_row(m, st, u, j);
+    return;
+  }
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++)
+    referential_general(m, u, a, a + 1);
+}
+
+/* The lattice path: F and Pi = V P(F) per lattice row while the row is in cache, then the force. */
+static int referential_rhs_lattice(sph_model *m, const sph_stencil *st, const double *y, double *dydt)
+{
+  const int nb = m->nb, nx = m->lat->nx, ny = m->lat->ny, ns = m->nstate;
+  const double *u = y, *v = y + 2 * nb;
+  double t0 = sph_clock();
+  int bad = INT_MAX;
+#pragma omp parallel for schedule(static) reduction(min : bad) if (nb >= SPH_OMP_MIN)
+  for (int j = 0; j < ny; j++) {
+    const int row = j * nx;
+    referential_row(m, st, u, j);
+    const size_t b = sph_material_piola(&m->p.mat, (size_t)nx, m->F + 4 * row, ns ? m->state + (size_t)ns * row : NULL,
+                                        m->lat->V + row, m->Pi + 4 * row, NULL);
+    if (b && row + (int)b - 1 < bad)
+      bad = row + (int)b - 1;
+  }
+  if (bad != INT_MAX) /* the general stress pass names the particle */
+    return sph_model_stress(m, NULL, NULL);
+  double t1 = sph_clock();
+  m->timers.F += t1 - t0;
+  const int ganz = m->p.hourglass == SPH_HG_FORCE;
+  const sph_force_terms terms = {.nb = nb,
+                                 .op = m->ref,
+                                 .T = m->Pi,
+                                 .ref = m->ref,
+                                 .x = m->x,
+                                 .mass = m->mass,
+                                 .fixed = m->lat->fixed,
+                                 .hg_stiffness = ganz ? m->hourglass->stiffness : NULL,
+                                 .F = m->F,
+                                 .lat = m->lat};
+  dydt[m->whg_index] = sph_force_lattice(&terms, st, nx, ny, v, dydt);
+  m->timers.force += sph_clock() - t1;
+  m->timers.rhs_calls++;
+  return SPH_OK;
 }
 
 static int referential_rhs(sph_model *m, const double *y, double *dydt)
 {
+  if (m->form_data)
+    return referential_rhs_lattice(m, m->form_data, y, dydt);
   const int nb = m->nb;
   const double *u = y, *v = y + 2 * nb;
   double t0 = sph_clock();

@@ -36,11 +36,12 @@ sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref
     sph_hourglass_free(hg);
     return NULL;
   }
-  const double *X = l->X;
   for (size_t a = 0; a < nb; a++)
     for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
       const int b = ref->idx[e];
-      const double d0 = X[2 * b] - X[2 * a], d1 = X[2 * b + 1] - X[2 * a + 1], r2 = d0 * d0 + d1 * d1;
+      double d[2];
+      sph_lattice_offset(l, (int)a, b, d);
+      const double r2 = d[0] * d[0] + d[1] * d[1];
       hg->stiffness[e] = sph_pair_hourglass_stiffness(gE, l->V[a], l->V[b], sph_kernel_w(h, sqrt(r2)), r2);
     }
   return hg;
@@ -50,14 +51,14 @@ void sph_hourglass_scalars(sph_hourglass *hg, const sph_lattice *l, const sph_op
                            const double *x)
 {
   const int nb = ref->rows;
-  const double *X = l->X;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++)
     for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
       const int a = ref->idx[e];
-      double d[2];
+      double d[2], D[2];
       const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
-      sph_pair_mismatch(F + 4 * c, F + 4 * a, X[2 * a] - X[2 * c], X[2 * a + 1] - X[2 * c + 1], x0, x1, d);
+      sph_lattice_offset(l, c, a, D);
+      sph_pair_mismatch(F + 4 * c, F + 4 * a, D[0], D[1], x0, x1, d);
       hg->scalar[e] = hg->scalar[ref->reverse[e]] = sph_pair_hourglass_scalar(hg->stiffness[e], d, x0, x1);
     }
 }
@@ -66,14 +67,15 @@ void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_op
                            const double *u, double *Pi)
 {
   const int nb = ref->rows;
-  const double *X = l->X;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
     double Q[4] = {0, 0, 0, 0}, f[2] = {0, 0}, en = 0;
     const double *Fa = F + 4 * a;
     for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
       const int b = ref->idx[e];
-      const double X0 = X[2 * b] - X[2 * a], X1 = X[2 * b + 1] - X[2 * a + 1];
+      double D[2];
+      sph_lattice_offset(l, a, b, D);
+      const double X0 = D[0], X1 = D[1];
       const double x0 = X0 + u[2 * b] - u[2 * a], x1 = X1 + u[2 * b + 1] - u[2 * a + 1];
       double d[2];
       sph_pair_mismatch(Fa, F + 4 * b, X0, X1, x0, x1, d);
@@ -90,11 +92,13 @@ void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_op
 double sph_hourglass_residual(const sph_lattice *l, const sph_operator *ref, double h, const double *F,
                               const double *u, int a)
 {
-  const double *X = l->X, *Fa = F + 4 * a;
+  const double *Fa = F + 4 * a;
   double num = 0, den = 0;
   for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
     const int b = ref->idx[e];
-    const double X0 = X[2 * b] - X[2 * a], X1 = X[2 * b + 1] - X[2 * a + 1];
+    double D[2];
+    sph_lattice_offset(l, a, b, D);
+    const double X0 = D[0], X1 = D[1];
     const double x0 = X0 + u[2 * b] - u[2 * a], x1 = X1 + u[2 * b + 1] - u[2 * a + 1];
     double r[2];
     sph_pair_mismatch(Fa, F + 4 * b, X0, X1, x0, x1, r);

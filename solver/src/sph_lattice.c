@@ -10,6 +10,7 @@ void sph_lattice_free(sph_lattice *l)
   free(l->X);
   free(l->V);
   free(l->fixed);
+  free(l->I);
   free(l);
 }
 
@@ -39,16 +40,20 @@ sph_lattice *sph_lattice_alloc(double W, double H, int nx, int ny, const int cla
   l->X = malloc(2 * (size_t)n * sizeof *l->X);
   l->V = malloc((size_t)n * sizeof *l->V);
   l->fixed = malloc((size_t)n);
-  if (!l->X || !l->V || !l->fixed) {
+  l->I = malloc(2 * (size_t)n * sizeof *l->I);
+  if (!l->X || !l->V || !l->fixed || !l->I) {
     sph_lattice_free(l);
     return NULL;
   }
   const double dx = l->dx, dy = H / (ny - 1);
+  l->dy = dy;
   for (int j = 0; j < ny; j++)
     for (int i = 0; i < nx; i++) {
       const int a = j * nx + i;
       l->X[2 * a] = i == nx - 1 ? W : i * dx;
       l->X[2 * a + 1] = j == ny - 1 ? H : j * dy;
+      l->I[2 * a] = i;
+      l->I[2 * a + 1] = j;
       /* trapezoid weights: interior dx^2, edge dx^2/2, corner dx^2/4 */
       l->V[a] = dx * dy * ((i == 0 || i == nx - 1) ? 0.5 : 1.0) * ((j == 0 || j == ny - 1) ? 0.5 : 1.0);
       l->fixed[a] = (cb && j == 0) || (ct && j == ny - 1) || (cl && i == 0) || (cr && i == nx - 1);
@@ -66,6 +71,8 @@ sph_lattice *sph_lattice_alloc(double W, double H, int nx, int ny, const int cla
         continue;
       l->X[2 * a] = i * dx;
       l->X[2 * a + 1] = j * dy;
+      l->I[2 * a] = i;
+      l->I[2 * a + 1] = j;
       l->V[a] = dx * dy;
       l->fixed[a] = 1;
       a++;

@@ -29,6 +29,7 @@ typedef struct {
   const sph_form_type *form;
   int force;        /* enum sph_force_form */
   double skin;      /* rate form: Verlet skin as a fraction of h */
+  int operator_general; /* referential form: 1 forces the general CSR path (no lattice stencil) */
 } sph_physics;
 
 typedef struct {

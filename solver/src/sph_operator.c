@@ -106,7 +106,7 @@ void sph_operator_buffers_free(sph_operator_buffers *b)
 }
 
 /* Neighbours of every body particle (within 2h, all lattice points); corrected kernel gradients
- * at X_a; entries kept for body neighbours b != a, the rest enters S_a only. */
+ * at X_a from the neighbours' lattice offsets (sph_lattice_offset); entries kept for body neighbours b != a, the rest enters S_a only. */
 sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh)
 {
   const int nb = l->n_body;
@@ -141,12 +141,12 @@ sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel
     int *nbr = buf.nbr;
     double *xb = buf.xb, *Vb = buf.Vb, *gW = buf.gW;
     sph_operator_sort_row(nbr, k);
-    for (size_t i = 0; i < k; i++) {
-      xb[2 * i] = l->X[2 * nbr[i]];
-      xb[2 * i + 1] = l->X[2 * nbr[i] + 1];
+    for (size_t i = 0; i < k; i++) { /* relative to X_a: the same inputs for every interior row */
+      sph_lattice_offset(l, a, nbr[i], xb + 2 * i);
       Vb[i] = l->V[nbr[i]];
     }
-    rc = sph_correct_eval(kernel, h, fd_dh, l->X + 2 * a, k, xb, Vb, buf.Wt, gW);
+    static const double origin[2] = {0.0, 0.0};
+    rc = sph_correct_eval(kernel, h, fd_dh, origin, k, xb, Vb, buf.Wt, gW);
     if (rc) {
       rc = sph_error(rc, "particle %d at (%g, %g): %s", a, l->X[2 * a], l->X[2 * a + 1], sph_error_message());
       break;

@@ -1,0 +1,121 @@
+#include "sph_stencil.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "sph_error.h"
+
+void sph_stencil_free(sph_stencil *s)
+{
+  if (!s)
+    return;
+  free(s->off);
+  free(s->g);
+  free(s->gT);
+  free(s->dX);
+  free(s->k);
+  free(s);
+}
+
+size_t sph_stencil_bytes(const sph_stencil *s)
+{
+  return s ? sizeof *s + (size_t)s->K * (sizeof *s->off + 7 * sizeof(double)) : 0;
+}
+
+/* the entry of the stencil at offset d, -1 if none */
+static int stencil_find(const sph_stencil *s, int d)
+{
+  for (int k = 0; k < s->K; k++)
+    if (s->off[k] == d)
+      return k;
+  return -1;
+}
+
+/* |row a - stencil| / scale over g and S, HUGE_VAL if a's neighbours are not the stencil's */
+static double stencil_row_deviation(const sph_stencil *s, const sph_lattice *l, const sph_operator *ref,
+                                    const double *stiffness, int a, int a0, double gmax, double kmax)
+{
+  const int e0 = ref->start[a];
+  if (ref->start[a + 1] - e0 != s->K || l->fixed[a] || l->V[a] != l->V[a0])
+    return HUGE_VAL;
+  double dev = 0.0;
+  for (int k = 0; k < s->K; k++) {
+    const int e = e0 + k;
+    if (ref->idx[e] - a != s->off[k])
+      return HUGE_VAL;
+    dev = fmax(dev, fmax(fabs(ref->g[2 * e] - s->g[2 * k]), fabs(ref->g[2 * e + 1] - s->g[2 * k + 1])) / gmax);
+    if (stiffness && kmax > 0)
+      dev = fmax(dev, fabs(stiffness[e] - s->k[k]) / kmax);
+  }
+  dev = fmax(dev, fmax(fabs(ref->S[2 * a] - s->S[0]), fabs(ref->S[2 * a + 1] - s->S[1])) / gmax);
+  return dev;
+}
+
+sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, const double *stiffness, double rmax,
+                               int *applies)
+{
+  *applies = 0;
+  const int nx = l->nx, ny = l->ny;
+  if (nx < 3 || ny < 3)
+    return NULL;
+  const int R = (int)ceil(rmax / fmin(l->dx, l->dy)); /* a neighbour is at most R lattice steps away */
+  const int f0[2] = {R + 1, R + 1}, f1[2] = {nx - 2 - R, ny - 2 - R};
+  const int d0[2] = {2 * R + 1, 2 * R + 1}, d1[2] = {nx - 2 - 2 * R, ny - 2 - 2 * R};
+  if (d1[0] < d0[0] || d1[1] < d0[1])
+    return NULL;
+  const int a0 = (d0[1] + d1[1]) / 2 * nx + (d0[0] + d1[0]) / 2; /* the representative row */
+  sph_stencil *s = calloc(1, sizeof *s);
+  const int K = s ? ref->start[a0 + 1] - ref->start[a0] : 0;
+  if (s) {
+    s->K = K;
+    s->off = malloc((size_t)(K ? K : 1) * sizeof *s->off);
+    s->g = malloc(2 * (size_t)(K ? K : 1) * sizeof *s->g);
+    s->gT = malloc(2 * (size_t)(K ? K : 1) * sizeof *s->gT);
+    s->dX = malloc(2 * (size_t)(K ? K : 1) * sizeof *s->dX);
+    s->k = malloc((size_t)(K ? K : 1) * sizeof *s->k);
+  }
+  if (!s || !s->off || !s->g || !s->gT || !s->dX || !s->k) {
+    sph_stencil_free(s);
+    *applies = 1;
+    sph_error(SPH_ENOMEM, "out of memory for the lattice stencil");
+    return NULL;
+  }
+  s->nx = nx;
+  for (int d = 0; d < 2; d++)
+    s->f0[d] = f0[d], s->f1[d] = f1[d], s->d0[d] = d0[d], s->d1[d] = d1[d];
+  double gmax = 0.0, kmax = 0.0;
+  for (int k = 0; k < K; k++) {
+    const int e = ref->start[a0] + k, b = ref->idx[e];
+    s->off[k] = b - a0;
+    s->g[2 * k] = ref->g[2 * e];
+    s->g[2 * k + 1] = ref->g[2 * e + 1];
+    sph_lattice_offset(l, a0, b, s->dX + 2 * k);
+    s->k[k] = stiffness ? stiffness[e] : 0.0;
+    gmax = fmax(gmax, fmax(fabs(s->g[2 * k]), fabs(s->g[2 * k + 1])));
+    kmax = fmax(kmax, fabs(s->k[k]));
+  }
+  s->S[0] = ref->S[2 * a0];
+  s->S[1] = ref->S[2 * a0 + 1];
+  int ok = gmax > 0.0;
+  for (int k = 0; k < K && ok; k++) { /* the transposed entries; dX and k are (anti)symmetric exactly */
+    const int t = stencil_find(s, -s->off[k]);
+    ok = t >= 0;
+    if (ok) {
+      s->gT[2 * k] = s->g[2 * t];
+      s->gT[2 * k + 1] = s->g[2 * t + 1];
+    }
+  }
+  double dev = 0.0;
+  for (int j = f0[1]; j <= f1[1] && ok; j++)
+    for (int i = f0[0]; i <= f1[0] && ok; i++) {
+      dev = fmax(dev, stencil_row_deviation(s, l, ref, stiffness, j * nx + i, a0, gmax, kmax));
+      ok = dev <= SPH_STENCIL_TOL;
+    }
+  if (!ok) {
+    sph_stencil_free(s);
+    return NULL;
+  }
+  s->deviation = dev;
+  *applies = 1;
+  return s;
+}

@@ -1,0 +1,49 @@
+/* The lattice stencil of the reference operator (SPEC section 2, eq. 8): on the uniform lattice every
+ * body particle whose support holds only interior lattice points (volume dx dy, no edge, no layer) has
+ * the same corrected gradients to the same relative neighbours, so one stencil serves all of them.
+ * Two boxes of lattice indices: the stencil rows (F by the stencil) and, inside them by the stencil's
+ * reach, the rows whose neighbours are all stencil rows (the adjoint force by the stencil too). Every
+ * other row keeps its row of the general operator. */
+#ifndef SPH_STENCIL_H
+#define SPH_STENCIL_H
+
+#include "sph_lattice.h"
+#include "sph_operator.h"
+
+/* Rows within this fraction of the largest entry are one stencil. The reference operator is built from
+ * the lattice offsets (sph_lattice_offset), so its interior rows are equal bit for bit (deviation 0);
+ * the tolerance only guards against a kernel evaluation that is not a function of the offsets alone. */
+#define SPH_STENCIL_TOL 1e-10
+
+typedef struct {
+  int K;       /* entries, neighbours b != a, in index order */
+  int *off;    /* b - a as an index offset */
+  double *g;   /* 2 K: V_b grad W~_b(X_a) */
+  double *gT;  /* 2 K: the transposed entry, g of the entry at offset -off */
+  double *dX;  /* 2 K: X_b - X_a (sph_lattice_offset), antisymmetric exactly */
+  double *k;   /* K: the hourglass stiffness g E V_a V_b W_ab / |X_ab|^2, symmetric */
+  double S[2]; /* S_a = sum of g */
+  int nx;      /* lattice row length */
+  int f0[2], f1[2]; /* stencil rows: f0[0] <= i <= f1[0], f0[1] <= j <= f1[1] */
+  int d0[2], d1[2]; /* stencil force rows (their neighbours are all stencil rows) */
+  double deviation; /* max over the stencil rows of |g_row - g| / max |g| (rounding of X_b - X_a) */
+} sph_stencil;
+
+/* The stencil of the reference operator ref on lattice l (stiffness: per ref entry, NULL: none), with
+ * support radius rmax; NULL with *applies = 0 when the lattice has no stencil force rows or a row of
+ * the box differs from the stencil by more than SPH_STENCIL_TOL of its largest entry (then the general rows
+ * serve); NULL with *applies = 1 and the message set when out of memory. */
+sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, const double *stiffness, double rmax,
+                               int *applies);
+void sph_stencil_free(sph_stencil *s);
+
+/* Whether body particle a = j nx + i is a stencil row / a stencil force row. */
+static inline int sph_stencil_row(const sph_stencil *s, int i, int j)
+{
+  return i >= s->f0[0] && i <= s->f1[0] && j >= s->f0[1] && j <= s->f1[1];
+}
+
+/* The stencil's bytes. */
+size_t sph_stencil_bytes(const sph_stencil *s);
+
+#endif

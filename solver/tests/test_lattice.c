@@ -1,0 +1,202 @@
+/* The lattice path of the referential form (sph_stencil.h) against the general CSR path: the same
+ * series on every output column, the stencil equal to the operator's interior rows. */
+#include "test_util.h"
+
+#include <math.h>
+
+#include "sph_kernel.h"
+#include "sph_stencil.h"
+
+static double col(const sph_series *s, int row, int c) { return s->rows[(size_t)row * SPH_NCOL + c]; }
+
+/* the case file path, its overrides and the operator */
+static void run(const char *path, const char *const *set, const char *op, int expect_stencil, sph_series *s)
+{
+  const char *all[16];
+  int n = 0;
+  for (; set[n]; n++)
+    all[n] = set[n];
+  all[n++] = op;
+  all[n] = NULL;
+  sph_case c;
+  if (sph_case_load(&c, path, n, (char *const *)all))
+    fail_msg("%s: %s", path, sph_error_message());
+  int nx, ny;
+  assert_int_equal(sph_case_grid(&c, c.particles[0], &nx, &ny), 0);
+  /* the path taken: the model's form data is the stencil exactly when the lattice path runs */
+  sph_physics p;
+  assert_int_equal(sph_run_physics(&c, &p), 0);
+  sph_model *m = sph_model_alloc(&p, nx, ny);
+  assert_non_null(m);
+  assert_int_equal(m->form_data != NULL, expect_stencil);
+  sph_model_free(m);
+  const sph_run_opts o = {0};
+  if (sph_run(&c, nx, ny, &o, s))
+    fail_msg("%s: %s", path, sph_error_message());
+}
+
+/* max over columns of max_t |a - b| / max_t |b|, every column of the run's series */
+static double series_difference(const sph_series *a, const sph_series *b, int *worst)
+{
+  assert_int_equal(a->nrows, b->nrows);
+  assert_int_equal(a->ncol, b->ncol);
+  double d = 0.0;
+  *worst = 0;
+  for (int j = 0; j < a->ncol; j++) {
+    double scale = 0.0, diff = 0.0;
+    for (int i = 0; i < a->nrows; i++) {
+      scale = fmax(scale, fabs(col(b, i, j)));
+      diff = fmax(diff, fabs(col(a, i, j) - col(b, i, j)));
+    }
+    const double r = scale > 0.0 ? diff / scale : diff;
+    if (r > d)
+      d = r, *worst = j;
+  }
+  return d;
+}
+
+static void compare(const char *what, const char *path, const char *const *set)
+{
+  sph_series fast, general;
+  run(path, set, "sph.operator=auto", 1, &fast);
+  run(path, set, "sph.operator=general", 0, &general);
+  int worst;
+  const double d = series_difference(&fast, &general, &worst);
+  print_message("%-46s %d rows: max relative difference %.3e%s%s\n", what, fast.nrows, d, d > 0 ? ", column " : "",
+                d > 0 ? sph_col_names[worst] : "");
+  /* The stencil is the operator's interior row bit for bit (test_stencil_rows) and every sum runs
+   * in the general path's order, so the series are equal; 1e-12 of each column's largest value
+   * would still admit a reordered sum (a few ulp per step, amplified by at most k / |sigma| ~ 1e3
+   * in the stress columns), no difference of the method. */
+  assert_true(d <= 1e-12);
+  sph_series_free(&fast);
+  sph_series_free(&general);
+}
+
+static const char *case_file(const char *text)
+{
+  static char path[64];
+  snprintf(path, sizeof path, "%s", test_write_file(text));
+  return path;
+}
+
+static void test_swing(void **state)
+{
+  (void)state;
+  const char *path = case_file(test_base_case);
+  const char *force[] = {"time.end=0.5", "sph.hourglass=force", NULL};
+  const char *off[] = {"time.end=0.5", "sph.hourglass=off", NULL};
+  const char *maxwell[] = {"time.end=0.5", "material.model=maxwell", "material.eta=0.2", NULL};
+  const char *maxwell_off[] = {"time.end=0.5", "material.model=maxwell", "material.eta=0.2", "sph.hourglass=off", NULL};
+  const char *standard[] = {"time.end=0.5", "sph.kernel=standard", NULL};
+  compare("swing 441, neo-Hooke, hourglass force", path, force);
+  compare("swing 441, neo-Hooke, hourglass off", path, off);
+  compare("swing 441, Maxwell eta = 0.2, hourglass force", path, maxwell);
+  compare("swing 441, Maxwell eta = 0.2, hourglass off", path, maxwell_off);
+  compare("swing 441, standard kernel", path, standard);
+  unlink(path);
+}
+
+static void test_mms(void **state)
+{
+  (void)state;
+  const char *path = SPH_TEST_CASES_DIR "/mms.ini";
+  const char *force[] = {"time.end=0.2", "sph.particles=441", NULL};
+  const char *off[] = {"time.end=0.2", "sph.particles=441", "sph.hourglass=off", NULL};
+  compare("mms 441, hourglass force", path, force);
+  compare("mms 441, hourglass off", path, off);
+}
+
+static void test_rectangle(void **state)
+{
+  (void)state;
+  const char *path = case_file(test_base_case);
+  /* a 2 x 1 rectangle clamped on the left, pulled sideways: rows of unequal length, dy != dx */
+  const char *base[] = {"geometry.W=2", "geometry.clamped=left", "initial.vx=0", "initial.vy=0.3*X", "time.end=0.5",
+                        "sph.particles=496", "probes.displacement=2,1", "probes.stress=1,0.5", NULL};
+  compare("rectangle 2 x 1 clamped left, neo-Hooke", path, base);
+  const char *off[] = {"geometry.W=2", "geometry.clamped=left", "initial.vx=0", "initial.vy=0.3*X", "time.end=0.5",
+                       "sph.particles=496", "probes.displacement=2,1", "probes.stress=1,0.5", "sph.hourglass=off",
+                       NULL};
+  compare("rectangle, hourglass off", path, off);
+  const char *mx[] = {"geometry.W=2", "geometry.clamped=left", "initial.vx=0", "initial.vy=0.3*X", "time.end=0.5",
+                      "sph.particles=496", "probes.displacement=2,1", "probes.stress=1,0.5",
+                      "material.model=maxwell", "material.eta=0.2", "sph.clamp_layers=1", NULL};
+  compare("rectangle, Maxwell, one clamp layer", path, mx);
+  unlink(path);
+}
+
+/* where the lattice path does not apply the general path runs: the penalty, the collocation force */
+static void test_general_only(void **state)
+{
+  (void)state;
+  const char *path = case_file(test_base_case);
+  const char *pen[] = {"time.end=0.05", "sph.hourglass=penalty", NULL};
+  const char *col[] = {"time.end=0.05", "sph.force=collocation", NULL};
+  sph_series s;
+  run(path, pen, "sph.operator=auto", 0, &s);
+  sph_series_free(&s);
+  run(path, col, "sph.operator=auto", 0, &s);
+  sph_series_free(&s);
+  unlink(path);
+}
+
+/* The stencil against the reference operator: every stencil row has the stencil's neighbours and
+ * entries bit for bit (the operator is built from the lattice offsets), on a square and a rectangle. */
+static void test_stencil_rows(void **state)
+{
+  (void)state;
+  const int no_clamp[4] = {0, 0, 0, 0}, left[4] = {0, 0, 0, 1};
+  const int dims[2][2] = {{31, 31}, {41, 17}};
+  for (int t = 0; t < 2; t++) {
+    const int nx = dims[t][0], ny = dims[t][1];
+    sph_lattice *l = sph_lattice_alloc(t ? 2.5 : 1.0, 1.0, nx, ny, t ? left : no_clamp, t);
+    assert_non_null(l);
+    const double h = 1.3 * l->dx;
+    sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, h, 0.0);
+    assert_non_null(op);
+    int applies;
+    sph_stencil *st = sph_stencil_alloc(l, op, NULL, SPH_KERNEL_SUPPORT * h, &applies);
+    assert_non_null(st);
+    assert_int_equal(applies, 1);
+    assert_int_equal(st->K, 20); /* lattice points within 2.6 dx, the particle itself excluded */
+    assert_true(st->deviation == 0.0);
+    int rows = 0;
+    for (int j = 0; j < ny; j++)
+      for (int i = 0; i < nx; i++) {
+        if (!sph_stencil_row(st, i, j))
+          continue;
+        const int a = j * nx + i;
+        assert_int_equal(op->start[a + 1] - op->start[a], st->K);
+        for (int k = 0; k < st->K; k++) {
+          const int e = op->start[a] + k;
+          assert_int_equal(op->idx[e] - a, st->off[k]);
+          assert_true(op->g[2 * e] == st->g[2 * k] && op->g[2 * e + 1] == st->g[2 * k + 1]);
+          if (i >= st->d0[0] && i <= st->d1[0] && j >= st->d0[1] && j <= st->d1[1]) /* a stencil force row */
+            assert_true(op->g_transposed[2 * e] == st->gT[2 * k] && op->g_transposed[2 * e + 1] == st->gT[2 * k + 1]);
+        }
+        rows++;
+      }
+    print_message("%d x %d lattice: %d stencil rows of %d\n", nx, ny, rows, nx * ny);
+    assert_true(rows > 0);
+    sph_stencil_free(st);
+    /* a lattice too small for a stencil force row: no stencil, no error */
+    sph_operator_free(op);
+    sph_lattice_free(l);
+  }
+  sph_lattice *l = sph_lattice_alloc(1.0, 1.0, 9, 9, no_clamp, 0);
+  sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, 1.3 * l->dx, 0.0);
+  int applies = -1;
+  assert_null(sph_stencil_alloc(l, op, NULL, SPH_KERNEL_SUPPORT * 1.3 * l->dx, &applies));
+  assert_int_equal(applies, 0);
+  sph_operator_free(op);
+  sph_lattice_free(l);
+}
+
+int main(void)
+{
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_stencil_rows), cmocka_unit_test(test_swing),
+                                     cmocka_unit_test(test_mms), cmocka_unit_test(test_rectangle),
+                                     cmocka_unit_test(test_general_only)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
