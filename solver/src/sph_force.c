@@ -78,62 +78,61 @@ double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt
   return fused ? force_adjoint(t, v, dydt, 1, 1) : force_adjoint(t, v, dydt, 1, 0);
 }
 
-/* f += -sum_a T_a g_ac over the general row of c, h += the hourglass force s_ca x_ca with the pair's
- * scalar as sph_hourglass_scalars computes it (the stiffness of the entry from the lower index) */
-static inline void force_lattice_general(const sph_force_terms *t, int c, double f[2], double h[2], const int ganz)
+/* f += -sum_a T_a g_ac over the general row of c, h += s_ca x_ca (the pair's scalar stored at its lower
+ * index) */
+static inline void force_lattice_general(const sph_force_terms *t, const sph_stencil *st, int c, double f[2],
+                                         double h[2], const int ganz)
 {
   const sph_operator *op = t->op;
-  const double *x = t->x, *F = t->F, *T = t->T;
+  const double *x = t->x, *T = t->T;
   for (int e = op->start[c]; e < op->start[c + 1]; e++) {
     const int a = op->idx[e];
     sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
     if (ganz) {
-      const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
-      const double k = t->hg_stiffness[a > c ? e : op->reverse[e]];
-      double d[2], D[2];
-      sph_lattice_offset(t->lat, c, a, D);
-      sph_pair_mismatch(F + 4 * c, F + 4 * a, D[0], D[1], x0, x1, d);
-      const double sc = sph_pair_hourglass_scalar(k, d, x0, x1);
-      h[0] += sc * x0;
-      h[1] += sc * x1;
+      const int lo = a < c ? a : c, d = a < c ? c - a : a - c;
+      const double sc = t->hg_half[(size_t)lo * st->Kh + st->half[d - 1]];
+      h[0] += sc * (x[2 * a] - x[2 * c]);
+      h[1] += sc * (x[2 * a + 1] - x[2 * c + 1]);
     }
   }
 }
 
-/* the same sums by the stencil: neighbours c + off[k], transposed entries gT[k], the pair geometry dX[k] */
-static inline void force_lattice_stencil(const sph_force_terms *t, const sph_stencil *st, int c, double f[2],
-                                         double h[2], const int ganz)
-{
-  const double *x = t->x, *F = t->F, *T = t->T;
-  const int K = st->K;
-  for (int k = 0; k < K; k++) {
-    const int a = c + st->off[k];
-    sph_pair_force(T + 4 * a, st->gT[2 * k], st->gT[2 * k + 1], f);
-    if (ganz) {
-      const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
-      double d[2];
-      sph_pair_mismatch(F + 4 * c, F + 4 * a, st->dX[2 * k], st->dX[2 * k + 1], x0, x1, d);
-      const double sc = sph_pair_hourglass_scalar(st->k[k], d, x0, x1);
-      h[0] += sc * x0;
-      h[1] += sc * x1;
-    }
-  }
-}
-
-/* particles c0 <= c < c1 of one lattice row, by the stencil (deep) or by their rows; *whg -= v . f_hg
- * particle by particle (the order of sph_force_adjoint) */
-static inline void force_lattice_span(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
-                                      const double *v, double *dydt, const int ganz, const int deep, double *whg)
+/* particles c0 <= c < c1 of one lattice row by their rows; *whg -= v . f_hg particle by particle (the
+ * order of sph_force_adjoint) */
+static inline void force_lattice_rows(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
+                                      const double *v, double *dydt, const int ganz, double *whg)
 {
   for (int c = c0; c < c1; c++) {
     double f[2] = {0, 0}, h[2] = {0, 0}, s[2];
-    if (deep) {
-      force_lattice_stencil(t, st, c, f, h, ganz);
-      sph_pair_apply(t->T + 4 * c, st->S[0], st->S[1], s);
-    } else {
-      force_lattice_general(t, c, f, h, ganz);
-      sph_pair_apply(t->T + 4 * c, t->op->S[2 * c], t->op->S[2 * c + 1], s);
+    force_lattice_general(t, st, c, f, h, ganz);
+    sph_pair_apply(t->T + 4 * c, t->op->S[2 * c], t->op->S[2 * c + 1], s);
+    f[0] += s[0];
+    f[1] += s[1];
+    *whg -= force_finish(t, c, f, h, v, dydt);
+  }
+}
+
+/* the same by the stencil (stencil force rows): neighbours c + off[k], transposed entries gT[k], the
+ * pair's scalar at its lower index (entry hq[k] relative to c's) */
+static inline void force_lattice_stencil(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
+                                         const double *v, double *dydt, const int ganz, double *whg)
+{
+  const int K = st->K, Kh = st->Kh;
+  const int *off = st->off, *hq = st->hq;
+  const double *gT = st->gT, *T = t->T, *x = t->x, *hs = t->hg_half, S0 = st->S[0], S1 = st->S[1];
+  for (int c = c0; c < c1; c++) {
+    double f[2] = {0, 0}, h[2] = {0, 0}, s[2];
+    const double *hc = ganz ? hs + (size_t)c * Kh : NULL;
+    for (int k = 0; k < K; k++) {
+      const int a = c + off[k];
+      sph_pair_force(T + 4 * a, gT[2 * k], gT[2 * k + 1], f);
+      if (ganz) {
+        const double sc = hc[hq[k]];
+        h[0] += sc * (x[2 * a] - x[2 * c]);
+        h[1] += sc * (x[2 * a + 1] - x[2 * c + 1]);
+      }
     }
+    sph_pair_apply(T + 4 * c, S0, S1, s);
     f[0] += s[0];
     f[1] += s[1];
     *whg -= force_finish(t, c, f, h, v, dydt);
@@ -148,12 +147,12 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->d0[1] || j > st->d1[1]) {
-      force_lattice_span(t, st, row, row + nx, v, dydt, ganz, 0, &whg);
+      force_lattice_rows(t, st, row, row + nx, v, dydt, ganz, &whg);
       continue;
     }
-    force_lattice_span(t, st, row, row + st->d0[0], v, dydt, ganz, 0, &whg);
-    force_lattice_span(t, st, row + st->d0[0], row + st->d1[0] + 1, v, dydt, ganz, 1, &whg);
-    force_lattice_span(t, st, row + st->d1[0] + 1, row + nx, v, dydt, ganz, 0, &whg);
+    force_lattice_rows(t, st, row, row + st->d0[0], v, dydt, ganz, &whg);
+    force_lattice_stencil(t, st, row + st->d0[0], row + st->d1[0] + 1, v, dydt, ganz, &whg);
+    force_lattice_rows(t, st, row + st->d1[0] + 1, row + nx, v, dydt, ganz, &whg);
   }
   return whg;
 }
@@ -161,7 +160,7 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
 double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
                          double *dydt)
 {
-  return t->hg_stiffness ? force_lattice(t, st, nx, ny, v, dydt, 1) : force_lattice(t, st, nx, ny, v, dydt, 0);
+  return t->hg_half ? force_lattice(t, st, nx, ny, v, dydt, 1) : force_lattice(t, st, nx, ny, v, dydt, 0);
 }
 
 double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const double *v, double *dydt)

@@ -20,19 +20,16 @@ typedef struct {
   const double *mass;
   const unsigned char *fixed; /* fixed particles get no acceleration */
   /* sph_force_lattice only: */
-  const double *hg_stiffness; /* per reference entry: the Ganzenmueller stiffness; NULL: no such force */
-  const double *F;            /* per particle: the deformation gradient, 4 each (the pair mismatch) */
-  const sph_lattice *lat;     /* the pairs' reference offsets (sph_lattice_offset) */
+  const double *hg_half;      /* the Ganzenmueller scalars by half-stencil entry (sph_hourglass.h); NULL: none */
 } sph_force_terms;
 
 /* f_c = -sum_a T_a g_ac + T_c S_c (eq. 5) plus the hourglass forces; writes du/dt = v and
  * dv/dt = f / m into dydt (state [u, v, ...]) and returns dW_hg/dt = -sum v . f_hg. */
 double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt);
 
-/* sph_force_adjoint on the lattice with the referential operator (t->op = t->ref): the stencil rows'
- * sums by the stencil st, the others by their rows, and the Ganzenmueller scalars of each pair computed
- * in the sweep from t->hg_stiffness (the same value from both sides), nothing stored per pair. Equal to
- * sph_force_adjoint to rounding (on the general rows bit for bit). */
+/* sph_force_adjoint on the lattice with the referential operator (t->op = t->ref): the stencil force
+ * rows' sums by the stencil st, the others by their rows, the Ganzenmueller scalars from t->hg_half.
+ * The same sums in the same order as sph_force_adjoint: equal to it bit for bit on one thread. */
 double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
                          double *dydt);
 

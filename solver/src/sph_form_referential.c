@@ -1,7 +1,7 @@
 /* The referential form (SPEC section 2): F from u by the reference operator (eq. 8), the internal
  * force its adjoint (eq. 5) or the collocation form. On a lattice with stencil rows (sph_stencil.h)
  * and the adjoint force without the penalty, the right-hand side runs the lattice path: F and the
- * stress fused per lattice row, then the force with the hourglass scalars in the same sweep. */
+ * stress fused per lattice row, the hourglass scalars once per pair, then the force. */
 #include <limits.h>
 #include <stdlib.h>
 
@@ -21,8 +21,11 @@ static int referential_alloc(sph_model *m)
   if (m->p.operator_general || m->p.force != SPH_FORCE_ADJOINT || m->p.hourglass == SPH_HG_PENALTY)
     return SPH_OK;
   int applies;
-  m->form_data = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, SPH_KERNEL_SUPPORT * m->h, &applies);
-  return !m->form_data && applies ? SPH_ENOMEM : SPH_OK;
+  sph_stencil *st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, SPH_KERNEL_SUPPORT * m->h, &applies);
+  if (!st)
+    return applies ? SPH_ENOMEM : SPH_OK;
+  m->form_data = st;
+  return m->p.hourglass == SPH_HG_FORCE ? sph_hourglass_use_lattice(m->hourglass, st->Kh) : SPH_OK;
 }
 
 static void referential_free(void *data) { sph_stencil_free(data); }
@@ -56,14 +59,15 @@ static inline void referential_general(sph_model *m, const double *u, int a0, in
 /* the same by the stencil: neighbours a + off[k], entries g[k] */
 static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1)
 {
-  const int K = st->K;
+  const int K = st->K, *off = st->off;
+  const double *g = st->g, S0 = st->S[0], S1 = st->S[1];
   for (int a = a0; a < a1; a++) {
     double G[4] = {0, 0, 0, 0};
     for (int k = 0; k < K; k++) {
-      const int b = a + st->off[k];
-      sph_pair_gradient(u[2 * b], u[2 * b + 1], st->g[2 * k], st->g[2 * k + 1], G);
+      const int b = a + off[k];
+      sph_pair_gradient(u[2 * b], u[2 * b + 1], g[2 * k], g[2 * k + 1], G);
     }
-    referential_finish(m, a, u, G, st->S[0], st->S[1]);
+    referential_finish(m, a, u, G, S0, S1);
   }
 }
 
@@ -116,6 +120,10 @@ static int referential_rhs_lattice(sph_model *m, const sph_stencil *st, const do
   double t1 = sph_clock();
   m->timers.F += t1 - t0;
   const int ganz = m->p.hourglass == SPH_HG_FORCE;
+  if (ganz)
+    sph_hourglass_scalars_lattice(m->hourglass, st, m->lat, m->ref, m->F, m->x);
+  double t2 = sph_clock();
+  m->timers.hourglass += t2 - t1;
   const sph_force_terms terms = {.nb = nb,
                                  .op = m->ref,
                                  .T = m->Pi,
@@ -123,11 +131,9 @@ static int referential_rhs_lattice(sph_model *m, const sph_stencil *st, const do
                                  .x = m->x,
                                  .mass = m->mass,
                                  .fixed = m->lat->fixed,
-                                 .hg_stiffness = ganz ? m->hourglass->stiffness : NULL,
-                                 .F = m->F,
-                                 .lat = m->lat};
+                                 .hg_half = ganz ? m->hourglass->half_scalar : NULL};
   dydt[m->whg_index] = sph_force_lattice(&terms, st, nx, ny, v, dydt);
-  m->timers.force += sph_clock() - t1;
+  m->timers.force += sph_clock() - t2;
   m->timers.rhs_calls++;
   return SPH_OK;
 }

@@ -14,6 +14,7 @@ void sph_hourglass_free(sph_hourglass *hg)
     return;
   free(hg->stiffness);
   free(hg->scalar);
+  free(hg->half_scalar);
   free(hg->penalty_force);
   free(hg->energy);
   free(hg->residual);
@@ -30,6 +31,7 @@ sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref
     hg->penalty_force = malloc(2 * nb * sizeof *hg->penalty_force);
     hg->energy = malloc(nb * sizeof *hg->energy);
     hg->residual = malloc(nb * sizeof *hg->residual);
+    hg->nb = (int)nb;
   }
   if (!hg || !hg->stiffness || !hg->scalar || !hg->penalty_force || !hg->energy || !hg->residual) {
     sph_error(SPH_ENOMEM, "out of memory for the hourglass control of %zu particles", nb);
@@ -61,6 +63,71 @@ void sph_hourglass_scalars(sph_hourglass *hg, const sph_lattice *l, const sph_op
       sph_pair_mismatch(F + 4 * c, F + 4 * a, D[0], D[1], x0, x1, d);
       hg->scalar[e] = hg->scalar[ref->reverse[e]] = sph_pair_hourglass_scalar(hg->stiffness[e], d, x0, x1);
     }
+}
+
+int sph_hourglass_use_lattice(sph_hourglass *hg, int Kh)
+{
+  const size_t nb = (size_t)(hg->nb ? hg->nb : 1);
+  free(hg->scalar);
+  hg->scalar = NULL;
+  hg->half_scalar = malloc(nb * (size_t)(Kh ? Kh : 1) * sizeof *hg->half_scalar);
+  return hg->half_scalar ? SPH_OK
+                         : sph_error(SPH_ENOMEM, "out of memory for the hourglass scalars of %zu particles", nb);
+}
+
+/* the Ganzenmueller scalar of the pair (c, a): offset D = X_a - X_c, stiffness k */
+static inline double hourglass_pair(const double *F, const double *x, int c, int a, const double D[2], double k)
+{
+  double d[2];
+  const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
+  sph_pair_mismatch(F + 4 * c, F + 4 * a, D[0], D[1], x0, x1, d);
+  return sph_pair_hourglass_scalar(k, d, x0, x1);
+}
+
+/* particles c0 <= c < c1 by the stencil */
+static inline void hourglass_span_stencil(double *s, const sph_stencil *st, const double *F, const double *x, int c0,
+                                          int c1)
+{
+  const int Kh = st->Kh;
+  for (int c = c0; c < c1; c++)
+    for (int q = 0; q < Kh; q++) {
+      const int k = st->up[q];
+      s[(size_t)c * Kh + q] = hourglass_pair(F, x, c, c + st->off[k], st->dX + 2 * k, st->k[k]);
+    }
+}
+
+/* the same by the reference rows */
+static inline void hourglass_span_rows(double *s, const sph_stencil *st, const sph_lattice *l,
+                                       const sph_operator *ref, const double *stiffness, const double *F,
+                                       const double *x, int c0, int c1)
+{
+  const int Kh = st->Kh;
+  for (int c = c0; c < c1; c++)
+    for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
+      const int a = ref->idx[e];
+      double D[2];
+      sph_lattice_offset(l, c, a, D);
+      s[(size_t)c * Kh + st->half[a - c - 1]] = hourglass_pair(F, x, c, a, D, stiffness[e]);
+    }
+}
+
+void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, const sph_lattice *l,
+                                   const sph_operator *ref, const double *F, const double *x)
+{
+  const int nx = l->nx, ny = l->ny;
+  double *s = hg->half_scalar;
+  const double *k = hg->stiffness;
+#pragma omp parallel for schedule(static) if (ref->rows >= SPH_OMP_MIN)
+  for (int j = 0; j < ny; j++) {
+    const int row = j * nx;
+    if (j < st->f0[1] || j > st->f1[1]) {
+      hourglass_span_rows(s, st, l, ref, k, F, x, row, row + nx);
+      continue;
+    }
+    hourglass_span_rows(s, st, l, ref, k, F, x, row, row + st->f0[0]);
+    hourglass_span_stencil(s, st, F, x, row + st->f0[0], row + st->f1[0] + 1);
+    hourglass_span_rows(s, st, l, ref, k, F, x, row + st->f1[0] + 1, row + nx);
+  }
 }
 
 void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,

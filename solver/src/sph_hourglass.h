@@ -6,13 +6,17 @@
 
 #include "sph_lattice.h"
 #include "sph_operator.h"
+#include "sph_stencil.h"
 
 typedef struct {
   double *stiffness;     /* per reference entry a->b: g E V_a V_b W_ab / |X_ab|^2 */
-  double *scalar;        /* per reference entry: the Ganzenmueller pair scalar (symmetric) */
+  double *scalar;        /* per reference entry: the Ganzenmueller pair scalar (symmetric); NULL on the lattice path */
+  double *half_scalar;   /* lattice path: per body particle a, the scalar of its pairs (a, a + d), d > 0, by
+                          * half-stencil entry (sph_stencil.h), Kh each */
   double *penalty_force; /* per body particle: the penalty's direct force -dU_hg/dx_a, 2 each */
   double *energy;        /* per body particle: its share of U_hg */
   double *residual;      /* per body particle: the indicator */
+  int nb;                /* body particles */
 } sph_hourglass;
 
 /* gE: the coefficient times Young's modulus; h the smoothing length. */
@@ -22,6 +26,12 @@ void sph_hourglass_free(sph_hourglass *hg);
 /* The pair scalars at the deformation F and positions x (both per body particle). */
 void sph_hourglass_scalars(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,
                            const double *x);
+/* The lattice path: the per-entry scalars replaced by Kh per particle (half as many, no scatter). */
+int sph_hourglass_use_lattice(sph_hourglass *hg, int Kh);
+/* The pair scalars into half_scalar, each pair once from its lower index: stencil rows by the stencil,
+ * the others by their reference rows; the same numbers as sph_hourglass_scalars. */
+void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, const sph_lattice *l,
+                                   const sph_operator *ref, const double *F, const double *x);
 /* The penalty U_hg = 1/2 sum_pairs k |e_ab|^2: adds dU_hg/dF_a to Pi_a, sets penalty_force and energy. */
 void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,
                            const double *u, double *Pi);

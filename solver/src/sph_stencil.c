@@ -14,12 +14,16 @@ void sph_stencil_free(sph_stencil *s)
   free(s->gT);
   free(s->dX);
   free(s->k);
+  free(s->up);
+  free(s->q);
+  free(s->hq);
+  free(s->half);
   free(s);
 }
 
 size_t sph_stencil_bytes(const sph_stencil *s)
 {
-  return s ? sizeof *s + (size_t)s->K * (sizeof *s->off + 7 * sizeof(double)) : 0;
+  return s ? sizeof *s + (size_t)s->K * (4 * sizeof(int) + 7 * sizeof(double)) + (size_t)s->dmax * sizeof(int) : 0;
 }
 
 /* the entry of the stencil at offset d, -1 if none */
@@ -105,11 +109,45 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
       s->gT[2 * k + 1] = s->g[2 * t + 1];
     }
   }
+  /* the half stencil and the offset table */
+  s->dmax = 0;
+  for (int k = 0; k < K; k++)
+    s->dmax = s->off[k] > s->dmax ? s->off[k] : s->dmax;
+  s->up = malloc((size_t)(K ? K : 1) * sizeof *s->up);
+  s->q = malloc((size_t)(K ? K : 1) * sizeof *s->q);
+  s->hq = malloc((size_t)(K ? K : 1) * sizeof *s->hq);
+  s->half = malloc((size_t)(s->dmax ? s->dmax : 1) * sizeof *s->half);
+  if (!s->up || !s->q || !s->hq || !s->half) {
+    sph_stencil_free(s);
+    *applies = 1;
+    sph_error(SPH_ENOMEM, "out of memory for the lattice stencil");
+    return NULL;
+  }
+  for (int d = 0; d < s->dmax; d++)
+    s->half[d] = -1;
+  s->Kh = 0;
+  for (int k = 0; k < K; k++)
+    if (s->off[k] > 0) {
+      s->half[s->off[k] - 1] = s->Kh;
+      s->up[s->Kh++] = k;
+    }
+  for (int k = 0; k < K && ok; k++) {
+    const int d = abs(s->off[k]);
+    ok = d >= 1 && d <= s->dmax && s->half[d - 1] >= 0;
+    s->q[k] = ok ? s->half[d - 1] : -1;
+  }
+  for (int k = 0; k < K && ok; k++)
+    s->hq[k] = s->q[k] + s->Kh * (s->off[k] < 0 ? s->off[k] : 0);
   double dev = 0.0;
   for (int j = f0[1]; j <= f1[1] && ok; j++)
     for (int i = f0[0]; i <= f1[0] && ok; i++) {
       dev = fmax(dev, stencil_row_deviation(s, l, ref, stiffness, j * nx + i, a0, gmax, kmax));
       ok = dev <= SPH_STENCIL_TOL;
+    }
+  for (int a = 0; a < ref->rows && ok; a++) /* every pair of the lists is a half-stencil entry */
+    for (int e = ref->upper[a]; e < ref->start[a + 1] && ok; e++) {
+      const int d = ref->idx[e] - a;
+      ok = d >= 1 && d <= s->dmax && s->half[d - 1] >= 0;
     }
   if (!ok) {
     sph_stencil_free(s);

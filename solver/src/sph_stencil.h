@@ -27,6 +27,15 @@ typedef struct {
   int f0[2], f1[2]; /* stencil rows: f0[0] <= i <= f1[0], f0[1] <= j <= f1[1] */
   int d0[2], d1[2]; /* stencil force rows (their neighbours are all stencil rows) */
   double deviation; /* max over the stencil rows of |g_row - g| / max |g| (rounding of X_b - X_a) */
+  /* The pairs by their lower index: entries off > 0 are the half stencil; every pair (a, a + d) of the
+   * reference lists, d > 0, is half-stencil entry half[d - 1] of particle a (every row's offsets are
+   * stencil offsets, checked). */
+  int Kh;      /* half-stencil entries */
+  int *up;     /* Kh: the stencil entry of each */
+  int *q;      /* K: the half-stencil entry of the pair, from the lower index */
+  int *hq;     /* K: the pair's scalar relative to particle a's first: q[k] + Kh min(off[k], 0) */
+  int dmax;    /* the largest offset */
+  int *half;   /* dmax: the half-stencil entry of offset d at half[d - 1], -1 if none */
 } sph_stencil;
 
 /* The stencil of the reference operator ref on lattice l (stiffness: per ref entry, NULL: none), with
