@@ -62,12 +62,20 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   const int nx = l->nx, ny = l->ny;
   if (nx < 3 || ny < 3)
     return NULL;
-  const int R = (int)ceil(rmax / fmin(l->dx, l->dy)); /* a neighbour is at most R lattice steps away */
-  const int f0[2] = {R + 1, R + 1}, f1[2] = {nx - 2 - R, ny - 2 - R};
-  const int d0[2] = {2 * R + 1, 2 * R + 1}, d1[2] = {nx - 2 - 2 * R, ny - 2 - 2 * R};
+  /* the representative row: the centre, its support (at most R lattice steps) inside the interior */
+  const int R = (int)ceil(rmax / fmin(l->dx, l->dy)), ic = nx / 2, jc = ny / 2, a0 = jc * nx + ic;
+  if (ic - R < 1 || ic + R > nx - 2 || jc - R < 1 || jc + R > ny - 2)
+    return NULL;
+  int reach[2] = {0, 0}; /* the stencil's reach in lattice steps, x and y */
+  for (int e = ref->start[a0]; e < ref->start[a0 + 1]; e++)
+    for (int d = 0; d < 2; d++) {
+      const int r = abs(l->I[2 * ref->idx[e] + d] - l->I[2 * a0 + d]);
+      reach[d] = r > reach[d] ? r : reach[d];
+    }
+  const int f0[2] = {reach[0] + 1, reach[1] + 1}, f1[2] = {nx - 2 - reach[0], ny - 2 - reach[1]};
+  const int d0[2] = {2 * reach[0] + 1, 2 * reach[1] + 1}, d1[2] = {nx - 2 - 2 * reach[0], ny - 2 - 2 * reach[1]};
   if (d1[0] < d0[0] || d1[1] < d0[1])
     return NULL;
-  const int a0 = (d0[1] + d1[1]) / 2 * nx + (d0[0] + d1[0]) / 2; /* the representative row */
   sph_stencil *s = calloc(1, sizeof *s);
   const int K = s ? ref->start[a0 + 1] - ref->start[a0] : 0;
   if (s) {
