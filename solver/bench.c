@@ -1,5 +1,6 @@
-/* sph_bench: particle-steps per second of the SPH right-hand side on a case, per resolution and
- * thread count, with the time split by phase. Prints figures; never fails on speed. */
+/* sph_bench: particle-steps per second of the SPH right-hand side on a case, per resolution, operator
+ * path (the lattice path and the general CSR path side by side) and thread count, with the time split
+ * by phase. Prints figures; never fails on speed. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -34,15 +35,17 @@ static int bench_number(const char *what, const char *text, double lo, double hi
 int main(int argc, char **argv)
 {
   if (argc < 2 || argv[1][0] == '-') {
-    fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--budget PS] [--set section.key=value ...]\n"
-                    "Runs each resolution for about PS particle-steps (default 2e7, at least 20 steps), one\n"
-                    "thread and all threads, and prints particle-steps/s and the phase split.\n");
+    fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--budget PS] [--operator auto|general|both]\n"
+                    "                 [--threads 1|all|both] [--set section.key=value ...]\n"
+                    "Runs each resolution for about PS particle-steps (default 2e7, at least 20 steps) with\n"
+                    "each operator path (default both: sph.operator = auto, then general) and thread count\n"
+                    "(default both: one, then all), and prints particle-steps/s and the phase split.\n");
     return 1;
   }
   int res[16], nres = 0;
   double budget = 2e7;
   char *set[32];
-  int nset = 0;
+  int nset = 0, op_lo = 0, op_hi = 1, thr_one = 1, thr_all = 1;
   for (int i = 2; i < argc; i++) {
     double x;
     if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 30)
@@ -50,6 +53,22 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--budget") && i + 1 < argc) {
       if (bench_number("--budget", argv[++i], 1, 1e15, &budget))
         return 1;
+    } else if (!strcmp(argv[i], "--operator") && i + 1 < argc) {
+      const char *o = argv[++i];
+      if (strcmp(o, "auto") && strcmp(o, "general") && strcmp(o, "both")) {
+        fprintf(stderr, "sph_bench: --operator '%s': expected auto, general or both\n", o);
+        return 1;
+      }
+      op_lo = !strcmp(o, "general");
+      op_hi = strcmp(o, "auto") != 0;
+    } else if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
+      const char *o = argv[++i];
+      if (strcmp(o, "1") && strcmp(o, "all") && strcmp(o, "both")) {
+        fprintf(stderr, "sph_bench: --threads '%s': expected 1, all or both\n", o);
+        return 1;
+      }
+      thr_one = strcmp(o, "all") != 0;
+      thr_all = strcmp(o, "1") != 0;
     } else if (nres < 16 && argv[i][0] != '-') {
       if (bench_number("particle count", argv[i], 4, 1e9, &x) || x != floor(x))
         return 1;
@@ -75,50 +94,62 @@ int main(int argc, char **argv)
 #endif
   printf("# sph_bench %s, case %s, kernel %s, hourglass %s, deformation %s\n", SPH_CODE_VERSION, c.name, c.kernel_str,
          c.hourglass_str, c.deformation_str);
-  printf("%9s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s %8s\n", "particles", "threads", "steps", "wall_s", "p-steps/s",
-         "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%", "B/p_est");
+  printf("%9s %-8s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s %8s\n", "particles", "path", "threads", "steps", "wall_s",
+         "p-steps/s", "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%", "B/p_est");
   for (int r = 0; r < nres; r++) {
     int nx, ny;
     if (sph_case_grid(&c, res[r], &nx, &ny) || sph_run_check(&c, nx, ny)) {
       fprintf(stderr, "sph_bench: %s\n", sph_error_message());
       return 1;
     }
-    for (int t = 1; t <= maxt; t = t == maxt ? maxt + 1 : (t * 2 > maxt ? maxt : t * 2)) {
+    const int threads[2] = {thr_one ? 1 : maxt, thr_all ? maxt : 1};
+    for (int op = op_lo; op <= op_hi; op++)
+      for (int ti = 0; ti < 2; ti++) {
+        const int t = threads[ti];
+        if (ti == 1 && threads[1] == threads[0])
+          break;
 #ifdef _OPENMP
-      omp_set_num_threads(t);
+        omp_set_num_threads(t);
 #endif
-      /* a short run of about budget particle-steps from the case's initial state */
-      sph_case cc = c;
-      /* the CFL step at rest, dt = CFL h / c (SPEC section 4), only to size the run */
-      const sph_material mat = {&sph_material_neohooke, c.mu, c.k, c.eta};
-      const double dt = c.cfl * c.kh * c.W / (nx - 1) / sph_material_wave_speed(&mat, c.rho0);
-      long steps = (long)(budget / res[r]);
-      if (steps < 20)
-        steps = 20;
-      cc.t_end = steps * dt;
-      cc.dt_out = cc.t_end;
-      sph_series s;
-      const sph_run_opts o = {0};
-      if (sph_run(&cc, nx, ny, &o, &s)) {
-        fprintf(stderr, "sph_bench: %s\n", sph_error_message());
-        return 2;
+        /* a short run of about budget particle-steps from the case's initial state */
+        sph_case cc = c;
+        cc.operator_general = op;
+        /* the CFL step at rest, dt = CFL h / c (SPEC section 4), only to size the run */
+        const sph_material mat = {&sph_material_neohooke, c.mu, c.k, c.eta};
+        const double dt = c.cfl * c.kh * c.W / (nx - 1) / sph_material_wave_speed(&mat, c.rho0);
+        long steps = (long)(budget / res[r]);
+        if (steps < 20)
+          steps = 20;
+        cc.t_end = steps * dt;
+        cc.dt_out = cc.t_end;
+        sph_series s;
+        const sph_run_opts o = {0};
+        if (sph_run(&cc, nx, ny, &o, &s)) {
+          fprintf(stderr, "sph_bench: %s\n", sph_error_message());
+          return 2;
+        }
+        const sph_timers *tm = &s.timers;
+        const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
+        const double rate = (double)res[r] * (double)s.steps / tm->step;
+        const char *path = tm->lattice_calls == tm->rhs_calls && tm->rhs_calls ? "lattice" : "general";
+        printf("%9d %-8s %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f %8.0f\n", res[r], path, t, s.steps,
+               tm->step, rate, rate / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step,
+               100 * tm->force / tm->step, 100 * tm->hourglass / tm->step, 100 * upd / tm->step,
+               sph_run_bytes(&cc, nx, ny) / res[r]);
+        fflush(stdout);
+        sph_series_free(&s);
       }
-      const sph_timers *tm = &s.timers;
-      const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
-      const double rate = (double)res[r] * (double)s.steps / tm->step;
-      printf("%9d %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f %8.0f\n", res[r], t, s.steps, tm->step,
-             rate, rate / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step, 100 * tm->force / tm->step,
-             100 * tm->hourglass / tm->step, 100 * upd / tm->step, sph_run_bytes(&cc, nx, ny) / res[r]);
-      fflush(stdout);
-      sph_series_free(&s);
-    }
   }
   struct rusage ru;
   if (!getrusage(RUSAGE_SELF, &ru))
-    printf("# peak resident memory of the process: %.1f MiB (the largest run's)\n", ru.ru_maxrss / 1024.0);
+    printf("# peak resident memory of the process: %.1f MiB (the largest run's), %.0f bytes per particle of the largest\n",
+           ru.ru_maxrss / 1024.0, ru.ru_maxrss * 1024.0 / res[nres - 1]);
   printf("# p-steps/s = particles x RK3 steps / wall seconds in the integrator (3 right-hand sides a step);\n"
-         "# F%%: deformation gradient (rate form: current kernels, L); force%%: internal force and the\n"
-         "# hourglass force's gather; hg%%: the hourglass pair pass (Ganzenmueller scalars or penalty);\n"
+         "# path: lattice = the referential form's stencil path (sph.operator = auto where it applies),\n"
+         "# general = the CSR rows everywhere; the two give the same numbers.\n"
+         "# F%%: deformation gradient (rate form: current kernels, L; lattice path: F and the stress fused\n"
+         "# per lattice row, sigma%% then 0); force%%: internal force and the hourglass force's gather;\n"
+         "# hg%%: the hourglass pair pass (Ganzenmueller scalars or penalty);\n"
          "# upd%%: the integrator's vector updates; B/p_est: the run's memory estimate per particle, the\n"
          "# figure sphsolid checks against the machine's memory before allocating.\n");
   return 0;

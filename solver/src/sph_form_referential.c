@@ -135,6 +135,7 @@ static int referential_rhs_lattice(sph_model *m, const sph_stencil *st, const do
   dydt[m->whg_index] = sph_force_lattice(&terms, st, nx, ny, v, dydt);
   m->timers.force += sph_clock() - t2;
   m->timers.rhs_calls++;
+  m->timers.lattice_calls++;
   return SPH_OK;
 }
 

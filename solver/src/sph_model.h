@@ -37,6 +37,7 @@ typedef struct {
   double step;                 /* seconds in the integrator, right-hand sides included */
   long rhs_calls;
   long rebuilds;               /* neighbour-list builds (rate form) */
+  long lattice_calls;          /* right-hand sides by the lattice path (referential form, sph_stencil.h) */
 } sph_timers;
 
 typedef struct sph_model {
