@@ -21,6 +21,9 @@ typedef struct {
   int (*rhs)(struct sph_model *m, const double *y, double *dydt);
   /* The integrator's forward-Euler substep out = E(y) given k = f(y); NULL: out = y + dt k. */
   void (*euler)(struct sph_model *m, double dt, const double *y, const double *k, double *out);
+  /* Once the loads have read the operators: drops what the form's right-hand side never reads; NULL:
+   * nothing. SPH_OK or an error code with the message set. */
+  int (*release)(struct sph_model *m);
 } sph_form_type;
 
 extern const sph_form_type sph_form_referential, sph_form_rate, sph_form_rate_exp;

@@ -30,6 +30,12 @@ static int referential_alloc(sph_model *m)
 
 static void referential_free(void *data) { sph_stencil_free(data); }
 
+/* the lattice path: the stencil force rows of the reference operator go (sph_stencil_release) */
+static int referential_release(sph_model *m)
+{
+  return m->form_data ? sph_stencil_release(m->form_data, m->ref, &m->hourglass->stiffness) : SPH_OK;
+}
+
 /* F_a = 1 + G - u_a (x) S_a with G = sum_b V_b u_b (x) grad W~_b(X_a) (eq. 8), and x_a = X_a + u_a */
 static inline void referential_finish(sph_model *m, int a, const double *u, const double G[4], double s0, double s1)
 {
@@ -184,4 +190,5 @@ const sph_form_type sph_form_referential = {.name = "referential",
                                             .free = referential_free,
                                             .deformation = referential_deformation,
                                             .rhs = referential_rhs,
-                                            .euler = NULL};
+                                            .euler = NULL,
+                                            .release = referential_release};

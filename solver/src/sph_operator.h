@@ -10,6 +10,8 @@
 #include "sph_correct.h"
 #include "sph_lattice.h"
 
+struct sph_stencil;
+
 /* Rows are the body particles; entry e of row a (start[a] <= e < start[a + 1]) is neighbour idx[e]. */
 typedef struct {
   int rows;
@@ -20,6 +22,7 @@ typedef struct {
   int *upper;     /* row a: its first entry with b > a (reference operator only, else NULL) */
   double *S;      /* row a: S_a = sum_{b != a} V_b grad W~_b(x_a), layers included, 2 each */
   size_t cap;     /* entries allocated */
+  const struct sph_stencil *stencil; /* non-NULL: its stencil force rows are released, empty (sph_stencil.h) */
 } sph_operator;
 
 /* The corrected kernel's gradients at the reference positions: body neighbours b != a within 2h;

@@ -258,7 +258,8 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   sph_model *m = NULL;
   sph_load *load = NULL;
   if (sph_run_physics(c, &p) || !(m = sph_model_alloc(&p, nx, ny)) ||
-      (c->exact_modes && !(load = sph_load_alloc(c, m)))) {
+      (c->exact_modes && !(load = sph_load_alloc(c, m))) || (p.form->release && p.form->release(m))) {
+    sph_load_free(load);
     sph_model_free(m);
     return sph_error(SPH_EINVAL, "%s at %d x %d particles: %s", c->path, nx, ny, sph_error_message());
   }

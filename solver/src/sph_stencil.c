@@ -165,3 +165,48 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   *applies = 1;
   return s;
 }
+
+int sph_stencil_release(const sph_stencil *s, sph_operator *ref, double **stiffness)
+{
+  const int nb = ref->rows, nx = s->nx;
+  size_t kept = 0;
+  for (int a = 0; a < nb; a++)
+    if (!sph_stencil_force_row(s, a % nx, a / nx))
+      kept += (size_t)(ref->start[a + 1] - ref->start[a]);
+  const size_t cap = kept ? kept : 1;
+  int *idx = malloc(cap * sizeof *idx);
+  double *g = malloc(2 * cap * sizeof *g), *gT = malloc(2 * cap * sizeof *gT);
+  double *k = stiffness && *stiffness ? malloc(cap * sizeof *k) : NULL;
+  if (!idx || !g || !gT || (stiffness && *stiffness && !k)) {
+    free(idx), free(g), free(gT), free(k);
+    return sph_error(SPH_ENOMEM, "out of memory compacting the reference operator");
+  }
+  size_t n = 0;
+  for (int a = 0; a < nb; a++) {
+    const int e0 = ref->start[a], e1 = ref->start[a + 1], up = ref->upper[a];
+    ref->start[a] = (int)n;
+    ref->upper[a] = (int)n;
+    if (sph_stencil_force_row(s, a % nx, a / nx))
+      continue;
+    ref->upper[a] = (int)n + (up - e0);
+    for (int e = e0; e < e1; e++, n++) {
+      idx[n] = ref->idx[e];
+      g[2 * n] = ref->g[2 * e];
+      g[2 * n + 1] = ref->g[2 * e + 1];
+      gT[2 * n] = ref->g_transposed[2 * e];
+      gT[2 * n + 1] = ref->g_transposed[2 * e + 1];
+      if (k)
+        k[n] = (*stiffness)[e];
+    }
+  }
+  ref->start[nb] = (int)n;
+  free(ref->idx), free(ref->g), free(ref->g_transposed), free(ref->reverse);
+  ref->idx = idx, ref->g = g, ref->g_transposed = gT, ref->reverse = NULL;
+  ref->cap = cap;
+  if (k) {
+    free(*stiffness);
+    *stiffness = k;
+  }
+  ref->stencil = s;
+  return SPH_OK;
+}

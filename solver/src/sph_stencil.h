@@ -15,7 +15,7 @@
  * the tolerance only guards against a kernel evaluation that is not a function of the offsets alone. */
 #define SPH_STENCIL_TOL 1e-10
 
-typedef struct {
+typedef struct sph_stencil {
   int K;       /* entries, neighbours b != a, in index order */
   int *off;    /* b - a as an index offset */
   double *g;   /* 2 K: V_b grad W~_b(X_a) */
@@ -51,6 +51,16 @@ static inline int sph_stencil_row(const sph_stencil *s, int i, int j)
 {
   return i >= s->f0[0] && i <= s->f1[0] && j >= s->f0[1] && j <= s->f1[1];
 }
+static inline int sph_stencil_force_row(const sph_stencil *s, int i, int j)
+{
+  return i >= s->d0[0] && i <= s->d1[0] && j >= s->d0[1] && j <= s->d1[1];
+}
+
+/* Releases the rows of ref that the lattice path never reads, the stencil force rows (their sums, F,
+ * force and hourglass scalars, all by the stencil): their entries, and theirs in *stiffness (per
+ * entry, NULL: none), go; ref->reverse goes; ref->stencil = s marks the released rows (empty). For a
+ * run whose loads have read the operator already. SPH_OK, or SPH_ENOMEM with ref unchanged. */
+int sph_stencil_release(const sph_stencil *s, sph_operator *ref, double **stiffness);
 
 /* The stencil's bytes. */
 size_t sph_stencil_bytes(const sph_stencil *s);
