@@ -105,13 +105,40 @@ void sph_operator_buffers_free(sph_operator_buffers *b)
   b->cap = 0;
 }
 
+/* The lattice points within the support R of body particle a by their lattice offsets
+ * (sph_lattice_offset), so that rows with the same surroundings have the same set even with a point
+ * at exactly R (the cells, a little wider, return a superset), in index order: buf->nbr, their offsets
+ * in buf->xb. Their count, or -1 out of memory. */
+static long operator_neighbours(const sph_lattice *l, const sph_cells *cells, int a, double R, sph_operator_buffers *buf)
+{
+  size_t k = sph_cells_query(cells, l->X + 2 * a, 0, NULL);
+  if (k > buf->cap && sph_operator_buffers_reserve(buf, 2 * k))
+    return -1;
+  k = sph_cells_query(cells, l->X + 2 * a, buf->cap, buf->nbr);
+  sph_operator_sort_row(buf->nbr, k);
+  size_t n = 0;
+  for (size_t i = 0; i < k; i++) {
+    double d[2];
+    sph_lattice_offset(l, a, buf->nbr[i], d);
+    if (d[0] * d[0] + d[1] * d[1] < R * R) {
+      buf->nbr[n] = buf->nbr[i];
+      buf->xb[2 * n] = d[0];
+      buf->xb[2 * n + 1] = d[1];
+      n++;
+    }
+  }
+  return (long)n;
+}
+
 /* Neighbours of every body particle (within 2h, all lattice points); corrected kernel gradients
- * at X_a from the neighbours' lattice offsets (sph_lattice_offset); entries kept for body neighbours b != a, the rest enters S_a only. */
+ * at X_a from the neighbours' lattice offsets; entries kept for body neighbours b != a, the rest
+ * enters S_a only. */
 sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh)
 {
   const int nb = l->n_body;
   sph_operator *op = calloc(1, sizeof *op);
-  sph_cells *cells = sph_cells_alloc((size_t)l->n, l->X, SPH_KERNEL_SUPPORT * h);
+  const double R = SPH_KERNEL_SUPPORT * h;
+  sph_cells *cells = sph_cells_alloc((size_t)l->n, l->X, R * (1.0 + 1e-9));
   sph_operator_buffers buf = {0};
   if (op) {
     op->rows = nb;
@@ -123,12 +150,10 @@ sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel
   size_t total = 0;
   for (int a = 0; a < nb && !rc; a++) { /* row lengths */
     op->start[a] = (int)total;
-    size_t k = sph_cells_query(cells, l->X + 2 * a, 0, NULL);
-    if (k > buf.cap && sph_operator_buffers_reserve(&buf, 2 * k))
+    const long k = operator_neighbours(l, cells, a, R, &buf);
+    if (k < 0)
       rc = SPH_ENOMEM;
-    else
-      k = sph_cells_query(cells, l->X + 2 * a, buf.cap, buf.nbr);
-    for (size_t i = 0; i < k && !rc; i++)
+    for (long i = 0; i < k; i++)
       total += buf.nbr[i] < nb && buf.nbr[i] != a;
   }
   if (!rc) {
@@ -137,14 +162,11 @@ sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel
   }
   size_t e = 0;
   for (int a = 0; a < nb && !rc; a++) {
-    const size_t k = sph_cells_query(cells, l->X + 2 * a, buf.cap, buf.nbr);
+    const size_t k = (size_t)operator_neighbours(l, cells, a, R, &buf); /* the buffers hold every row by now */
     int *nbr = buf.nbr;
     double *xb = buf.xb, *Vb = buf.Vb, *gW = buf.gW;
-    sph_operator_sort_row(nbr, k);
-    for (size_t i = 0; i < k; i++) { /* relative to X_a: the same inputs for every interior row */
-      sph_lattice_offset(l, a, nbr[i], xb + 2 * i);
+    for (size_t i = 0; i < k; i++) /* xb relative to X_a: the same inputs for every interior row */
       Vb[i] = l->V[nbr[i]];
-    }
     static const double origin[2] = {0.0, 0.0};
     rc = sph_correct_eval(kernel, h, fd_dh, origin, k, xb, Vb, buf.Wt, gW);
     if (rc) {

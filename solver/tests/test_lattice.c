@@ -89,11 +89,15 @@ static void test_swing(void **state)
   const char *maxwell[] = {"time.end=0.5", "material.model=maxwell", "material.eta=0.2", NULL};
   const char *maxwell_off[] = {"time.end=0.5", "material.model=maxwell", "material.eta=0.2", "sph.hourglass=off", NULL};
   const char *standard[] = {"time.end=0.5", "sph.kernel=standard", NULL};
+  /* kh = 1.5: lattice points at exactly 2h = 3 dx, in or out of each row's cells by rounding; the
+   * operator decides by the lattice offsets, so the rows stay one stencil */
+  const char *wide[] = {"time.end=0.5", "sph.kh=1.5", NULL};
   compare("swing 441, neo-Hooke, hourglass force", path, force);
   compare("swing 441, neo-Hooke, hourglass off", path, off);
   compare("swing 441, Maxwell eta = 0.2, hourglass force", path, maxwell);
   compare("swing 441, Maxwell eta = 0.2, hourglass off", path, maxwell_off);
   compare("swing 441, standard kernel", path, standard);
+  compare("swing 441, kh = 1.5", path, wide);
   unlink(path);
 }
 
