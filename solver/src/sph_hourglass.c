@@ -14,6 +14,7 @@ void sph_hourglass_free(sph_hourglass *hg)
     return;
   free(hg->stiffness);
   free(hg->scalar);
+  free(hg->half_scalar);
   free(hg->penalty_force);
   free(hg->energy);
   free(hg->residual);
@@ -30,17 +31,19 @@ sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref
     hg->penalty_force = malloc(2 * nb * sizeof *hg->penalty_force);
     hg->energy = malloc(nb * sizeof *hg->energy);
     hg->residual = malloc(nb * sizeof *hg->residual);
+    hg->nb = (int)nb;
   }
   if (!hg || !hg->stiffness || !hg->scalar || !hg->penalty_force || !hg->energy || !hg->residual) {
     sph_error(SPH_ENOMEM, "out of memory for the hourglass control of %zu particles", nb);
     sph_hourglass_free(hg);
     return NULL;
   }
-  const double *X = l->X;
   for (size_t a = 0; a < nb; a++)
     for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
       const int b = ref->idx[e];
-      const double d0 = X[2 * b] - X[2 * a], d1 = X[2 * b + 1] - X[2 * a + 1], r2 = d0 * d0 + d1 * d1;
+      double d[2];
+      sph_lattice_offset(l, (int)a, b, d);
+      const double r2 = d[0] * d[0] + d[1] * d[1];
       hg->stiffness[e] = sph_pair_hourglass_stiffness(gE, l->V[a], l->V[b], sph_kernel_w(h, sqrt(r2)), r2);
     }
   return hg;
@@ -50,30 +53,96 @@ void sph_hourglass_scalars(sph_hourglass *hg, const sph_lattice *l, const sph_op
                            const double *x)
 {
   const int nb = ref->rows;
-  const double *X = l->X;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++)
     for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
       const int a = ref->idx[e];
-      double d[2];
+      double d[2], D[2];
       const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
-      sph_pair_mismatch(F + 4 * c, F + 4 * a, X[2 * a] - X[2 * c], X[2 * a + 1] - X[2 * c + 1], x0, x1, d);
+      sph_lattice_offset(l, c, a, D);
+      sph_pair_mismatch(F + 4 * c, F + 4 * a, D[0], D[1], x0, x1, d);
       hg->scalar[e] = hg->scalar[ref->reverse[e]] = sph_pair_hourglass_scalar(hg->stiffness[e], d, x0, x1);
     }
+}
+
+int sph_hourglass_use_lattice(sph_hourglass *hg, int Kh)
+{
+  const size_t nb = (size_t)(hg->nb ? hg->nb : 1);
+  free(hg->scalar);
+  hg->scalar = NULL;
+  hg->half_scalar = malloc(nb * (size_t)(Kh ? Kh : 1) * sizeof *hg->half_scalar);
+  return hg->half_scalar ? SPH_OK
+                         : sph_error(SPH_ENOMEM, "out of memory for the hourglass scalars of %zu particles", nb);
+}
+
+/* the Ganzenmueller scalar of the pair (c, a): offset D = X_a - X_c, stiffness k */
+static inline double hourglass_pair(const double *F, const double *x, int c, int a, const double D[2], double k)
+{
+  double d[2];
+  const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
+  sph_pair_mismatch(F + 4 * c, F + 4 * a, D[0], D[1], x0, x1, d);
+  return sph_pair_hourglass_scalar(k, d, x0, x1);
+}
+
+/* particles c0 <= c < c1 by the stencil */
+static inline void hourglass_span_stencil(double *s, const sph_stencil *st, const double *F, const double *x, int c0,
+                                          int c1)
+{
+  const int Kh = st->Kh;
+  for (int c = c0; c < c1; c++)
+    for (int q = 0; q < Kh; q++) {
+      const int k = st->up[q];
+      s[(size_t)c * Kh + q] = hourglass_pair(F, x, c, c + st->off[k], st->dX + 2 * k, st->k[k]);
+    }
+}
+
+/* the same by the reference rows */
+static inline void hourglass_span_rows(double *s, const sph_stencil *st, const sph_lattice *l,
+                                       const sph_operator *ref, const double *stiffness, const double *F,
+                                       const double *x, int c0, int c1)
+{
+  const int Kh = st->Kh;
+  for (int c = c0; c < c1; c++)
+    for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
+      const int a = ref->idx[e];
+      double D[2];
+      sph_lattice_offset(l, c, a, D);
+      s[(size_t)c * Kh + st->half[a - c - 1]] = hourglass_pair(F, x, c, a, D, stiffness[e]);
+    }
+}
+
+void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, const sph_lattice *l,
+                                   const sph_operator *ref, const double *F, const double *x)
+{
+  const int nx = l->nx, ny = l->ny;
+  double *s = hg->half_scalar;
+  const double *k = hg->stiffness;
+#pragma omp parallel for schedule(static) if (ref->rows >= SPH_OMP_MIN)
+  for (int j = 0; j < ny; j++) {
+    const int row = j * nx;
+    if (j < st->f0[1] || j > st->f1[1]) {
+      hourglass_span_rows(s, st, l, ref, k, F, x, row, row + nx);
+      continue;
+    }
+    hourglass_span_rows(s, st, l, ref, k, F, x, row, row + st->f0[0]);
+    hourglass_span_stencil(s, st, F, x, row + st->f0[0], row + st->f1[0] + 1);
+    hourglass_span_rows(s, st, l, ref, k, F, x, row + st->f1[0] + 1, row + nx);
+  }
 }
 
 void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,
                            const double *u, double *Pi)
 {
   const int nb = ref->rows;
-  const double *X = l->X;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
     double Q[4] = {0, 0, 0, 0}, f[2] = {0, 0}, en = 0;
     const double *Fa = F + 4 * a;
     for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
       const int b = ref->idx[e];
-      const double X0 = X[2 * b] - X[2 * a], X1 = X[2 * b + 1] - X[2 * a + 1];
+      double D[2];
+      sph_lattice_offset(l, a, b, D);
+      const double X0 = D[0], X1 = D[1];
       const double x0 = X0 + u[2 * b] - u[2 * a], x1 = X1 + u[2 * b + 1] - u[2 * a + 1];
       double d[2];
       sph_pair_mismatch(Fa, F + 4 * b, X0, X1, x0, x1, d);
@@ -87,20 +156,31 @@ void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_op
   }
 }
 
+/* one neighbour's terms of the indicator: w |e_ab|^2 / |X_ab|^2 into *num, w into *den */
+static inline void hourglass_residual_pair(const sph_lattice *l, double h, const double *F, const double *u, int a,
+                                           int b, double *num, double *den)
+{
+  double D[2];
+  sph_lattice_offset(l, a, b, D);
+  const double X0 = D[0], X1 = D[1];
+  const double x0 = X0 + u[2 * b] - u[2 * a], x1 = X1 + u[2 * b + 1] - u[2 * a + 1];
+  double r[2];
+  sph_pair_mismatch(F + 4 * a, F + 4 * b, X0, X1, x0, x1, r);
+  const double R2 = X0 * X0 + X1 * X1, w = sph_kernel_w(h, sqrt(R2));
+  *num += w * (r[0] * r[0] + r[1] * r[1]) / R2;
+  *den += w;
+}
+
 double sph_hourglass_residual(const sph_lattice *l, const sph_operator *ref, double h, const double *F,
                               const double *u, int a)
 {
-  const double *X = l->X, *Fa = F + 4 * a;
   double num = 0, den = 0;
-  for (int e = ref->start[a]; e < ref->start[a + 1]; e++) {
-    const int b = ref->idx[e];
-    const double X0 = X[2 * b] - X[2 * a], X1 = X[2 * b + 1] - X[2 * a + 1];
-    const double x0 = X0 + u[2 * b] - u[2 * a], x1 = X1 + u[2 * b + 1] - u[2 * a + 1];
-    double r[2];
-    sph_pair_mismatch(Fa, F + 4 * b, X0, X1, x0, x1, r);
-    const double R2 = X0 * X0 + X1 * X1, w = sph_kernel_w(h, sqrt(R2));
-    num += w * (r[0] * r[0] + r[1] * r[1]) / R2;
-    den += w;
-  }
+  const sph_stencil *st = ref->stencil;
+  if (st && sph_stencil_force_row(st, a % l->nx, a / l->nx)) /* a released row: its neighbours by the stencil */
+    for (int k = 0; k < st->K; k++)
+      hourglass_residual_pair(l, h, F, u, a, a + st->off[k], &num, &den);
+  else
+    for (int e = ref->start[a]; e < ref->start[a + 1]; e++)
+      hourglass_residual_pair(l, h, F, u, a, ref->idx[e], &num, &den);
   return den > 0 ? sqrt(num / den) : 0.0;
 }

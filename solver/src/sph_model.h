@@ -29,6 +29,7 @@ typedef struct {
   const sph_form_type *form;
   int force;        /* enum sph_force_form */
   double skin;      /* rate form: Verlet skin as a fraction of h */
+  int operator_general; /* referential form: 1 forces the general CSR path (no lattice stencil) */
 } sph_physics;
 
 typedef struct {
@@ -36,6 +37,7 @@ typedef struct {
   double step;                 /* seconds in the integrator, right-hand sides included */
   long rhs_calls;
   long rebuilds;               /* neighbour-list builds (rate form) */
+  long lattice_calls;          /* right-hand sides by the lattice path (referential form, sph_stencil.h) */
 } sph_timers;
 
 typedef struct sph_model {

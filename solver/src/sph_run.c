@@ -197,6 +197,7 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
                                                    : &sph_form_rate;
   p->force = c->force;
   p->skin = c->skin;
+  p->operator_general = c->operator_general;
   if (!p->mat.type)
     return sph_error(SPH_EINVAL, "%s: [material] model = %s is not a material of the solver", c->path, c->model_str);
   if (p->hourglass == SPH_HG_PENALTY && (p->form->nF || p->force == SPH_FORCE_COLLOCATION))
@@ -257,7 +258,8 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   sph_model *m = NULL;
   sph_load *load = NULL;
   if (sph_run_physics(c, &p) || !(m = sph_model_alloc(&p, nx, ny)) ||
-      (c->exact_modes && !(load = sph_load_alloc(c, m)))) {
+      (c->exact_modes && !(load = sph_load_alloc(c, m))) || (p.form->release && p.form->release(m))) {
+    sph_load_free(load);
     sph_model_free(m);
     return sph_error(SPH_EINVAL, "%s at %d x %d particles: %s", c->path, nx, ny, sph_error_message());
   }
