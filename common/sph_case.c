@@ -67,9 +67,12 @@ static const case_key keys[] = {
   {"sph", "skin", K_REAL, OFF(skin), "0.3", NULL, 0, 2, 0, 0},
   {"sph", "variants_kernels", K_LIST, OFF(variants_kernels), "standard, corrected, corrected-fd",
    "standard|corrected|corrected-fd", 0, 0, 0, 0},
-  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate", "referential|rate", 0, 0, 0, 0},
+  /* rate-<smoothing>: the rate form with [sph] smoothing = <smoothing> (rate alone: fixed h) */
+  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate, rate-volume",
+   "referential|rate|rate-volume|rate-stretch", 0, 0, 0, 0},
   {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},
+  {"sph", "smoothing", K_STR, OFF(smoothing_str), "fixed", "fixed|volume|stretch", 0, 0, 0, 0},
   {"sph", "traction", K_STR, OFF(traction_str), "operator", "operator|trapezoid", 0, 0, 0, 0},
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0, OFF(n_meshes)},
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0, 0},
@@ -509,6 +512,9 @@ static int check_case(parse_ctx *ctx)
   c->deformation = !strcmp(c->deformation_str, "rate") ? SPH_DEFORMATION_RATE : SPH_DEFORMATION_REFERENTIAL;
   c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
   c->rate_exp = !strcmp(c->rate_update_str, "exp");
+  c->smoothing = !strcmp(c->smoothing_str, "volume")    ? SPH_SMOOTHING_VOLUME
+                 : !strcmp(c->smoothing_str, "stretch") ? SPH_SMOOTHING_STRETCH
+                                                        : SPH_SMOOTHING_FIXED;
   c->traction_operator = !strcmp(c->traction_str, "operator");
   if (strpbrk(c->name, ", \t/"))
     return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word (no spaces, commas or slashes)",
@@ -631,6 +637,7 @@ void sph_case_print(const sph_case *c, void *file)
           c->kernel_str, c->kh, c->fd_dh, c->hourglass_str, c->hg_coeff, c->clamp_layers);
   fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n", c->deformation_str, c->force_str,
           c->skin, c->rate_update_str);
+  fprintf(f, "# smoothing: %s\n", c->smoothing_str);
   if (c->exact_modes)
     fprintf(f, "# traction: %s\n", c->traction_str);
   for (int i = 0; i < c->exact_modes; i++) {

@@ -17,6 +17,8 @@ enum sph_edge { SPH_EDGE_BOTTOM = 0, SPH_EDGE_RIGHT = 1, SPH_EDGE_TOP = 2, SPH_E
 enum sph_model_kind { SPH_MODEL_NEOHOOKE = 0, SPH_MODEL_MAXWELL = 1 };
 enum sph_hourglass { SPH_HG_OFF = 0, SPH_HG_FORCE = 1, SPH_HG_PENALTY = 2 };
 enum sph_deformation { SPH_DEFORMATION_REFERENTIAL = 0, SPH_DEFORMATION_RATE = 1 };
+/* rate form: h fixed, or h_a = h sqrt(J_a) (the current volume), or h_a = h lambda_max(F_a) */
+enum sph_smoothing { SPH_SMOOTHING_FIXED = 0, SPH_SMOOTHING_VOLUME = 1, SPH_SMOOTHING_STRETCH = 2 };
 enum sph_force_form { SPH_FORCE_ADJOINT = 0, SPH_FORCE_COLLOCATION = 1 };
 
 /* [thresholds] <metric>[.<particles>] = bound; particles 0: every resolution */
@@ -57,6 +59,8 @@ typedef struct {
   int deformation, force; /* enum sph_deformation, enum sph_force_form */
   double skin;            /* rate form: Verlet skin as a fraction of h */
   char rate_update_str[SPH_CASE_STR];
+  char smoothing_str[SPH_CASE_STR];
+  int smoothing;          /* enum sph_smoothing */
   char traction_str[SPH_CASE_STR]; /* exact cases: how the traction becomes nodal forces */
   int traction_operator;           /* 1: operator (the gradient's own boundary flux), 0: trapezoid */
   /* the variants study (harness, label paper): lists of kernels, deformation and force forms */

@@ -450,7 +450,12 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
           arg(&cmd, "--breakdown-status"), arg(&cmd, "1,2"), arg(&cmd, "--breakdown-match");
           arg(&cmd, "step [0-9]+, t = "), arg(&cmd, "--"), arg(&cmd, "%s", P->solver), arg(&cmd, "run");
           arg(&cmd, "%s", ini), arg(&cmd, "--particles"), arg(&cmd, "%d", n), arg(&cmd, "--kernel"), arg(&cmd, "%s", k);
-          arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%s", de), arg(&cmd, "--set"), arg(&cmd, "sph.force=%s", fo);
+          /* de = rate-<smoothing>: the rate form with that smoothing length */
+          const int adaptive = !strncmp(de, "rate-", 5);
+          const char *sm = adaptive ? de + 5 : "fixed";
+          arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%.*s", adaptive ? 4 : (int)strlen(de), de);
+          arg(&cmd, "--set"), arg(&cmd, "sph.smoothing=%s", sm);
+          arg(&cmd, "--set"), arg(&cmd, "sph.force=%s", fo);
           str(name, sizeof name, "sphvar_%s", id);
           add_test(f, name, &cmd);
           set_props(f, name, "ENVIRONMENT", "OMP_NUM_THREADS=1", "FIXTURES_REQUIRED", "validate_report",

@@ -72,6 +72,11 @@ void sph_cells_free(sph_cells *c)
 
 size_t sph_cells_query(const sph_cells *c, const double p[2], size_t max, int *out)
 {
+  return sph_cells_query_within(c, p, c->R, max, out);
+}
+
+size_t sph_cells_query_within(const sph_cells *c, const double p[2], double r, size_t max, int *out)
+{
   const int ci = cell_of(c, p[0], c->x0, c->nx), cj = cell_of(c, p[1], c->y0, c->ny);
   size_t cnt = 0;
   for (int j = cj - 1; j <= cj + 1; j++) {
@@ -84,7 +89,7 @@ size_t sph_cells_query(const sph_cells *c, const double p[2], size_t max, int *o
       for (int s = c->start[k]; s < c->start[k + 1]; s++) {
         const int q = c->item[s];
         const double dx = c->x[2 * q] - p[0], dy = c->x[2 * q + 1] - p[1];
-        if (dx * dx + dy * dy < c->R * c->R) {
+        if (dx * dx + dy * dy < r * r) {
           if (cnt < max)
             out[cnt] = q;
           cnt++;

@@ -13,4 +13,7 @@ void sph_cells_free(sph_cells *c);
  * returns their number (larger than max means out was too small). */
 size_t sph_cells_query(const sph_cells *c, const double p[2], size_t max, int *out);
 
+/* The same for the radius r <= R (a point's own search radius in a list built with the largest). */
+size_t sph_cells_query_within(const sph_cells *c, const double p[2], double r, size_t max, int *out);
+
 #endif

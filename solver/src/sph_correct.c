@@ -61,27 +61,27 @@ static double correct_value(double h, const double x[2], const double xb[2], con
   return alpha * sph_kernel_w(h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
 }
 
-/* Exact derivative of eqs. (1)-(3): d beta = M^-1 (dm - dM beta), d alpha = -alpha^2 ds. The kernel
- * and its gradient are evaluated once per neighbour (kept in Wt and gWt until overwritten). */
-static int correct_analytic(double h, const double x[2], size_t nb, const double *xb,
-                            const double *Vb, double *Wt, double *gWt)
+/* Exact derivative of eqs. (1)-(3): d beta = M^-1 (dm - dM beta), d alpha = -alpha^2 ds, given the
+ * spline's W_b(x) in Wt and grad W_b(x) in gWt (overwritten by W~_b, grad W~_b). */
+static int correct_analytic_given(const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt,
+                                  double *gWt)
 {
   double M[3] = {0, 0, 0}, mv[2] = {0, 0}, dM[2][3] = {{0}}, dm[2][2] = {{0}};
   for (size_t b = 0; b < nb; b++) {
-    const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
-    double *g = gWt + 2 * b;
-    const double w = sph_kernel_w(h, hypot(r[0], r[1])), vw = Vb[b] * w;
-    sph_kernel_grad(h, r, g);
-    Wt[b] = w;
-    correct_moments_add(vw, r[0], r[1], M, mv);
-    for (int k = 0; k < 2; k++) {
-      const double e0 = (k == 0), e1 = (k == 1), vg = Vb[b] * g[k];
-      dM[k][0] += 2.0 * e0 * r[0] * vw + r[0] * r[0] * vg;
-      dM[k][1] += (e0 * r[1] + r[0] * e1) * vw + r[0] * r[1] * vg;
-      dM[k][2] += 2.0 * e1 * r[1] * vw + r[1] * r[1] * vg;
-      dm[k][0] -= e0 * vw + r[0] * vg;
-      dm[k][1] -= e1 * vw + r[1] * vg;
-    }
+    const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
+    const double vw = Vb[b] * Wt[b], vg0 = Vb[b] * gWt[2 * b], vg1 = Vb[b] * gWt[2 * b + 1];
+    correct_moments_add(vw, r0, r1, M, mv);
+    /* d/dx_k of M = sum V r r^T W and m = -sum V r W, dr/dx_k = e_k, written out per k */
+    dM[0][0] += 2.0 * r0 * vw + r0 * r0 * vg0;
+    dM[0][1] += r1 * vw + r0 * r1 * vg0;
+    dM[0][2] += r1 * r1 * vg0;
+    dm[0][0] -= vw + r0 * vg0;
+    dm[0][1] -= r1 * vg0;
+    dM[1][0] += r0 * r0 * vg1;
+    dM[1][1] += r0 * vw + r0 * r1 * vg1;
+    dM[1][2] += 2.0 * r1 * vw + r1 * r1 * vg1;
+    dm[1][0] -= r0 * vg1;
+    dm[1][1] -= vw + r1 * vg1;
   }
   double beta[2] = {0, 0}, det = 0; /* set by correct_solve */
   const int rc = correct_solve(M, mv, x, beta, &det);
@@ -113,6 +113,23 @@ static int correct_analytic(double h, const double x[2], size_t nb, const double
     Wt[b] *= alpha;
   }
   return SPH_OK;
+}
+
+/* eqs. (1)-(3) at x: the spline W_b(x) and its gradient, then their correction */
+static int correct_analytic(double h, const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt,
+                            double *gWt)
+{
+  for (size_t b = 0; b < nb; b++) {
+    const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
+    Wt[b] = sph_kernel_w(h, hypot(r[0], r[1]));
+    sph_kernel_grad(h, r, gWt + 2 * b);
+  }
+  return correct_analytic_given(x, nb, xb, Vb, Wt, gWt);
+}
+
+int sph_correct_given(const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt)
+{
+  return correct_analytic_given(x, nb, xb, Vb, Wt, gWt);
 }
 
 /* Forward difference of eq. (4): (W~_b(x + dh e_k) - W~_b(x)) / dh, dh = fd_dh h. */

@@ -14,4 +14,9 @@ enum sph_kernel_mode { SPH_KERNEL_STANDARD = 0, SPH_KERNEL_CORRECTED = 1, SPH_KE
 int sph_correct_eval(enum sph_kernel_mode mode, double h, double fd_dh, const double x[2],
                      size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt);
 
+/* The correction of eqs. (1)-(3) with its analytic gradient when the caller has evaluated the spline:
+ * Wt[b] = W(|x - x_b|) and gWt[2b..2b+1] = grad_x W on input (any smoothing length, e.g. the
+ * particle's own), W~_b(x) and grad W~_b(x) on output; SPH_ESING as sph_correct_eval. */
+int sph_correct_given(const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt);
+
 #endif

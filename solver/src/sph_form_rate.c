@@ -4,6 +4,7 @@
  * the adjoint of that operator applied to V sigma (or its collocation form). Two table entries:
  * "rate" integrates dF/dt = L F with the rest of the state; "rate-exp" advances F <- exp(dt L) F in
  * every Euler substep of the integrator. State y = [u (2 nb), v (2 nb), F (4 nb), W_hg, W_ext]. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -20,6 +21,7 @@ typedef struct {
   sph_verlet *verlet; /* the current operator */
   double *pos;        /* positions of all lattice points, 2 n (layers at rest) */
   double *V;          /* current volumes of all lattice points, n (layers: V0) */
+  double *h;          /* smoothing length per body particle (adaptive smoothing), NULL: fixed h */
   double *L;          /* velocity gradient per body particle, 4 each */
   double *Vsigma;     /* V_a sigma_a = V0_a P_a F_a^T per body particle, 4 each */
 } rate_data;
@@ -32,6 +34,7 @@ static void rate_free(void *data)
   sph_verlet_free(r->verlet);
   free(r->pos);
   free(r->V);
+  free(r->h);
   free(r->L);
   free(r->Vsigma);
   free(r);
@@ -51,6 +54,8 @@ static int rate_alloc(sph_model *m)
   r->V = malloc(n * sizeof *r->V);
   r->L = malloc(4 * nb * sizeof *r->L);
   r->Vsigma = malloc(4 * nb * sizeof *r->Vsigma);
+  if (m->p.smoothing != SPH_SMOOTHING_FIXED && !(r->h = malloc(nb * sizeof *r->h)))
+    return sph_error(SPH_ENOMEM, "out of memory for the rate form");
   if (!r->pos || !r->V || !r->L || !r->Vsigma)
     return sph_error(SPH_ENOMEM, "out of memory for the rate form");
   memcpy(r->V, m->lat->V, n * sizeof *r->V);
@@ -67,6 +72,17 @@ static void rate_deformation(sph_model *m, const double *y)
     m->x[a] = m->lat->X[a] + y[a];
 }
 
+/* The adaptive smoothing length of particle a from its F: h sqrt(J) keeps h_a^2 / V_a = h^2 / V0_a
+ * (the neighbour count of an isotropic deformation); h lambda_max(F), lambda_max^2 the largest
+ * eigenvalue of C = F^T F, keeps the reference neighbours X_b within 2 h of X_a inside 2 h_a. */
+static double rate_smoothing(int mode, double h, const double F[4])
+{
+  if (mode == SPH_SMOOTHING_VOLUME)
+    return h * sqrt(F[0] * F[3] - F[1] * F[2]);
+  const double c11 = F[0] * F[0] + F[2] * F[2], c22 = F[1] * F[1] + F[3] * F[3], c12 = F[0] * F[1] + F[2] * F[3];
+  return h * sqrt(0.5 * (c11 + c22 + hypot(c11 - c22, 2.0 * c12)));
+}
+
 static int rate_rhs(sph_model *m, const double *y, double *dydt)
 {
   rate_data *r = m->form_data;
@@ -77,7 +93,9 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
   for (int a = 0; a < nb; a++)
     r->V[a] = m->lat->V[a] * (Fs[4 * a] * Fs[4 * a + 3] - Fs[4 * a + 1] * Fs[4 * a + 2]); /* V = J V0 */
-  int rc = sph_verlet_update(r->verlet, r->pos, r->V);
+  for (int a = 0; r->h && a < nb; a++)
+    r->h[a] = rate_smoothing(m->p.smoothing, m->h, Fs + 4 * a);
+  int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h);
   m->timers.rebuilds = sph_verlet_builds(r->verlet);
   if (rc)
     return rc;

@@ -29,6 +29,7 @@ typedef struct {
   const sph_form_type *form;
   int force;        /* enum sph_force_form */
   double skin;      /* rate form: Verlet skin as a fraction of h */
+  int smoothing;    /* rate form: enum sph_smoothing (sph_case.h) */
 } sph_physics;
 
 typedef struct {

@@ -197,6 +197,7 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
                                                    : &sph_form_rate;
   p->force = c->force;
   p->skin = c->skin;
+  p->smoothing = c->smoothing;
   if (!p->mat.type)
     return sph_error(SPH_EINVAL, "%s: [material] model = %s is not a material of the solver", c->path, c->model_str);
   if (p->hourglass == SPH_HG_PENALTY && (p->form->nF || p->force == SPH_FORCE_COLLOCATION))

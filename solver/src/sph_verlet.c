@@ -17,8 +17,9 @@ struct sph_verlet {
   sph_operator *op;
   const sph_lattice *lat;
   enum sph_kernel_mode kernel;
-  double h, fd_dh, skin; /* skin: absolute distance */
+  double h, fd_dh, skin; /* h: the fixed smoothing length; skin: absolute distance */
   double *x_build;       /* body positions at the last build, 2 nb */
+  double *h_build;       /* each row's smoothing length at the last build, nb */
   long builds;
   int threads;              /* buffer sets in work */
   sph_operator_buffers *work; /* one set per thread, sized to the longest list */
@@ -30,6 +31,7 @@ void sph_verlet_free(sph_verlet *v)
     return;
   sph_operator_free(v->op);
   free(v->x_build);
+  free(v->h_build);
   for (int t = 0; v->work && t < v->threads; t++)
     sph_operator_buffers_free(&v->work[t]);
   free(v->work);
@@ -56,13 +58,14 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
     v->op->S = malloc(2 * nb * sizeof *v->op->S);
   }
   v->x_build = malloc(2 * nb * sizeof *v->x_build);
+  v->h_build = malloc(nb * sizeof *v->h_build);
 #ifdef _OPENMP
   v->threads = omp_get_max_threads();
 #else
   v->threads = 1;
 #endif
   v->work = calloc((size_t)v->threads, sizeof *v->work);
-  if (!v->op || !v->op->start || !v->op->S || !v->x_build || !v->work) {
+  if (!v->op || !v->op->start || !v->op->S || !v->x_build || !v->h_build || !v->work) {
     sph_error(SPH_ENOMEM, "out of memory for the rate form");
     sph_verlet_free(v);
     return NULL;
@@ -73,29 +76,33 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
 const sph_operator *sph_verlet_operator(const sph_verlet *v) { return v->op; }
 long sph_verlet_builds(const sph_verlet *v) { return v->builds; }
 
-/* Verlet list: every lattice point within 2h + skin of body particle a at the current positions
- * (the particle itself included: it enters the kernel sums), the reverse entries, and the
- * evaluation buffers sized to the longest list. */
-static int verlet_build(sph_verlet *v, const double *pos)
+/* Verlet list: every lattice point b within 2 max(h_a, h_b) + skin of body particle a at the
+ * current positions (h_b = h_a for a fixed layer point; the particle itself included: it enters the
+ * kernel sums), so that b is in the list of a exactly when a is in the list of b and the force can
+ * gather the transposed entries; the reverse entries, and the evaluation buffers sized to the
+ * longest list. h: each row's smoothing length, NULL: the fixed h. */
+static int verlet_build(sph_verlet *v, const double *pos, const double *h)
 {
   const int nb = v->lat->n_body, n = v->lat->n;
   sph_operator *op = v->op;
-  sph_cells *cells = sph_cells_alloc((size_t)n, pos, SPH_KERNEL_SUPPORT * v->h + v->skin);
+  double hmax = 0;
+  for (int a = 0; a < nb; a++) {
+    v->h_build[a] = h ? h[a] : v->h;
+    hmax = fmax(hmax, v->h_build[a]);
+  }
+  const double R = SPH_KERNEL_SUPPORT * hmax + v->skin;
+  sph_cells *cells = sph_cells_alloc((size_t)n, pos, R);
   if (!cells)
     return sph_error(SPH_ENOMEM, "out of memory building the Verlet list");
   size_t total = 0, longest = 0;
-  for (int a = 0; a < nb; a++) {
+  for (int a = 0; a < nb; a++) { /* the candidates within R */
     op->start[a] = (int)total;
-    const size_t k = sph_cells_query(cells, pos + 2 * a, 0, NULL);
-    total += k;
-    longest = k > longest ? k : longest;
+    total += sph_cells_query(cells, pos + 2 * a, 0, NULL);
   }
   op->start[nb] = (int)total;
   int rc = SPH_OK;
   if (total > op->cap) /* a quarter more: fewer reallocations as the body deforms */
     rc = sph_operator_reserve(op, total + total / 4);
-  for (int t = 0; t < v->threads && !rc; t++)
-    rc = sph_operator_buffers_reserve(&v->work[t], longest);
   if (rc) {
     sph_cells_free(cells);
     return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
@@ -103,6 +110,24 @@ static int verlet_build(sph_verlet *v, const double *pos)
   for (int a = 0; a < nb; a++)
     sph_cells_query(cells, pos + 2 * a, (size_t)(op->start[a + 1] - op->start[a]), op->idx + op->start[a]);
   sph_cells_free(cells);
+  size_t kept = 0; /* each list filtered to its pairs, in place (rows only move towards the front) */
+  for (int a = 0; a < nb; a++) {
+    const int e0 = op->start[a], e1 = op->start[a + 1];
+    op->start[a] = (int)kept;
+    for (int e = e0; e < e1; e++) {
+      const int j = op->idx[e];
+      const double d0 = pos[2 * j] - pos[2 * a], d1 = pos[2 * j + 1] - pos[2 * a + 1];
+      const double r = SPH_KERNEL_SUPPORT * (j < nb ? fmax(v->h_build[a], v->h_build[j]) : v->h_build[a]) + v->skin;
+      if (d0 * d0 + d1 * d1 < r * r)
+        op->idx[kept++] = j;
+    }
+    longest = kept - (size_t)op->start[a] > longest ? kept - (size_t)op->start[a] : longest;
+  }
+  op->start[nb] = (int)kept;
+  for (int t = 0; t < v->threads && !rc; t++)
+    rc = sph_operator_buffers_reserve(&v->work[t], longest);
+  if (rc)
+    return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
   /* each list in index order, so that the sums over pairs within 2h do not depend on the skin */
   for (int a = 0; a < nb; a++)
     sph_operator_sort_row(op->idx + op->start[a], (size_t)(op->start[a + 1] - op->start[a]));
@@ -110,9 +135,8 @@ static int verlet_build(sph_verlet *v, const double *pos)
     for (int e = op->start[a]; e < op->start[a + 1]; e++) {
       const int b = op->idx[e];
       int f = -1;
-      if (b < nb)
-        for (f = op->start[b]; f < op->start[b + 1] && op->idx[f] != a; f++)
-          ;
+      for (int i = b < nb ? op->start[b] : 0; b < nb && i < op->start[b + 1] && f < 0; i++)
+        f = op->idx[i] == a ? i : -1;
       op->reverse[e] = f;
     }
   memcpy(v->x_build, pos, 2 * (size_t)nb * sizeof *pos);
@@ -120,12 +144,16 @@ static int verlet_build(sph_verlet *v, const double *pos)
   return SPH_OK;
 }
 
-/* Corrected kernel gradients at the current x_a with current volumes: g and S_a. */
-static int verlet_gradients(sph_verlet *v, const double *pos, const double *V)
+/* Kernel gradients at the current x_a with the current volumes and row a's smoothing length h_a
+ * (gather form): g_ab = V_b grad W~_b(x_a; h_a) and S_a. The spline and its gradient in the pass
+ * that selects the neighbours within 2 h_a (eqs. 1-3 then correct them); the FD mode (eq. 4)
+ * evaluates the kernel at shifted points itself. */
+static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, const double *h)
 {
   sph_operator *op = v->op;
   const int nb = op->rows;
-  const double h = v->h, fd_dh = v->fd_dh;
+  const double fd_dh = v->fd_dh;
+  const int given = v->kernel != SPH_KERNEL_CORRECTED_FD;
   int rc = SPH_OK;
 #pragma omp parallel reduction(max : rc) if (nb >= SPH_OMP_MIN)
   {
@@ -139,20 +167,30 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V)
 #pragma omp for schedule(static)
     for (int a = 0; a < nb; a++) {
       const int e0 = op->start[a], ne = op->start[a + 1] - e0;
+      const double ha = h ? h[a] : v->h, hinv = 1.0 / ha, R2 = SPH_KERNEL_SUPPORT * SPH_KERNEL_SUPPORT * ha * ha;
+      const double xa0 = pos[2 * a], xa1 = pos[2 * a + 1];
       size_t k = 0;
-      const double R2 = 4.0 * h * h;
       for (int e = e0; e < e0 + ne; e++) {
         const int j = op->idx[e];
-        const double d0 = pos[2 * j] - pos[2 * a], d1 = pos[2 * j + 1] - pos[2 * a + 1];
+        const double d0 = xa0 - pos[2 * j], d1 = xa1 - pos[2 * j + 1], d2 = d0 * d0 + d1 * d1;
         op->g[2 * e] = op->g[2 * e + 1] = 0.0;
-        if (d0 * d0 + d1 * d1 >= R2)
+        if (d2 >= R2)
           continue;
         xb[2 * k] = pos[2 * j];
         xb[2 * k + 1] = pos[2 * j + 1];
         Vb[k] = V[j];
+        if (given) { /* W_b(x_a) and grad W_b(x_a) = (dW/dr / r) (x_a - x_b) */
+          double dwr;
+          sph_kernel_w_dwr(hinv, sqrt(d2), &Wt[k], &dwr);
+          gW[2 * k] = dwr * d0;
+          gW[2 * k + 1] = dwr * d1;
+        }
         map[k++] = e;
       }
-      if (sph_correct_eval(v->kernel, h, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)) {
+      const int bad = !given                                 ? sph_correct_eval(v->kernel, ha, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)
+                      : v->kernel == SPH_KERNEL_CORRECTED ? sph_correct_given(pos + 2 * a, k, xb, Vb, Wt, gW)
+                                                          : SPH_OK;
+      if (bad) {
         rc = SPH_ESING;
         continue;
       }
@@ -176,13 +214,20 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V)
   return SPH_OK;
 }
 
-int sph_verlet_update(sph_verlet *v, const double *pos, const double *V)
+int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h)
 {
   const int nb = v->op->rows;
-  double moved = 0; /* the largest distance from the position at the last build */
-  for (int a = 0; a < nb && v->builds > 0; a++)
+  /* the list of a holds every point within 2 h_a^build + skin at the build (at least); two points
+   * have come closer by at most 2 moved since, so it holds every point within 2 h_a now while
+   * 2 moved + 2 (h_a - h_a^build) <= skin */
+  double moved = 0, grown = 0;
+  for (int a = 0; a < nb && v->builds > 0; a++) {
     moved = fmax(moved, hypot(pos[2 * a] - v->x_build[2 * a], pos[2 * a + 1] - v->x_build[2 * a + 1]));
-  int rc = (v->builds == 0 || moved > 0.5 * v->skin) ? verlet_build(v, pos) : SPH_OK;
+    if (h)
+      grown = fmax(grown, h[a] - v->h_build[a]);
+  }
+  const int stale = v->builds == 0 || SPH_KERNEL_SUPPORT * (moved + grown) > v->skin;
+  int rc = stale ? verlet_build(v, pos, h) : SPH_OK;
 #ifdef _OPENMP
   if (!rc && omp_get_max_threads() > v->threads) { /* more threads than at the build: more buffer sets */
     const int t0 = v->threads, t1 = omp_get_max_threads();
@@ -198,5 +243,5 @@ int sph_verlet_update(sph_verlet *v, const double *pos, const double *V)
       return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
   }
 #endif
-  return rc ? rc : verlet_gradients(v, pos, V);
+  return rc ? rc : verlet_gradients(v, pos, V, h);
 }

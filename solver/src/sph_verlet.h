@@ -1,7 +1,8 @@
 /* The current gradient operator of the rate form (SPEC section 2, eq. 6): a Verlet list over all
- * lattice points within 2h + skin of each body particle (the particle itself included, with
- * g = 0), rebuilt when a particle has moved more than half the skin, the corrected kernel's
- * gradients at the current positions and volumes, and the workspace of their evaluation,
+ * lattice points b within 2 max(h_a, h_b) + skin of each body particle a (symmetric; the particle
+ * itself included, with g = 0), rebuilt when 2 (the largest displacement + the largest growth of h_a) since the last
+ * build exceeds the skin, the corrected kernel's gradients at the current positions and volumes
+ * with each row's own smoothing length h_a (gather form), and the workspace of their evaluation,
  * allocated with the list. */
 #ifndef SPH_VERLET_H
 #define SPH_VERLET_H
@@ -14,10 +15,11 @@ typedef struct sph_verlet sph_verlet;
 
 sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh, double skin);
 void sph_verlet_free(sph_verlet *v);
-/* Rebuilds the list if needed (first call, or a particle moved more than skin / 2 since the last
- * build) and evaluates the corrected kernel's gradients at the positions pos and volumes V of all
- * lattice points. SPH_ESING if a moment matrix is singular. */
-int sph_verlet_update(sph_verlet *v, const double *pos, const double *V);
+/* Rebuilds the list if needed (first call, or 2 (moved + grown) > skin since the last build) and
+ * evaluates the kernel's gradients at the positions pos and volumes V of all lattice points, row a
+ * with the smoothing length h[a] (h NULL: the h given to sph_verlet_alloc). SPH_ESING if a moment
+ * matrix is singular. */
+int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h);
 const sph_operator *sph_verlet_operator(const sph_verlet *v);
 long sph_verlet_builds(const sph_verlet *v);
 

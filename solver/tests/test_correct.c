@@ -150,9 +150,32 @@ static void test_singular(void **state)
   assert_int_equal(sph_correct_eval(SPH_KERNEL_CORRECTED, 0.1, 0, x, 2, xb, Vb, W, g), SPH_ESING);
 }
 
+static void test_given_spline(void **state)
+{
+  (void)state;
+  /* the correction of a spline the caller evaluated (any smoothing length) is the corrected mode's
+   * own: the same operations on the same values, equal to the last bit; at another h the four
+   * reproducing conditions hold as at the lattice's (1e-12, as test_corrected_reproduction) */
+  sph_lattice *l = sph_lattice_alloc(1, 1, 11, 11, no_clamp, 0);
+  const double hs[2] = {1.3 * l->dx, 1.7 * l->dx};
+  for (int i = 0; i < 2; i++)
+    for (size_t s = 0; s < sizeof samples / sizeof samples[0]; s++) {
+      const int a = samples[s][1] * 11 + samples[s][0];
+      nbhd ex, given;
+      eval_at(l, a, hs[i], SPH_KERNEL_CORRECTED, 0, &ex);
+      eval_at(l, a, hs[i], SPH_KERNEL_STANDARD, 0, &given);
+      assert_int_equal(sph_correct_given(l->X + 2 * a, given.n, given.xb, given.Vb, given.Wt, given.gW), 0);
+      for (size_t b = 0; b < ex.n; b++)
+        assert_true(given.Wt[b] == ex.Wt[b] && given.gW[2 * b] == ex.gW[2 * b] && given.gW[2 * b + 1] == ex.gW[2 * b + 1]);
+      assert_true(reproduction_error(&given, l->X + 2 * a) <= 1e-12);
+    }
+  sph_lattice_free(l);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_given_spline),
       cmocka_unit_test(test_corrected_reproduction), cmocka_unit_test(test_standard_edge_defect),
       cmocka_unit_test(test_fd_gradient_order),      cmocka_unit_test(test_analytic_gradient_fd),
       cmocka_unit_test(test_singular),

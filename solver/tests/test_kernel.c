@@ -60,12 +60,34 @@ static void test_derivative(void **state)
   }
 }
 
+static void test_one_pass(void **state)
+{
+  (void)state;
+  /* sph_kernel_w_dwr is the same spline: W to rounding of the polynomial (1e-14 of W(0)), and
+   * (dW/dr)/r to 1e-13 of (dW/dr)/r at q = 1 (the inner branch is divided out by q analytically);
+   * at r = 0 the inner branch's limit -3 sigma/h^4, and both zero at q >= 2 */
+  const double h = 0.37, s = 10.0 / (7.0 * M_PI * h * h), w0 = sph_kernel_w(h, 0), g1 = fabs(sph_kernel_dw(h, h)) / h;
+  for (double q = 0.01; q < 2.0; q += 0.0137) {
+    const double r = q * h;
+    double w, dwr;
+    sph_kernel_w_dwr(1.0 / h, r, &w, &dwr);
+    assert_true(fabs(w - sph_kernel_w(h, r)) < 1e-14 * w0);
+    assert_true(fabs(dwr - sph_kernel_dw(h, r) / r) < 1e-13 * g1);
+  }
+  double w, dwr;
+  sph_kernel_w_dwr(1.0 / h, 0.0, &w, &dwr);
+  assert_true(fabs(w - s) < 1e-14 * s && fabs(dwr + 3.0 * s / (h * h)) < 1e-13 * s / (h * h));
+  sph_kernel_w_dwr(1.0 / h, 2.0 * h, &w, &dwr);
+  assert_true(w == 0.0 && dwr == 0.0);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_normalisation),
       cmocka_unit_test(test_support_and_symmetry),
       cmocka_unit_test(test_derivative),
+      cmocka_unit_test(test_one_pass),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -122,14 +122,19 @@ static void test_power_balance(void **state)
 {
   (void)state;
   /* the adjoint current-configuration force does work -dU/dt = -sum V0 P : (L F) at any state, to
-   * rounding (1e-12 relative); the collocation force does not */
-  const char *cfg[][2] = {{"corrected", "adjoint"}, {"standard", "adjoint"}, {"corrected", "collocation"}};
-  for (int k = 0; k < 3; k++) {
+   * rounding (1e-12 relative), with h fixed or adaptive (U depends on F alone, so h_a(F_a) adds no
+   * grad-h term; J and lambda_max vary from particle to particle here, so the rows' h_a differ and
+   * the pair lists must be symmetric for the force to be the adjoint); the collocation force does not */
+  const char *cfg[][3] = {{"corrected", "adjoint", "fixed"},  {"standard", "adjoint", "fixed"},
+                          {"corrected", "adjoint", "volume"}, {"corrected", "adjoint", "stretch"},
+                          {"corrected", "collocation", "fixed"}};
+  for (int k = 0; k < 5; k++) {
     sph_case c;
-    char ke[64], fo[64];
+    char ke[64], fo[64], sm[64];
     snprintf(ke, sizeof ke, "sph.kernel=%s", cfg[k][0]);
     snprintf(fo, sizeof fo, "sph.force=%s", cfg[k][1]);
-    const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", ke, fo, NULL};
+    snprintf(sm, sizeof sm, "sph.smoothing=%s", cfg[k][2]);
+    const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", ke, fo, sm, NULL};
     assert_int_equal(test_load(&c, test_base_case, set), 0);
     sph_model *m = test_model_alloc(&c, 11, 11);
     const int nb = m->nb;
@@ -143,7 +148,7 @@ static void test_power_balance(void **state)
       y[2 * nb + 2 * a] = 0.3 * sin(2 * Y + X);
       y[2 * nb + 2 * a + 1] = 0.2 * cos(X * X);
       double *F = y + 4 * nb + 4 * a;
-      F[0] = 1.05 + 0.02 * sin(a), F[1] = 0.1, F[2] = -0.03, F[3] = 0.97 + 0.01 * cos(a);
+      F[0] = 1.05 + 0.2 * sin(a), F[1] = 0.1, F[2] = -0.03, F[3] = 0.97 + 0.1 * cos(a);
     }
     assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
     double pf = 0, du = 0, sc = 0, P[4];
@@ -155,8 +160,8 @@ static void test_power_balance(void **state)
       const double *dF = dy + 4 * nb + 4 * a;
       du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
     }
-    print_message("rate form %s/%s: power %.6e, dU/dt %.6e\n", cfg[k][0], cfg[k][1], pf, du);
-    if (k < 2)
+    print_message("rate form %s/%s/%s: power %.6e, dU/dt %.6e\n", cfg[k][0], cfg[k][1], cfg[k][2], pf, du);
+    if (k < 4)
       assert_true(fabs(pf + du) < 1e-12 * sc);
     else
       assert_true(fabs(pf + du) > 1e-3 * sc);
@@ -220,21 +225,25 @@ static void test_swing_rate_vs_referential(void **state)
 static void test_rebuilds(void **state)
 {
   (void)state;
-  /* the Verlet list holds every pair within 2h + skin and is rebuilt before any particle has
-   * moved half the skin: a larger skin rebuilds less often and changes nothing (the kernel sums
-   * see the same pairs within 2h, in the same order): identical to the last bit */
-  const char *s1[] = {"time.end=0.5", "sph.deformation=rate", "sph.skin=0.1", NULL};
-  const char *s2[] = {"time.end=0.5", "sph.deformation=rate", "sph.skin=0.6", NULL};
-  sph_series a, b;
-  run(s1, &a);
-  run(s2, &b);
-  print_message("rebuilds: skin 0.1 h: %ld, skin 0.6 h: %ld\n", a.rebuilds, b.rebuilds);
-  assert_true(a.rebuilds > b.rebuilds && b.rebuilds >= 1 && a.rebuilds > 2);
-  for (int i = 0; i < a.nrows; i++)
-    for (int j = SPH_UX; j <= SPH_E; j++)
-      assert_true(col(&a, i, j) == col(&b, i, j));
-  sph_series_free(&a);
-  sph_series_free(&b);
+  /* the Verlet list holds every pair within 2 max(h_a, h_b) + skin and is rebuilt before
+   * 2 (displacement + growth of h_a) exceeds the skin: a larger skin rebuilds less often and
+   * changes nothing (the kernel sums see the same pairs within 2 h_a, in the same order):
+   * identical to the last bit, with h fixed and with h_a following J_a or lambda_max */
+  const char *sm[] = {"sph.smoothing=fixed", "sph.smoothing=volume", "sph.smoothing=stretch"};
+  for (int k = 0; k < 3; k++) {
+    const char *s1[] = {"time.end=0.5", "sph.deformation=rate", "sph.skin=0.1", sm[k], NULL};
+    const char *s2[] = {"time.end=0.5", "sph.deformation=rate", "sph.skin=0.6", sm[k], NULL};
+    sph_series a, b;
+    run(s1, &a);
+    run(s2, &b);
+    print_message("rebuilds (%s): skin 0.1 h: %ld, skin 0.6 h: %ld\n", sm[k], a.rebuilds, b.rebuilds);
+    assert_true(a.rebuilds > b.rebuilds && b.rebuilds >= 1 && a.rebuilds > 2);
+    for (int i = 0; i < a.nrows; i++)
+      for (int j = SPH_UX; j <= SPH_E; j++)
+        assert_true(col(&a, i, j) == col(&b, i, j));
+    sph_series_free(&a);
+    sph_series_free(&b);
+  }
 }
 
 int main(void)

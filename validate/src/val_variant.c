@@ -76,8 +76,16 @@ static int val_variant_check_meta(const sph_case *c, const val_variant_key *key,
         rc = val_variant_meta_is(gold, "case", c->name);
     if (!rc)
         rc = val_variant_meta_is(run, "kernel", key->kernel);
-    if (!rc)
-        rc = val_variant_meta_is(run, "deformation", key->deformation);
+    if (!rc) { /* the variant's word: the form, with -<smoothing> when h is not fixed (rate-volume) */
+        const char *d = val_series_meta(run, "deformation"), *h = val_series_meta(run, "smoothing");
+        const int adaptive = h && strcmp(h, "fixed");
+        char word[96];
+        snprintf(word, sizeof word, "%s%s%s", d ? d : "", adaptive ? "-" : "", adaptive ? h : "");
+        if (d && strcmp(word, key->deformation))
+            rc = sph_error(SPH_EFORMAT, "%s: metadata says deformation %s%s%s, the variant expects %s",
+                           val_series_path(run), d, adaptive ? ", smoothing " : "", adaptive ? h : "",
+                           key->deformation);
+    }
     if (!rc)
         rc = val_variant_meta_is(run, "force", key->force);
     if (!rc && p && strtol(p, NULL, 10) != key->particles)
