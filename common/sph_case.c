@@ -78,6 +78,8 @@ static const case_key keys[] = {
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0, 0},
   {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0, 0},
   {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark", 0, 0, 0, 0},
+  /* two-level: reference/gold-two-level (as for every Maxwell case); study: reference/study */
+  {"fem", "gold", K_STR, OFF(fem_gold), "study", "study|two-level", 0, 0, 0, 0},
   {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0, 0},
   {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1, 0},
   {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0, 0},

@@ -73,6 +73,7 @@ typedef struct {
   /* [fem] */
   int meshes[SPH_CASE_LIST], n_meshes, paper_mesh, paper_steps, steps, newton_max;
   char scheme[SPH_CASE_STR];
+  char fem_gold[SPH_CASE_STR]; /* how make reference makes the gold: study | two-level */
   double newton_tol;
   /* [ladder]: refinement levels of the harness (labels nightly, paper) */
   int ladder_particles[SPH_CASE_LIST], n_ladder_particles, ladder_long[SPH_CASE_LIST], n_ladder_long;

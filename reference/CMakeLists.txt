@@ -93,14 +93,16 @@ set_tests_properties(fem_regen_swing PROPERTIES LABELS "nightly;fem;regen" COST 
 add_test(NAME fem_gold_check COMMAND ${FEM_TESTS}/test-gold-check ${FEM_DIR}/gold-check ${FEM_DIR}/gold/swing-maxwell-5.csv)
 set_tests_properties(fem_gold_check PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 
-# Gold files of the Maxwell cases (every case file with [material] model = maxwell): two Newmark
-# levels, m = 12 / 800 steps and m = 24 / 1600 steps, the error estimated by their difference
-# (gold-two-level). `make reference` runs this after fem_gold.
+# Gold files of the Maxwell cases (every case file with [material] model = maxwell) and of every
+# case with [fem] gold = two-level (swing-large): two Newmark levels, m = 12 / 800 steps and
+# m = 24 / 1600 steps, the error estimated by their difference (gold-two-level). `make reference`
+# runs this after fem_gold.
 file(GLOB FEM_CASE_FILES ${SPH_CASES}/*.ini)
 set(FEM_TWO_LEVEL_COMMANDS "")
 foreach(ini IN LISTS FEM_CASE_FILES)
   file(STRINGS ${ini} model_line REGEX "^[ \t]*model[ \t]*=[ \t]*maxwell")
-  if(model_line)
+  file(STRINGS ${ini} two_level_line REGEX "^[ \t]*gold[ \t]*=[ \t]*two-level")
+  if(model_line OR two_level_line)
     get_filename_component(stem ${ini} NAME_WE)
     list(APPEND FEM_TWO_LEVEL_COMMANDS
       COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
@@ -115,6 +117,6 @@ foreach(ini IN LISTS FEM_CASE_FILES)
 endforeach()
 if(FEM_TWO_LEVEL_COMMANDS)
   add_custom_target(fem_gold_maxwell ${FEM_TWO_LEVEL_COMMANDS}
-    USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell cases (about 5 min)")
+    USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell cases and swing-large (about 15 min)")
   add_dependencies(fem_gold_maxwell sphsolid)
 endif()
