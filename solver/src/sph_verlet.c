@@ -154,8 +154,8 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
   const int nb = op->rows;
   const double fd_dh = v->fd_dh;
   const int given = v->kernel != SPH_KERNEL_CORRECTED_FD;
-  int rc = SPH_OK;
-#pragma omp parallel reduction(max : rc) if (nb >= SPH_OMP_MIN)
+  int rc = SPH_OK, first = nb; /* first: the lowest particle whose correction is singular */
+#pragma omp parallel reduction(max : rc) reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
 #ifdef _OPENMP
     sph_operator_buffers *b = &v->work[omp_get_thread_num()];
@@ -192,6 +192,7 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
                                                           : SPH_OK;
       if (bad) {
         rc = SPH_ESING;
+        first = a < first ? a : first;
         continue;
       }
       double s0 = 0, s1 = 0;
@@ -208,8 +209,12 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
       op->S[2 * a + 1] = s1;
     }
   }
-  if (rc)
-    return sph_error(rc, "singular kernel correction in the current configuration (particles too far apart)");
+  if (rc) {
+    const double *X = v->lat->X + 2 * first, *x = pos + 2 * first;
+    return sph_error(rc, "singular kernel correction in the current configuration at particle %d, reference "
+                     "position (%g, %g), current (%g, %g), h = %g (too few neighbours within 2h)", first, X[0], X[1],
+                     x[0], x[1], h ? h[first] : v->h);
+  }
   sph_operator_fill_transposed(op);
   return SPH_OK;
 }
