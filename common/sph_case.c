@@ -67,15 +67,20 @@ static const case_key keys[] = {
   {"sph", "skin", K_REAL, OFF(skin), "0.3", NULL, 0, 2, 0, 0},
   {"sph", "variants_kernels", K_LIST, OFF(variants_kernels), "standard, corrected, corrected-fd",
    "standard|corrected|corrected-fd", 0, 0, 0, 0},
-  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate", "referential|rate", 0, 0, 0, 0},
+  /* rate-<smoothing>: the rate form with [sph] smoothing = <smoothing> (rate alone: fixed h) */
+  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate, rate-volume",
+   "referential|rate|rate-volume|rate-stretch", 0, 0, 0, 0},
   {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0, 0},
   {"sph", "operator", K_STR, OFF(operator_str), "auto", "auto|general", 0, 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},
+  {"sph", "smoothing", K_STR, OFF(smoothing_str), "fixed", "fixed|volume|stretch", 0, 0, 0, 0},
   {"sph", "traction", K_STR, OFF(traction_str), "operator", "operator|trapezoid", 0, 0, 0, 0},
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0, OFF(n_meshes)},
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0, 0},
   {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0, 0},
   {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark", 0, 0, 0, 0},
+  /* two-level: reference/gold-two-level (as for every Maxwell case); study: reference/study */
+  {"fem", "gold", K_STR, OFF(fem_gold), "study", "study|two-level", 0, 0, 0, 0},
   {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0, 0},
   {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1, 0},
   {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0, 0},
@@ -511,6 +516,9 @@ static int check_case(parse_ctx *ctx)
   c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
   c->rate_exp = !strcmp(c->rate_update_str, "exp");
   c->operator_general = !strcmp(c->operator_str, "general");
+  c->smoothing = !strcmp(c->smoothing_str, "volume")    ? SPH_SMOOTHING_VOLUME
+                 : !strcmp(c->smoothing_str, "stretch") ? SPH_SMOOTHING_STRETCH
+                                                        : SPH_SMOOTHING_FIXED;
   c->traction_operator = !strcmp(c->traction_str, "operator");
   if (strpbrk(c->name, ", \t/"))
     return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word (no spaces, commas or slashes)",
@@ -634,6 +642,7 @@ void sph_case_print(const sph_case *c, void *file)
   fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n", c->deformation_str, c->force_str,
           c->skin, c->rate_update_str);
   fprintf(f, "# operator: %s\n", c->operator_str);
+  fprintf(f, "# smoothing: %s\n", c->smoothing_str);
   if (c->exact_modes)
     fprintf(f, "# traction: %s\n", c->traction_str);
   for (int i = 0; i < c->exact_modes; i++) {

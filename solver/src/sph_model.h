@@ -30,6 +30,7 @@ typedef struct {
   int force;        /* enum sph_force_form */
   double skin;      /* rate form: Verlet skin as a fraction of h */
   int operator_general; /* referential form: 1 forces the general CSR path (no lattice stencil) */
+  int smoothing;    /* rate form: enum sph_smoothing (sph_case.h) */
 } sph_physics;
 
 typedef struct {
