@@ -87,6 +87,8 @@ static const case_key keys[] = {
   {"ladder", "expected", K_ORDERS, OFF(ladder_expected), "", NULL, 0, 0, 0, 0},
   {"ladder", "fem_expected", K_ORDERS, OFF(ladder_fem_expected), "", NULL, 0, 0, 0, 0},
   {"ladder", "fit_from", K_INT, OFF(ladder_fit_from), "0", NULL, 0, INF, 0, 0},
+  {"period", "component", K_STR, OFF(period_component), "none", "none|ux|uy", 0, 0, 0, 0},
+  {"period", "theory", K_STR, OFF(period_theory), "none", "none|euler-bernoulli", 0, 0, 0, 0},
 #define EXACT_MODE(k)                                                                                   \
   {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0, 0},                                      \
       {"exact", "uy." #k, K_EXPR, OFF(ex_uy[k - 1]), "", NULL, 0, 0, 0, 0},                                  \
@@ -99,7 +101,8 @@ _Static_assert(NKEYS <= SPH_CASE_NKEYS, "SPH_CASE_NKEYS is smaller than the sche
 
 /* Threshold keys <metric>[.<particles>] */
 const char *const sph_case_metrics[] = {"e_u",   "e_u_rms", "e_sigma", "drift",  "balance", "hg",     "eu_l2",
-                                        "eu_max", "ev_l2",  "ev_max",  "es_l2", "es_max",  NULL};
+                                        "eu_max", "ev_l2",  "ev_max",  "es_l2", "es_max",  "period",
+                                        "period_spread", "amp_decay", NULL};
 
 typedef struct {
   sph_case *c;
@@ -353,7 +356,8 @@ static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
   if (!known || (key[n] == '.' && (parse_int(key + n + 1, &res) || res < 4)))
     return sph_error(SPH_EINVAL,
                      "%s: [thresholds] unknown key '%s' (expected <metric>[.<particles>], metric one of "
-                     "e_u, e_u_rms, e_sigma, drift, balance, hg, eu_l2, eu_max, ev_l2, ev_max, es_l2, es_max; "
+                     "e_u, e_u_rms, e_sigma, drift, balance, hg, eu_l2, eu_max, ev_l2, ev_max, es_l2, es_max, "
+                     "period, period_spread, amp_decay; "
                      "or expect_fail, window)",
                      WHERE(ctx), key);
   double x;

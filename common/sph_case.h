@@ -76,6 +76,9 @@ typedef struct {
   char ladder_kernels[SPH_CASE_STR], ladder_grading[SPH_CASE_STR];
   char ladder_expected[SPH_CASE_STR], ladder_fem_expected[SPH_CASE_STR]; /* "metric=order, ..." */
   int ladder_fit_from;
+  /* [period]: the oscillation rows of the harness (SPEC section 7) */
+  char period_component[SPH_CASE_STR]; /* none | ux | uy: the probe displacement component */
+  char period_theory[SPH_CASE_STR];    /* none | euler-bernoulli: a second reference, the linear cantilever */
   /* [thresholds] */
   double window; /* accuracy metrics over t <= window; NaN: the full run */
   int n_thresholds;

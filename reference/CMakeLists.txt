@@ -113,8 +113,31 @@ foreach(ini IN LISTS FEM_CASE_FILES)
       ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
   endif()
 endforeach()
+# Gold files of the oscillating cases (a case file with [period] component = ux or uy: the plate):
+# gold-two-level on 3 and 5 square cells across the thickness, 1000 Newmark steps each (dt = 1e-3),
+# then gold-period adds the period and amplitude-decay estimates from the same two levels; about
+# 3 min of one core per case.
+foreach(ini IN LISTS FEM_CASE_FILES)
+  file(STRINGS ${ini} period_line REGEX "^[ \t]*component[ \t]*=[ \t]*u[xy]")
+  if(period_line)
+    get_filename_component(stem ${ini} NAME_WE)
+    string(REGEX REPLACE ".*=[ \t]*(u[xy]).*" "\\1" comp "${period_line}")
+    set(gold_cmd ${FEM_DIR}/gold-two-level ${ini} --coarse 3:1000 --fine 5:1000)
+    list(APPEND FEM_TWO_LEVEL_COMMANDS
+      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
+              ${gold_cmd} --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv
+      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV}
+              ${FEM_DIR}/gold-period ${FEM_DIR}/gold/${stem}.csv --component ${comp}
+              --coarse ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level/${stem}_m3_n1000.csv)
+    string(REPLACE ";" " " gold_sh "${gold_cmd}")
+    add_test(NAME fem_regen_${stem}
+      COMMAND sh -c "${gold_sh} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-period ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --component ${comp} --coarse ${CMAKE_CURRENT_BINARY_DIR}/regen/work/${stem}_m3_n1000.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv")
+    set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST 300 TIMEOUT 3600
+      ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
+  endif()
+endforeach()
 if(FEM_TWO_LEVEL_COMMANDS)
   add_custom_target(fem_gold_maxwell ${FEM_TWO_LEVEL_COMMANDS}
-    USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell cases (about 5 min)")
+    USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell and oscillating cases (about 11 min)")
   add_dependencies(fem_gold_maxwell sphsolid)
 endif()

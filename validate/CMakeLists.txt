@@ -3,7 +3,8 @@
 
 add_library(sph_validate STATIC
   src/val_csv.c src/val_series.c src/val_timegrid.c src/val_metrics.c
-  src/val_order.c src/val_cli.c src/val_verdict.c src/val_rows.c src/val_compare.c src/val_variant.c)
+  src/val_order.c src/val_cli.c src/val_verdict.c src/val_rows.c src/val_compare.c src/val_variant.c
+  src/val_period.c src/val_compare_period.c)
 target_include_directories(sph_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sph_validate PUBLIC sph_common PkgConfig::GSL PkgConfig::INIH m)
 
@@ -47,7 +48,12 @@ add_executable(test_sph_variants tests/test_sph_variants.c)
 target_link_libraries(test_sph_variants PRIVATE sph_report_lib PkgConfig::CMOCKA)
 target_compile_definitions(test_sph_variants PRIVATE VAL_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/variants")
 add_test(NAME validate_unit_variants COMMAND test_sph_variants)
-set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants PROPERTIES
+file(MAKE_DIRECTORY ${SPH_VALIDATE_TESTDATA}/period)
+add_executable(test_val_period tests/test_val_period.c)
+target_link_libraries(test_val_period PRIVATE sph_validate PkgConfig::CMOCKA)
+target_compile_definitions(test_val_period PRIVATE VAL_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/period")
+add_test(NAME validate_unit_period COMMAND test_val_period)
+set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants validate_unit_period PROPERTIES
   LABELS unit TIMEOUT 60)
 
 # the two-series mode (sph_compare --series, what reference/femdiff runs) on known inputs

@@ -98,12 +98,23 @@ static void level_add(ladder_levels *l, const char *method, int resolution, cons
   v->resolution = resolution;
 }
 
-/* "method|N|h|rows|run", h the spacing W / (sqrt(N) - 1) of N particles or nodes on a square lattice */
-static void level_args(arglist *a, const ladder_levels *l, double W)
+/* "method|N|h|rows|run", h the spacing W / (nx - 1) of N particles or nodes on the case's lattice of
+ * equal spacing (sph_case_grid; W / (sqrt(N) - 1) on a square) */
+static void level_args(arglist *a, const ladder_levels *l, const sph_case *c)
 {
-  for (int i = 0; i < l->n; i++)
-    arg(a, "%s|%d|%.12g|%s|%s", l->v[i].method, l->v[i].resolution, W / (sqrt((double)l->v[i].resolution) - 1.0),
-        l->v[i].rows, l->v[i].run);
+  for (int i = 0; i < l->n; i++) {
+    int nx, ny;
+    const double h = sph_case_grid(c, l->v[i].resolution, &nx, &ny) ? c->W / (sqrt((double)l->v[i].resolution) - 1.0)
+                                                                   : c->W / (nx - 1);
+    arg(a, "%s|%d|%.12g|%s|%s", l->v[i].method, l->v[i].resolution, h, l->v[i].rows, l->v[i].run);
+  }
+}
+
+/* P2 nodes of run-fem's mesh m: m square cells across the shorter side, (2 mx + 1) (2 my + 1) nodes */
+static int fem_nodes(const sph_case *c, int m)
+{
+  const long along = lround(m * (c->W >= c->H ? c->W / c->H : c->H / c->W));
+  return (int)((2 * along + 1) * (2 * m + 1));
 }
 
 /* the words of a comma- or space-separated list, appended as arguments */
@@ -249,7 +260,7 @@ static int write_ladder(FILE *f, const suites_paths *P, const sph_case *c, const
     }
   }
   for (int i = 0; i < c->n_ladder_meshes; i++) {
-    const int m = c->ladder_meshes[i], st = c->ladder_steps[i], nodes = (2 * m + 1) * (2 * m + 1);
+    const int m = c->ladder_meshes[i], st = c->ladder_steps[i], nodes = fem_nodes(c, m);
     arglist cmd = {0};
     str(out, sizeof out, "%s/ladder-fem-m%d.csv", dir, m);
     str(rows, sizeof rows, "%s/ladder-fcmp-m%d.rows.csv", dir, m);
@@ -290,12 +301,12 @@ static int write_ladder(FILE *f, const suites_paths *P, const sph_case *c, const
     arg(&cmd, "--fit-from"), arg(&cmd, "%d", c->ladder_fit_from);
   }
   arg(&cmd, "--");
-  level_args(&cmd, &specs, c->W);
+  level_args(&cmd, &specs, c);
   str(name, sizeof name, "ladder_%s", cs);
   add_test(f, name, &cmd);
   set_props(f, name, "FIXTURES_REQUIRED", name, "LABELS", "nightly;paper;ladder", "TIMEOUT", "120", (char *)NULL);
   if (lspecs.n) { /* make paper only: the same tables and checks with the long levels added */
-    level_args(&cmd, &lspecs, c->W);
+    level_args(&cmd, &lspecs, c);
     char lname[ARGLEN];
     str(lname, sizeof lname, "ladder_long_%s", cs);
     add_test(f, lname, &cmd);
@@ -377,9 +388,9 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
   }
   for (int i = 0; i < c->n_particles; i++) {
     const int n = c->particles[i];
-    int matched = 0; /* an m x m grid of P2 triangles has (2m + 1)^2 nodes */
+    int matched = 0; /* the matched mesh: as many P2 nodes as particles */
     for (int j = 0; j < n_meshes; j++)
-      if ((2 * c->meshes[j] + 1) * (2 * c->meshes[j] + 1) == n)
+      if (fem_nodes(c, c->meshes[j]) == n)
         matched = c->meshes[j];
     for (const char *p = kernels; *p;) {
       p += strspn(p, ", \t");

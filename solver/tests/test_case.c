@@ -131,6 +131,11 @@ static void test_harness_keys(void **state)
   assert_true(sph_case_given(&c, "fem", "steps") && !sph_case_given(&c, "fem", "meshes"));
   assert_true(!sph_case_given(&c, "fem", "paper_mesh") && sph_case_given(&c, "ladder", "expected"));
   assert_false(c.free_body);
+  assert_string_equal(c.period_component, "none"); /* no oscillation rows unless asked for */
+  const char *per[] = {"period.component=uy", "thresholds.amp_decay=0.01", NULL};
+  assert_int_equal(test_load(&c, test_base_case, per), 0);
+  assert_string_equal(c.period_component, "uy");
+  assert_true(sph_case_threshold(&c, "amp_decay", 1111) == 0.01);
   const char *std[] = {"sph.kernel=standard", NULL}, *fd[] = {"sph.kernel=corrected-fd", NULL};
   assert_int_equal(test_load(&c, test_base_case, std), 0);
   assert_int_equal(c.kernel, SPH_KERNEL_STANDARD);
@@ -150,6 +155,9 @@ static void test_harness_keys(void **state)
       {"[thresholds]\nexpect_fail = fancy\n", "'fancy' is not one of"},
       {"[ladder]\nexpected = eu_l2 2\n", "is not metric=order"},
       {"[ladder]\nparticles = 441, x\n", "[ladder] particles: 'x' is not an integer"},
+      {"[period]\ncomponent = uz\n", "[period] component = 'uz': expected one of none|ux|uy"},
+      {"[period]\ntheory = timoshenko\n", "expected one of none|euler-bernoulli"},
+      {"[thresholds]\nperiod.1111 = -0.01\n", "period.1111 = '-0.01': expected a positive number"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     snprintf(text, sizeof text, "%s%s", test_base_case, bad[i][0]);

@@ -8,7 +8,7 @@
 
 #include "val_metrics.h"
 
-static int val_compare_meta_number(const val_series *s, const char *key, double *x)
+int val_compare_meta_number(const val_series *s, const char *key, double *x)
 {
     const char *v = val_series_meta(s, key);
     char *end;
@@ -92,7 +92,7 @@ static double val_compare_metric(const val_accuracy *a, int k)
     return k == 0 ? a->e_u : k == 1 ? a->e_u_rms : k == 2 ? a->e_sigma : a->e_comp[k - 3];
 }
 
-static val_row *val_compare_row(const val_compare_input *in, val_row *rows, size_t *n, const char *metric)
+val_row *val_compare_row(const val_compare_input *in, val_row *rows, size_t *n, const char *metric)
 {
     val_row *r = &rows[(*n)++];
     val_rows_init(r);
@@ -259,7 +259,7 @@ int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n)
         r->value = mo.dl;
         strcpy(r->reference, "L(0)");
     }
-    return SPH_OK;
+    return val_compare_period_rows(in, rows, n);
 }
 
 size_t val_compare_count(const val_row *rows, size_t n, val_verdict v)

@@ -37,6 +37,12 @@ typedef struct {
 int val_compare_ref_errors(const val_series *gold, double *est_u, double *est_sigma);
 int val_compare_gold_errors(const val_series *gold, const sph_case *c, val_compare_errors *ge);
 int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n);
+/* The oscillation rows of a case with [period] component (val_compare_period.c); none otherwise. */
+int val_compare_period_rows(const val_compare_input *in, val_row *rows, size_t *n);
+/* A new row of the comparison (case, particles, kernel, metric; no value, info). */
+val_row *val_compare_row(const val_compare_input *in, val_row *rows, size_t *n, const char *metric);
+/* The gold's '# key: x' as a non-negative number; NaN when absent. */
+int val_compare_meta_number(const val_series *s, const char *key, double *x);
 size_t val_compare_count(const val_row *rows, size_t n, val_verdict v);
 
 #endif

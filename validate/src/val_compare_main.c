@@ -10,11 +10,13 @@
 #include "val_cli.h"
 #include "val_compare.h"
 #include "val_metrics.h"
+#include "val_period.h"
 #include "sph_version.h"
 
 typedef struct {
     const char *case_path, *run, *gold, *matched, *matched_label, *paper, *paper_label, *kernel, *out, *verdicts;
     const char *series, *against, *tmax; /* the two-series mode */
+    const char *period;                  /* the two-series mode: the periods of this column instead */
     const char *name;                    /* the grade mode: the graded code's name */
     int grade, strict;
     long particles;
@@ -33,6 +35,8 @@ static void val_compare_usage(FILE *f)
           "usage: sph_compare --series A.csv --against B.csv [--tmax T]\n"
           "Two series on the same output times (FEM with FEM, any two runs), over t <= T: prints\n"
           "e_u e_sigma drift (SPEC section 7: A against B, the energy drift of A) as %.6e. Exit 2: an error.\n"
+          "With --period COL (ux or uy): the oscillation of column COL instead (SPEC section 7, Period):\n"
+          "T_A T_B |T_A - T_B|/T_B d_A d_B |d_A - d_B| (T the mean period, d the amplitude decay per period).\n"
           "usage: sph_compare --grade --case CASE.ini --run RUN.csv [--name NAME] [--particles N]\n"
           "                   [--gold GOLD.csv] [--strict] [-o ROWS.csv]   (validate/sph-grade)\n"
           "Grades a series from any code (docs/csv-format.md) against the case's gold reference\n"
@@ -72,13 +76,14 @@ static int val_compare_parse(int argc, char **argv, val_compare_args *o)
                                     {"--paper-label", &o->paper_label}, {"--kernel", &o->kernel},
                                     {"--verdicts", &o->verdicts}, {"-o", &o->out},
                                     {"--series", &o->series}, {"--against", &o->against}, {"--tmax", &o->tmax},
+                                    {"--period", &o->period},
                                     {"--name", &o->name}};
         if (!val_cli_options(argc, argv, "sph_compare", opts, (int)(sizeof opts / sizeof opts[0]), &o->particles,
                              val_compare_usage))
             return 0;
     }
     if (o->grade) {
-        if (o->series || o->against || o->tmax || o->matched || o->paper || o->kernel || o->verdicts) {
+        if (o->series || o->against || o->tmax || o->period || o->matched || o->paper || o->kernel || o->verdicts) {
             fputs("sph_compare: --grade takes --case, --run, --name, --particles, --gold and -o only\n", stderr);
             return 0;
         }
@@ -91,10 +96,10 @@ static int val_compare_parse(int argc, char **argv, val_compare_args *o)
         fputs("sph_compare: --strict and --name go with --grade\n", stderr);
         return 0;
     }
-    if (o->series || o->against || o->tmax) {
+    if (o->series || o->against || o->tmax || o->period) {
         if (o->series && o->against)
             return 1;
-        fputs("sph_compare: --series and --against go together (--tmax with them)\n", stderr);
+        fputs("sph_compare: --series and --against go together (--tmax and --period with them)\n", stderr);
         return 0;
     }
     if (!o->case_path || !o->run || !o->gold || !o->kernel || o->particles <= 0) {
@@ -154,6 +159,7 @@ static int val_compare_series(const val_compare_args *o)
     val_series *a = NULL, *b = NULL;
     val_accuracy acc;
     val_energy en;
+    val_period pa, pb;
     double tmax = INFINITY;
     char *end;
     int rc = SPH_OK;
@@ -166,13 +172,26 @@ static int val_compare_series(const val_compare_args *o)
         rc = val_series_read(o->series, &a);
     if (!rc)
         rc = val_series_read(o->against, &b);
-    if (!rc)
+    if (!rc && o->period && strcmp(o->period, "ux") && strcmp(o->period, "uy"))
+        rc = sph_error(SPH_EUSAGE, "--period %s: expected ux or uy", o->period);
+    if (!rc && o->period) {
+        rc = val_period_measure(a, o->period, tmax, &pa);
+        if (!rc)
+            rc = val_period_measure(b, o->period, tmax, &pb);
+        if (!rc && (!pa.n_periods || !pb.n_periods || isnan(pa.amp_decay) || isnan(pb.amp_decay)))
+            rc = sph_error(SPH_EMATH, "--period %s: %s shows %d full periods, %s %d (at least one each, and two "
+                           "half cycles)", o->period, o->series, pa.n_periods, o->against, pb.n_periods);
+    } else if (!rc)
         rc = val_metrics_diff(a, b, tmax, &acc, &en);
     val_series_free(a);
     val_series_free(b);
     if (val_cli_finish("sph_compare", NULL, rc))
         return 2;
-    printf("%.6e %.6e %.6e\n", acc.e_u, acc.e_sigma, en.drift);
+    if (o->period)
+        printf("%.9e %.9e %.6e %.6e %.6e %.6e\n", pa.mean, pb.mean, fabs(pa.mean - pb.mean) / pb.mean, pa.amp_decay,
+               pb.amp_decay, fabs(pa.amp_decay - pb.amp_decay));
+    else
+        printf("%.6e %.6e %.6e\n", acc.e_u, acc.e_sigma, en.drift);
     return 0;
 }
 
