@@ -114,15 +114,16 @@ foreach(ini IN LISTS FEM_CASE_FILES)
   endif()
 endforeach()
 # Gold files of the oscillating cases (a case file with [period] component = ux or uy: the plate):
-# gold-two-level on 3 and 5 square cells across the thickness, 1000 Newmark steps each (dt = 1e-3),
-# then gold-period adds the period and amplitude-decay estimates from the same two levels; about
-# 3 min of one core per case.
+# gold-two-level on 3 and 5 square cells across the thickness with 1000 and 2000 Newmark steps
+# (dt = 1e-3, 5e-4; with dt = 1e-3 Newton fails at t = 0.025 on m = 5 at Vf = 0.05), then gold-period
+# adds the period and amplitude-decay estimates from the same two levels; about 5.5 min of one core
+# per case.
 foreach(ini IN LISTS FEM_CASE_FILES)
   file(STRINGS ${ini} period_line REGEX "^[ \t]*component[ \t]*=[ \t]*u[xy]")
   if(period_line)
     get_filename_component(stem ${ini} NAME_WE)
     string(REGEX REPLACE ".*=[ \t]*(u[xy]).*" "\\1" comp "${period_line}")
-    set(gold_cmd ${FEM_DIR}/gold-two-level ${ini} --coarse 3:1000 --fine 5:1000)
+    set(gold_cmd ${FEM_DIR}/gold-two-level ${ini} --coarse 3:1000 --fine 5:2000)
     list(APPEND FEM_TWO_LEVEL_COMMANDS
       COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
               ${gold_cmd} --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv
@@ -138,6 +139,6 @@ foreach(ini IN LISTS FEM_CASE_FILES)
 endforeach()
 if(FEM_TWO_LEVEL_COMMANDS)
   add_custom_target(fem_gold_maxwell ${FEM_TWO_LEVEL_COMMANDS}
-    USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell and oscillating cases (about 11 min)")
+    USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell and oscillating cases (about 16 min)")
   add_dependencies(fem_gold_maxwell sphsolid)
 endif()
