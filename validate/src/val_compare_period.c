@@ -20,19 +20,33 @@ static double val_compare_period_abs(double a, double b)
     return isnan(a) ? INFINITY : fabs(a - b);
 }
 
-/* The matched-mesh and paper columns: the run against each, and each one's own distance from the gold */
-static void val_compare_period_against(val_row *r, const val_compare_input *in, double run, double matched,
-                                       double paper, double gold, double (*diff)(double, double))
+/* The row of metric against the gold (reference fem, judged against [thresholds] metric, with the
+   matched-mesh and paper columns: the run against each, and each one's own distance from the gold) and,
+   where theory is a number, its info row against theory. v: the run's, gold's, matched and paper values. */
+static void val_compare_period_pair(const val_compare_input *in, val_row *rows, size_t *n, const char *metric,
+                                    const double v[4], double est, double theory, int xf,
+                                    double (*diff)(double, double))
 {
+    val_row *r = val_compare_row(in, rows, n, metric);
+    r->value = diff(v[0], v[1]);
+    r->threshold = sph_case_threshold(in->c, metric, in->particles);
+    strcpy(r->reference, "fem");
+    r->ref_err = est;
+    r->verdict = val_verdict_decide(r->value, r->threshold, r->ref_err, 1, xf);
     if (in->matched) {
-        r->matched.value = diff(run, matched);
-        r->matched.ref_err = diff(matched, gold);
+        r->matched.value = diff(v[0], v[2]);
+        r->matched.ref_err = diff(v[2], v[1]);
         snprintf(r->matched.ref, sizeof r->matched.ref, "%s", in->matched_label ? in->matched_label : "");
     }
     if (in->paper) {
-        r->paper.value = diff(run, paper);
-        r->paper.ref_err = diff(paper, gold);
+        r->paper.value = diff(v[0], v[3]);
+        r->paper.ref_err = diff(v[3], v[1]);
         snprintf(r->paper.ref, sizeof r->paper.ref, "%s", in->paper_label ? in->paper_label : "");
+    }
+    if (!isnan(theory)) {
+        r = val_compare_row(in, rows, n, metric);
+        r->value = diff(v[0], theory);
+        strcpy(r->reference, "theory");
     }
 }
 
@@ -78,17 +92,10 @@ int val_compare_period_rows(const val_compare_input *in, val_row *rows, size_t *
         return rc;
 
     /* period: the relative difference of the mean periods */
-    r = val_compare_row(in, rows, n, "period");
-    r->value = val_compare_period_rel(run.mean, gold.mean);
-    r->threshold = sph_case_threshold(c, "period", in->particles);
-    strcpy(r->reference, "fem");
-    r->ref_err = est_period;
-    r->verdict = val_verdict_decide(r->value, r->threshold, r->ref_err, 1, xf);
-    val_compare_period_against(r, in, run.mean, matched.mean, paper.mean, gold.mean, val_compare_period_rel);
-    if (with_theory) {
-        r = val_compare_row(in, rows, n, "period");
-        r->value = val_compare_period_rel(run.mean, theory);
-        strcpy(r->reference, "theory");
+    {
+        const double v[4] = {run.mean, gold.mean, matched.mean, paper.mean};
+        val_compare_period_pair(in, rows, n, "period", v, est_period, with_theory ? theory : NAN, xf,
+                                val_compare_period_rel);
     }
     /* the run's own mean period [time] and the spread of its full periods, relative to the mean */
     r = val_compare_row(in, rows, n, "period_mean");
@@ -100,18 +107,10 @@ int val_compare_period_rows(const val_compare_input *in, val_row *rows, size_t *
     strcpy(r->reference, "run");
     r->verdict = val_verdict_decide(r->value, r->threshold, NAN, 0, xf);
     /* amplitude decay per period: the difference to the gold's; linear undamped theory has none */
-    r = val_compare_row(in, rows, n, "amp_decay");
-    r->value = val_compare_period_abs(run.amp_decay, gold.amp_decay);
-    r->threshold = sph_case_threshold(c, "amp_decay", in->particles);
-    strcpy(r->reference, "fem");
-    r->ref_err = est_decay;
-    r->verdict = val_verdict_decide(r->value, r->threshold, r->ref_err, 1, xf);
-    val_compare_period_against(r, in, run.amp_decay, matched.amp_decay, paper.amp_decay, gold.amp_decay,
-                               val_compare_period_abs);
-    if (with_theory) {
-        r = val_compare_row(in, rows, n, "amp_decay");
-        r->value = val_compare_period_abs(run.amp_decay, 0.0);
-        strcpy(r->reference, "theory");
+    {
+        const double v[4] = {run.amp_decay, gold.amp_decay, matched.amp_decay, paper.amp_decay};
+        val_compare_period_pair(in, rows, n, "amp_decay", v, est_decay, with_theory ? 0.0 : NAN, xf,
+                                val_compare_period_abs);
     }
     return SPH_OK;
 }
