@@ -135,6 +135,10 @@ foreach(ini IN LISTS FEM_CASE_FILES)
       COMMAND sh -c "${gold_sh} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-period ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --component ${comp} --coarse ${CMAKE_CURRENT_BINARY_DIR}/regen/work/${stem}_m3_n1000.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv")
     set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST 300 TIMEOUT 3600
       ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
+    # the committed gold is complete: the period keys, the output grid, Newmark's energy
+    add_test(NAME fem_gold_${stem} COMMAND ${FEM_TESTS}/test-gold-period ${FEM_DIR}/gold/${stem}.csv ${ini}
+             $<TARGET_FILE:sphsolid>)
+    set_tests_properties(fem_gold_${stem} PROPERTIES LABELS "unit;fem" TIMEOUT 60)
   endif()
 endforeach()
 if(FEM_TWO_LEVEL_COMMANDS)
