@@ -22,7 +22,7 @@ static double val_compare_period_abs(double a, double b)
 
 /* The row of metric against the gold (reference fem, judged against [thresholds] metric, with the
    matched-mesh and paper columns: the run against each, and each one's own distance from the gold) and,
-   where theory is a number, its info row against theory. v: the run's, gold's, matched and paper values. */
+   where theory is a number, its info row <metric>_th against theory. v: the run's, gold's, matched and paper values. */
 static void val_compare_period_pair(const val_compare_input *in, val_row *rows, size_t *n, const char *metric,
                                     const double v[4], double est, double theory, int xf,
                                     double (*diff)(double, double))
@@ -43,8 +43,10 @@ static void val_compare_period_pair(const val_compare_input *in, val_row *rows, 
         r->paper.ref_err = diff(v[3], v[1]);
         snprintf(r->paper.ref, sizeof r->paper.ref, "%s", in->paper_label ? in->paper_label : "");
     }
-    if (!isnan(theory)) {
-        r = val_compare_row(in, rows, n, metric);
+    if (!isnan(theory)) { /* its own metric name <metric>_th: a row is found by case, N, kernel and metric */
+        char th[sizeof r->metric];
+        snprintf(th, sizeof th, "%s_th", metric);
+        r = val_compare_row(in, rows, n, th);
         r->value = diff(v[0], theory);
         strcpy(r->reference, "theory");
     }

@@ -173,7 +173,7 @@ static void test_rows(void **state)
     in.gold = gold;
     assert_int_equal(val_compare_rows(&in, rows, &n), SPH_OK);
     {
-        const val_row *p = find(rows, n, "period", "fem"), *th = find(rows, n, "period", "theory");
+        const val_row *p = find(rows, n, "period", "fem"), *th = find(rows, n, "period_th", "theory");
         const val_row *d = find(rows, n, "amp_decay", "fem"), *m = find(rows, n, "period_mean", "run");
         /* both periods measured to 1e-6 relative (test_sine) */
         assert_near(p->value, 0.02, 1e-5);
