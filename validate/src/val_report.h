@@ -74,8 +74,17 @@ const char *val_report_rel(const val_report *rep, const char *path);
 void val_report_case_list(const val_report *rep, char *buf, size_t cap, const char *sep);
 
 /* The headline of one case (val_report_headline.c): one line per resolution x kernel (code), the rows of
-   e_u, e_sigma, balance and period; a column is shown only when the case has a row of its metric. */
-#define VAL_REPORT_NHEAD 4
+   e_u, e_sigma (or, in an exact case, eu_l2, es_l2), balance and period; a column is shown only when the
+   case has a row of its metric. */
+enum {
+    VAL_REPORT_HEAD_E_U,
+    VAL_REPORT_HEAD_E_SIGMA,
+    VAL_REPORT_HEAD_EU_L2,
+    VAL_REPORT_HEAD_ES_L2,
+    VAL_REPORT_HEAD_BALANCE,
+    VAL_REPORT_HEAD_PERIOD,
+    VAL_REPORT_NHEAD
+};
 extern const char *const val_report_head_metrics[VAL_REPORT_NHEAD];
 typedef struct {
     long particles;

@@ -2,9 +2,11 @@
 
 #include <string.h>
 
-/* The metrics a reader looks at first (SPEC section 7): corner trajectory, centre stress, energy balance,
-   and the oscillation period of the cases that measure one. */
-const char *const val_report_head_metrics[VAL_REPORT_NHEAD] = {"e_u", "e_sigma", "balance", "period"};
+/* The metrics a reader looks at first (SPEC section 7): corner trajectory and centre stress against the
+   gold, or, in an exact case, the field errors against u* instead; the energy balance; the oscillation
+   period of the cases that measure one. */
+const char *const val_report_head_metrics[VAL_REPORT_NHEAD] = {"e_u", "e_sigma", "eu_l2", "es_l2", "balance",
+                                                               "period"};
 
 const char *val_report_rel(const val_report *rep, const char *path)
 {
@@ -64,6 +66,9 @@ size_t val_report_headline(const val_report *rep, const char *case_name, val_rep
             lines[j].r[m] = r;
         have[m] = 1;
     }
+    /* an exact case: its probe errors are relative to probe values near zero; the field errors say more */
+    if (have[VAL_REPORT_HEAD_EU_L2] || have[VAL_REPORT_HEAD_ES_L2])
+        have[VAL_REPORT_HEAD_E_U] = have[VAL_REPORT_HEAD_E_SIGMA] = 0;
     /* by resolution; a stable insertion sort keeps the kernels in the order of the rows */
     for (i = 1; i < n; i++)
         for (j = i; j > 0 && lines[j - 1].particles > lines[j].particles; j--) {

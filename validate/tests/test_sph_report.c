@@ -364,20 +364,28 @@ static void test_headline(void **state)
     r.nrows = 7;
     n = val_report_headline(&r, "osc", lines, 8, have);
     assert_int_equal(n, 3);
-    assert_int_equal(have[0], 1); /* e_u */
-    assert_int_equal(have[1], 0); /* e_sigma */
-    assert_int_equal(have[2], 0); /* balance: only in the other case */
-    assert_int_equal(have[3], 1); /* period */
+    assert_int_equal(have[VAL_REPORT_HEAD_E_U], 1);
+    assert_int_equal(have[VAL_REPORT_HEAD_E_SIGMA], 0);
+    assert_int_equal(have[VAL_REPORT_HEAD_EU_L2], 0);
+    assert_int_equal(have[VAL_REPORT_HEAD_BALANCE], 0); /* only in the other case */
+    assert_int_equal(have[VAL_REPORT_HEAD_PERIOD], 1);
     assert_int_equal(lines[0].particles, 441);
     assert_string_equal(lines[0].kernel, "corrected");
-    assert_ptr_equal(lines[0].r[0], &rows[4]);
-    assert_ptr_equal(lines[0].r[3], &rows[2]);
+    assert_ptr_equal(lines[0].r[VAL_REPORT_HEAD_E_U], &rows[4]);
+    assert_ptr_equal(lines[0].r[VAL_REPORT_HEAD_PERIOD], &rows[2]);
     assert_string_equal(lines[1].kernel, "othercode");
-    assert_null(lines[1].r[3]);
+    assert_null(lines[1].r[VAL_REPORT_HEAD_PERIOD]);
     assert_int_equal(lines[2].particles, 1681);
-    assert_ptr_equal(lines[2].r[0], &rows[0]);
+    assert_ptr_equal(lines[2].r[VAL_REPORT_HEAD_E_U], &rows[0]);
     /* more lines than room: the first ones kept */
     assert_int_equal(val_report_headline(&r, "osc", lines, 1, have), 1);
+    /* an exact case: the field errors against u* replace the probe errors */
+    headline_row(&rows[7], "osc", 441, "corrected", "eu_l2", 0.1, VAL_VERDICT_PASS);
+    r.nrows = 8;
+    val_report_headline(&r, "osc", lines, 8, have);
+    assert_int_equal(have[VAL_REPORT_HEAD_EU_L2], 1);
+    assert_int_equal(have[VAL_REPORT_HEAD_E_U], 0);
+    assert_int_equal(have[VAL_REPORT_HEAD_PERIOD], 1);
 }
 
 int main(void)
