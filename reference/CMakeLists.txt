@@ -41,6 +41,12 @@ add_test(NAME fem_maxwell_elastic COMMAND ${FEM_TESTS}/test-maxwell-swing elasti
 add_test(NAME fem_runfem_errors COMMAND ${FEM_TESTS}/test-runfem-errors)
 # study's and gold-two-level's bad input refused before any run, one line, exit 1 or 3
 add_test(NAME fem_script_errors COMMAND ${FEM_TESTS}/test-script-errors)
+# the study's gold does not depend on --jobs (levels in parallel), wall time printed per run
+if(TARGET sphsolid)
+  add_test(NAME fem_study_jobs COMMAND ${FEM_TESTS}/test-study-jobs ${SPH_CASES}/swing.ini)
+  set_tests_properties(fem_study_jobs PROPERTIES LABELS "unit;fem" TIMEOUT 120
+    ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
+endif()
 # the committed gold file is complete (101 rows, error estimate keys)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 
@@ -59,11 +65,10 @@ endif()
 set_tests_properties(${fem_unit_tests} PROPERTIES LABELS "unit;fem" ENVIRONMENT "${FEM_ENV}"
                      TIMEOUT 120)
 
-# --- the reference study and the gold file ---------------------------------------------
-# `make reference` = cmake --build build --target fem_gold: reruns the gold ladder (uniform
-# meshes, the 7-point rule, m:N = 14:800 28:1600 56:3200, two runs at a time; README.md) and
-# rewrites reference/gold/swing.csv and the study table in the build tree.
-set(FEM_SWING_GOLD_ARGS --quad 5 --levels "14:800 28:1600 56:3200" --gold-only --jobs 2)
+# --- the reference study and the gold file (long: about 30-40 min of one core) ----------
+# `make reference` = cmake --build build --target fem_gold: reruns the study ladder (two runs
+# at a time, the finest level first) and rewrites reference/gold/swing.csv and the study table
+# in the build tree.
 if(TARGET sphsolid)
   set(FEM_CASE_ARGS --sphsolid $<TARGET_FILE:sphsolid>)
   set(FEM_DEPENDS sphsolid)
@@ -75,18 +80,18 @@ add_custom_target(fem_gold
   COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV}
           nice -n 10 ${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS}
           --work ${CMAKE_CURRENT_BINARY_DIR}/study --gold ${FEM_DIR}/gold/swing.csv
-          ${FEM_SWING_GOLD_ARGS}
+          --window 3.5 --jobs 2   # swing: the finest level shows an event at t ~ 3.6 (README.md)
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-  USES_TERMINAL VERBATIM
+  USES_TERMINAL
   COMMENT "FEM reference study and gold file (long)")
 if(FEM_DEPENDS)
   add_dependencies(fem_gold ${FEM_DEPENDS})
 endif()
 # make nightly: the whole study again into the build tree (the converged reference with its
-# Richardson estimate), checked against the committed gold; started first (COST)
+# Richardson estimate), checked against the committed gold; started first (COST), ~35 min of one core
 string(REPLACE ";" " " FEM_CASE_ARGS_SH "${FEM_CASE_ARGS}")
 add_test(NAME fem_regen_swing
-  COMMAND sh -c "${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS_SH} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/study --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv --quad 5 --levels '14:800 28:1600 56:3200' --gold-only --jobs 2 && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv ${FEM_DIR}/gold/swing.csv"
+  COMMAND sh -c "${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS_SH} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/study --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv --window 3.5 && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv ${FEM_DIR}/gold/swing.csv"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(fem_regen_swing PROPERTIES LABELS "nightly;fem;regen" COST 100000 TIMEOUT 5400
   ENVIRONMENT "${FEM_ENV}")
