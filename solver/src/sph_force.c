@@ -113,29 +113,45 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
 }
 
 /* the same by the stencil (stencil force rows): neighbours c + off[k], transposed entries gT[k], the
- * pair's scalar at its lower index (entry hq[k] relative to c's) */
+ * pair's scalar at its lower index (entry hq[k] relative to c's). Blocks of SPH_STENCIL_BLOCK
+ * consecutive particles, the entry k outer and the particle inner (vectorised); each particle's sums
+ * still run over k in order, the same sums as the particle-outer loop bit for bit. */
 static inline void force_lattice_stencil(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
                                          const double *v, double *dydt, const int ganz, double *whg)
 {
   const int K = st->K, Kh = st->Kh;
   const int *off = st->off, *hq = st->hq;
   const double *gT = st->gT, *T = t->T, *x = t->x, *hs = t->hg_half, S0 = st->S[0], S1 = st->S[1];
-  for (int c = c0; c < c1; c++) {
-    double f[2] = {0, 0}, h[2] = {0, 0}, s[2];
-    const double *hc = ganz ? hs + (size_t)c * Kh : NULL;
+  for (int b0 = c0; b0 < c1; b0 += SPH_STENCIL_BLOCK) {
+    const int n = c1 - b0 < SPH_STENCIL_BLOCK ? c1 - b0 : SPH_STENCIL_BLOCK;
+    double f0[SPH_STENCIL_BLOCK], f1[SPH_STENCIL_BLOCK], h0[SPH_STENCIL_BLOCK], h1[SPH_STENCIL_BLOCK];
+    for (int i = 0; i < n; i++)
+      f0[i] = f1[i] = h0[i] = h1[i] = 0.0;
+    const double *xc = x + 2 * b0;
     for (int k = 0; k < K; k++) {
-      const int a = c + off[k];
-      sph_pair_force(T + 4 * a, gT[2 * k], gT[2 * k + 1], f);
+      const double g0 = gT[2 * k], g1 = gT[2 * k + 1], *Ta = T + 4 * (b0 + off[k]);
+      for (int i = 0; i < n; i++) {
+        double f[2] = {f0[i], f1[i]};
+        sph_pair_force(Ta + 4 * i, g0, g1, f);
+        f0[i] = f[0], f1[i] = f[1];
+      }
       if (ganz) {
-        const double sc = hc[hq[k]];
-        h[0] += sc * (x[2 * a] - x[2 * c]);
-        h[1] += sc * (x[2 * a + 1] - x[2 * c + 1]);
+        const double *xa = x + 2 * (b0 + off[k]), *hc = hs + (size_t)b0 * Kh + hq[k];
+        for (int i = 0; i < n; i++) {
+          const double sc = hc[(size_t)i * Kh];
+          h0[i] += sc * (xa[2 * i] - xc[2 * i]);
+          h1[i] += sc * (xa[2 * i + 1] - xc[2 * i + 1]);
+        }
       }
     }
-    sph_pair_apply(T + 4 * c, S0, S1, s);
-    f[0] += s[0];
-    f[1] += s[1];
-    *whg -= force_finish(t, c, f, h, v, dydt);
+    for (int i = 0; i < n; i++) {
+      const int c = b0 + i;
+      double f[2] = {f0[i], f1[i]}, h[2] = {h0[i], h1[i]}, s[2];
+      sph_pair_apply(T + 4 * c, S0, S1, s);
+      f[0] += s[0];
+      f[1] += s[1];
+      *whg -= force_finish(t, c, f, h, v, dydt);
+    }
   }
 }
 

@@ -62,18 +62,30 @@ static inline void referential_general(sph_model *m, const double *u, int a0, in
   }
 }
 
-/* the same by the stencil: neighbours a + off[k], entries g[k] */
+/* the same by the stencil: neighbours a + off[k], entries g[k]. Blocks of SPH_STENCIL_BLOCK consecutive
+ * particles, the entry k outer and the particle inner (a loop the compiler vectorises); each particle's
+ * sum still runs over k in order, so the sums are those of the particle-outer loop bit for bit. */
 static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1)
 {
   const int K = st->K, *off = st->off;
   const double *g = st->g, S0 = st->S[0], S1 = st->S[1];
-  for (int a = a0; a < a1; a++) {
-    double G[4] = {0, 0, 0, 0};
+  for (int c0 = a0; c0 < a1; c0 += SPH_STENCIL_BLOCK) {
+    const int n = a1 - c0 < SPH_STENCIL_BLOCK ? a1 - c0 : SPH_STENCIL_BLOCK;
+    double G0[SPH_STENCIL_BLOCK], G1[SPH_STENCIL_BLOCK], G2[SPH_STENCIL_BLOCK], G3[SPH_STENCIL_BLOCK];
+    for (int i = 0; i < n; i++)
+      G0[i] = G1[i] = G2[i] = G3[i] = 0.0;
     for (int k = 0; k < K; k++) {
-      const int b = a + off[k];
-      sph_pair_gradient(u[2 * b], u[2 * b + 1], g[2 * k], g[2 * k + 1], G);
+      const double g0 = g[2 * k], g1 = g[2 * k + 1], *ub = u + 2 * (c0 + off[k]);
+      for (int i = 0; i < n; i++) {
+        double G[4] = {G0[i], G1[i], G2[i], G3[i]};
+        sph_pair_gradient(ub[2 * i], ub[2 * i + 1], g0, g1, G);
+        G0[i] = G[0], G1[i] = G[1], G2[i] = G[2], G3[i] = G[3];
+      }
     }
-    referential_finish(m, a, u, G, S0, S1);
+    for (int i = 0; i < n; i++) {
+      const double G[4] = {G0[i], G1[i], G2[i], G3[i]};
+      referential_finish(m, c0 + i, u, G, S0, S1);
+    }
   }
 }
 

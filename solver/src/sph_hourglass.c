@@ -84,16 +84,17 @@ static inline double hourglass_pair(const double *F, const double *x, int c, int
   return sph_pair_hourglass_scalar(k, d, x0, x1);
 }
 
-/* particles c0 <= c < c1 by the stencil */
+/* particles c0 <= c < c1 by the stencil: the half-stencil entry outer, the particle inner (vectorised) */
 static inline void hourglass_span_stencil(double *s, const sph_stencil *st, const double *F, const double *x, int c0,
                                           int c1)
 {
   const int Kh = st->Kh;
-  for (int c = c0; c < c1; c++)
-    for (int q = 0; q < Kh; q++) {
-      const int k = st->up[q];
-      s[(size_t)c * Kh + q] = hourglass_pair(F, x, c, c + st->off[k], st->dX + 2 * k, st->k[k]);
-    }
+  for (int q = 0; q < Kh; q++) {
+    const int k = st->up[q], d = st->off[k];
+    const double *D = st->dX + 2 * k, kk = st->k[k];
+    for (int c = c0; c < c1; c++)
+      s[(size_t)c * Kh + q] = hourglass_pair(F, x, c, c + d, D, kk);
+  }
 }
 
 /* the same by the reference rows */

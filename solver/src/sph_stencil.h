@@ -15,6 +15,10 @@
  * the tolerance only guards against a kernel evaluation that is not a function of the offsets alone. */
 #define SPH_STENCIL_TOL 1e-10
 
+/* The stencil sweeps run over blocks of this many consecutive particles of a lattice row, the stencil
+ * entry outer and the particle inner (accumulators on the stack, 4 per particle: 2 KiB). */
+#define SPH_STENCIL_BLOCK 64
+
 typedef struct sph_stencil {
   int K;       /* entries, neighbours b != a, in index order */
   int *off;    /* b - a as an index offset */
