@@ -90,7 +90,7 @@ static inline void force_lattice_general(const sph_force_terms *t, const sph_ste
     sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
     if (ganz) {
       const int lo = a < c ? a : c, d = a < c ? c - a : a - c;
-      const double sc = t->hg_half[(size_t)lo * st->Kh + st->half[d - 1]];
+      const double sc = t->hg_half[(size_t)st->half[d - 1] * t->nb + lo];
       h[0] += sc * (x[2 * a] - x[2 * c]);
       h[1] += sc * (x[2 * a + 1] - x[2 * c + 1]);
     }
@@ -113,14 +113,13 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
 }
 
 /* the same by the stencil (stencil force rows): neighbours c + off[k], transposed entries gT[k], the
- * pair's scalar at its lower index (entry hq[k] relative to c's). Blocks of SPH_STENCIL_BLOCK
+ * pair's scalar at its lower index (sph_stencil_pair). Blocks of SPH_STENCIL_BLOCK
  * consecutive particles, the entry k outer and the particle inner (vectorised); each particle's sums
  * still run over k in order, the same sums as the particle-outer loop bit for bit. */
 static inline void force_lattice_stencil(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
                                          const double *v, double *dydt, const int ganz, double *whg)
 {
-  const int K = st->K, Kh = st->Kh;
-  const int *off = st->off, *hq = st->hq;
+  const int K = st->K, nb = t->nb, *off = st->off;
   const double *gT = st->gT, *T = t->T, *x = t->x, *hs = t->hg_half, S0 = st->S[0], S1 = st->S[1];
   for (int b0 = c0; b0 < c1; b0 += SPH_STENCIL_BLOCK) {
     const int n = c1 - b0 < SPH_STENCIL_BLOCK ? c1 - b0 : SPH_STENCIL_BLOCK;
@@ -128,19 +127,22 @@ static inline void force_lattice_stencil(const sph_force_terms *t, const sph_ste
     for (int i = 0; i < n; i++)
       f0[i] = f1[i] = h0[i] = h1[i] = 0.0;
     const double *xc = x + 2 * b0;
-    for (int k = 0; k < K; k++) {
-      const double g0 = gT[2 * k], g1 = gT[2 * k + 1], *Ta = T + 4 * (b0 + off[k]);
+    for (int k = 0; k < K; k += 2) { /* two entries a pass (K is even): half the accumulator traffic */
+      const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
+      const double *Ta = T + 4 * (b0 + off[k]), *Tb = T + 4 * (b0 + off[k + 1]);
       for (int i = 0; i < n; i++) {
         double f[2] = {f0[i], f1[i]};
         sph_pair_force(Ta + 4 * i, g0, g1, f);
+        sph_pair_force(Tb + 4 * i, e0, e1, f);
         f0[i] = f[0], f1[i] = f[1];
       }
       if (ganz) {
-        const double *xa = x + 2 * (b0 + off[k]), *hc = hs + (size_t)b0 * Kh + hq[k];
+        const double *xa = x + 2 * (b0 + off[k]), *ha = hs + sph_stencil_pair(st, nb, b0, k);
+        const double *xb = x + 2 * (b0 + off[k + 1]), *hb = hs + sph_stencil_pair(st, nb, b0, k + 1);
         for (int i = 0; i < n; i++) {
-          const double sc = hc[(size_t)i * Kh];
-          h0[i] += sc * (xa[2 * i] - xc[2 * i]);
-          h1[i] += sc * (xa[2 * i + 1] - xc[2 * i + 1]);
+          const double sa = ha[i], sb = hb[i];
+          h0[i] = (h0[i] + sa * (xa[2 * i] - xc[2 * i])) + sb * (xb[2 * i] - xc[2 * i]);
+          h1[i] = (h1[i] + sa * (xa[2 * i + 1] - xc[2 * i + 1])) + sb * (xb[2 * i + 1] - xc[2 * i + 1]);
         }
       }
     }

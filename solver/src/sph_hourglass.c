@@ -85,49 +85,48 @@ static inline double hourglass_pair(const double *F, const double *x, int c, int
 }
 
 /* particles c0 <= c < c1 by the stencil: the half-stencil entry outer, the particle inner (vectorised) */
-static inline void hourglass_span_stencil(double *s, const sph_stencil *st, const double *F, const double *x, int c0,
-                                          int c1)
+static inline void hourglass_span_stencil(double *s, int nb, const sph_stencil *st, const double *F, const double *x,
+                                          int c0, int c1)
 {
-  const int Kh = st->Kh;
-  for (int q = 0; q < Kh; q++) {
+  for (int q = 0; q < st->Kh; q++) {
     const int k = st->up[q], d = st->off[k];
     const double *D = st->dX + 2 * k, kk = st->k[k];
+    double *sq = s + (size_t)q * nb;
     for (int c = c0; c < c1; c++)
-      s[(size_t)c * Kh + q] = hourglass_pair(F, x, c, c + d, D, kk);
+      sq[c] = hourglass_pair(F, x, c, c + d, D, kk);
   }
 }
 
 /* the same by the reference rows */
-static inline void hourglass_span_rows(double *s, const sph_stencil *st, const sph_lattice *l,
+static inline void hourglass_span_rows(double *s, int nb, const sph_stencil *st, const sph_lattice *l,
                                        const sph_operator *ref, const double *stiffness, const double *F,
                                        const double *x, int c0, int c1)
 {
-  const int Kh = st->Kh;
   for (int c = c0; c < c1; c++)
     for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
       const int a = ref->idx[e];
       double D[2];
       sph_lattice_offset(l, c, a, D);
-      s[(size_t)c * Kh + st->half[a - c - 1]] = hourglass_pair(F, x, c, a, D, stiffness[e]);
+      s[(size_t)st->half[a - c - 1] * nb + c] = hourglass_pair(F, x, c, a, D, stiffness[e]);
     }
 }
 
 void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, const sph_lattice *l,
                                    const sph_operator *ref, const double *F, const double *x)
 {
-  const int nx = l->nx, ny = l->ny;
+  const int nx = l->nx, ny = l->ny, nb = ref->rows;
   double *s = hg->half_scalar;
   const double *k = hg->stiffness;
 #pragma omp parallel for schedule(static) if (ref->rows >= SPH_OMP_MIN)
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->f0[1] || j > st->f1[1]) {
-      hourglass_span_rows(s, st, l, ref, k, F, x, row, row + nx);
+      hourglass_span_rows(s, nb, st, l, ref, k, F, x, row, row + nx);
       continue;
     }
-    hourglass_span_rows(s, st, l, ref, k, F, x, row, row + st->f0[0]);
-    hourglass_span_stencil(s, st, F, x, row + st->f0[0], row + st->f1[0] + 1);
-    hourglass_span_rows(s, st, l, ref, k, F, x, row + st->f1[0] + 1, row + nx);
+    hourglass_span_rows(s, nb, st, l, ref, k, F, x, row, row + st->f0[0]);
+    hourglass_span_stencil(s, nb, st, F, x, row + st->f0[0], row + st->f1[0] + 1);
+    hourglass_span_rows(s, nb, st, l, ref, k, F, x, row + st->f1[0] + 1, row + nx);
   }
 }
 

@@ -11,8 +11,8 @@
 typedef struct {
   double *stiffness;     /* per reference entry a->b: g E V_a V_b W_ab / |X_ab|^2 */
   double *scalar;        /* per reference entry: the Ganzenmueller pair scalar (symmetric); NULL on the lattice path */
-  double *half_scalar;   /* lattice path: per body particle a, the scalar of its pairs (a, a + d), d > 0, by
-                          * half-stencil entry (sph_stencil.h), Kh each */
+  double *half_scalar;   /* lattice path: the scalar of the pair (a, a + d), d > 0, at q nb + a, q = the
+                          * half-stencil entry of d (sph_stencil.h): Kh planes of nb, a plane per entry */
   double *penalty_force; /* per body particle: the penalty's direct force -dU_hg/dx_a, 2 each */
   double *energy;        /* per body particle: its share of U_hg */
   double *residual;      /* per body particle: the indicator */

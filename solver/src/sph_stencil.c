@@ -16,14 +16,13 @@ void sph_stencil_free(sph_stencil *s)
   free(s->k);
   free(s->up);
   free(s->q);
-  free(s->hq);
   free(s->half);
   free(s);
 }
 
 size_t sph_stencil_bytes(const sph_stencil *s)
 {
-  return s ? sizeof *s + (size_t)s->K * (4 * sizeof(int) + 7 * sizeof(double)) + (size_t)s->dmax * sizeof(int) : 0;
+  return s ? sizeof *s + (size_t)s->K * (3 * sizeof(int) + 7 * sizeof(double)) + (size_t)s->dmax * sizeof(int) : 0;
 }
 
 /* the entry of the stencil at offset d, -1 if none */
@@ -108,7 +107,7 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   }
   s->S[0] = ref->S[2 * a0];
   s->S[1] = ref->S[2 * a0 + 1];
-  int ok = gmax > 0.0;
+  int ok = gmax > 0.0 && K % 2 == 0;
   for (int k = 0; k < K && ok; k++) { /* the transposed entries; dX and k are (anti)symmetric exactly */
     const int t = stencil_find(s, -s->off[k]);
     ok = t >= 0;
@@ -123,9 +122,8 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
     s->dmax = s->off[k] > s->dmax ? s->off[k] : s->dmax;
   s->up = malloc((size_t)(K ? K : 1) * sizeof *s->up);
   s->q = malloc((size_t)(K ? K : 1) * sizeof *s->q);
-  s->hq = malloc((size_t)(K ? K : 1) * sizeof *s->hq);
   s->half = malloc((size_t)(s->dmax ? s->dmax : 1) * sizeof *s->half);
-  if (!s->up || !s->q || !s->hq || !s->half) {
+  if (!s->up || !s->q || !s->half) {
     sph_stencil_free(s);
     *applies = 1;
     sph_error(SPH_ENOMEM, "out of memory for the lattice stencil");
@@ -144,8 +142,6 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
     ok = d >= 1 && d <= s->dmax && s->half[d - 1] >= 0;
     s->q[k] = ok ? s->half[d - 1] : -1;
   }
-  for (int k = 0; k < K && ok; k++)
-    s->hq[k] = s->q[k] + s->Kh * (s->off[k] < 0 ? s->off[k] : 0);
   double dev = 0.0;
   for (int j = f0[1]; j <= f1[1] && ok; j++)
     for (int i = f0[0]; i <= f1[0] && ok; i++) {

@@ -20,7 +20,7 @@
 #define SPH_STENCIL_BLOCK 64
 
 typedef struct sph_stencil {
-  int K;       /* entries, neighbours b != a, in index order */
+  int K;       /* entries, neighbours b != a, in index order; even (the entries at off and -off) */
   int *off;    /* b - a as an index offset */
   double *g;   /* 2 K: V_b grad W~_b(X_a) */
   double *gT;  /* 2 K: the transposed entry, g of the entry at offset -off */
@@ -37,7 +37,6 @@ typedef struct sph_stencil {
   int Kh;      /* half-stencil entries */
   int *up;     /* Kh: the stencil entry of each */
   int *q;      /* K: the half-stencil entry of the pair, from the lower index */
-  int *hq;     /* K: the pair's scalar relative to particle a's first: q[k] + Kh min(off[k], 0) */
   int dmax;    /* the largest offset */
   int *half;   /* dmax: the half-stencil entry of offset d at half[d - 1], -1 if none */
 } sph_stencil;
@@ -58,6 +57,13 @@ static inline int sph_stencil_row(const sph_stencil *s, int i, int j)
 static inline int sph_stencil_force_row(const sph_stencil *s, int i, int j)
 {
   return i >= s->d0[0] && i <= s->d1[0] && j >= s->d0[1] && j <= s->d1[1];
+}
+
+/* The pair of particle c and its stencil entry k in a per-pair array of Kh planes of nb (sph_hourglass.h):
+ * the plane of the half-stencil entry q[k], at the pair's lower index c + min(off[k], 0). */
+static inline size_t sph_stencil_pair(const sph_stencil *s, int nb, int c, int k)
+{
+  return (size_t)s->q[k] * (size_t)nb + (size_t)(c + (s->off[k] < 0 ? s->off[k] : 0));
 }
 
 /* Releases the rows of ref that the lattice path never reads, the stencil force rows (their sums, F,

@@ -98,6 +98,10 @@ static void test_swing(void **state)
   compare("swing 441, Maxwell eta = 0.2, hourglass off", path, maxwell_off);
   compare("swing 441, standard kernel", path, standard);
   compare("swing 441, kh = 1.5", path, wide);
+  /* 81 x 81: stencil spans of 71 and 75 particles, longer than one sweep block (SPH_STENCIL_BLOCK) and
+   * not a multiple of it */
+  const char *large[] = {"time.end=0.1", "sph.particles=6561", NULL};
+  compare("swing 6561, neo-Hooke, hourglass force", path, large);
   unlink(path);
 }
 
