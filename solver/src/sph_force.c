@@ -113,14 +113,14 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
 }
 
 /* the same by the stencil (stencil force rows): neighbours c + off[k], transposed entries gT[k], the
- * pair's scalar at its lower index (sph_stencil_pair). Blocks of SPH_STENCIL_BLOCK
+ * pair's scalar at its lower index (sph_stencil_pair), the neighbours' stress from t->T_planes. Blocks of SPH_STENCIL_BLOCK
  * consecutive particles, the entry k outer and the particle inner (vectorised); each particle's sums
  * still run over k in order, the same sums as the particle-outer loop bit for bit. */
 static inline void force_lattice_stencil(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
                                          const double *v, double *dydt, const int ganz, double *whg)
 {
   const int K = st->K, nb = t->nb, *off = st->off;
-  const double *gT = st->gT, *T = t->T, *x = t->x, *hs = t->hg_half, S0 = st->S[0], S1 = st->S[1];
+  const double *gT = st->gT, *T = t->T, *P = t->T_planes, *x = t->x, *hs = t->hg_half, S0 = st->S[0], S1 = st->S[1];
   for (int b0 = c0; b0 < c1; b0 += SPH_STENCIL_BLOCK) {
     const int n = c1 - b0 < SPH_STENCIL_BLOCK ? c1 - b0 : SPH_STENCIL_BLOCK;
     double f0[SPH_STENCIL_BLOCK], f1[SPH_STENCIL_BLOCK], h0[SPH_STENCIL_BLOCK], h1[SPH_STENCIL_BLOCK];
@@ -129,11 +129,13 @@ static inline void force_lattice_stencil(const sph_force_terms *t, const sph_ste
     const double *xc = x + 2 * b0;
     for (int k = 0; k < K; k += 2) { /* two entries a pass (K is even): half the accumulator traffic */
       const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
-      const double *Ta = T + 4 * (b0 + off[k]), *Tb = T + 4 * (b0 + off[k + 1]);
+      const double *Pa = P + b0 + off[k], *Pb = P + b0 + off[k + 1];
       for (int i = 0; i < n; i++) {
+        const double Ta[4] = {Pa[i], Pa[i + nb], Pa[i + 2 * nb], Pa[i + 3 * nb]};
+        const double Tb[4] = {Pb[i], Pb[i + nb], Pb[i + 2 * nb], Pb[i + 3 * nb]};
         double f[2] = {f0[i], f1[i]};
-        sph_pair_force(Ta + 4 * i, g0, g1, f);
-        sph_pair_force(Tb + 4 * i, e0, e1, f);
+        sph_pair_force(Ta, g0, g1, f);
+        sph_pair_force(Tb, e0, e1, f);
         f0[i] = f[0], f1[i] = f[1];
       }
       if (ganz) {

@@ -14,7 +14,23 @@
 #include "sph_parallel.h"
 #include "sph_stencil.h"
 
-/* form_data: the lattice stencil, NULL for the general path */
+/* form_data on the lattice path, NULL for the general path */
+typedef struct {
+  sph_stencil *st;
+  double *P; /* 10 planes of nb (component q of particle a at q nb + a): F (4), x (2), then the stress
+              * times the volume (4), read by the hourglass and the force sweeps */
+} referential_lattice;
+
+static void referential_free(void *data)
+{
+  referential_lattice *d = data;
+  if (!d)
+    return;
+  sph_stencil_free(d->st);
+  free(d->P);
+  free(d);
+}
+
 static int referential_alloc(sph_model *m)
 {
   m->form_data = NULL;
@@ -24,16 +40,27 @@ static int referential_alloc(sph_model *m)
   sph_stencil *st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, SPH_KERNEL_SUPPORT * m->h, &applies);
   if (!st)
     return applies ? SPH_ENOMEM : SPH_OK;
-  m->form_data = st;
+  referential_lattice *d = calloc(1, sizeof *d);
+  if (d) {
+    d->st = st;
+    d->P = malloc(10 * (size_t)m->nb * sizeof *d->P);
+  }
+  if (!d || !d->P) {
+    if (d)
+      referential_free(d);
+    else
+      sph_stencil_free(st);
+    return sph_error(SPH_ENOMEM, "out of memory for the lattice path of %d particles", m->nb);
+  }
+  m->form_data = d;
   return m->p.hourglass == SPH_HG_FORCE ? sph_hourglass_use_lattice(m->hourglass, st->Kh) : SPH_OK;
 }
-
-static void referential_free(void *data) { sph_stencil_free(data); }
 
 /* the lattice path: the stencil force rows of the reference operator go (sph_stencil_release) */
 static int referential_release(sph_model *m)
 {
-  return m->form_data ? sph_stencil_release(m->form_data, m->ref, &m->hourglass->stiffness) : SPH_OK;
+  const referential_lattice *d = m->form_data;
+  return d ? sph_stencil_release(d->st, m->ref, &m->hourglass->stiffness) : SPH_OK;
 }
 
 /* F_a = 1 + G - u_a (x) S_a with G = sum_b V_b u_b (x) grad W~_b(X_a) (eq. 8), and x_a = X_a + u_a */
@@ -107,8 +134,9 @@ static void referential_row(sph_model *m, const sph_stencil *st, const double *u
 static void referential_deformation(sph_model *m, const double *u)
 {
   const int nb = m->nb;
-  const sph_stencil *st = m->form_data;
-  if (st) {
+  const referential_lattice *d = m->form_data;
+  if (d) {
+    const sph_stencil *st = d->st;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
     for (int j = 0; j < m->lat->ny; j++)
       referential_row(m, st, u, j);
@@ -120,8 +148,9 @@ static void referential_deformation(sph_model *m, const double *u)
 }
 
 /* The lattice path: F and Pi = V P(F) per lattice row while the row is in cache, then the force. */
-static int referential_rhs_lattice(sph_model *m, const sph_stencil *st, const double *y, double *dydt)
+static int referential_rhs_lattice(sph_model *m, const referential_lattice *d, const double *y, double *dydt)
 {
+  const sph_stencil *st = d->st;
   const int nb = m->nb, nx = m->lat->nx, ny = m->lat->ny, ns = m->nstate;
   const double *u = y, *v = y + 2 * nb;
   double t0 = sph_clock();
@@ -134,6 +163,14 @@ static int referential_rhs_lattice(sph_model *m, const sph_stencil *st, const do
                                         m->lat->V + row, m->Pi + 4 * row, NULL);
     if (b && row + (int)b - 1 < bad)
       bad = row + (int)b - 1;
+    for (int a = row; a < row + nx; a++) { /* the planes the stencil sweeps read */
+      for (int q = 0; q < 4; q++)
+        d->P[(size_t)q * nb + a] = m->F[4 * a + q];
+      for (int q = 0; q < 2; q++)
+        d->P[(size_t)(4 + q) * nb + a] = m->x[2 * a + q];
+      for (int q = 0; q < 4; q++)
+        d->P[(size_t)(6 + q) * nb + a] = m->Pi[4 * a + q];
+    }
   }
   if (bad != INT_MAX) /* the general stress pass names the particle */
     return sph_model_stress(m, NULL, NULL);
@@ -141,7 +178,7 @@ static int referential_rhs_lattice(sph_model *m, const sph_stencil *st, const do
   m->timers.F += t1 - t0;
   const int ganz = m->p.hourglass == SPH_HG_FORCE;
   if (ganz)
-    sph_hourglass_scalars_lattice(m->hourglass, st, m->lat, m->ref, m->F, m->x);
+    sph_hourglass_scalars_lattice(m->hourglass, st, m->lat, m->ref, m->F, m->x, d->P);
   double t2 = sph_clock();
   m->timers.hourglass += t2 - t1;
   const sph_force_terms terms = {.nb = nb,
@@ -151,7 +188,8 @@ static int referential_rhs_lattice(sph_model *m, const sph_stencil *st, const do
                                  .x = m->x,
                                  .mass = m->mass,
                                  .fixed = m->lat->fixed,
-                                 .hg_half = ganz ? m->hourglass->half_scalar : NULL};
+                                 .hg_half = ganz ? m->hourglass->half_scalar : NULL,
+                                 .T_planes = d->P + 6 * (size_t)nb};
   dydt[m->whg_index] = sph_force_lattice(&terms, st, nx, ny, v, dydt);
   m->timers.force += sph_clock() - t2;
   m->timers.rhs_calls++;

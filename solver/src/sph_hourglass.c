@@ -84,16 +84,25 @@ static inline double hourglass_pair(const double *F, const double *x, int c, int
   return sph_pair_hourglass_scalar(k, d, x0, x1);
 }
 
-/* particles c0 <= c < c1 by the stencil: the half-stencil entry outer, the particle inner (vectorised) */
-static inline void hourglass_span_stencil(double *s, int nb, const sph_stencil *st, const double *F, const double *x,
+/* particles c0 <= c < c1 by the stencil, F and x from the planes P: the half-stencil entry outer, the
+ * particle inner (vectorised) */
+static inline void hourglass_span_stencil(double *restrict s, int nb, const sph_stencil *st, const double *restrict P,
                                           int c0, int c1)
 {
+  const size_t n = (size_t)nb;
+  const double *F0 = P, *F1 = P + n, *F2 = P + 2 * n, *F3 = P + 3 * n, *y0 = P + 4 * n, *y1 = P + 5 * n;
   for (int q = 0; q < st->Kh; q++) {
     const int k = st->up[q], d = st->off[k];
     const double *D = st->dX + 2 * k, kk = st->k[k];
     double *sq = s + (size_t)q * nb;
-    for (int c = c0; c < c1; c++)
-      sq[c] = hourglass_pair(F, x, c, c + d, D, kk);
+    const double *A0 = F0 + d, *A1 = F1 + d, *A2 = F2 + d, *A3 = F3 + d, *z0 = y0 + d, *z1 = y1 + d;
+    for (int c = c0; c < c1; c++) {
+      const double Fc[4] = {F0[c], F1[c], F2[c], F3[c]}, Fa[4] = {A0[c], A1[c], A2[c], A3[c]};
+      const double x0 = z0[c] - y0[c], x1 = z1[c] - y1[c];
+      double e[2];
+      sph_pair_mismatch(Fc, Fa, D[0], D[1], x0, x1, e);
+      sq[c] = sph_pair_hourglass_scalar(kk, e, x0, x1);
+    }
   }
 }
 
@@ -112,7 +121,7 @@ static inline void hourglass_span_rows(double *s, int nb, const sph_stencil *st,
 }
 
 void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, const sph_lattice *l,
-                                   const sph_operator *ref, const double *F, const double *x)
+                                   const sph_operator *ref, const double *F, const double *x, const double *P)
 {
   const int nx = l->nx, ny = l->ny, nb = ref->rows;
   double *s = hg->half_scalar;
@@ -125,7 +134,7 @@ void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, con
       continue;
     }
     hourglass_span_rows(s, nb, st, l, ref, k, F, x, row, row + st->f0[0]);
-    hourglass_span_stencil(s, nb, st, F, x, row + st->f0[0], row + st->f1[0] + 1);
+    hourglass_span_stencil(s, nb, st, P, row + st->f0[0], row + st->f1[0] + 1);
     hourglass_span_rows(s, nb, st, l, ref, k, F, x, row + st->f1[0] + 1, row + nx);
   }
 }
