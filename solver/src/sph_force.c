@@ -120,13 +120,14 @@ static inline void force_lattice_stencil(const sph_force_terms *t, const sph_ste
                                          const double *v, double *dydt, const int ganz, double *whg)
 {
   const int K = st->K, nb = t->nb, *off = st->off;
-  const double *gT = st->gT, *T = t->T, *P = t->T_planes, *x = t->x, *hs = t->hg_half, S0 = st->S[0], S1 = st->S[1];
+  const double *gT = st->gT, *T = t->T, *P = t->T_planes, *X = t->x_planes, *hs = t->hg_half;
+  const double S0 = st->S[0], S1 = st->S[1];
   for (int b0 = c0; b0 < c1; b0 += SPH_STENCIL_BLOCK) {
     const int n = c1 - b0 < SPH_STENCIL_BLOCK ? c1 - b0 : SPH_STENCIL_BLOCK;
     double f0[SPH_STENCIL_BLOCK], f1[SPH_STENCIL_BLOCK], h0[SPH_STENCIL_BLOCK], h1[SPH_STENCIL_BLOCK];
     for (int i = 0; i < n; i++)
       f0[i] = f1[i] = h0[i] = h1[i] = 0.0;
-    const double *xc = x + 2 * b0;
+    const double *xc = X + b0;
     for (int k = 0; k < K; k += 2) { /* two entries a pass (K is even): half the accumulator traffic */
       const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
       const double *Pa = P + b0 + off[k], *Pb = P + b0 + off[k + 1];
@@ -139,12 +140,12 @@ static inline void force_lattice_stencil(const sph_force_terms *t, const sph_ste
         f0[i] = f[0], f1[i] = f[1];
       }
       if (ganz) {
-        const double *xa = x + 2 * (b0 + off[k]), *ha = hs + sph_stencil_pair(st, nb, b0, k);
-        const double *xb = x + 2 * (b0 + off[k + 1]), *hb = hs + sph_stencil_pair(st, nb, b0, k + 1);
+        const double *xa = X + b0 + off[k], *ha = hs + sph_stencil_pair(st, nb, b0, k);
+        const double *xb = X + b0 + off[k + 1], *hb = hs + sph_stencil_pair(st, nb, b0, k + 1);
         for (int i = 0; i < n; i++) {
           const double sa = ha[i], sb = hb[i];
-          h0[i] = (h0[i] + sa * (xa[2 * i] - xc[2 * i])) + sb * (xb[2 * i] - xc[2 * i]);
-          h1[i] = (h1[i] + sa * (xa[2 * i + 1] - xc[2 * i + 1])) + sb * (xb[2 * i + 1] - xc[2 * i + 1]);
+          h0[i] = (h0[i] + sa * (xa[i] - xc[i])) + sb * (xb[i] - xc[i]);
+          h1[i] = (h1[i] + sa * (xa[i + nb] - xc[i + nb])) + sb * (xb[i + nb] - xc[i + nb]);
         }
       }
     }

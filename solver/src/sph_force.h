@@ -22,6 +22,7 @@ typedef struct {
   /* sph_force_lattice only: */
   const double *hg_half;      /* the Ganzenmueller scalars by half-stencil entry (sph_hourglass.h); NULL: none */
   const double *T_planes;     /* T in 4 planes of nb: component q of particle a at q nb + a */
+  const double *x_planes;     /* x in 2 planes of nb, likewise */
 } sph_force_terms;
 
 /* f_c = -sum_a T_a g_ac + T_c S_c (eq. 5) plus the hourglass forces; writes du/dt = v and
@@ -29,7 +30,7 @@ typedef struct {
 double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt);
 
 /* sph_force_adjoint on the lattice with the referential operator (t->op = t->ref): the stencil force
- * rows' sums by the stencil st (the neighbours' stress from t->T_planes), the others by their rows,
+ * rows' sums by the stencil st (the stress and x from t->T_planes, t->x_planes), the others by their rows,
  * the Ganzenmueller scalars from t->hg_half.
  * The same sums in the same order as sph_force_adjoint: equal to it bit for bit on one thread. */
 double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,

@@ -189,7 +189,8 @@ static int referential_rhs_lattice(sph_model *m, const referential_lattice *d, c
                                  .mass = m->mass,
                                  .fixed = m->lat->fixed,
                                  .hg_half = ganz ? m->hourglass->half_scalar : NULL,
-                                 .T_planes = d->P + 6 * (size_t)nb};
+                                 .T_planes = d->P + 6 * (size_t)nb,
+                                 .x_planes = d->P + 4 * (size_t)nb};
   dydt[m->whg_index] = sph_force_lattice(&terms, st, nx, ny, v, dydt);
   m->timers.force += sph_clock() - t2;
   m->timers.rhs_calls++;
