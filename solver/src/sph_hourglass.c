@@ -84,49 +84,58 @@ static inline double hourglass_pair(const double *F, const double *x, int c, int
   return sph_pair_hourglass_scalar(k, d, x0, x1);
 }
 
-/* particles c0 <= c < c1 by the stencil */
-static inline void hourglass_span_stencil(double *s, const sph_stencil *st, const double *F, const double *x, int c0,
-                                          int c1)
+/* particles c0 <= c < c1 by the stencil, F and x from the planes P: the half-stencil entry outer, the
+ * particle inner (vectorised) */
+static inline void hourglass_span_stencil(double *restrict s, int nb, const sph_stencil *st, const double *restrict P,
+                                          int c0, int c1)
 {
-  const int Kh = st->Kh;
-  for (int c = c0; c < c1; c++)
-    for (int q = 0; q < Kh; q++) {
-      const int k = st->up[q];
-      s[(size_t)c * Kh + q] = hourglass_pair(F, x, c, c + st->off[k], st->dX + 2 * k, st->k[k]);
+  const size_t n = (size_t)nb;
+  const double *F0 = P, *F1 = P + n, *F2 = P + 2 * n, *F3 = P + 3 * n, *y0 = P + 4 * n, *y1 = P + 5 * n;
+  for (int q = 0; q < st->Kh; q++) {
+    const int k = st->up[q], d = st->off[k];
+    const double *D = st->dX + 2 * k, kk = st->k[k];
+    double *sq = s + (size_t)q * nb;
+    const double *A0 = F0 + d, *A1 = F1 + d, *A2 = F2 + d, *A3 = F3 + d, *z0 = y0 + d, *z1 = y1 + d;
+    for (int c = c0; c < c1; c++) {
+      const double Fc[4] = {F0[c], F1[c], F2[c], F3[c]}, Fa[4] = {A0[c], A1[c], A2[c], A3[c]};
+      const double x0 = z0[c] - y0[c], x1 = z1[c] - y1[c];
+      double e[2];
+      sph_pair_mismatch(Fc, Fa, D[0], D[1], x0, x1, e);
+      sq[c] = sph_pair_hourglass_scalar(kk, e, x0, x1);
     }
+  }
 }
 
 /* the same by the reference rows */
-static inline void hourglass_span_rows(double *s, const sph_stencil *st, const sph_lattice *l,
+static inline void hourglass_span_rows(double *s, int nb, const sph_stencil *st, const sph_lattice *l,
                                        const sph_operator *ref, const double *stiffness, const double *F,
                                        const double *x, int c0, int c1)
 {
-  const int Kh = st->Kh;
   for (int c = c0; c < c1; c++)
     for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
       const int a = ref->idx[e];
       double D[2];
       sph_lattice_offset(l, c, a, D);
-      s[(size_t)c * Kh + st->half[a - c - 1]] = hourglass_pair(F, x, c, a, D, stiffness[e]);
+      s[(size_t)st->half[a - c - 1] * nb + c] = hourglass_pair(F, x, c, a, D, stiffness[e]);
     }
 }
 
 void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, const sph_lattice *l,
-                                   const sph_operator *ref, const double *F, const double *x)
+                                   const sph_operator *ref, const double *F, const double *x, const double *P)
 {
-  const int nx = l->nx, ny = l->ny;
+  const int nx = l->nx, ny = l->ny, nb = ref->rows;
   double *s = hg->half_scalar;
   const double *k = hg->stiffness;
 #pragma omp parallel for schedule(static) if (ref->rows >= SPH_OMP_MIN)
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->f0[1] || j > st->f1[1]) {
-      hourglass_span_rows(s, st, l, ref, k, F, x, row, row + nx);
+      hourglass_span_rows(s, nb, st, l, ref, k, F, x, row, row + nx);
       continue;
     }
-    hourglass_span_rows(s, st, l, ref, k, F, x, row, row + st->f0[0]);
-    hourglass_span_stencil(s, st, F, x, row + st->f0[0], row + st->f1[0] + 1);
-    hourglass_span_rows(s, st, l, ref, k, F, x, row + st->f1[0] + 1, row + nx);
+    hourglass_span_rows(s, nb, st, l, ref, k, F, x, row, row + st->f0[0]);
+    hourglass_span_stencil(s, nb, st, P, row + st->f0[0], row + st->f1[0] + 1);
+    hourglass_span_rows(s, nb, st, l, ref, k, F, x, row + st->f1[0] + 1, row + nx);
   }
 }
 
