@@ -65,10 +65,12 @@ endif()
 set_tests_properties(${fem_unit_tests} PROPERTIES LABELS "unit;fem" ENVIRONMENT "${FEM_ENV}"
                      TIMEOUT 120)
 
-# --- the reference study and the gold file (long: about 30-40 min of one core) ----------
-# `make reference` = cmake --build build --target fem_gold: reruns the study ladder (two runs
-# at a time, the finest level first) and rewrites reference/gold/swing.csv and the study table
-# in the build tree.
+# --- the reference study and the gold file (long: about 25 min of one core) --------------
+# `make reference` = cmake --build build --target fem_gold: reruns the gold ladder (the 7-point
+# rule, which removes the 3-point rule's late corner event: reference/README.md; two runs at a
+# time, the finest level first; m = 56 with 3200 steps is 1300 s of cpu) and rewrites
+# reference/gold/swing.csv and the study table in the build tree. The time, graded and Euler
+# ladders of the study are not part of the gold: reference/study without --gold-only runs them.
 if(TARGET sphsolid)
   set(FEM_CASE_ARGS --sphsolid $<TARGET_FILE:sphsolid>)
   set(FEM_DEPENDS sphsolid)
@@ -80,18 +82,18 @@ add_custom_target(fem_gold
   COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV}
           nice -n 10 ${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS}
           --work ${CMAKE_CURRENT_BINARY_DIR}/study --gold ${FEM_DIR}/gold/swing.csv
-          --window 3.5 --jobs 2   # swing: the finest level shows an event at t ~ 3.6 (README.md)
+          --quad 5 --levels "14:800 28:1600 56:3200" --gold-only --window 3.5 --jobs 2
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   USES_TERMINAL
   COMMENT "FEM reference study and gold file (long)")
 if(FEM_DEPENDS)
   add_dependencies(fem_gold ${FEM_DEPENDS})
 endif()
-# make nightly: the whole study again into the build tree (the converged reference with its
-# Richardson estimate), checked against the committed gold; started first (COST), ~35 min of one core
+# make nightly: the gold ladder again into the build tree (the reference with its estimate),
+# checked against the committed gold; started first (COST), ~25 min of one core
 string(REPLACE ";" " " FEM_CASE_ARGS_SH "${FEM_CASE_ARGS}")
 add_test(NAME fem_regen_swing
-  COMMAND sh -c "${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS_SH} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/study --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv --window 3.5 && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv ${FEM_DIR}/gold/swing.csv"
+  COMMAND sh -c "${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS_SH} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/study --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv --quad 5 --levels '14:800 28:1600 56:3200' --gold-only --window 3.5 --jobs 2 && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv ${FEM_DIR}/gold/swing.csv"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(fem_regen_swing PROPERTIES LABELS "nightly;fem;regen" COST 100000 TIMEOUT 5400
   ENVIRONMENT "${FEM_ENV}")
