@@ -40,8 +40,8 @@ void val_report_html_begin(FILE *f, const char *title)
     val_report_html_text(f, title);
     fputs("</title>\n<style>\n"
           "body { font-family: 'DejaVu Sans', sans-serif; margin: 1.5em; color: #222; max-width: 1400px; }\n"
-          "table { border-collapse: collapse; margin: 0.5em 0 1em 0; }\n"
-          "th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; }\n"
+          "table { border-collapse: collapse; margin: 0.5em 0 1em 0; font-size: 90%; }\n"
+          "th, td { border: 1px solid #bbb; padding: 0.15em 0.4em; }\n"
           "th { background: #eee; } td.n { text-align: right; font-variant-numeric: tabular-nums; }\n"
           ".PASS { background: #c8efc8; } .FAIL { background: #f6b8b8; font-weight: bold; }\n"
           ".inconclusive { background: #fbe9a6; } .expected-fail { background: #dcdcf4; } .info { color: #666; }\n"
