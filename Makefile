@@ -58,11 +58,10 @@ baseline-update:
 	  [ -n "$$n" ] || { echo "baseline-update: no reports/nightly/* yet (make nightly)"; exit 1; }; \
 	  validate/sph-baseline --nightly $$n --baseline reports/baseline.json $(if $(YES),--yes,)
 
-# Every gold file: the swing ladder (two FreeFEM runs at a time) and the two-level golds, the two
-# targets side by side (one build, -j 2); each run prints its wall time.
 reference: build
-	@t0=$$(date +%s); cmake --build $(BUILD) --target fem_gold fem_gold_maxwell -j 2; rc=$$?; \
-	  echo "make reference: $$(( $$(date +%s) - t0 )) s wall, exit $$rc"; exit $$rc
+	@t0=$$(date +%s); cmake --build $(BUILD) --target fem_gold || exit $$?; t1=$$(date +%s); \
+	  cmake --build $(BUILD) --target fem_gold_maxwell || exit $$?; t2=$$(date +%s); \
+	  echo "make reference: swing study $$((t1 - t0)) s, Maxwell golds $$((t2 - t1)) s wall"
 
 # The variants study and the refinement ladders; their tables in reports/paper/.
 paper: build
