@@ -1,10 +1,27 @@
 #include "val_cli.h"
 
+#include <ctype.h>
+#include <errno.h>
+
 #include "sph_error.h"
 #include "sph_file.h"
 
 #include <stdlib.h>
 #include <string.h>
+
+int val_cli_count(const char *s, long *n)
+{
+    char *end;
+    long x;
+    if (!s || !isdigit((unsigned char)s[0]))
+        return -1;
+    errno = 0;
+    x = strtol(s, &end, 10);
+    if (*end || errno == ERANGE || x <= 0)
+        return -1;
+    *n = x;
+    return 0;
+}
 
 int val_cli_options(int argc, char **argv, const char *prog, const val_cli_opt *opts, int nopts, long *particles,
                     void (*usage)(FILE *))
@@ -21,9 +38,7 @@ int val_cli_options(int argc, char **argv, const char *prog, const val_cli_opt *
             return 0;
         }
         if (strcmp(a, "--particles") == 0) {
-            char *end;
-            *particles = strtol(argv[++i], &end, 10);
-            if (*end || *particles <= 0) {
+            if (val_cli_count(argv[++i], particles)) {
                 fprintf(stderr, "%s: --particles %s: not a positive integer\n", prog, argv[i]);
                 return 0;
             }

@@ -11,6 +11,9 @@ typedef struct {
     const char **dst;
 } val_cli_opt;
 
+/* s as a count: digits only (no sign, no blanks), no overflow, > 0. Returns 0 and *n, or -1. */
+int val_cli_count(const char *s, long *n);
+
 /* Returns 1 on success, 0 on an error (reported on stderr with prog), exits 0 after --help. */
 int val_cli_options(int argc, char **argv, const char *prog, const val_cli_opt *opts, int nopts, long *particles,
                     void (*usage)(FILE *));

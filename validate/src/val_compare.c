@@ -1,4 +1,5 @@
 #include "val_compare.h"
+#include "val_cli.h"
 
 #include <errno.h>
 #include <math.h>
@@ -129,7 +130,8 @@ static int val_compare_check_meta(const val_compare_input *in)
         rc = val_compare_check_case(in->paper, in->c->name);
     if (rc)
         return rc;
-    if (p && (!in->grade || in->particles > 0) && strtol(p, NULL, 10) != in->particles)
+    long n = 0;
+    if (p && (!in->grade || in->particles > 0) && (val_cli_count(p, &n) || n != in->particles))
         return sph_error(SPH_EFORMAT, "%s: metadata says particles %s, the comparison expects %ld",
                              val_series_path(in->run), p, in->particles);
     if (k && !in->grade && strcmp(k, in->kernel) != 0)

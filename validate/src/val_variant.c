@@ -1,4 +1,5 @@
 #include "val_variant.h"
+#include "val_cli.h"
 
 #include <errno.h>
 #include <math.h>
@@ -88,7 +89,8 @@ static int val_variant_check_meta(const sph_case *c, const val_variant_key *key,
     }
     if (!rc)
         rc = val_variant_meta_is(run, "force", key->force);
-    if (!rc && p && strtol(p, NULL, 10) != key->particles)
+    long n = 0;
+    if (!rc && p && (val_cli_count(p, &n) || n != key->particles))
         rc = sph_error(SPH_EFORMAT, "%s: metadata says particles %s, the variant expects %ld",
                            val_series_path(run), p, key->particles);
     return rc;

@@ -12,6 +12,7 @@
 
 #include "sph_case.h"
 #include "test_case_text.h"
+#include "val_cli.h"
 #include "val_compare.h"
 #include "val_metrics.h"
 #include "val_order.h"
@@ -1083,6 +1084,24 @@ static void test_grade_no_expected_fail(void **state)
     sph_case_free(c);
 }
 
+/* A count from a command line or a run's metadata: digits only, positive, no overflow; a trailing
+   character, a sign, a blank, zero or a value past LONG_MAX is refused, never truncated. */
+static void test_count(void **state)
+{
+    static const char *const bad[] = {"", "0", "-5", "+5", " 5", "5 ", "1681abc", "1e3", "0x10",
+                                      "99999999999999999999999"};
+    long n = 0;
+    size_t i;
+    (void)state;
+    assert_int_equal(val_cli_count("1681", &n), 0);
+    assert_int_equal(n, 1681);
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        n = 7;
+        assert_int_equal(val_cli_count(bad[i], &n), -1);
+        assert_int_equal(n, 7);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1117,6 +1136,7 @@ int main(void)
         cmocka_unit_test(test_window_needs_gold_window_keys),
         cmocka_unit_test(test_thresholds_window),
         cmocka_unit_test(test_two_series),
+        cmocka_unit_test(test_count),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_compare", tests, NULL, NULL);
