@@ -59,9 +59,7 @@ baseline-update:
 	  validate/sph-baseline --nightly $$n --baseline reports/baseline.json $(if $(YES),--yes,)
 
 reference: build
-	@t0=$$(date +%s); cmake --build $(BUILD) --target fem_gold || exit $$?; t1=$$(date +%s); \
-	  cmake --build $(BUILD) --target fem_gold_maxwell || exit $$?; t2=$$(date +%s); \
-	  echo "make reference: swing study $$((t1 - t0)) s, Maxwell golds $$((t2 - t1)) s wall"
+	@reference/regenerate $(BUILD)
 
 # The variants study and the refinement ladders; their tables in reports/paper/.
 paper: build

@@ -47,6 +47,12 @@ if(TARGET sphsolid)
   set_tests_properties(fem_study_jobs PROPERTIES LABELS "unit;fem" TIMEOUT 120
     ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
 endif()
+# run-fem --fields: every grid point at every field time, equal to the probes at the P2 nodes (1e-9),
+# v(0) = (0.5 Y, 0) exactly; --fields without a grid refused
+if(TARGET sphsolid)
+  add_test(NAME fem_fields COMMAND ${FEM_TESTS}/test-fields $<TARGET_FILE:sphsolid>)
+  set_tests_properties(fem_fields PROPERTIES LABELS "unit;fem" TIMEOUT 120 ENVIRONMENT "${FEM_ENV}")
+endif()
 # the committed gold file is complete (101 rows, error estimate keys)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 

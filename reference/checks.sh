@@ -29,3 +29,25 @@ commit_tmp() { # path: $path.tmp, complete, becomes $path
   sync -- "$1.tmp" 2>/dev/null || true
   mv -f -- "$1.tmp" "$1" || ioerr "cannot rename $1.tmp to $1"
 }
+# observed order of two successive level differences (levels a factor 2 apart)
+order() { awk -v a="$1" -v b="$2" 'BEGIN { if (a > 0 && b > 0) printf "%.2f", log(a/b)/log(2); else printf "-" }'; }
+estimate() {   # d_last p_prev p_last -> "est method"
+  awk -v d="$1" -v p1="$2" -v p2="$3" 'BEGIN {
+    if (p1 != "" && p2 != "" && p1 != "-" && p2 != "-" && p2 >= 0.3 && (p1 - p2 <= 0.25*(p1 > p2 ? p1 : p2)) && (p2 - p1 <= 0.25*(p1 > p2 ? p1 : p2)))
+      printf "%.3e richardson(p=%.2f)", d/(2^p2 - 1), p2
+    else printf "%.3e difference(p=%s,%s_not_stable)", d, p1, p2 }'
+}
+# case_has_fields CASE.ini [CASE.idp]: true when the case has a [fields] sample grid (fieldNX >= 2 in
+# its FreeFEM include: the given one, else "$SPHSOLID export-freefem", as run-fem makes it)
+case_has_fields() {
+  local idp=${2:-} tmp="" nx
+  if [ -z "$idp" ]; then
+    tmp=$(mktemp "${TMPDIR:-/tmp}/case-idp.XXXXXX") || ioerr "cannot create a temporary file"
+    "${SPHSOLID:-$here/../build/solver/sphsolid}" export-freefem "$1" -o "$tmp" >/dev/null 2>&1 \
+      || { rm -f "$tmp" "$tmp.tmp"; die "sphsolid export-freefem failed on $1"; }
+    idp=$tmp
+  fi
+  nx=$(sed -n 's/.*\bfieldNX *= *\([0-9]*\).*/\1/p' "$idp" | head -1)
+  [ -z "$tmp" ] || rm -f "$tmp" "$tmp.tmp"
+  [ "${nx:-0}" -ge 2 ]
+}

@@ -193,22 +193,36 @@ static int has_word(const char *list, const char *word)
   return 0;
 }
 
-static void sph_run_cmd(arglist *a, const suites_paths *P, const char *label, const char *out, const char *ini)
+/* a case with a [fields] sample grid: the run also writes OUT.fields.csv (sph-run --fields-out) */
+static void fields_out(arglist *a, const sph_case *c, const char *out)
+{
+  const size_t n = strlen(out);
+  if (c->fields_nx < 2)
+    return;
+  arg(a, "--fields-out"), arg(a, "%.*s.fields.csv", (int)(n > 4 && !strcmp(out + n - 4, ".csv") ? n - 4 : n), out);
+}
+
+static void sph_run_cmd(arglist *a, const suites_paths *P, const char *label, const char *out, const sph_case *c,
+                        const char *ini)
 {
   arg(a, "%s/sph-run", P->validate);
   arg(a, "--label"), arg(a, "%s", label), arg(a, "--out"), arg(a, "%s", out);
   arg(a, "--cache"), arg(a, "%s/sph", P->cache), arg(a, "--hash-file"), arg(a, "%s", P->solver);
   arg(a, "--hash-file"), arg(a, "%s", ini);
+  fields_out(a, c, out);
 }
 
-static void fem_run_cmd(arglist *a, const suites_paths *P, const char *label, const char *out, const char *ini)
+static void fem_run_cmd(arglist *a, const suites_paths *P, const char *label, const char *out, const sph_case *c,
+                        const char *ini)
 {
   arg(a, "%s/sph-run", P->validate);
   arg(a, "--label"), arg(a, "%s", label), arg(a, "--out"), arg(a, "%s", out);
   arg(a, "--cache"), arg(a, "%s/fem", P->cache), arg(a, "--hash-dir"), arg(a, "%s/reference", P->source);
   arg(a, "--hash-file"), arg(a, "%s", ini), arg(a, "--hash-file"), arg(a, "%s", P->freefem);
   arg(a, "--hash-file"), arg(a, "%s", P->gmsh), arg(a, "--hash-text"), arg(a, "freefem %s", P->ff_version);
-  arg(a, "--hash-export"), arg(a, "%s", P->solver), arg(a, "%s", ini), arg(a, "--"), arg(a, "%s", P->run_fem);
+  arg(a, "--hash-export"), arg(a, "%s", P->solver), arg(a, "%s", ini);
+  fields_out(a, c, out);
+  arg(a, "--"), arg(a, "%s", P->run_fem);
   arg(a, "%s", ini);
 }
 
@@ -241,7 +255,7 @@ static int write_ladder(FILE *f, const suites_paths *P, const sph_case *c, const
       str(rows, sizeof rows, "%s/ladder-cmp-%d-%s.rows.csv", dir, n, k);
       str(label, sizeof label, "%s ladder sph %d %s", cs, n, k);
       str(name, sizeof name, "lsph_%s_%d_%s", cs, n, k);
-      sph_run_cmd(&cmd, P, label, out, ini);
+      sph_run_cmd(&cmd, P, label, out, c, ini);
       arg(&cmd, "--"), arg(&cmd, "%s", P->solver), arg(&cmd, "run"), arg(&cmd, "%s", ini), arg(&cmd, "--particles"), arg(&cmd, "%d", n);
       arg(&cmd, "--kernel"), arg(&cmd, "%s", k), arg(&cmd, "--quiet");
       add_test(f, name, &cmd);
@@ -271,7 +285,7 @@ static int write_ladder(FILE *f, const suites_paths *P, const sph_case *c, const
     str(rows, sizeof rows, "%s/ladder-fcmp-m%d.rows.csv", dir, m);
     str(label, sizeof label, "%s ladder fem m=%d newmark %d", cs, m, st);
     str(name, sizeof name, "lfem_%s_m%d", cs, m);
-    fem_run_cmd(&cmd, P, label, out, ini);
+    fem_run_cmd(&cmd, P, label, out, c, ini);
     arg(&cmd, "--mesh"), arg(&cmd, "%d", m), arg(&cmd, "--scheme"), arg(&cmd, "newmark"), arg(&cmd, "--steps");
     arg(&cmd, "%d", st);
     for (const char *p = c->ladder_grading; *p;) { /* split on single spaces, as the options are written */
@@ -310,6 +324,24 @@ static int write_ladder(FILE *f, const suites_paths *P, const sph_case *c, const
   str(name, sizeof name, "ladder_%s", cs);
   add_test(f, name, &cmd);
   set_props(f, name, "FIXTURES_REQUIRED", name, "LABELS", "nightly;paper;ladder", "TIMEOUT", "120", (char *)NULL);
+  if (!c->exact_modes && has_word(c->suites, "paper")) { /* make paper: one factor of the scheme at a time */
+    arglist ab = {0};
+    char work[ARGLEN], prefix[ARGLEN], plist[ARGLEN] = "";
+    for (int i = 0; i < c->n_ladder_particles; i++) {
+      const size_t used = strlen(plist);
+      str(plist + used, sizeof plist - used, "%s%d", i ? " " : "", c->ladder_particles[i]);
+    }
+    str(work, sizeof work, "%s/ablation", dir);
+    str(prefix, sizeof prefix, "%s/ladder/%s/ablation", P->binary, cs);
+    arg(&ab, "%s/sph-ablation", P->validate), arg(&ab, "--case"), arg(&ab, "%s", ini), arg(&ab, "--gold");
+    arg(&ab, "%s", gold), arg(&ab, "--solver"), arg(&ab, "%s", P->solver), arg(&ab, "--compare");
+    arg(&ab, "%s", P->compare), arg(&ab, "--table"), arg(&ab, "%s", P->table), arg(&ab, "--work");
+    arg(&ab, "%s", work), arg(&ab, "--out"), arg(&ab, "%s", prefix), arg(&ab, "--particles"), arg(&ab, "%s", plist);
+    str(name, sizeof name, "ablation_%s", cs);
+    add_test(f, name, &ab);
+    str(fix, sizeof fix, "validate_comparator;%s", gold_fixture);
+    set_props(f, name, "FIXTURES_REQUIRED", fix, "LABELS", "paper;ablation", "TIMEOUT", "14400", (char *)NULL);
+  }
   if (lspecs.n) { /* make paper only: the same tables and checks with the long levels added */
     level_args(&cmd, &lspecs, c);
     char lname[ARGLEN];
@@ -405,7 +437,7 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
       str(name, sizeof name, "fem_%s_m%d", cs, m), str(out, sizeof out, "%s/fem-m%d.csv", dir, m);
     str(tmp, sizeof tmp, "%s fem %s", cs, title);
     arglist cmd = {0};
-    fem_run_cmd(&cmd, P, tmp, out, ini);
+    fem_run_cmd(&cmd, P, tmp, out, c, ini);
     arg(&cmd, "--mesh"), arg(&cmd, "%d", m), arg(&cmd, "--scheme"), arg(&cmd, "%s", sch);
     if (*nst)
       arg(&cmd, "--steps"), arg(&cmd, "%s", nst);
@@ -448,7 +480,7 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
       str(out, sizeof out, "%s/sph-%d-%s.csv", dir, n, k);
       str(tmp, sizeof tmp, "%s sph %d %s", cs, n, k);
       arglist cmd = {0};
-      sph_run_cmd(&cmd, P, tmp, out, ini);
+      sph_run_cmd(&cmd, P, tmp, out, c, ini);
       arg(&cmd, "--"), arg(&cmd, "%s", P->solver), arg(&cmd, "run"), arg(&cmd, "%s", ini), arg(&cmd, "--particles");
       arg(&cmd, "%d", n), arg(&cmd, "--kernel"), arg(&cmd, "%s", k);
       add_test(f, name, &cmd);
@@ -501,7 +533,7 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
           /* a breakdown: exit 2 (J <= 0, NaN) or 1 (a singular correction in the rate form) with
            * "step N, t = T" in the message; bad input (also exit 1) fails before any step */
           arglist cmd = {0};
-          sph_run_cmd(&cmd, P, tmp, out, ini);
+          sph_run_cmd(&cmd, P, tmp, out, c, ini);
           arg(&cmd, "--breakdown-status"), arg(&cmd, "1,2"), arg(&cmd, "--breakdown-match");
           arg(&cmd, "step [0-9]+, t = "), arg(&cmd, "--"), arg(&cmd, "%s", P->solver), arg(&cmd, "run");
           arg(&cmd, "%s", ini), arg(&cmd, "--particles"), arg(&cmd, "%d", n), arg(&cmd, "--kernel"), arg(&cmd, "%s", k);
