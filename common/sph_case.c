@@ -17,7 +17,8 @@
 
 /* K_ORDERS: "metric=order, ..." (the stated convergence orders of a ladder) */
 /* K_REAL: a finite number in its range; K_REAL_INF: the same or +inf (no limit: eta) */
-enum key_type { K_STR, K_REAL, K_REAL_INF, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST, K_ORDERS };
+/* K_INTLIST, K_REALLIST: at most SPH_CASE_LIST values separated by commas or spaces, each in the range */
+enum key_type { K_STR, K_REAL, K_REAL_INF, K_INT, K_INTLIST, K_REALLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST, K_ORDERS };
 
 typedef struct {
   const char *section, *key;
@@ -27,7 +28,7 @@ typedef struct {
   const char *choices; /* K_STR/K_LIST: "a|b|c"; NULL: any */
   double lo, hi;     /* K_REAL/K_INT: allowed range */
   int lo_open;       /* 1: lo excluded */
-  size_t count;      /* K_INTLIST: offset of its length; K_STR: the field's size if not SPH_CASE_STR */
+  size_t count;      /* K_INTLIST, K_REALLIST: offset of its length; K_STR: the field's size if not SPH_CASE_STR */
 } case_key;
 
 #define OFF(f) offsetof(sph_case, f)
@@ -95,6 +96,10 @@ static const case_key keys[] = {
   {"ladder", "fit_from", K_INT, OFF(ladder_fit_from), "0", NULL, 0, INF, 0, 0},
   {"period", "component", K_STR, OFF(period_component), "none", "none|ux|uy", 0, 0, 0, 0},
   {"period", "theory", K_STR, OFF(period_theory), "none", "none|euler-bernoulli", 0, 0, 0, 0},
+  {"fields", "nx", K_INT, OFF(fields_nx), "0", NULL, 0, INF, 0, 0},
+  {"fields", "ny", K_INT, OFF(fields_ny), "0", NULL, 0, INF, 0, 0},
+  {"fields", "every", K_INT, OFF(fields_every), "1", NULL, 1, INF, 0, 0},
+  {"fields", "maps", K_REALLIST, OFF(fields_maps), "", NULL, 0, INF, 0, OFF(n_fields_maps)},
 #define EXACT_MODE(k)                                                                                   \
   {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0, 0},                                      \
       {"exact", "uy." #k, K_EXPR, OFF(ex_uy[k - 1]), "", NULL, 0, 0, 0, 0},                                  \
@@ -297,6 +302,7 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     return SPH_OK;
   }
   case K_INTLIST:
+  case K_REALLIST:
   case K_POINT: {
     char tmp[SPH_CASE_STR];
     strcpy(tmp, v);
@@ -307,6 +313,12 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
         if (n >= 2 || parse_real(tok, &x))
           return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
                            k->section, k->key, v);
+        ((double *)dst)[n++] = x;
+      } else if (k->type == K_REALLIST) {
+        double x;
+        if (n >= SPH_CASE_LIST || parse_real(tok, &x) || !isfinite(x) || x < k->lo || x > k->hi)
+          return sph_error(SPH_EINVAL, "%s: [%s] %s: '%s' is not a number in [%g, %g] (at most %d values)",
+                           WHERE(ctx), k->section, k->key, tok, k->lo, k->hi, SPH_CASE_LIST);
         ((double *)dst)[n++] = x;
       } else {
         int x;
@@ -319,9 +331,9 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     if (k->type == K_POINT && n != 2)
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
                        k->section, k->key, v);
-    if (n == 0 && !(k->type == K_INTLIST && k->deflt && !*k->deflt))
+    if (n == 0 && !(k->type != K_POINT && k->deflt && !*k->deflt))
       return sph_error(SPH_EINVAL, "%s: [%s] %s is empty", WHERE(ctx), k->section, k->key);
-    if (k->type == K_INTLIST)
+    if (k->type != K_POINT)
       *(int *)((char *)ctx->c + k->count) = n;
     return SPH_OK;
   }
@@ -446,19 +458,30 @@ static char *ini_read_line(char *str, int num, void *stream)
   return s;
 }
 
-/* "file:line" of a key, or where else its value came from */
+/* "file:line" of a key, or where else its value came from (seen: the key lines) */
+static const char *where_of(const char *file, const int *seen, const char *section, const char *key, char *buf,
+                            size_t len)
+{
+  snprintf(buf, len, "%s", file);
+  for (size_t i = 0; i < NKEYS; i++)
+    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key)) {
+      if (seen[i] > 0)
+        snprintf(buf, len, "%s:%d", file, seen[i]);
+      else
+        snprintf(buf, len, "%s (%s)", file, seen[i] < 0 ? "set on the command line" : "default");
+    }
+  return buf;
+}
+
 static const char *key_where(const parse_ctx *ctx, const char *section, const char *key)
 {
   static _Thread_local char buf[SPH_CASE_STR + 32];
-  for (size_t i = 0; i < NKEYS; i++)
-    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key)) {
-      if (ctx->seen[i] > 0)
-        snprintf(buf, sizeof buf, "%s:%d", ctx->file, ctx->seen[i]);
-      else
-        snprintf(buf, sizeof buf, "%s (%s)", ctx->file, ctx->seen[i] < 0 ? "set on the command line" : "default");
-      return buf;
-    }
-  return ctx->file;
+  return where_of(ctx->file, ctx->seen, section, key, buf, sizeof buf);
+}
+
+const char *sph_case_where(const sph_case *c, const char *section, const char *key, char *buf, size_t len)
+{
+  return where_of(c->path, c->key_line, section, key, buf, len);
 }
 
 /* 1 if a key of section was given (in the file or with --set) */
@@ -498,6 +521,31 @@ static int check_exact(parse_ctx *ctx)
                      "of a material without state)", key_where(ctx, "material", "model"));
   if (c->clamp_layers)
     return sph_error(SPH_EINVAL, "%s: [exact] needs [sph] clamp_layers = 0", key_where(ctx, "sph", "clamp_layers"));
+  return SPH_OK;
+}
+
+/* [fields]: no grid (0 x 0) or at least 2 x 2 points; each map time a field time k dt_out, k a multiple
+ * of every, within 1e-9 relative, in [0, end] */
+static int check_fields(parse_ctx *ctx)
+{
+  const sph_case *c = ctx->c;
+  const int nx = c->fields_nx, ny = c->fields_ny;
+  if ((nx == 0) != (ny == 0) || (nx && (nx < 2 || ny < 2))) {
+    const char *bad = nx == 1 ? "nx" : ny == 1 ? "ny" : nx == 0 ? "ny" : "nx"; /* the one given */
+    return sph_error(SPH_EINVAL, "%s: [fields] nx = %d, ny = %d: both 0 (no field comparison) or both >= 2",
+                     key_where(ctx, "fields", bad), nx, ny);
+  }
+  if (c->n_fields_maps && !nx)
+    return sph_error(SPH_EINVAL, "%s: [fields] maps given without a field grid ([fields] nx, ny)",
+                     key_where(ctx, "fields", "maps"));
+  const double step = c->fields_every * c->dt_out;
+  for (int i = 0; i < c->n_fields_maps; i++) {
+    const double t = c->fields_maps[i], k = nearbyint(t / c->dt_out);
+    const double tol = 1e-9 * fmax(fabs(t), c->dt_out);
+    if (!(t >= -tol && t <= c->t_end * (1 + 1e-9)) || fabs(t - k * c->dt_out) > tol || fmod(k, c->fields_every) != 0)
+      return sph_error(SPH_EINVAL, "%s: [fields] maps: %g is not a field time (a multiple of every x output = %d x %g = "
+                       "%g in [0, %g])", key_where(ctx, "fields", "maps"), t, c->fields_every, c->dt_out, step, c->t_end);
+  }
   return SPH_OK;
 }
 
@@ -548,7 +596,8 @@ static int check_case(parse_ctx *ctx)
   if (fabs(r - nearbyint(r)) > 1e-9 * r)
     return sph_error(SPH_EINVAL, "%s: [time] end = %g is not a whole number of output intervals (%g)",
                      key_where(ctx, "time", "end"), c->t_end, c->dt_out);
-  return check_exact(ctx);
+  const int rc = check_fields(ctx);
+  return rc ? rc : check_exact(ctx);
 }
 
 int sph_case_load(sph_case *c, const char *path, int n_set, char *const *set)

@@ -86,6 +86,11 @@ typedef struct {
   /* [period]: the oscillation rows of the harness (SPEC section 7) */
   char period_component[SPH_CASE_STR]; /* none | ux | uy: the probe displacement component */
   char period_theory[SPH_CASE_STR];    /* none | euler-bernoulli: a second reference, the linear cantilever */
+  /* [fields]: the field comparison on the grid X_i = i W/(nx-1), Y_j = j H/(ny-1) (0 x 0: none), at every
+   * fields_every-th output time; fields_maps: the times of the error maps (field times) */
+  int fields_nx, fields_ny, fields_every;
+  double fields_maps[SPH_CASE_LIST];
+  int n_fields_maps;
   /* [thresholds] */
   double window; /* accuracy metrics over t <= window; NaN: the full run */
   int n_thresholds;
@@ -112,6 +117,8 @@ void sph_case_print(const sph_case *c, void *file);
 
 /* 1 when [section] key was given in the file or with --set (not a default). */
 int sph_case_given(const sph_case *c, const char *section, const char *key);
+/* Where [section] key came from, into buf: "FILE:LINE", "FILE (set on the command line)" or "FILE (default)". */
+const char *sph_case_where(const sph_case *c, const char *section, const char *key, char *buf, size_t len);
 
 /* The bound of [thresholds] metric.particles, else metric, else NaN. */
 double sph_case_threshold(const sph_case *c, const char *metric, long particles);

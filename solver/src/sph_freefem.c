@@ -50,6 +50,8 @@ int sph_case_write_freefem(const sph_case *c, void *file)
       return rc;
     fprintf(f, " //\n");
   }
+  fprintf(f, "int fieldNX = %d;  int fieldNY = %d;  int fieldEvery = %d;   // [fields]; 0 x 0: no field file\n",
+          c->fields_nx, c->fields_ny, c->fields_every);
   fprintf(f, "int femSteps = %d;  string femScheme = \"%s\";  real newtonTol = %.17g;  int newtonMax = %d;\n",
           c->steps, c->scheme, c->newton_tol, c->newton_max);
   return ferror(f) ? sph_error(SPH_EIO, "write error in the FreeFEM include") : SPH_OK;

@@ -217,6 +217,60 @@ static void test_committed_cases(void **state)
   assert_true(n >= 1);
 }
 
+/* [fields]: the grid, the output stride and the map times, each bad value refused with its place. */
+static void test_fields_keys(void **state)
+{
+  (void)state;
+  sph_case c;
+  assert_int_equal(test_load(&c, test_base_case, NULL), 0);
+  assert_true(c.fields_nx == 0 && c.fields_ny == 0 && c.fields_every == 1 && c.n_fields_maps == 0);
+  char text[4096];
+  snprintf(text, sizeof text, "%s[fields]\nnx = 21\nny = 11\nevery = 2\nmaps = 0, 0.1 3.5,5\n", test_base_case);
+  assert_int_equal(test_load(&c, text, NULL), 0);
+  assert_true(c.fields_nx == 21 && c.fields_ny == 11 && c.fields_every == 2 && c.n_fields_maps == 4);
+  assert_true(c.fields_maps[0] == 0 && c.fields_maps[1] == 0.1 && c.fields_maps[2] == 3.5 && c.fields_maps[3] == 5);
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  assert_int_equal(sph_case_write_freefem(&c, f), 0);
+  fclose(f);
+  assert_non_null(strstr(buf, "int fieldNX = 21;  int fieldNY = 11;  int fieldEvery = 2;"));
+  free(buf);
+  /* 0.15 = 3 dt_out is an output time but not a field time with every = 2; the message names the line */
+  int line = 1;
+  for (const char *p = test_base_case; *p; p++)
+    line += *p == '\n';
+  snprintf(text, sizeof text, "%s[fields]\nnx = 21\nny = 21\nevery = 2\nmaps = 0.1, 0.15\n", test_base_case);
+  char want[128];
+  snprintf(want, sizeof want, ":%d: [fields] maps: 0.15 is not a field time", line + 4);
+  expect_error(text, NULL, want);
+  static const char *const bad[][4] = {
+      {"fields.nx=1", "fields.ny=5", NULL, "[fields] nx = 1, ny = 5: both 0 (no field comparison) or both >= 2"},
+      {"fields.nx=5", NULL, NULL, "[fields] nx = 5, ny = 0: both 0"},
+      {"fields.ny=5", NULL, NULL, "[fields] nx = 0, ny = 5: both 0"},
+      {"fields.nx=-2", NULL, NULL, "[fields] nx = '-2': expected an integer in [0, inf]"},
+      {"fields.nx=21x", NULL, NULL, "[fields] nx = '21x': expected an integer"},
+      {"fields.every=0", NULL, NULL, "[fields] every = '0': expected an integer in [1, inf]"},
+      {"fields.maps=1", NULL, NULL, "[fields] maps given without a field grid"},
+      {"fields.nx=3", "fields.ny=3", "fields.maps=0.125", "[fields] maps: 0.125 is not a field time"},
+      {"fields.nx=3", "fields.ny=3", "fields.maps=5.05", "[fields] maps: 5.05 is not a field time"},
+      {"fields.nx=3", "fields.ny=3", "fields.maps=-0.05", "[fields] maps: '-0.05' is not a number in [0, inf]"},
+      {"fields.nx=3", "fields.ny=3", "fields.maps=1, x", "[fields] maps: 'x' is not a number"},
+      {"fields.nx=3", "fields.ny=3", "fields.maps=inf", "[fields] maps: 'inf' is not a number"},
+      {"fields.nx=3", "fields.ny=3", "fields.maps=nan", "[fields] maps: 'nan' is not a number"},
+      {"fields.nx=3", "fields.ny=3", "fields.maps=0 1 2 3 4 5 0 1 2 3 4 5 0 1 2 3 4", "(at most 16 values)"},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    const char *set[] = {bad[i][0], bad[i][1], bad[i][2], NULL};
+    expect_error(test_base_case, set, bad[i][3]);
+  }
+  /* a map time within 1e-9 relative of a field time is one; further off it is not */
+  const char *near[] = {"fields.nx=3", "fields.ny=3", "fields.maps=0.1000000000001", NULL};
+  assert_int_equal(test_load(&c, test_base_case, near), 0);
+  const char *off[] = {"fields.nx=3", "fields.ny=3", "fields.maps=0.100001", NULL};
+  expect_error(test_base_case, off, "is not a field time");
+}
+
 static void test_expressions(void **state)
 {
   (void)state;
@@ -233,6 +287,7 @@ int main(void)
       cmocka_unit_test(test_errors),              cmocka_unit_test(test_freefem_export),
       cmocka_unit_test(test_expressions),         cmocka_unit_test(test_harness_keys),
       cmocka_unit_test(test_committed_cases),     cmocka_unit_test(test_hostile_values),
+      cmocka_unit_test(test_fields_keys),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
