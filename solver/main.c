@@ -10,6 +10,7 @@
 #include "sph_file.h"
 #include "sph_freefem.h"
 #include "sph_exact.h"
+#include "sph_fields.h"
 #include "sph_output.h"
 #include "sph_run.h"
 #include "sph_version.h"
@@ -35,6 +36,8 @@ static const char usage[] =
     "  --set SECTION.KEY=VALUE   override any case key (repeatable)\n"
     "  --vtk PREFIX         write PREFIX_NNNN.vtk particle snapshots at output times\n"
     "  --vtk-every K        only every K-th output time\n"
+    "  --fields FILE        the particle fields u, v, sigma at the case's [fields] grid, every [fields]\n"
+    "                       every-th output time (the field comparison of the harness)\n"
     "  --threads N          OpenMP threads (default: OMP_NUM_THREADS or all)\n"
     "  --quiet              no progress lines on stderr\n"
     "  -o OUT.csv           the time series (SPEC section 8); written as OUT.csv.tmp, renamed when done\n"
@@ -128,6 +131,15 @@ static int cli_command(const sph_cli_args *a, const sph_case *c, const char *cmd
     if ((rc = sph_file_check(first)))
       return rc;
   }
+  if (a->fields) {
+    if (!c->fields_nx)
+      return sph_error(SPH_EINVAL, "--fields %s: %s has no [fields] grid (set [fields] nx and ny, both >= 2)",
+                       a->fields, c->path);
+    if (!strcmp(a->fields, a->out))
+      return sph_error(SPH_EUSAGE, "--fields %s: the same file as -o", a->fields);
+    if ((rc = sph_file_check(a->fields)))
+      return rc;
+  }
   if ((rc = sph_run_check(c, nx, ny)))
     return rc;
 #ifdef _OPENMP
@@ -136,10 +148,20 @@ static int cli_command(const sph_cli_args *a, const sph_case *c, const char *cmd
 #endif
   sph_run_opts o = {.progress = !a->quiet, .snapshot = a->vtk ? vtk_snapshot : NULL, .snapshot_ctx = (void *)a->vtk,
                     .snapshot_every = (int)a->vtk_every};
+  sph_fields *fields = NULL;
+  if (a->fields && !(fields = sph_fields_alloc(c, a->fields, cmdline)))
+    return SPH_ENOMEM;
+  o.fields = fields ? sph_fields_snapshot : NULL;
+  o.fields_ctx = fields;
   sph_series s;
   rc = sph_run(c, nx, ny, &o, &s);
   if (!rc)
     rc = sph_output_series(a->out, c, &s, cmdline);
+  const int rc_fields = sph_fields_close(fields, rc == SPH_OK); /* both files or neither */
+  if (!rc && rc_fields) {
+    sph_file_remove(a->out);
+    rc = rc_fields;
+  }
   sph_series_free(&s);
   return rc;
 }

@@ -59,6 +59,8 @@ int sph_cli_parse(int argc, char **argv, sph_cli_args *a)
       rc = parse_count(opt, val, 4, INT_MAX, &a->particles);
     else if (!strcmp(opt, "--vtk") && val)
       a->vtk = val;
+    else if (!strcmp(opt, "--fields") && val)
+      a->fields = val;
     else if (!strcmp(opt, "--vtk-every") && val)
       rc = parse_count(opt, val, 1, INT_MAX, &a->vtk_every);
     else if (!strcmp(opt, "--threads") && val)

@@ -4,7 +4,7 @@
 #define SPH_CLI_H
 
 typedef struct {
-  const char *cmd, *casefile, *out, *vtk;
+  const char *cmd, *casefile, *out, *vtk, *fields; /* fields: the field file of run --fields */
   long particles, vtk_every, threads; /* 0: not given (vtk_every: 1) */
   int quiet, nset;
   char **set, **owned; /* the --set overrides; owned: the ones built from shortcuts */

@@ -90,6 +90,12 @@ typedef struct {
 } sph_diag;
 
 int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d);
+/* The Cauchy stress (xx, yy, xy, zz) of body particle a at m->F and the material state (eqs. 11, 17):
+ * what the probes, the field file and the snapshots report. */
+static inline void sph_model_cauchy(const sph_model *m, int a, double s[4])
+{
+  sph_material_cauchy(&m->p.mat, m->F + 4 * a, m->nstate ? m->state + m->nstate * a : NULL, s);
+}
 /* The hourglass indicator at particle a (sph_hourglass_residual), m->F being that of u. */
 double sph_model_hg_residual(const sph_model *m, const double *u, int a);
 

@@ -50,7 +50,7 @@ int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *
   fprintf(f, "TENSORS sigma double\n");
   for (int a = 0; a < nb; a++) {
     double s[4];
-    sph_material_cauchy(&m->p.mat, m->F + 4 * a, m->nstate ? m->state + m->nstate * a : NULL, s);
+    sph_model_cauchy(m, a, s);
     fprintf(f, "%.17g %.17g 0\n%.17g %.17g 0\n0 0 %.17g\n", s[0], s[2], s[2], s[1], s[3]);
   }
   fprintf(f, "SCALARS J double 1\nLOOKUP_TABLE default\n");
@@ -64,8 +64,7 @@ int sph_output_vtk(const char *prefix, int k, const sph_model *m, const double *
   return sph_file_commit(f, path, 1);
 }
 
-/* the metadata every time series opens with: what, the versions, the command and the case */
-static void output_head(FILE *f, const char *title, const char *method, const char *cmdline, const sph_case *c)
+void sph_output_head(FILE *f, const char *title, const char *method, const char *cmdline, const sph_case *c)
 {
   fprintf(f, "# %s\n# method: %s\n", title, method);
   sph_output_versions(f);
@@ -78,7 +77,7 @@ int sph_output_series(const char *path, const sph_case *c, const sph_series *s, 
   FILE *f = sph_file_open(path);
   if (!f)
     return SPH_EIO;
-  output_head(f, "sphsolid time series (SPEC section 8)", "sph", cmdline, c);
+  sph_output_head(f, "sphsolid time series (SPEC section 8)", "sph", cmdline, c);
   fprintf(f, "# particles: %d\n# nx: %d\n# ny: %d\n# dx: %.17g\n", s->nx * s->ny, s->nx, s->ny, c->W / (s->nx - 1));
   fprintf(f, "# probe_u: %s\n# probe_s: %s\n", s->probe_u, s->probe_s);
   fprintf(f, "# dt: %.17g\n# dt_min: %.17g\n# dt_max: %.17g\n# steps: %ld\n", s->dt_nominal, s->dt_min, s->dt_max,
@@ -101,7 +100,7 @@ int sph_output_exact(const char *path, const sph_case *c, const double *rows, in
   FILE *f = sph_file_open(path);
   if (!f)
     return SPH_EIO;
-  output_head(f, "sphsolid exact solution of a manufactured case (SPEC section 8 columns)", "exact", cmdline, c);
+  sph_output_head(f, "sphsolid exact solution of a manufactured case (SPEC section 8 columns)", "exact", cmdline, c);
   fprintf(f, "# probe_u: u*(%.17g, %.17g)\n# probe_s: sigma(F*(%.17g, %.17g))\n", c->probe_u[0], c->probe_u[1],
           c->probe_s[0], c->probe_s[1]);
   fprintf(f, "# energy_quadrature: Gauss-Legendre %d x %d (GSL glfixed)\n# J_min: %.17g\n# J_max: %.17g\n", nq, nq,

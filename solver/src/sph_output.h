@@ -12,6 +12,9 @@
 /* "# key: value" lines: code version, compiler and library versions. */
 void sph_output_versions(FILE *f);
 
+/* The metadata every output file opens with: what it is, the method, the versions, the command
+ * line and every case parameter. */
+void sph_output_head(FILE *f, const char *title, const char *method, const char *cmdline, const sph_case *c);
 /* The run's CSV: metadata (versions, every case parameter, resolution, dt, wall time, command
  * line), the header and one row per output time. */
 int sph_output_series(const char *path, const sph_case *c, const sph_series *s, const char *cmdline);

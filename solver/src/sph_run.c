@@ -90,7 +90,7 @@ static void record(const sph_model *m, const sph_load *load, const probe *pu, co
   }
   for (int i = 0; i < ps->n; i++) {
     double s[4];
-    sph_material_cauchy(&m->p.mat, m->F + 4 * ps->idx[i], m->nstate ? m->state + m->nstate * ps->idx[i] : NULL, s);
+    sph_model_cauchy(m, ps->idx[i], s);
     row[SPH_SXX] += ps->w[i] * s[0];
     row[SPH_SYY] += ps->w[i] * s[1];
     row[SPH_SXY] += ps->w[i] * s[2];
@@ -336,7 +336,9 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
     }
     record(m, load, &pu, &ps, y, t_out, &d, D, s->rows + (size_t)k * SPH_NCOL);
     s->nrows = k + 1;
-    if (o && o->snapshot && k % (o->snapshot_every > 0 ? o->snapshot_every : 1) == 0)
+    if (o && o->fields)
+      rc = o->fields(o->fields_ctx, k, m, y, t_out);
+    if (!rc && o && o->snapshot && k % (o->snapshot_every > 0 ? o->snapshot_every : 1) == 0)
       rc = o->snapshot(o->snapshot_ctx, k, m, y, t_out);
   }
   s->wall = sph_clock() - t_start;

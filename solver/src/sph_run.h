@@ -35,6 +35,8 @@ typedef struct {
   sph_run_snapshot_fn snapshot; /* called at output times, NULL: none */
   void *snapshot_ctx;
   int snapshot_every;           /* every k-th output time */
+  sph_run_snapshot_fn fields;   /* called at every output time, before the snapshot (the field file), NULL: none */
+  void *fields_ctx;
 } sph_run_opts;
 
 /* The physics of case c (p->form and p->mat.type from its options). SPH_EINVAL naming the case's

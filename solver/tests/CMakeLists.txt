@@ -1,5 +1,5 @@
 # Unit tests (cmocka, label unit) and short runs (label short) of the solver.
-foreach(t kernel correct material pair case model)
+foreach(t kernel correct material pair case model fields)
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE sph PkgConfig::CMOCKA)
   add_test(NAME solver.${t} COMMAND test_${t})
@@ -21,6 +21,7 @@ file(GLOB sph_case_files CONFIGURE_DEPENDS ${SPH_CASES}/*.ini)
 string(REPLACE ";" "|" sph_case_files "${sph_case_files}")
 target_compile_definitions(test_case PRIVATE SPH_TEST_CASE_FILES="${sph_case_files}")
 target_compile_definitions(test_lattice PRIVATE SPH_TEST_CASES_DIR="${SPH_CASES}")
+target_compile_definitions(test_fields PRIVATE SPH_TEST_CASES_DIR="${SPH_CASES}")
 
 # hostile input of the command line and the case files, one class a line of badinput/commands.tsv
 add_test(NAME solver.badinput COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput-test $<TARGET_FILE:sphsolid>
