@@ -84,17 +84,25 @@ static void test_errors(void **state)
   assert_non_null(strstr(sph_error_message(), "/nonexistent/case.ini"));
 }
 
+/* the FreeFEM include of c (free it) */
+static char *freefem_text(const sph_case *c)
+{
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  assert_non_null(f);
+  assert_int_equal(sph_case_write_freefem(c, f), 0);
+  fclose(f);
+  return buf;
+}
+
 static void test_freefem_export(void **state)
 {
   (void)state;
   sph_case c;
   const char *set[] = {"initial.vx=Y/2 + 3", "initial.uy=1e-3*X^2", NULL};
   assert_int_equal(test_load(&c, test_base_case, set), 0);
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
-  assert_int_equal(sph_case_write_freefem(&c, f), 0);
-  fclose(f);
+  char *buf = freefem_text(&c);
   /* integer literals become reals: FreeFEM's 1/2 is 0 */
   assert_non_null(strstr(buf, "macro initVx(X, Y) "));
   assert_null(strstr(buf, "/2)"));
@@ -229,11 +237,7 @@ static void test_fields_keys(void **state)
   assert_int_equal(test_load(&c, text, NULL), 0);
   assert_true(c.fields_nx == 21 && c.fields_ny == 11 && c.fields_every == 2 && c.n_fields_maps == 4);
   assert_true(c.fields_maps[0] == 0 && c.fields_maps[1] == 0.1 && c.fields_maps[2] == 3.5 && c.fields_maps[3] == 5);
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
-  assert_int_equal(sph_case_write_freefem(&c, f), 0);
-  fclose(f);
+  char *buf = freefem_text(&c);
   assert_non_null(strstr(buf, "int fieldNX = 21;  int fieldNY = 11;  int fieldEvery = 2;"));
   free(buf);
   /* 0.15 = 3 dt_out is an output time but not a field time with every = 2; the message names the line */
