@@ -75,6 +75,8 @@ static void fields_head(const sph_fields *w, const sph_lattice *l)
           c->fields_every);
   for (int i = 0; i < c->n_fields_maps; i++)
     fprintf(f, "%s %.17g", i ? "," : "", c->fields_maps[i]);
+  if (!c->n_fields_maps)
+    fprintf(f, " none");
   fprintf(f, "\n# fields_points: the body particles at the grid points (reference positions within 1e-9 max(W, H)); "
              "u = x - X, v, the particle's Cauchy stress\n%s\n", SPH_FIELDS_HEADER);
 }

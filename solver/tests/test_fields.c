@@ -122,6 +122,7 @@ static void check_run(const char *what, const char *path, const char *const *set
            c.fields_every);
   assert_non_null(strstr(f.meta, want));
   assert_non_null(strstr(f.meta, "# code_version: "));
+  assert_non_null(strstr(f.meta, c.n_fields_maps ? "# fields_maps: 0, 0.2" : "# fields_maps: none\n"));
   assert_non_null(strstr(f.meta, "# kernel: "));
   const int np = c.fields_nx * c.fields_ny, nt = (s.nrows - 1) / c.fields_every + 1;
   assert_int_equal(f.nrows, nt * np);
@@ -158,8 +159,8 @@ static void test_swing_forms(void **state)
   check_run("referential", NULL, ref, 1);
   const char *rate[] = {"time.end=0.2", "fields.nx=21", "fields.ny=21", "fields.every=2", "sph.deformation=rate", NULL};
   check_run("rate", NULL, rate, 1);
-  const char *maxw[] = {"time.end=0.2",  "fields.nx=11",         "fields.ny=21", "fields.every=1",
-                        "material.model=maxwell", "material.eta=1", NULL};
+  const char *maxw[] = {"time.end=0.2",           "fields.nx=11",   "fields.ny=21",        "fields.every=1",
+                        "material.model=maxwell", "material.eta=1", "fields.maps=0, 0.2", NULL};
   check_run("maxwell", NULL, maxw, 1);
 }
 
