@@ -543,8 +543,10 @@ static int check_fields(parse_ctx *ctx)
     const double t = c->fields_maps[i], k = nearbyint(t / c->dt_out);
     const double tol = 1e-9 * fmax(fabs(t), c->dt_out);
     if (!(t >= -tol && t <= c->t_end * (1 + 1e-9)) || fabs(t - k * c->dt_out) > tol || fmod(k, c->fields_every) != 0)
-      return sph_error(SPH_EINVAL, "%s: [fields] maps: %g is not a field time (a multiple of every x output = %d x %g = "
-                       "%g in [0, %g])", key_where(ctx, "fields", "maps"), t, c->fields_every, c->dt_out, step, c->t_end);
+      return sph_error(SPH_EINVAL,
+                       "%s: [fields] maps: %g is not a field time (a multiple of every x output = %d x %g = %g "
+                       "in [0, %g])",
+                       key_where(ctx, "fields", "maps"), t, c->fields_every, c->dt_out, step, c->t_end);
   }
   return SPH_OK;
 }
@@ -696,6 +698,13 @@ void sph_case_print(const sph_case *c, void *file)
           c->skin, c->rate_update_str);
   fprintf(f, "# operator: %s\n", c->operator_str);
   fprintf(f, "# smoothing: %s\n", c->smoothing_str);
+  if (c->fields_nx) { /* [fields], when the case has a field grid */
+    fprintf(f, "# fields_grid: %d x %d\n# fields_every: %d\n# fields_maps:", c->fields_nx, c->fields_ny,
+            c->fields_every);
+    for (int i = 0; i < c->n_fields_maps; i++)
+      fprintf(f, "%s %.17g", i ? "," : "", c->fields_maps[i]);
+    fprintf(f, "%s\n", c->n_fields_maps ? "" : " none");
+  }
   if (c->exact_modes)
     fprintf(f, "# traction: %s\n", c->traction_str);
   for (int i = 0; i < c->exact_modes; i++) {

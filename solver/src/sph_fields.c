@@ -63,7 +63,7 @@ sph_fields *sph_fields_alloc(const sph_case *c, const char *path, const char *cm
   return f;
 }
 
-/* the metadata (as the time series has) and the header row */
+/* the metadata (as the time series has; the case's lines give [fields]) and the header row */
 static void fields_head(const sph_fields *w, const sph_lattice *l)
 {
   const sph_case *c = w->c;
@@ -71,13 +71,7 @@ static void fields_head(const sph_fields *w, const sph_lattice *l)
   sph_output_head(f, "sphsolid particle fields at the [fields] grid (SPEC section 7, field errors)", "sph",
                   w->cmdline, c);
   fprintf(f, "# particles: %d\n# nx: %d\n# ny: %d\n# dx: %.17g\n", l->n_body, l->nx, l->ny, l->dx);
-  fprintf(f, "# fields_grid: %d x %d\n# fields_every: %d\n# fields_maps:", c->fields_nx, c->fields_ny,
-          c->fields_every);
-  for (int i = 0; i < c->n_fields_maps; i++)
-    fprintf(f, "%s %.17g", i ? "," : "", c->fields_maps[i]);
-  if (!c->n_fields_maps)
-    fprintf(f, " none");
-  fprintf(f, "\n# fields_points: the body particles at the grid points (reference positions within 1e-9 max(W, H)); "
+  fprintf(f, "# fields_points: the body particles at the grid points (reference positions within 1e-9 max(W, H)); "
              "u = x - X, v, the particle's Cauchy stress\n%s\n", SPH_FIELDS_HEADER);
 }
 

@@ -240,6 +240,21 @@ static void test_fields_keys(void **state)
   char *buf = freefem_text(&c);
   assert_non_null(strstr(buf, "int fieldNX = 21;  int fieldNY = 11;  int fieldEvery = 2;"));
   free(buf);
+  /* the run's metadata: the [fields] lines when there is a grid, none without */
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  sph_case_print(&c, f);
+  fclose(f);
+  assert_non_null(
+      strstr(buf, "# fields_grid: 21 x 11\n# fields_every: 2\n# fields_maps: 0, 0.10000000000000001, 3.5, 5\n"));
+  free(buf);
+  sph_case plain;
+  assert_int_equal(test_load(&plain, test_base_case, NULL), 0);
+  f = open_memstream(&buf, &len);
+  sph_case_print(&plain, f);
+  fclose(f);
+  assert_null(strstr(buf, "fields"));
+  free(buf);
   /* 0.15 = 3 dt_out is an output time but not a field time with every = 2; the message names the line */
   int line = 1;
   for (const char *p = test_base_case; *p; p++)
