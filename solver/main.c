@@ -149,8 +149,8 @@ static int cli_command(const sph_cli_args *a, const sph_case *c, const char *cmd
   sph_run_opts o = {.progress = !a->quiet, .snapshot = a->vtk ? vtk_snapshot : NULL, .snapshot_ctx = (void *)a->vtk,
                     .snapshot_every = (int)a->vtk_every};
   sph_fields *fields = NULL;
-  if (a->fields && !(fields = sph_fields_alloc(c, a->fields, cmdline)))
-    return SPH_ENOMEM;
+  if (a->fields && (rc = sph_fields_alloc(c, nx, ny, a->fields, cmdline, &fields)))
+    return rc;
   o.fields = fields ? sph_fields_snapshot : NULL;
   o.fields_ctx = fields;
   sph_series s;

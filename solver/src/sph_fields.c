@@ -20,6 +20,15 @@ struct sph_fields {
 /* grid point i of n over [0, L] */
 static double grid_point(int i, int n, double L) { return i * L / (n - 1); }
 
+/* the refusal of a grid the lattice lnx x lny does not contain; (X, Y) a grid point that is no particle */
+static int not_contained(const sph_case *c, int lnx, int lny, double X, double Y)
+{
+  char where[SPH_CASE_STR + 64];
+  return sph_error(SPH_EINVAL, "the particle lattice %dx%d of %ld particles does not contain the field grid %d x %d "
+                   "of [fields] (%s): no particle at grid point (%.10g, %.10g)", lnx, lny, (long)lnx * lny,
+                   c->fields_nx, c->fields_ny, sph_case_where(c, "fields", "nx", where, sizeof where), X, Y);
+}
+
 int sph_fields_select(const sph_case *c, const sph_lattice *l, int *idx)
 {
   const int nx = c->fields_nx, ny = c->fields_ny;
@@ -30,22 +39,21 @@ int sph_fields_select(const sph_case *c, const sph_lattice *l, int *idx)
       const long li = lround(X / l->dx), lj = lround(Y / l->dy);
       const long a = lj * l->nx + li;
       if (li < 0 || li >= l->nx || lj < 0 || lj >= l->ny || fabs(l->X[2 * a] - X) > tol ||
-          fabs(l->X[2 * a + 1] - Y) > tol) {
-        char where[SPH_CASE_STR + 64];
-        return sph_error(SPH_EINVAL, "the particle lattice %dx%d of %d particles does not contain the field grid "
-                         "%d x %d of [fields] (%s): no particle at grid point (%.10g, %.10g)", l->nx, l->ny,
-                         l->n_body, nx, ny, sph_case_where(c, "fields", "nx", where, sizeof where), X, Y);
-      }
+          fabs(l->X[2 * a + 1] - Y) > tol)
+        return not_contained(c, l->nx, l->ny, X, Y);
       idx[i + j * nx] = (int)a;
     }
   return SPH_OK;
 }
 
-sph_fields *sph_fields_alloc(const sph_case *c, const char *path, const char *cmdline)
+int sph_fields_alloc(const sph_case *c, int nx, int ny, const char *path, const char *cmdline, sph_fields **out)
 {
-  if (!c->fields_nx) {
-    sph_error(SPH_EINVAL, "%s: a field file needs a [fields] grid (nx, ny >= 2) in the case", c->path);
-    return NULL;
+  *out = NULL;
+  if (!c->fields_nx)
+    return sph_error(SPH_EINVAL, "%s: a field file needs a [fields] grid (nx, ny >= 2) in the case", c->path);
+  if (c->fields_nx > nx || c->fields_ny > ny) { /* more points than particles in a row or column */
+    const int i = c->fields_nx > nx, j = !i;
+    return not_contained(c, nx, ny, grid_point(i, c->fields_nx, c->W), grid_point(j, c->fields_ny, c->H));
   }
   sph_fields *f = calloc(1, sizeof *f);
   if (f) {
@@ -54,13 +62,13 @@ sph_fields *sph_fields_alloc(const sph_case *c, const char *path, const char *cm
   }
   if (!f || !f->idx || !f->path) {
     sph_fields_close(f, 0);
-    sph_error(SPH_ENOMEM, "out of memory");
-    return NULL;
+    return sph_error(SPH_ENOMEM, "out of memory");
   }
   strcpy(f->path, path);
   f->c = c;
   f->cmdline = cmdline;
-  return f;
+  *out = f;
+  return SPH_OK;
 }
 
 /* the metadata (as the time series has; the case's lines give [fields]) and the header row */

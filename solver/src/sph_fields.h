@@ -20,9 +20,10 @@ int sph_fields_select(const sph_case *c, const sph_lattice *l, int *idx);
 
 typedef struct sph_fields sph_fields;
 
-/* The writer of c's field file at path (c and cmdline are read until sph_fields_close); NULL with the
- * message set when c has no [fields] grid. Opens nothing yet. */
-sph_fields *sph_fields_alloc(const sph_case *c, const char *path, const char *cmdline);
+/* *out: the writer of c's field file at path for a run on the nx x ny lattice (c and cmdline are read
+ * until sph_fields_close). SPH_EINVAL when c has no [fields] grid or one with more points in a row or
+ * column than the lattice, SPH_ENOMEM. Opens nothing yet. */
+int sph_fields_alloc(const sph_case *c, int nx, int ny, const char *path, const char *cmdline, sph_fields **out);
 /* The sph_run_snapshot_fn of the field file (ctx: the sph_fields), called at output time number k
  * with m->F and the state of y: at k = 0 it chooses the particles and opens the file with its
  * metadata and header; the rows of (X, Y) at every k that is a multiple of [fields] every. */

@@ -88,8 +88,8 @@ static int run_fields(const char *path, const char *const *set, sph_case *c, con
     fail_msg("case: %s", sph_error_message());
   int nx, ny;
   assert_int_equal(sph_case_grid(c, c->particles[0], &nx, &ny), 0);
-  sph_fields *w = sph_fields_alloc(c, fields, "test_fields");
-  assert_non_null(w);
+  sph_fields *w;
+  assert_int_equal(sph_fields_alloc(c, nx, ny, fields, "test_fields", &w), 0);
   sph_run_opts o = {.fields = sph_fields_snapshot, .fields_ctx = w};
   sph_series s;
   int rc = sph_run(c, nx, ny, &o, &s);
@@ -216,9 +216,17 @@ static void test_refusal(void **state)
   assert_non_null(strstr(sph_error_message(), "(0.3333333333, 0)"));
   snprintf(tmp, sizeof tmp, "%s.tmp", fields);
   assert_true(access(fields, F_OK) != 0 && access(tmp, F_OK) != 0 && access(series, F_OK) != 0);
+  /* more grid rows than lattice rows: refused before anything is allocated */
+  sph_fields *w;
+  const char *big[] = {"fields.nx=21", "fields.ny=1000000", NULL};
+  assert_int_equal(test_load(&c, test_base_case, big), 0);
+  assert_int_equal(sph_fields_alloc(&c, 21, 21, fields, "", &w), SPH_EINVAL);
+  assert_non_null(strstr(sph_error_message(), "the particle lattice 21x21 of 441 particles does not contain the field "
+                                              "grid 21 x 1000000 of [fields] ("));
+  assert_null(w);
   /* no [fields] grid: no writer */
   assert_int_equal(test_load(&c, test_base_case, NULL), 0);
-  assert_null(sph_fields_alloc(&c, fields, ""));
+  assert_int_equal(sph_fields_alloc(&c, 21, 21, fields, "", &w), SPH_EINVAL);
   assert_non_null(strstr(sph_error_message(), "a field file needs a [fields] grid"));
 }
 
