@@ -17,7 +17,8 @@
 
 /* K_ORDERS: "metric=order, ..." (the stated convergence orders of a ladder) */
 /* K_REAL: a finite number in its range; K_REAL_INF: the same or +inf (no limit: eta) */
-enum key_type { K_STR, K_REAL, K_REAL_INF, K_INT, K_INTLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST, K_ORDERS };
+enum key_type { K_STR, K_REAL, K_REAL_INF, K_INT, K_INTLIST, K_REALLIST, K_POINT, K_EXPR, K_EXPR_T, K_LIST,
+                K_ORDERS };
 
 typedef struct {
   const char *section, *key;
@@ -27,7 +28,7 @@ typedef struct {
   const char *choices; /* K_STR/K_LIST: "a|b|c"; NULL: any */
   double lo, hi;     /* K_REAL/K_INT: allowed range */
   int lo_open;       /* 1: lo excluded */
-  size_t count;      /* K_INTLIST: offset of its length; K_STR: the field's size if not SPH_CASE_STR */
+  size_t count;      /* K_INTLIST, K_REALLIST: offset of its length; K_STR: the field's size if not SPH_CASE_STR */
 } case_key;
 
 #define OFF(f) offsetof(sph_case, f)
@@ -93,6 +94,10 @@ static const case_key keys[] = {
   {"ladder", "expected", K_ORDERS, OFF(ladder_expected), "", NULL, 0, 0, 0, 0},
   {"ladder", "fem_expected", K_ORDERS, OFF(ladder_fem_expected), "", NULL, 0, 0, 0, 0},
   {"ladder", "fit_from", K_INT, OFF(ladder_fit_from), "0", NULL, 0, INF, 0, 0},
+  {"fields", "nx", K_INT, OFF(fields_nx), "0", NULL, 0, 100000, 0, 0},
+  {"fields", "ny", K_INT, OFF(fields_ny), "0", NULL, 0, 100000, 0, 0},
+  {"fields", "every", K_INT, OFF(fields_every), "1", NULL, 1, INF, 0, 0},
+  {"fields", "maps", K_REALLIST, OFF(fields_maps), "", NULL, 0, INF, 0, OFF(n_fields_maps)},
   {"period", "component", K_STR, OFF(period_component), "none", "none|ux|uy", 0, 0, 0, 0},
   {"period", "theory", K_STR, OFF(period_theory), "none", "none|euler-bernoulli", 0, 0, 0, 0},
 #define EXACT_MODE(k)                                                                                   \
@@ -297,12 +302,19 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     return SPH_OK;
   }
   case K_INTLIST:
+  case K_REALLIST:
   case K_POINT: {
     char tmp[SPH_CASE_STR];
     strcpy(tmp, v);
     int n = 0;
     for (char *tok = strtok(tmp, ", "); tok; tok = strtok(NULL, ", ")) {
-      if (k->type == K_POINT) {
+      if (k->type == K_REALLIST) {
+        double x;
+        if (n >= SPH_CASE_LIST || parse_real(tok, &x) || !isfinite(x) || x < k->lo || x > k->hi)
+          return sph_error(SPH_EINVAL, "%s: [%s] %s: '%s' is not a number in [%g, %g] (at most %d values)",
+                           WHERE(ctx), k->section, k->key, tok, k->lo, k->hi, SPH_CASE_LIST);
+        ((double *)dst)[n++] = x;
+      } else if (k->type == K_POINT) {
         double x;
         if (n >= 2 || parse_real(tok, &x))
           return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
@@ -319,9 +331,9 @@ static int set_value(parse_ctx *ctx, const case_key *k, const char *value)
     if (k->type == K_POINT && n != 2)
       return sph_error(SPH_EINVAL, "%s: [%s] %s = '%s': expected two numbers 'X, Y'", WHERE(ctx),
                        k->section, k->key, v);
-    if (n == 0 && !(k->type == K_INTLIST && k->deflt && !*k->deflt))
+    if (n == 0 && !(k->type != K_POINT && k->deflt && !*k->deflt))
       return sph_error(SPH_EINVAL, "%s: [%s] %s is empty", WHERE(ctx), k->section, k->key);
-    if (k->type == K_INTLIST)
+    if (k->type != K_POINT)
       *(int *)((char *)ctx->c + k->count) = n;
     return SPH_OK;
   }
@@ -363,7 +375,8 @@ static int set_threshold(parse_ctx *ctx, const char *key, const char *value)
     return sph_error(SPH_EINVAL,
                      "%s: [thresholds] unknown key '%s' (expected <metric>[.<particles>], metric one of "
                      "e_u, e_u_rms, e_sigma, drift, balance, hg, eu_l2, eu_max, ev_l2, ev_max, es_l2, es_max, "
-                     "period, period_spread, amp_decay; "
+                     "period, period_spread, amp_decay, eu_field, ev_field, esigma_field, eu_field_max, ev_field_max, "
+                     "esigma_field_max; "
                      "or expect_fail, window)",
                      WHERE(ctx), key);
   double x;

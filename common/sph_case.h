@@ -23,7 +23,7 @@ enum sph_force_form { SPH_FORCE_ADJOINT = 0, SPH_FORCE_COLLOCATION = 1 };
 
 /* [thresholds] <metric>[.<particles>] = bound; particles 0: every resolution */
 typedef struct {
-  char metric[16];
+  char metric[32];
   long particles;
   double bound;
 } sph_case_threshold_entry;
@@ -86,6 +86,10 @@ typedef struct {
   /* [period]: the oscillation rows of the harness (SPEC section 7) */
   char period_component[SPH_CASE_STR]; /* none | ux | uy: the probe displacement component */
   char period_theory[SPH_CASE_STR];    /* none | euler-bernoulli: a second reference, the linear cantilever */
+  /* [fields]: the sample grid of the field comparison (0: none), every every-th output, the map times */
+  int fields_nx, fields_ny, fields_every;
+  double fields_maps[SPH_CASE_LIST];
+  int n_fields_maps;
   /* [thresholds] */
   double window; /* accuracy metrics over t <= window; NaN: the full run */
   int n_thresholds;
