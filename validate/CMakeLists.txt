@@ -4,7 +4,8 @@
 add_library(sph_validate STATIC
   src/val_csv.c src/val_series.c src/val_timegrid.c src/val_metrics.c
   src/val_order.c src/val_cli.c src/val_verdict.c src/val_rows.c src/val_compare.c src/val_variant.c
-  src/val_period.c src/val_compare_period.c)
+  src/val_period.c src/val_compare_period.c src/val_field.c
+  src/val_compare_field.c)
 target_include_directories(sph_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sph_validate PUBLIC sph_common PkgConfig::GSL PkgConfig::INIH m)
 

@@ -9,9 +9,9 @@
 
 #include "val_metrics.h"
 
-int val_compare_meta_number(const val_series *s, const char *key, double *x)
+int val_compare_csv_number(const val_csv *t, const char *key, double *x)
 {
-    const char *v = val_series_meta(s, key);
+    const char *v = val_csv_meta_get(t, key);
     char *end;
     *x = NAN;
     if (!v)
@@ -19,9 +19,13 @@ int val_compare_meta_number(const val_series *s, const char *key, double *x)
     errno = 0;
     *x = strtod(v, &end);
     if (end == v || *end != '\0' || errno || !isfinite(*x) || *x < 0.0)
-        return sph_error(SPH_EFORMAT, "%s: metadata '# %s: %s' is not a non-negative number",
-                             val_series_path(s), key, v);
+        return sph_error(SPH_EFORMAT, "%s: metadata '# %s: %s' is not a non-negative number", t->path, key, v);
     return SPH_OK;
+}
+
+int val_compare_meta_number(const val_series *s, const char *key, double *x)
+{
+    return val_compare_csv_number(s->csv, key, x);
 }
 
 int val_compare_ref_errors(const val_series *gold, double *est_u, double *est_sigma)
@@ -261,7 +265,8 @@ int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n)
         r->value = mo.dl;
         strcpy(r->reference, "L(0)");
     }
-    return val_compare_period_rows(in, rows, n);
+    rc = val_compare_field_rows(in, rows, n);
+    return rc ? rc : val_compare_period_rows(in, rows, n);
 }
 
 size_t val_compare_count(const val_row *rows, size_t n, val_verdict v)

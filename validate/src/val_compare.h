@@ -4,6 +4,7 @@
 #include <stddef.h>
 
 #include "sph_case.h"
+#include "val_field.h"
 #include "val_rows.h"
 #include "val_series.h"
 
@@ -21,9 +22,13 @@ typedef struct {
        code's name (no kernel check, no expected-fail), particles 0 means unknown (the generic
        thresholds), and the energy, hg and momentum rows come only where the run has their columns. */
     int grade;
+    /* the field files of the run and of the gold (both or neither): the field rows, and their per-time
+       norms into field_norms (gold_fields->ntimes of them, the caller's) */
+    const val_field_file *run_fields, *gold_fields;
+    val_field_norms *field_norms;
 } val_compare_input;
 
-#define VAL_COMPARE_MAX_ROWS 32
+#define VAL_COMPARE_MAX_ROWS 64
 
 /* The gold reference's own errors: over the case's window t <= window (`# est_err_u_window`,
    `# est_err_sigma_window`, valid up to `# est_window_tmax`) and over the full run (`# est_err_u`,
@@ -39,10 +44,14 @@ int val_compare_gold_errors(const val_series *gold, const sph_case *c, val_compa
 int val_compare_rows(const val_compare_input *in, val_row *rows, size_t *n);
 /* The oscillation rows of a case with [period] component (val_compare_period.c); none otherwise. */
 int val_compare_period_rows(const val_compare_input *in, val_row *rows, size_t *n);
+/* The field rows (val_compare_field.c) when the input has field files; none otherwise. */
+int val_compare_field_rows(const val_compare_input *in, val_row *rows, size_t *n);
 /* A new row of the comparison (case, particles, kernel, metric; no value, info). */
 val_row *val_compare_row(const val_compare_input *in, val_row *rows, size_t *n, const char *metric);
 /* The gold's '# key: x' as a non-negative number; NaN when absent. */
 int val_compare_meta_number(const val_series *s, const char *key, double *x);
+/* The same of a table's metadata. */
+int val_compare_csv_number(const val_csv *t, const char *key, double *x);
 size_t val_compare_count(const val_row *rows, size_t n, val_verdict v);
 
 #endif

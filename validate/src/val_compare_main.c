@@ -16,6 +16,7 @@
 typedef struct {
     const char *case_path, *run, *gold, *matched, *matched_label, *paper, *paper_label, *kernel, *out, *verdicts;
     const char *series, *against, *tmax; /* the two-series mode */
+    const char *fields;                  /* the two-field-files mode (with against, tmax) */
     const char *period;                  /* the two-series mode: the periods of this column instead */
     const char *name;                    /* the grade mode: the graded code's name */
     int grade, strict;
@@ -37,6 +38,12 @@ static void val_compare_usage(FILE *f)
           "e_u e_sigma drift (SPEC section 7: A against B, the energy drift of A) as %.6e. Exit 2: an error.\n"
           "With --period COL (ux or uy): the oscillation of column COL instead (SPEC section 7, Period):\n"
           "T_A T_B |T_A - T_B|/T_B d_A d_B |d_A - d_B| (T the mean period, d the amplitude decay per period).\n"
+          "usage: sph_compare --fields A.fields.csv --against B.fields.csv [--tmax T]\n"
+          "Two field files (SPEC section 7, Field errors), A against B on B's grid ('# fields_grid:') at B's\n"
+          "times t <= T: prints eu ev es eu_max ev_max es_max as %.6e. Exit 2: an error.\n"
+          "A comparison whose case has [fields] nx > 0 and whose GOLD.csv has a GOLD.fields.csv reads\n"
+          "RUN.fields.csv too (--grade: only when it exists): the rows eu_field ... esigma_field_max, and\n"
+          "with -o ROWS.csv the norms at each time in ROWS.fields.csv.\n"
           "usage: sph_compare --grade --case CASE.ini --run RUN.csv [--name NAME] [--particles N]\n"
           "                   [--gold GOLD.csv] [--strict] [-o ROWS.csv]   (validate/sph-grade)\n"
           "Grades a series from any code (docs/csv-format.md) against the case's gold reference\n"
@@ -76,14 +83,14 @@ static int val_compare_parse(int argc, char **argv, val_compare_args *o)
                                     {"--paper-label", &o->paper_label}, {"--kernel", &o->kernel},
                                     {"--verdicts", &o->verdicts}, {"-o", &o->out},
                                     {"--series", &o->series}, {"--against", &o->against}, {"--tmax", &o->tmax},
-                                    {"--period", &o->period},
+                                    {"--period", &o->period}, {"--fields", &o->fields},
                                     {"--name", &o->name}};
         if (!val_cli_options(argc, argv, "sph_compare", opts, (int)(sizeof opts / sizeof opts[0]), &o->particles,
                              val_compare_usage))
             return 0;
     }
     if (o->grade) {
-        if (o->series || o->against || o->tmax || o->period || o->matched || o->paper || o->kernel || o->verdicts) {
+        if (o->series || o->fields || o->against || o->tmax || o->period || o->matched || o->paper || o->kernel || o->verdicts) {
             fputs("sph_compare: --grade takes --case, --run, --name, --particles, --gold and -o only\n", stderr);
             return 0;
         }
@@ -96,10 +103,11 @@ static int val_compare_parse(int argc, char **argv, val_compare_args *o)
         fputs("sph_compare: --strict and --name go with --grade\n", stderr);
         return 0;
     }
-    if (o->series || o->against || o->tmax || o->period) {
-        if (o->series && o->against)
+    if (o->series || o->fields || o->against || o->tmax || o->period) {
+        if (!o->series != !o->fields && o->against && !(o->fields && o->period))
             return 1;
-        fputs("sph_compare: --series and --against go together (--tmax and --period with them)\n", stderr);
+        fputs("sph_compare: --series (or --fields) and --against go together (--tmax with them, --period with "
+              "--series)\n", stderr);
         return 0;
     }
     if (!o->case_path || !o->run || !o->gold || !o->kernel || o->particles <= 0) {
@@ -153,6 +161,134 @@ static int val_compare_write(const char *path, const val_compare_args *o, const 
     return val_cli_commit(f, path, val_csv_write_records(f, &val_rows_record, rows, n));
 }
 
+/* --tmax T (INFINITY without it) */
+static int val_compare_tmax(const val_compare_args *o, double *tmax)
+{
+    char *end;
+    *tmax = INFINITY;
+    if (!o->tmax)
+        return SPH_OK;
+    *tmax = strtod(o->tmax, &end);
+    if (end == o->tmax || *end || isnan(*tmax))
+        return sph_error(SPH_EUSAGE, "--tmax %s: not a number", o->tmax);
+    return SPH_OK;
+}
+
+/* The field files of a comparison: GOLD.fields.csv when the case has [fields] nx > 0 and the file exists,
+   then RUN.fields.csv (missing: an error, or with optional no field rows), and room for the norms. */
+typedef struct {
+    val_field_file *run, *gold;
+    val_field_norms *norms;
+} val_compare_fieldset;
+
+static int val_compare_exists(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f)
+        fclose(f);
+    return f != NULL;
+}
+
+static int val_compare_fields_load(const sph_case *c, const char *run, const char *gold, int optional,
+                                   val_compare_fieldset *fs)
+{
+    char gp[4096], rp[4096];
+    int rc;
+    memset(fs, 0, sizeof *fs);
+    if (c->fields_nx <= 0)
+        return SPH_OK;
+    if (val_field_path(gold, gp, sizeof gp) || val_field_path(run, rp, sizeof rp))
+        return sph_error(SPH_EUSAGE, "%s, %s: a path too long", gold, run);
+    if (!val_compare_exists(gp) || (optional && !val_compare_exists(rp)))
+        return SPH_OK;
+    if (!val_compare_exists(rp))
+        return sph_error(SPH_EIO, "%s: the run's field file is missing (the gold has %s and [fields] of %s "
+                                  "asks for the field comparison)", rp, gp, c->path);
+    rc = val_field_read(gp, &fs->gold);
+    if (!rc)
+        rc = val_field_read(rp, &fs->run);
+    if (!rc && !(fs->norms = malloc(fs->gold->ntimes * sizeof *fs->norms)))
+        rc = sph_error(SPH_ENOMEM, "out of memory");
+    return rc;
+}
+
+static void val_compare_fields_free(val_compare_fieldset *fs)
+{
+    val_field_free(fs->run);
+    val_field_free(fs->gold);
+    free(fs->norms);
+}
+
+/* ROWS.fields.csv: the norms at each gold field time (SPEC section 7, Field errors) */
+static int val_compare_fields_write(const char *out, const val_compare_args *o, const val_compare_fieldset *fs)
+{
+    static const char *const q[VAL_FQ_N] = {"u", "v", "s"};
+    char path[4096];
+    FILE *f;
+    size_t k;
+    int i;
+    if (!fs->norms || !out)
+        return SPH_OK;
+    if (val_field_path(out, path, sizeof path))
+        return sph_error(SPH_EUSAGE, "%s: path too long", out);
+    f = sph_file_open(path);
+    if (!f)
+        return SPH_EIO;
+    fprintf(f, "# comparator: sph_compare %s\n# case_file: %s\n# run_fields: %s\n# gold_fields: %s\n"
+               "# columns: e*_l2, n*_l2 the L2 norms (trapezoidal weights) of the error and of the gold, e*_max, "
+               "n*_max their maxima over the points\nt",
+            SPH_CODE_VERSION, o->case_path, fs->run->csv->path, fs->gold->csv->path);
+    for (i = 0; i < VAL_FQ_N; i++)
+        fprintf(f, ",e%s_l2,n%s_l2,e%s_max,n%s_max", q[i], q[i], q[i], q[i]);
+    fputc('\n', f);
+    for (k = 0; k < fs->gold->ntimes; k++) {
+        const val_field_norms *n = &fs->norms[k];
+        fprintf(f, "%.10g", n->t);
+        for (i = 0; i < VAL_FQ_N; i++) {
+            val_csv_put_number(f, n->e_l2[i]);
+            val_csv_put_number(f, n->n_l2[i]);
+            val_csv_put_number(f, n->e_max[i]);
+            val_csv_put_number(f, n->n_max[i]);
+        }
+        fputc('\n', f);
+    }
+    return val_cli_commit(f, path, ferror(f) ? SPH_EIO : SPH_OK);
+}
+
+/* The two-field-files mode: A against B on B's grid at B's times t <= --tmax. */
+static int val_compare_fields(const val_compare_args *o)
+{
+    val_field_file *a = NULL, *b = NULL;
+    val_field_norms *norms = NULL;
+    val_field_errors e;
+    val_field_grid g;
+    double tmax;
+    int rc = val_compare_tmax(o, &tmax);
+    if (!rc)
+        rc = val_field_read(o->fields, &a);
+    if (!rc)
+        rc = val_field_read(o->against, &b);
+    if (!rc)
+        rc = val_field_grid_of(b, &g);
+    if (!rc && !(norms = malloc(b->ntimes * sizeof *norms)))
+        rc = sph_error(SPH_ENOMEM, "out of memory");
+    if (!rc)
+        rc = val_field_compare(a, b, &g, norms);
+    if (!rc) {
+        val_field_summary(norms, b->ntimes, tmax, 1e-9 * g.t_end, &e);
+        if (e.ntimes == 0)
+            rc = sph_error(SPH_EINVAL, "%s: no field time t <= %g", o->against, tmax);
+    }
+    free(norms);
+    val_field_free(a);
+    val_field_free(b);
+    if (val_cli_finish("sph_compare", NULL, rc))
+        return 2;
+    printf("%.6e %.6e %.6e %.6e %.6e %.6e\n", e.l2[VAL_FQ_U], e.l2[VAL_FQ_V], e.l2[VAL_FQ_SIGMA], e.max[VAL_FQ_U],
+           e.max[VAL_FQ_V], e.max[VAL_FQ_SIGMA]);
+    return 0;
+}
+
 /* The two-series mode: A against B over t <= --tmax. */
 static int val_compare_series(const val_compare_args *o)
 {
@@ -160,14 +296,8 @@ static int val_compare_series(const val_compare_args *o)
     val_accuracy acc;
     val_energy en;
     val_period pa, pb;
-    double tmax = INFINITY;
-    char *end;
-    int rc = SPH_OK;
-    if (o->tmax) {
-        tmax = strtod(o->tmax, &end);
-        if (end == o->tmax || *end || isnan(tmax))
-            rc = sph_error(SPH_EUSAGE, "--tmax %s: not a number", o->tmax);
-    }
+    double tmax;
+    int rc = val_compare_tmax(o, &tmax);
     if (!rc)
         rc = val_series_read(o->series, &a);
     if (!rc)
@@ -306,6 +436,7 @@ static int val_compare_grade(val_compare_args *o)
     sph_case *c = NULL;
     val_series *run = NULL, *gold = NULL;
     val_row rows[VAL_COMPARE_MAX_ROWS];
+    val_compare_fieldset fs = {0};
     int idx[sizeof val_compare_required / sizeof val_compare_required[0]], rc;
     size_t n = 0, nfail;
 
@@ -322,8 +453,13 @@ static int val_compare_grade(val_compare_args *o)
         rc = val_compare_grade_gold(o, c);
     if (!rc)
         rc = val_series_read(o->gold, &gold);
+    if (!rc)
+        rc = val_compare_fields_load(c, o->run, o->gold, 1, &fs);
     if (!rc) {
         val_compare_input in = {0};
+        in.run_fields = fs.run;
+        in.gold_fields = fs.gold;
+        in.field_norms = fs.norms;
         in.c = c;
         in.kernel = o->name;
         in.particles = o->particles;
@@ -335,7 +471,10 @@ static int val_compare_grade(val_compare_args *o)
     if (!rc && o->out)
         rc = val_compare_write(o->out, o, rows, n);
     if (!rc)
+        rc = val_compare_fields_write(o->out, o, &fs);
+    if (!rc)
         val_compare_grade_print(stdout, o, c, run, rows, n);
+    val_compare_fields_free(&fs);
     val_series_free(run);
     val_series_free(gold);
     sph_case_free(c);
@@ -355,6 +494,7 @@ int main(int argc, char **argv)
     val_series *run = NULL, *gold = NULL, *matched = NULL, *paper = NULL;
     val_row rows[VAL_COMPARE_MAX_ROWS];
     val_compare_input in = {0};
+    val_compare_fieldset fs = {0};
     size_t n = 0, nfail;
     int rc;
 
@@ -366,6 +506,8 @@ int main(int argc, char **argv)
     }
     if (o.series)
         return val_compare_series(&o);
+    if (o.fields)
+        return val_compare_fields(&o);
     if (o.grade)
         return val_compare_grade(&o);
     rc = sph_case_read(o.case_path, &c);
@@ -385,7 +527,12 @@ int main(int argc, char **argv)
         rc = val_series_read(o.matched, &matched);
     if (!rc && o.paper)
         rc = val_series_read(o.paper, &paper);
+    if (!rc)
+        rc = val_compare_fields_load(c, o.run, o.gold, 0, &fs);
     if (!rc) {
+        in.run_fields = fs.run;
+        in.gold_fields = fs.gold;
+        in.field_norms = fs.norms;
         in.c = c;
         in.kernel = o.kernel;
         in.particles = o.particles;
@@ -402,6 +549,9 @@ int main(int argc, char **argv)
             rows[i].verdict = VAL_VERDICT_INFO;
     if (!rc && o.out)
         rc = val_compare_write(o.out, &o, rows, n);
+    if (!rc)
+        rc = val_compare_fields_write(o.out, &o, &fs);
+    val_compare_fields_free(&fs);
     val_series_free(run);
     val_series_free(gold);
     val_series_free(matched);

@@ -31,7 +31,7 @@ typedef struct {
 typedef struct {
     char case_name[64];
     char kernel[32];
-    char metric[16];
+    char metric[32];
     size_t n;
     long particles[16];
     double dx[16];

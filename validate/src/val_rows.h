@@ -18,7 +18,7 @@ typedef struct {
     char case_name[64];
     long particles;
     char kernel[32];
-    char metric[16];
+    char metric[32];
     double value;
     double threshold;
     char reference[64];

@@ -1,0 +1,69 @@
+/* The field rows (SPEC section 7, "Field errors"): the run's u, v and sigma against the gold's on the gold's
+   grid at every gold field time; eu_field = max_t e_L2 / max_t n_L2 of u, eu_field_max = max_t e_max /
+   max_t n_max, likewise ev and esigma; with a case window over t <= window, and _full over the whole run. */
+#include "val_compare.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static const char *const val_compare_field_names[VAL_FQ_N] = {"eu_field", "ev_field", "esigma_field"};
+static const char *const val_compare_field_keys[VAL_FQ_N] = {"est_err_field_u", "est_err_field_v",
+                                                            "est_err_field_sigma"};
+
+/* The gold's own error of row metric: '# est_err_field_<q>[_max][_window]:', NaN when absent. */
+static int val_compare_field_est(const val_field_file *gold, int q, int max, int window, double *x)
+{
+    char key[64];
+    snprintf(key, sizeof key, "%s%s%s", val_compare_field_keys[q], max ? "_max" : "", window ? "_window" : "");
+    return val_compare_csv_number(gold->csv, key, x);
+}
+
+/* The six rows over t <= tmax: judged (thresholds) or info, named <metric><suffix>. */
+static int val_compare_field_set(const val_compare_input *in, const val_field_errors *e, int judged, int window,
+                                 const char *suffix, val_row *rows, size_t *n)
+{
+    int xf = !in->grade && sph_case_expect_fail(in->c, in->kernel), q, max, rc = SPH_OK;
+    size_t npts = (size_t)in->c->fields_nx * (size_t)in->c->fields_ny;
+    for (max = 0; max < 2 && !rc; max++)
+        for (q = 0; q < VAL_FQ_N && !rc; q++) {
+            char metric[sizeof rows[0].metric], base[sizeof rows[0].metric];
+            val_row *r;
+            snprintf(base, sizeof base, "%s%s", val_compare_field_names[q], max ? "_max" : "");
+            snprintf(metric, sizeof metric, "%s%s", base, suffix);
+            r = val_compare_row(in, rows, n, metric);
+            r->value = max ? e->max[q] : e->l2[q];
+            r->threshold = judged ? sph_case_threshold(in->c, base, in->particles) : NAN;
+            snprintf(r->reference, sizeof r->reference, "gold fields (%zu points)", npts);
+            rc = val_compare_field_est(in->gold_fields, q, max, window, &r->ref_err);
+            r->verdict = val_verdict_decide(r->value, r->threshold, r->ref_err, 1, xf);
+        }
+    return rc;
+}
+
+int val_compare_field_rows(const val_compare_input *in, val_row *rows, size_t *n)
+{
+    const sph_case *c = in->c;
+    val_field_grid g;
+    val_field_errors win, full;
+    double tol = 1e-9 * c->t_end;
+    int rc;
+    if (!in->run_fields || !in->gold_fields)
+        return SPH_OK;
+    if (*n + 4 * VAL_FQ_N > VAL_COMPARE_MAX_ROWS)
+        return sph_error(SPH_EINVAL, "%s: more than %d comparison rows", c->path, VAL_COMPARE_MAX_ROWS);
+    g.nx = c->fields_nx;
+    g.ny = c->fields_ny;
+    g.W = c->W;
+    g.H = c->H;
+    g.t_end = c->t_end;
+    rc = val_field_compare(in->run_fields, in->gold_fields, &g, in->field_norms);
+    if (rc)
+        return rc;
+    val_field_summary(in->field_norms, in->gold_fields->ntimes, INFINITY, tol, &full);
+    if (isnan(c->window))
+        return val_compare_field_set(in, &full, 1, 0, "", rows, n);
+    val_field_summary(in->field_norms, in->gold_fields->ntimes, c->window, tol, &win);
+    rc = val_compare_field_set(in, &win, 1, 1, "", rows, n);
+    return rc ? rc : val_compare_field_set(in, &full, 0, 0, "_full", rows, n);
+}
