@@ -113,7 +113,8 @@ _Static_assert(NKEYS <= SPH_CASE_NKEYS, "SPH_CASE_NKEYS is smaller than the sche
 /* Threshold keys <metric>[.<particles>] */
 const char *const sph_case_metrics[] = {"e_u",   "e_u_rms", "e_sigma", "drift",  "balance", "hg",     "eu_l2",
                                         "eu_max", "ev_l2",  "ev_max",  "es_l2", "es_max",  "period",
-                                        "period_spread", "amp_decay", NULL};
+                                        "period_spread", "amp_decay", "eu_field", "ev_field", "esigma_field",
+                                        "eu_field_max", "ev_field_max", "esigma_field_max", NULL};
 
 typedef struct {
   sph_case *c;

@@ -54,13 +54,22 @@ add_executable(test_val_period tests/test_val_period.c)
 target_link_libraries(test_val_period PRIVATE sph_validate PkgConfig::CMOCKA)
 target_compile_definitions(test_val_period PRIVATE VAL_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/period")
 add_test(NAME validate_unit_period COMMAND test_val_period)
-set_tests_properties(validate_unit_compare validate_unit_report validate_unit_variants validate_unit_period PROPERTIES
+file(MAKE_DIRECTORY ${SPH_VALIDATE_TESTDATA}/field)
+add_executable(test_val_field tests/test_val_field.c)
+target_link_libraries(test_val_field PRIVATE sph_validate PkgConfig::CMOCKA)
+target_compile_definitions(test_val_field PRIVATE VAL_TEST_TMPDIR="${SPH_VALIDATE_TESTDATA}/field")
+add_test(NAME validate_unit_field COMMAND test_val_field)
+set_tests_properties(validate_unit_compare validate_unit_field validate_unit_report validate_unit_variants validate_unit_period PROPERTIES
   LABELS unit TIMEOUT 60)
 
 # the two-series mode (sph_compare --series, what reference/femdiff runs) on known inputs
 add_test(NAME validate_unit_compare_series COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-compare-series.sh
          $<TARGET_FILE:sph_compare> ${CMAKE_SOURCE_DIR}/reference/femdiff ${SPH_VALIDATE_TESTDATA}/compare-series)
 set_tests_properties(validate_unit_compare_series PROPERTIES LABELS unit TIMEOUT 60)
+# the field comparison (sph_compare --fields, the field rows, ROWS.fields.csv) on field files with known errors
+add_test(NAME validate_unit_compare_fields COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-compare-fields.sh
+         $<TARGET_FILE:sph_compare> ${SPH_VALIDATE_TESTDATA}/compare-fields)
+set_tests_properties(validate_unit_compare_fields PROPERTIES LABELS unit TIMEOUT 60)
 
 # the grade mode (validate/sph-grade, sph_compare --grade) on series with known errors and the error paths,
 # and the grade tests and manifest lines sph_suites writes for make validate RUNS=...

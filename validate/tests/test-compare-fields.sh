@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# test-compare-fields.sh SPH_COMPARE WORKDIR: field files with known differences on the 2 x 2 grid of the
+# unit square at t = 0, 1. The gold: u = (1 + t, 0), v = (1, 0), sigma_xx = 1. A: the gold except at t = 1
+# ux + 0.5 at the corner (1, 1) (trapezoid weight 1/4: e_L2 = 0.25, e_max = 0.5, against max_t |u| = 2) and
+# sxy + 0.5 everywhere (|e_sigma|^2 = 2 0.25 over area 1, against |sigma| = 1); its rows in another order.
+# sph_compare --fields prints eu ev es eu_max ev_max es_max; over t <= 0.5 every error is 0. The comparison
+# of a case with [fields] reads RUN.fields.csv beside RUN.csv (an error when missing; --grade leaves the
+# rows out) and writes the norms per time to ROWS.fields.csv.
+set -u
+compare=$1 work=$2
+rm -rf "$work"; mkdir -p "$work"
+h=t,X,Y,ux,uy,vx,vy,sxx,syy,sxy,szz
+{
+  printf '# fields_grid: 2 x 2\n%s\n' $h
+  for t in 0 1; do for p in "0,0" "1,0" "0,1" "1,1"; do printf '%s,%s,%s,0,1,0,1,0,0,0\n' $t "$p" $((1 + t)); done; done
+} >"$work/gold.fields.csv"
+cat >"$work/run.fields.csv" <<EOF
+$h
+1,1,1,2.5,0,1,0,1,0,0.5,0
+1,0,0,2,0,1,0,1,0,0.5,0
+0,0,0,1,0,1,0,1,0,0,0
+1,1,0,2,0,1,0,1,0,0.5,0
+0,1,0,1,0,1,0,1,0,0,0
+0,0,1,1,0,1,0,1,0,0,0
+1,0,1,2,0,1,0,1,0,0.5,0
+0,1,1,1,0,1,0,1,0,0,0
+0.5,0.5,0.5,9,9,9,9,9,9,9,9
+EOF
+grep -v '^1,1,1' "$work/run.fields.csv" >"$work/nopoint.fields.csv"
+grep -v '^1,' "$work/run.fields.csv" >"$work/notime.fields.csv"
+sed 's/^0,1,1,1,0/0,1,1,1x,0/' "$work/run.fields.csv" >"$work/badnum.fields.csv"
+fails=0
+check() { # NAME WANT_RC WANT_OUTPUT COMMAND...
+  local name=$1 want=$2 out=$3; shift 3
+  got=$("$@" 2>"$work/stderr"); rc=$?
+  if [ $rc -ne "$want" ] || [ "$got" != "$out" ]; then echo "FAIL $name: exit $rc (want $want), '$got' (want '$out')"; fails=$((fails + 1))
+  else echo "ok $name"; fi
+}
+says() { # NAME TEXT: the last command's stderr contains TEXT
+  if grep -qF -- "$2" "$work/stderr"; then echo "ok $1"; else echo "FAIL $1: stderr '$(cat "$work/stderr")' lacks '$2'"; fails=$((fails + 1)); fi
+}
+check fields 0 "1.250000e-01 0.000000e+00 7.071068e-01 2.500000e-01 0.000000e+00 7.071068e-01" \
+  "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv"
+check fields_tmax 0 "0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00 0.000000e+00" \
+  "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv" --tmax 0.5
+check missing_point 2 "" "$compare" --fields "$work/nopoint.fields.csv" --against "$work/gold.fields.csv"
+says missing_point_says "nopoint.fields.csv: no point (1, 1) at t = 1"
+check missing_time 2 "" "$compare" --fields "$work/notime.fields.csv" --against "$work/gold.fields.csv"
+says missing_time_says "notime.fields.csv: no fields at t = 1"
+check bad_number 2 "" "$compare" --fields "$work/badnum.fields.csv" --against "$work/gold.fields.csv"
+says bad_number_says "badnum.fields.csv:9: column 'ux': '1x' is not a finite number"
+check no_against 2 "" "$compare" --fields "$work/run.fields.csv"
+check with_period 2 "" "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv" --period ux
+
+# the comparison of a case with [fields]: the probe series equal, the field rows from the field files
+cat >"$work/synth.ini" <<EOF
+[case]
+name = synth
+[geometry]
+W = 1
+H = 1
+clamped = bottom
+[material]
+model = neo-hooke
+rho0 = 1
+mu = 1
+k = 1
+[initial]
+vx = 0
+vy = 0
+[time]
+end = 1
+output = 1
+[probes]
+displacement = 1, 1
+stress = 0.5, 0.5
+[sph]
+particles = 441
+[fields]
+nx = 2
+ny = 2
+EOF
+s=t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,hg
+printf '%s\n0,1,0,1,0,0,0,0.5,0.5,0,0,1,0\n1,2,0,1,0,0,0,0.5,0.5,0,0,1,0\n' $s >"$work/run.csv"
+printf '# est_err_u: 1e-3\n# est_err_sigma: 1e-3\n%s\n0,1,0,1,0,0,0,0.5,0.5,0,0,1,0\n1,2,0,1,0,0,0,0.5,0.5,0,0,1,0\n' $s \
+  >"$work/gold.csv"
+printf '# est_err_field_u: 1e-4\n' | cat - "$work/gold.fields.csv" >"$work/g" && mv "$work/g" "$work/gold.fields.csv"
+cmp=("$compare" --case "$work/synth.ini" --run "$work/run.csv" --gold "$work/gold.csv" --particles 441 --kernel corrected)
+"${cmp[@]}" -o "$work/rows.csv" >/dev/null 2>"$work/stderr"; rc=$?
+row=$(grep '^synth,441,corrected,eu_field,' "$work/rows.csv" 2>/dev/null | cut -d, -f5-8)
+if [ $rc -ne 0 ] || [ "$row" != "1.250000000e-01,,gold fields (4 points),1.000000000e-04" ]; then
+  echo "FAIL rows: exit $rc, eu_field row '$row' ($(cat "$work/stderr"))"; fails=$((fails + 1))
+else echo "ok rows"; fi
+per_t=$(grep '^1,' "$work/rows.fields.csv" 2>/dev/null | cut -d, -f1-5)
+if [ "$per_t" != "1,2.500000000e-01,2.000000000e+00,5.000000000e-01,2.000000000e+00" ]; then
+  echo "FAIL rows_fields: the t = 1 line of rows.fields.csv is '$per_t'"; fails=$((fails + 1))
+else echo "ok rows_fields"; fi
+mv "$work/run.fields.csv" "$work/away.fields.csv"
+check run_fields_missing 2 "" "${cmp[@]}"
+says run_fields_missing_says "run.fields.csv: the run's field file is missing"
+"$compare" --grade --case "$work/synth.ini" --run "$work/run.csv" --gold "$work/gold.csv" -o "$work/grade.csv" \
+  >/dev/null 2>"$work/stderr"; rc=$?
+if [ $rc -ne 0 ] || grep -q ',eu_field,' "$work/grade.csv" || [ -e "$work/grade.fields.csv" ]; then
+  echo "FAIL grade_without_fields: exit $rc ($(cat "$work/stderr"))"; fails=$((fails + 1))
+else echo "ok grade_without_fields"; fi
+[ $fails -eq 0 ]
