@@ -23,7 +23,8 @@ add_dependencies(sph_variant sph_version)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 add_library(sph_report_lib STATIC
   src/val_report_manifest.c src/val_report_orders.c src/val_report_tables.c src/val_report_plots.c
-  src/val_report_variants.c src/val_report_headline.c src/val_report_html.c src/val_report_nightly.c)
+  src/val_report_variants.c src/val_report_headline.c src/val_report_html.c src/val_report_nightly.c
+  src/val_report_fields.c)
 target_link_libraries(sph_report_lib PUBLIC sph_validate PkgConfig::JANSSON)
 
 add_executable(sph_report src/val_report_main.c)

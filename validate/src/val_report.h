@@ -65,6 +65,11 @@ const sph_case *val_report_case(const val_report *rep, const char *name);
 int val_report_orders(val_report *rep);
 int val_report_tables_write(const val_report *rep, const char *dir);
 int val_report_plots_write(const val_report *rep, const char *dir);
+/* Whether the rows of the run of manifest entry m are in the report. */
+int val_report_has_rows(const val_report *rep, const val_manifest_entry *m);
+/* A line of plots.list: script, stem, then the gnuplot variables (datafile, plottitle, nblocks, extra). */
+void val_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat, const char *title,
+                          int nblocks, const char *extra);
 FILE *val_report_open(const char *dir, const char *name);
 int val_report_close(FILE *f, const char *dir, const char *name);
 
@@ -126,6 +131,11 @@ void val_report_tex_str(FILE *f, const char *s);
 /* x printed with fmt (%e or %g), an exponent as $m\times10^{e}$; none for NaN or an infinity. */
 void val_report_tex_num(FILE *f, double x, const char *fmt, const char *none);
 json_t *val_report_json_num(double x);
+
+/* the field plots (val_report_fields.c): whether case c has [fields] and a gold field file; its plots
+   <case>-fields (errors over time) and <case>-map-<N>-<kernel>-t<time> (heat maps at [fields] maps) */
+int val_report_fields_any(const val_report *rep, const sph_case *c);
+int val_report_fields_plots(const val_report *rep, const sph_case *c, const char *dir, FILE *list);
 
 /* the variants study (val_report_variants.c) */
 void val_report_variants_md(FILE *f, const val_report *rep);

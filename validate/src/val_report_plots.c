@@ -37,7 +37,7 @@ static void val_report_title(const val_manifest_entry *m, char *buf, size_t cap)
 
 /* Only runs whose comparison rows are in this report are drawn (never a stale CSV of a run that was
    not selected in this invocation). */
-static int val_report_has_rows(const val_report *rep, const val_manifest_entry *m)
+int val_report_has_rows(const val_report *rep, const val_manifest_entry *m)
 {
     size_t i;
     long n = strtol(m->a, NULL, 10);
@@ -49,7 +49,7 @@ static int val_report_has_rows(const val_report *rep, const val_manifest_entry *
     return 0;
 }
 
-static void val_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat,
+void val_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat,
                                  const char *title, int nblocks, const char *extra)
 {
     fprintf(list, "%s\t%s\t", script, stem);
@@ -284,6 +284,8 @@ int val_report_plots_write(const val_report *rep, const char *dir)
             rc = val_report_convergence_plot(rep, rep->cases[i], dir, list);
         if (!rc)
             rc = val_report_variants_plots(rep, rep->cases[i], dir, list);
+        if (!rc)
+            rc = val_report_fields_plots(rep, rep->cases[i], dir, list);
     }
     if (!rc)
         rc = val_report_decay_plot(rep, dir, list);
