@@ -4,6 +4,7 @@
 # Columns: X Y eu_sph es_sph eu_fem es_fem (driver sets datafile, plottitle, hasfem, umax, smax).
 set multiplot layout 2,(hasfem ? 2 : 1) title plottitle
 set size ratio -1
+set autoscale fix
 set xlabel "X"
 set ylabel "Y"
 set palette rgbformulae 30,31,32

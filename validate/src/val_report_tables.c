@@ -191,7 +191,14 @@ static int val_report_md(const val_report *rep, const char *dir)
     fputs("\n## Plots\n\nPNG and PDF beside this file: `<case>-corner`, `<case>-displacement`, `<case>-stress` "
           "(drawn from the runs' CSV files, which `plots.list` names), and with its `.dat` data file each of "
           "`<case>-energy-<resolution>`, `<case>-convergence`", f);
-    fputs(rep->nvariants ? ", `<case>-variants-energy-<resolution>`.\n" : ".\n", f);
+    fputs(rep->nvariants ? ", `<case>-variants-energy-<resolution>`" : "", f);
+    for (i = 0; i < rep->ncases && !val_report_fields_any(rep, rep->cases[i]); i++)
+        ;
+    if (i < rep->ncases)
+        fputs(", `<case>-fields` (the field errors of u and sigma over time against the gold's field file) and "
+              "the error maps `<case>-map-<resolution>-<kernel>-t<time>` (|e_u| and |e_sigma| at the `[fields] maps` "
+              "times, SPH beside the matched FEM run)", f);
+    fputs(".\n", f);
     return val_report_close(f, dir, "summary.md");
 }
 

@@ -388,6 +388,118 @@ static void test_headline(void **state)
     assert_int_equal(have[VAL_REPORT_HEAD_PERIOD], 1);
 }
 
+/* Field files on the 3 x 3 grid of the unit square at t = 0, 0.5, 1: the gold u = (1 + t, 0),
+   sigma_xx = 1; the SPH run ux + 0.2 at the centre at t = 0.5 and sxy + 0.1 everywhere; the FEM run
+   uy + 0.05 everywhere. */
+static void write_field_file(const char *name, int which)
+{
+    FILE *f = fopen(path_of(name), "w");
+    int k, p;
+    assert_non_null(f);
+    fputs("# fields_grid: 3 x 3\nt,X,Y,ux,uy,vx,vy,sxx,syy,sxy,szz\n", f);
+    for (k = 0; k < 3; k++)
+        for (p = 0; p < 9; p++) {
+            const double t = 0.5 * k, X = 0.5 * (p % 3), Y = 0.5 * (p / 3);
+            const double dux = which == 1 && k == 1 && p == 4 ? 0.2 : 0.0;
+            fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,0,0,1,0,%.17g,0\n", t, X, Y, 1.0 + t + dux,
+                    which == 2 ? 0.05 : 0.0, which == 1 ? 0.1 : 0.0);
+        }
+    fclose(f);
+}
+
+/* the columns of the line of point (X, Y) of a map's data file */
+static void map_point(const char *name, double X, double Y, double v[4])
+{
+    FILE *f = fopen(path_of(name), "r");
+    char line[1024];
+    int found = 0;
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f)) {
+        char *p = line;
+        double x, y;
+        if (line[0] == '#' || line[0] == '\n')
+            continue;
+        x = strtod(p, &p);
+        y = strtod(p, &p);
+        if (x == X && y == Y) {
+            int k;
+            for (k = 0; k < 4; k++)
+                v[k] = strtod(p, &p);
+            found++;
+        }
+    }
+    fclose(f);
+    assert_int_equal(found, 1);
+}
+
+/* A case with [fields] and a gold field file: the field errors over time and a map at each [fields] maps
+   time, SPH beside the matched FEM run (the rows' matched reference names it). */
+static void test_field_maps(void **state)
+{
+    static val_report fr;
+    char manifest[4096], *m = manifest;
+    val_row r;
+    double v[4], y[8];
+    FILE *f;
+    size_t k;
+    (void)state;
+    write_file("fld.ini", "[case]\nname = fld\n[geometry]\nW = 1\nH = 1\n[time]\nend = 1\noutput = 0.5\n"
+                          "[fields]\nnx = 3\nny = 3\nmaps = 0.5, 1\n" VAL_TEST_CASE_REST);
+    write_energy_series("fld-gold.csv", 1.0);
+    write_energy_series("fld-sph.csv", 1.1);
+    write_energy_series("fld-fem.csv", 1.0);
+    write_field_file("fld-gold.fields.csv", 0);
+    write_field_file("fld-sph.fields.csv", 1);
+    write_field_file("fld-fem.fields.csv", 2);
+    val_rows_init(&r);
+    strcpy(r.case_name, "fld");
+    r.particles = 441;
+    strcpy(r.kernel, "corrected");
+    strcpy(r.metric, "e_u");
+    r.value = 0.1;
+    strcpy(r.matched.ref, "fem m=10 euler 400");
+    f = fopen(path_of("fld-rows.csv"), "w");
+    assert_non_null(f);
+    assert_int_equal(val_csv_write_records(f, &val_rows_record, &r, 1), SPH_OK);
+    fclose(f);
+    m += sprintf(m, "suite\tfld\ncase\tfld\t%s\ngold\tfld\t%s\n", path_of("fld.ini"), path_of("fld-gold.csv"));
+    m += sprintf(m, "fem\tfld\tm=10 euler 400\t%s\n", path_of("fld-fem.csv"));
+    m += sprintf(m, "sph\tfld\t441\tcorrected\t%s\n", path_of("fld-sph.csv"));
+    m += sprintf(m, "rows\tfld\t441\tcorrected\t%s\n", path_of("fld-rows.csv"));
+    write_file("fld-manifest.tsv", manifest);
+    sph_error_clear();
+    if (val_report_manifest_read(path_of("fld-manifest.tsv"), &fr) || val_report_tables_write(&fr, dir) ||
+        val_report_plots_write(&fr, dir))
+        fail_msg("%s", sph_error_message());
+    assert_int_equal(count_prefix("plots.list", "fields.gp\tfld-fields\tdatafile='fld-fields.dat'; "
+                                                "plottitle='fld'; nblocks=2\n"), 1);
+    assert_int_equal(count_prefix("plots.list", "fieldmap.gp\tfld-map-441-corrected-t0.5\t"), 1);
+    assert_int_equal(count_prefix("plots.list", "fieldmap.gp\tfld-map-441-corrected-t1\t"), 1);
+    assert_int_equal(count_substr("plots.list", "; hasfem=1; umax=2.000000000e-01; smax=1.414213562e-01"), 1);
+    assert_int_equal(count_substr("summary.md", "`<case>-map-<resolution>-<kernel>-t<time>`"), 1);
+    /* the map at t = 0.5: |e_u| 0.2 at the centre (SPH), 0.05 everywhere (FEM); |e_sigma| sqrt(2) 0.1 (sxy
+       counts twice) and 0 */
+    map_point("fld-map-441-corrected-t0.5.dat", 0.5, 0.5, v);
+    assert_near(v[0], 0.2, TOL_TEXT);
+    assert_near(v[1], sqrt(2.0) * 0.1, TOL_TEXT);
+    assert_near(v[2], 0.05, TOL_TEXT);
+    assert_near(v[3], 0.0, 0.0);
+    map_point("fld-map-441-corrected-t0.5.dat", 1.0, 0.0, v);
+    assert_near(v[0], 0.0, 0.0);
+    map_point("fld-map-441-corrected-t1.dat", 0.5, 0.5, v);
+    assert_near(v[0], 0.0, 0.0);
+    /* over time: SPH e_L2(u) = 0.2 sqrt(1/4) at t = 0.5 over max_t |u_gold|_L2 = 2; FEM 0.05 / 2 */
+    assert_int_equal(read_block("fld-fields.dat", 0, 1, y, 8), 3);
+    assert_near(y[1], 0.05, TOL_TEXT);
+    assert_near(y[0], 0.0, 0.0);
+    assert_int_equal(read_block("fld-fields.dat", 1, 1, y, 8), 3);
+    assert_near(y[2], 0.025, TOL_TEXT);
+    for (k = 0; k < fr.ncases; k++)
+        sph_case_free(fr.cases[k]);
+    free(fr.e);
+    free(fr.rows);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -398,6 +510,7 @@ int main(void)
         cmocka_unit_test(test_window_note),
         cmocka_unit_test(test_decay_plot),
         cmocka_unit_test(test_headline),
+        cmocka_unit_test(test_field_maps),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_report", tests, setup, teardown);
