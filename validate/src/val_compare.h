@@ -26,6 +26,9 @@ typedef struct {
        norms into field_norms (gold_fields->ntimes of them, the caller's) */
     const val_field_file *run_fields, *gold_fields;
     val_field_norms *field_norms;
+    /* the matched FEM run's field file, or NULL: the rows' matched columns (the run against it, it against
+       the gold) */
+    const val_field_file *matched_fields;
 } val_compare_input;
 
 #define VAL_COMPARE_MAX_ROWS 64

@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *const val_compare_field_names[VAL_FQ_N] = {"eu_field", "ev_field", "esigma_field"};
@@ -19,10 +20,17 @@ static int val_compare_field_est(const val_field_file *gold, int q, int max, int
     return val_compare_csv_number(gold->csv, key, x);
 }
 
+/* The errors over t <= tmax: of the run against the gold (g), and with a matched FEM field file of the run
+   against it (m) and of it against the gold (mg). */
+typedef struct {
+    val_field_errors g, m, mg;
+} val_compare_field_acc;
+
 /* The six rows over t <= tmax: judged (thresholds) or info, named <metric><suffix>. */
-static int val_compare_field_set(const val_compare_input *in, const val_field_errors *e, int judged, int window,
-                                 const char *suffix, val_row *rows, size_t *n)
+static int val_compare_field_set(const val_compare_input *in, const val_compare_field_acc *a, int judged,
+                                 int window, const char *suffix, val_row *rows, size_t *n)
 {
+    const val_field_errors *e = &a->g;
     int xf = !in->grade && sph_case_expect_fail(in->c, in->kernel), q, max, rc = SPH_OK;
     size_t npts = (size_t)in->c->fields_nx * (size_t)in->c->fields_ny;
     for (max = 0; max < 2 && !rc; max++)
@@ -37,16 +45,34 @@ static int val_compare_field_set(const val_compare_input *in, const val_field_er
             snprintf(r->reference, sizeof r->reference, "gold fields (%zu points)", npts);
             rc = val_compare_field_est(in->gold_fields, q, max, window, &r->ref_err);
             r->verdict = val_verdict_decide(r->value, r->threshold, r->ref_err, 1, xf);
+            if (in->matched_fields) {
+                r->matched.value = max ? a->m.max[q] : a->m.l2[q];
+                r->matched.ref_err = max ? a->mg.max[q] : a->mg.l2[q];
+                snprintf(r->matched.ref, sizeof r->matched.ref, "%s", in->matched_label ? in->matched_label : "");
+            }
         }
     return rc;
+}
+
+/* The errors of every pair over t <= tmax from the per-time norms (nm: run-gold, mm: run-matched, mg:
+   matched-gold; each over the times of its reference). */
+static void val_compare_field_window(const val_compare_input *in, val_field_norms *const nm[3], double tmax,
+                                     val_compare_field_acc *a)
+{
+    const double tol = 1e-9 * in->c->t_end;
+    val_field_summary(nm[0], in->gold_fields->ntimes, tmax, tol, &a->g);
+    if (in->matched_fields) {
+        val_field_summary(nm[1], in->matched_fields->ntimes, tmax, tol, &a->m);
+        val_field_summary(nm[2], in->gold_fields->ntimes, tmax, tol, &a->mg);
+    }
 }
 
 int val_compare_field_rows(const val_compare_input *in, val_row *rows, size_t *n)
 {
     const sph_case *c = in->c;
     val_field_grid g;
-    val_field_errors win, full;
-    double tol = 1e-9 * c->t_end;
+    val_compare_field_acc win, full;
+    val_field_norms *work = NULL, *nm[3] = {in->field_norms, NULL, NULL};
     int rc;
     if (!in->run_fields || !in->gold_fields)
         return SPH_OK;
@@ -57,13 +83,28 @@ int val_compare_field_rows(const val_compare_input *in, val_row *rows, size_t *n
     g.W = c->W;
     g.H = c->H;
     g.t_end = c->t_end;
-    rc = val_field_compare(in->run_fields, in->gold_fields, &g, in->field_norms);
-    if (rc)
-        return rc;
-    val_field_summary(in->field_norms, in->gold_fields->ntimes, INFINITY, tol, &full);
-    if (isnan(c->window))
-        return val_compare_field_set(in, &full, 1, 0, "", rows, n);
-    val_field_summary(in->field_norms, in->gold_fields->ntimes, c->window, tol, &win);
-    rc = val_compare_field_set(in, &win, 1, 1, "", rows, n);
-    return rc ? rc : val_compare_field_set(in, &full, 0, 0, "_full", rows, n);
+    rc = val_field_compare(in->run_fields, in->gold_fields, &g, nm[0]);
+    if (!rc && in->matched_fields) {
+        work = malloc((in->matched_fields->ntimes + in->gold_fields->ntimes) * sizeof *work);
+        if (!work)
+            return sph_error(SPH_ENOMEM, "out of memory");
+        nm[1] = work;
+        nm[2] = work + in->matched_fields->ntimes;
+        rc = val_field_compare(in->run_fields, in->matched_fields, &g, nm[1]);
+        if (!rc)
+            rc = val_field_compare(in->matched_fields, in->gold_fields, &g, nm[2]);
+    }
+    if (!rc) {
+        val_compare_field_window(in, nm, INFINITY, &full);
+        if (isnan(c->window))
+            rc = val_compare_field_set(in, &full, 1, 0, "", rows, n);
+        else {
+            val_compare_field_window(in, nm, c->window, &win);
+            rc = val_compare_field_set(in, &win, 1, 1, "", rows, n);
+            if (!rc)
+                rc = val_compare_field_set(in, &full, 0, 0, "_full", rows, n);
+        }
+    }
+    free(work);
+    return rc;
 }

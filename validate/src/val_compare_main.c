@@ -177,7 +177,7 @@ static int val_compare_tmax(const val_compare_args *o, double *tmax)
 /* The field files of a comparison: GOLD.fields.csv when the case has [fields] nx > 0 and the file exists,
    then RUN.fields.csv (missing: an error, or with optional no field rows), and room for the norms. */
 typedef struct {
-    val_field_file *run, *gold;
+    val_field_file *run, *gold, *matched;
     val_field_norms *norms;
 } val_compare_fieldset;
 
@@ -189,10 +189,10 @@ static int val_compare_exists(const char *path)
     return f != NULL;
 }
 
-static int val_compare_fields_load(const sph_case *c, const char *run, const char *gold, int optional,
-                                   val_compare_fieldset *fs)
+static int val_compare_fields_load(const sph_case *c, const char *run, const char *gold, const char *matched,
+                                   int optional, val_compare_fieldset *fs)
 {
-    char gp[4096], rp[4096];
+    char gp[4096], rp[4096], mp[4096];
     int rc;
     memset(fs, 0, sizeof *fs);
     if (c->fields_nx <= 0)
@@ -209,6 +209,9 @@ static int val_compare_fields_load(const sph_case *c, const char *run, const cha
         rc = val_field_read(rp, &fs->run);
     if (!rc && !(fs->norms = malloc(fs->gold->ntimes * sizeof *fs->norms)))
         rc = sph_error(SPH_ENOMEM, "out of memory");
+    /* the matched FEM run's field file, where it has one: the matched columns */
+    if (!rc && matched && !val_field_path(matched, mp, sizeof mp) && val_compare_exists(mp))
+        rc = val_field_read(mp, &fs->matched);
     return rc;
 }
 
@@ -216,6 +219,7 @@ static void val_compare_fields_free(val_compare_fieldset *fs)
 {
     val_field_free(fs->run);
     val_field_free(fs->gold);
+    val_field_free(fs->matched);
     free(fs->norms);
 }
 
@@ -454,12 +458,13 @@ static int val_compare_grade(val_compare_args *o)
     if (!rc)
         rc = val_series_read(o->gold, &gold);
     if (!rc)
-        rc = val_compare_fields_load(c, o->run, o->gold, 1, &fs);
+        rc = val_compare_fields_load(c, o->run, o->gold, NULL, 1, &fs);
     if (!rc) {
         val_compare_input in = {0};
         in.run_fields = fs.run;
         in.gold_fields = fs.gold;
         in.field_norms = fs.norms;
+        in.matched_fields = fs.matched;
         in.c = c;
         in.kernel = o->name;
         in.particles = o->particles;
@@ -528,11 +533,12 @@ int main(int argc, char **argv)
     if (!rc && o.paper)
         rc = val_series_read(o.paper, &paper);
     if (!rc)
-        rc = val_compare_fields_load(c, o.run, o.gold, 0, &fs);
+        rc = val_compare_fields_load(c, o.run, o.gold, o.matched, 0, &fs);
     if (!rc) {
         in.run_fields = fs.run;
         in.gold_fields = fs.gold;
         in.field_norms = fs.norms;
+        in.matched_fields = fs.matched;
         in.c = c;
         in.kernel = o.kernel;
         in.particles = o.particles;

@@ -269,6 +269,13 @@ static void test_field_bad_input(void **state)
     val_field_free(f);
 }
 
+/* the matched FEM run: the gold plus 0.05 in uy */
+static void fem_fn(double t, double X, double Y, double v[8])
+{
+    gold_fn(t, X, Y, v);
+    v[1] += 0.05;
+}
+
 /* The probe series of run and gold: equal, constant energies (their rows are not what this is about) */
 static const char *write_probe_series(const char *name, const char *meta)
 {
@@ -299,7 +306,7 @@ static void field_rows(const char *window, val_row *rows, size_t *n)
     char text[1024];
     sph_case *c;
     val_series *run, *gold;
-    val_field_file *rf, *gf;
+    val_field_file *rf, *gf, *mf;
     val_field_norms nm[3];
     val_compare_input in = {0};
     field_spec gs = gold_spec;
@@ -322,8 +329,12 @@ static void field_rows(const char *window, val_row *rows, size_t *n)
               "# est_err_field_u_window: 5e-4\n";
     write_fields("gold.fields.csv", &gs, gold_fn);
     write_fields("run.fields.csv", &run_spec, run_fn);
+    write_fields("fem.fields.csv", &gold_spec, fem_fn);
     rf = read_fields("run.fields.csv");
     gf = read_fields("gold.fields.csv");
+    mf = read_fields("fem.fields.csv");
+    in.matched_fields = mf;
+    in.matched_label = "fem m=10";
     in.c = c;
     in.kernel = "corrected";
     in.particles = 231; /* 21 x 11 */
@@ -338,6 +349,7 @@ static void field_rows(const char *window, val_row *rows, size_t *n)
     assert_near(nm[2].e_l2[VAL_FQ_U], OFF_UX * sqrt(GW * GH), TOL_ROUND);
     val_field_free(rf);
     val_field_free(gf);
+    val_field_free(mf);
     val_series_free(run);
     val_series_free(gold);
     sph_case_free(c);
@@ -356,6 +368,11 @@ static void test_field_rows(void **state)
     assert_near(r->threshold, 0.5, 0.0);
     assert_near(r->ref_err, 1e-3, 0.0);
     assert_int_equal(r->verdict, VAL_VERDICT_PASS); /* 0.146 + 1e-3 <= 0.5 */
+    /* the matched columns: the run against the FEM run (u differs by (0.3, -0.05), |u_fem|^2 = (1 + t)^2 +
+       0.55^2), the FEM run against the gold (0.05 in uy) */
+    assert_near(r->matched.value, sqrt(0.09 + 0.0025) / sqrt(4.0 + 0.55 * 0.55), TOL_ROUND);
+    assert_near(r->matched.ref_err, 0.05 / sqrt(n2_u(1.0)), TOL_ROUND);
+    assert_string_equal(r->matched.ref, "fem m=10");
     r = row_of(rows, n, "esigma_field_max");
     assert_near(r->value, sqrt(2.0) * OFF_SXY / sqrt(n2_s(1.0)), TOL_ROUND);
     assert_near(r->ref_err, 2e-3, 0.0);
