@@ -29,15 +29,15 @@ EOF
 grep -v '^1,1,1' "$work/run.fields.csv" >"$work/nopoint.fields.csv"
 grep -v '^1,' "$work/run.fields.csv" >"$work/notime.fields.csv"
 sed 's/^0,1,1,1,0/0,1,1,1x,0/' "$work/run.fields.csv" >"$work/badnum.fields.csv"
-fails=0
+. "$(dirname "$0")/grade-test-lib.sh"
 check() { # NAME WANT_RC WANT_OUTPUT COMMAND...
   local name=$1 want=$2 out=$3; shift 3
   got=$("$@" 2>"$work/stderr"); rc=$?
-  if [ $rc -ne "$want" ] || [ "$got" != "$out" ]; then echo "FAIL $name: exit $rc (want $want), '$got' (want '$out')"; fails=$((fails + 1))
-  else echo "ok $name"; fi
+  if [ $rc -ne "$want" ] || [ "$got" != "$out" ]; then bad "$name" "exit $rc (want $want), '$got' (want '$out')"
+  else ok "$name"; fi
 }
 says() { # NAME TEXT: the last command's stderr contains TEXT
-  if grep -qF -- "$2" "$work/stderr"; then echo "ok $1"; else echo "FAIL $1: stderr '$(cat "$work/stderr")' lacks '$2'"; fails=$((fails + 1)); fi
+  if grep -qF -- "$2" "$work/stderr"; then ok "$1"; else bad "$1" "stderr '$(cat "$work/stderr")' lacks '$2'"; fi
 }
 check fields 0 "1.250000e-01 0.000000e+00 7.071068e-01 2.500000e-01 0.000000e+00 7.071068e-01" \
   "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv"
@@ -52,55 +52,31 @@ says bad_number_says "badnum.fields.csv:9: column 'ux': '1x' is not a finite num
 check no_against 2 "" "$compare" --fields "$work/run.fields.csv"
 check with_period 2 "" "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv" --period ux
 
-# the comparison of a case with [fields]: the probe series equal, the field rows from the field files
-cat >"$work/synth.ini" <<EOF
-[case]
-name = synth
-[geometry]
-W = 1
-H = 1
-clamped = bottom
-[material]
-model = neo-hooke
-rho0 = 1
-mu = 1
-k = 1
-[initial]
-vx = 0
-vy = 0
-[time]
-end = 1
-output = 1
-[probes]
-displacement = 1, 1
-stress = 0.5, 0.5
-[sph]
-particles = 441
-[fields]
-nx = 2
-ny = 2
-EOF
-s=t,ux,uy,sxx,syy,sxy,szz,K,U,D,Whg,E,hg
-printf '%s\n0,1,0,1,0,0,0,0.5,0.5,0,0,1,0\n1,2,0,1,0,0,0,0.5,0.5,0,0,1,0\n' $s >"$work/run.csv"
-printf '# est_err_u: 1e-3\n# est_err_sigma: 1e-3\n%s\n0,1,0,1,0,0,0,0.5,0.5,0,0,1,0\n1,2,0,1,0,0,0,0.5,0.5,0,0,1,0\n' $s \
-  >"$work/gold.csv"
-printf '# est_err_field_u: 1e-4\n' | cat - "$work/gold.fields.csv" >"$work/g" && mv "$work/g" "$work/gold.fields.csv"
-cmp=("$compare" --case "$work/synth.ini" --run "$work/run.csv" --gold "$work/gold.csv" --particles 441 --kernel corrected)
+# the comparison of a case with [fields] (the synthetic case of grade-test-lib.sh, judged over t <= 3): the
+# probe series equal, the field rows from the field files
+synth_case "$work"
+printf '[fields]\nnx = 2\nny = 2\n' >>"$work/cases/synth.ini"
+synth_gold "$work"
+series 1 0 0 >"$work/run.csv"
+cp "$work/reference/gold/synth.csv" "$work/gold.csv"
+printf '# est_err_field_u_window: 1e-4\n' | cat - "$work/gold.fields.csv" >"$work/g" && mv "$work/g" "$work/gold.fields.csv"
+cmp=("$compare" --case "$work/cases/synth.ini" --run "$work/run.csv" --gold "$work/gold.csv" --particles 441 --kernel corrected)
 "${cmp[@]}" -o "$work/rows.csv" >/dev/null 2>"$work/stderr"; rc=$?
 row=$(grep '^synth,441,corrected,eu_field,' "$work/rows.csv" 2>/dev/null | cut -d, -f5-8)
 if [ $rc -ne 0 ] || [ "$row" != "1.250000000e-01,,gold fields (4 points),1.000000000e-04" ]; then
-  echo "FAIL rows: exit $rc, eu_field row '$row' ($(cat "$work/stderr"))"; fails=$((fails + 1))
-else echo "ok rows"; fi
+  bad rows "exit $rc, eu_field row '$row' ($(cat "$work/stderr"))"
+else ok rows; fi
+near rows_full "$(row "$work/rows.csv" eu_field_full)" 0.125 1e-9
 per_t=$(grep '^1,' "$work/rows.fields.csv" 2>/dev/null | cut -d, -f1-5)
 if [ "$per_t" != "1,2.500000000e-01,2.000000000e+00,5.000000000e-01,2.000000000e+00" ]; then
-  echo "FAIL rows_fields: the t = 1 line of rows.fields.csv is '$per_t'"; fails=$((fails + 1))
-else echo "ok rows_fields"; fi
+  bad rows_fields "the t = 1 line of rows.fields.csv is '$per_t'"
+else ok rows_fields; fi
 mv "$work/run.fields.csv" "$work/away.fields.csv"
 check run_fields_missing 2 "" "${cmp[@]}"
 says run_fields_missing_says "run.fields.csv: the run's field file is missing"
-"$compare" --grade --case "$work/synth.ini" --run "$work/run.csv" --gold "$work/gold.csv" -o "$work/grade.csv" \
+"$compare" --grade --case "$work/cases/synth.ini" --run "$work/run.csv" --gold "$work/gold.csv" -o "$work/grade.csv" \
   >/dev/null 2>"$work/stderr"; rc=$?
 if [ $rc -ne 0 ] || grep -q ',eu_field,' "$work/grade.csv" || [ -e "$work/grade.fields.csv" ]; then
-  echo "FAIL grade_without_fields: exit $rc ($(cat "$work/stderr"))"; fails=$((fails + 1))
-else echo "ok grade_without_fields"; fi
+  bad grade_without_fields "exit $rc ($(cat "$work/stderr"))"
+else ok grade_without_fields; fi
 [ $fails -eq 0 ]
