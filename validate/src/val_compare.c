@@ -113,13 +113,17 @@ static void val_compare_label(char *dst, size_t cap, const char *label)
     snprintf(dst, cap, "%s", label ? label : "");
 }
 
+int val_compare_case_check(const val_csv *t, const char *name)
+{
+    const char *c = t ? val_csv_meta_get(t, "case") : NULL;
+    if (c && strcmp(c, name) != 0)
+        return sph_error(SPH_EFORMAT, "%s: metadata says case %s, the comparison expects %s", t->path, c, name);
+    return SPH_OK;
+}
+
 static int val_compare_check_case(const val_series *s, const char *name)
 {
-    const char *c = s ? val_series_meta(s, "case") : NULL;
-    if (c && strcmp(c, name) != 0)
-        return sph_error(SPH_EFORMAT, "%s: metadata says case %s, the comparison expects %s",
-                             val_series_path(s), c, name);
-    return SPH_OK;
+    return val_compare_case_check(s ? s->csv : NULL, name);
 }
 
 static int val_compare_check_meta(const val_compare_input *in)

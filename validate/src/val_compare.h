@@ -55,6 +55,8 @@ val_row *val_compare_row(const val_compare_input *in, val_row *rows, size_t *n, 
 int val_compare_meta_number(const val_series *s, const char *key, double *x);
 /* The same of a table's metadata. */
 int val_compare_csv_number(const val_csv *t, const char *key, double *x);
+/* An error when table t (NULL: none) states '# case:' other than name. */
+int val_compare_case_check(const val_csv *t, const char *name);
 size_t val_compare_count(const val_row *rows, size_t n, val_verdict v);
 
 #endif

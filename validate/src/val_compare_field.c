@@ -83,7 +83,13 @@ int val_compare_field_rows(const val_compare_input *in, val_row *rows, size_t *n
     g.W = c->W;
     g.H = c->H;
     g.t_end = c->t_end;
-    rc = val_field_compare(in->run_fields, in->gold_fields, &g, nm[0]);
+    rc = val_compare_case_check(in->run_fields->csv, c->name);
+    if (!rc)
+        rc = val_compare_case_check(in->gold_fields->csv, c->name);
+    if (!rc)
+        rc = val_compare_case_check(in->matched_fields ? in->matched_fields->csv : NULL, c->name);
+    if (!rc)
+        rc = val_field_compare(in->run_fields, in->gold_fields, &g, nm[0]);
     if (!rc && in->matched_fields) {
         work = malloc((in->matched_fields->ntimes + in->gold_fields->ntimes) * sizeof *work);
         if (!work)

@@ -398,12 +398,45 @@ static void test_field_rows(void **state)
     assert_near(r->value, sqrt(2.0) * OFF_SXY / sqrt(n2_s(1.0)), TOL_ROUND);
 }
 
+/* A run field file of another case is refused, naming it. */
+static void test_field_rows_other_case(void **state)
+{
+    sph_case *c;
+    val_field_file *rf, *gf;
+    val_field_norms nm[3];
+    val_row rows[VAL_COMPARE_MAX_ROWS];
+    val_compare_input in = {0};
+    field_spec rs = run_spec;
+    size_t n = 0;
+    (void)state;
+    write_file("other.ini", "[case]\nname = synth\n[time]\nend = 1\noutput = 0.5\n[fields]\nnx = 5\nny = 3\n"
+                            VAL_TEST_CASE_WH);
+    assert_int_equal(sph_case_read(path_of("other.ini"), &c), SPH_OK);
+    rs.meta = "# case: swing\n";
+    write_fields("other.fields.csv", &rs, run_fn);
+    write_fields("gold.fields.csv", &gold_spec, gold_fn);
+    rf = read_fields("other.fields.csv");
+    gf = read_fields("gold.fields.csv");
+    in.c = c;
+    in.kernel = "corrected";
+    in.run_fields = rf;
+    in.gold_fields = gf;
+    in.field_norms = nm;
+    sph_error_clear();
+    assert_int_equal(val_compare_field_rows(&in, rows, &n), SPH_EFORMAT);
+    assert_non_null(strstr(sph_error_message(), "other.fields.csv: metadata says case swing"));
+    val_field_free(rf);
+    val_field_free(gf);
+    sph_case_free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_field_norms_known),  cmocka_unit_test(test_field_missing_point),
         cmocka_unit_test(test_field_missing_time), cmocka_unit_test(test_field_off_grid_and_twice),
         cmocka_unit_test(test_field_bad_input),    cmocka_unit_test(test_field_rows),
+        cmocka_unit_test(test_field_rows_other_case),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
