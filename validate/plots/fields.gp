@@ -5,11 +5,14 @@
 set multiplot layout 2,1 title sprintf("%s: field errors against the gold", plottitle)
 set grid
 set key outside right top font ",8"
-set logscale y
-set format y "%.0e"
+# a log axis where the errors have a positive value (a run equal to the gold has none)
 unset xlabel
+stats datafile using 2 nooutput
+if (STATS_max > 0) { set logscale y; set format y "%.0e" }
 set ylabel "e_L2(u)(t) / max_t |u_gold|_L2"
 plot for [i=0:nblocks-1] datafile index i using 1:2 with lines lw 1.5 lc (i+1) title columnheader(1)
+stats datafile using 3 nooutput
+if (STATS_max > 0) { set logscale y; set format y "%.0e" } else { unset logscale y; set format y "%g" }
 set xlabel "t"
 set ylabel "e_L2(sigma)(t) / max_t |sigma_gold|_L2"
 plot for [i=0:nblocks-1] datafile index i using 1:3 with lines lw 1.5 lc (i+1) title columnheader(1)

@@ -6,7 +6,7 @@
 # history, the trend plots, reports/nightly/index.html). Checks: both pages well formed and valid
 # (xmllint, tidy), every src and href a file (validate/sph-html-check); the headline table of the case
 # with both codes and their verdicts, every case in the header, a hostile message escaped, paths relative
-# to the repository. With BROWSER (the nightly label): both pages loaded in it, a screenshot beside each,
+# to the repository, the field plots drawn. With BROWSER (the nightly label): both pages loaded in it, a screenshot beside each,
 # every image decoded.
 set -u
 V=$1 compare=$2 report=$3 gnuplot=$4 work=$5 source=$6 browser=${7:-}
@@ -17,6 +17,15 @@ synth_case "$work/repo"
 synth_gold "$work/repo"
 runs=$work/build/validate/runs/synth
 { printf '# code: sphsolid\n# particles: 441\n'; series 1.02 0.0005 0; } >"$runs/sph-441-corrected.csv"
+# field files (3 x 3 points at t = 0, 1; the run's ux off by 0.1 X t): the field plots and a map at t = 1
+printf '[fields]\nnx = 3\nny = 3\nmaps = 1\n' >>"$work/repo/cases/synth.ini"
+fields() { # A: the run's ux - the gold's = A X t
+  awk -v a="$1" 'BEGIN { print "# fields_grid: 3 x 3"; print "t,X,Y,ux,uy,vx,vy,sxx,syy,sxy,szz"
+    for (t = 0; t <= 1; t++) for (j = 0; j < 3; j++) for (i = 0; i < 3; i++)
+      printf "%g,%g,%g,%.17g,%g,0,0,%g,0,0,0\n", t, i / 2, j / 2, t * (i / 2 + a * i / 2), j / 2 * t, 1 + t }'
+}
+fields 0 >"$work/repo/reference/gold/synth.fields.csv"
+fields 0.1 >"$runs/sph-441-corrected.fields.csv"
 { printf '# code: othercode 2.1\n# particles: 441\n'; series 1.2 0.0001 0; } >"$work/othercode.csv"
 "$V/sph-grade" "$work/repo/cases/synth.ini" "$runs/sph-441-corrected.csv" --name corrected \
   -o "$runs/cmp-441-corrected.rows.csv" >/dev/null 2>&1 || bad grade_sph "sph-grade failed"
@@ -62,6 +71,10 @@ grep -qF '&lt;img src=&quot;x.png&quot;&gt; &amp; &quot;quotes&quot; &#39;too&#3
 grep -q 'src="synth-corner.png"' "$page" && grep -q 'href="summary.csv"' "$page" && grep -q 'href="metrics.json"' "$page" &&
   ok plots_and_links || bad plots_and_links "$(grep -o 'src="[^"]*"' "$page" | tr '\n' ' ')"
 grep -q "title2='othercode (graded)'" "$out/plots.list" && ok graded_plotted || bad graded_plotted "$(head -1 "$out/plots.list")"
+for p in synth-fields synth-map-441-corrected-t1; do
+  grep -q "src=\"$p.png\"" "$page" && [ -s "$out/$p.png" ] && [ -s "$out/$p.pdf" ] && ! grep -q "gnuplot failed on $p" "$work/report.out" &&
+    ok "plot_$p" || bad "plot_$p" "$(grep "$p" "$work/report.out")"
+done
 
 # the nightly: sph-collect on a build tree with the rows above, its sph_report, and the report just written
 ln -s "$report" "$work/build/validate/sph_report"
