@@ -102,7 +102,6 @@ static int val_report_fields_block(FILE *f, const val_manifest_entry *m, const v
 {
     val_field_file *run = val_report_fields_of(m, f);
     val_field_norms *nm;
-    val_field_errors e;
     double nu = 0.0, ns = 0.0;
     size_t k;
     int ok;
@@ -112,10 +111,10 @@ static int val_report_fields_block(FILE *f, const val_manifest_entry *m, const v
     sph_error_clear();
     ok = nm && val_field_compare(run, gf->gold, &gf->g, nm) == SPH_OK;
     if (!ok) {
-        fprintf(f, "# skipped %s: %s\n", run->csv->path, nm ? sph_error_message() : "out of memory");
-        fprintf(stderr, "sph_report: the field plot leaves out %s: %s\n", run->csv->path, sph_error_message());
+        const char *why = nm ? sph_error_message() : "out of memory";
+        fprintf(f, "# skipped %s: %s\n", run->csv->path, why);
+        fprintf(stderr, "sph_report: the field plot leaves out %s: %s\n", run->csv->path, why);
     } else {
-        val_field_summary(nm, gf->gold->ntimes, INFINITY, 0.0, &e);
         for (k = 0; k < gf->gold->ntimes; k++) {
             nu = fmax(nu, nm[k].n_l2[VAL_FQ_U]);
             ns = fmax(ns, nm[k].n_l2[VAL_FQ_SIGMA]);
