@@ -23,7 +23,7 @@ enum sph_force_form { SPH_FORCE_ADJOINT = 0, SPH_FORCE_COLLOCATION = 1 };
 
 /* [thresholds] <metric>[.<particles>] = bound; particles 0: every resolution */
 typedef struct {
-  char metric[16];
+  char metric[32];
   long particles;
   double bound;
 } sph_case_threshold_entry;
