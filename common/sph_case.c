@@ -100,6 +100,7 @@ static const case_key keys[] = {
   {"fields", "ny", K_INT, OFF(fields_ny), "0", NULL, 0, INF, 0, 0},
   {"fields", "every", K_INT, OFF(fields_every), "1", NULL, 1, INF, 0, 0},
   {"fields", "maps", K_REALLIST, OFF(fields_maps), "", NULL, 0, INF, 0, OFF(n_fields_maps)},
+  {"fields", "corner_radius", K_REAL, OFF(fields_corner_radius), "0", NULL, 0, INF, 0, 0},
 #define EXACT_MODE(k)                                                                                   \
   {"exact", "ux." #k, K_EXPR, OFF(ex_ux[k - 1]), "", NULL, 0, 0, 0, 0},                                      \
       {"exact", "uy." #k, K_EXPR, OFF(ex_uy[k - 1]), "", NULL, 0, 0, 0, 0},                                  \

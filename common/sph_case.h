@@ -91,6 +91,7 @@ typedef struct {
   int fields_nx, fields_ny, fields_every;
   double fields_maps[SPH_CASE_LIST];
   int n_fields_maps;
+  double fields_corner_radius; /* grid points this close to a clamped-free corner are left out of the norms */
   /* [thresholds] */
   double window; /* accuracy metrics over t <= window; NaN: the full run */
   int n_thresholds;

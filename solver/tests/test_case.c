@@ -215,14 +215,22 @@ static void test_committed_cases(void **state)
 {
   (void)state;
   char list[] = SPH_TEST_CASE_FILES;
-  int n = 0;
-  for (char *p = strtok(list, "|"); p; p = strtok(NULL, "|"), n++) {
+  int n = 0, want = 1;
+  for (const char *q = list; *q; q++)
+    want += *q == '|';
+  /* split by hand: the parser's own list keys use strtok, which a strtok loop here would share */
+  for (char *p = list; p; n++) {
+    char *bar = strchr(p, '|');
     sph_case *c;
+    if (bar)
+      *bar = '\0';
     if (sph_case_read(p, &c))
       fail_msg("%s", sph_error_message());
     sph_case_free(c);
+    p = bar ? bar + 1 : NULL;
   }
-  assert_true(n >= 1);
+  assert_int_equal(n, want);
+  assert_true(n >= 9);
 }
 
 /* [fields]: the grid, the output stride and the map times, each bad value refused with its place. */

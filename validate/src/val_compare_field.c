@@ -27,12 +27,16 @@ typedef struct {
 } val_compare_field_acc;
 
 /* The six rows over t <= tmax: judged (thresholds) or info, named <metric><suffix>. */
-static int val_compare_field_set(const val_compare_input *in, const val_compare_field_acc *a, int judged,
-                                 int window, const char *suffix, val_row *rows, size_t *n)
+static int val_compare_field_set(const val_compare_input *in, const val_field_grid *g,
+                                 const val_compare_field_acc *a, int judged, int window, const char *suffix,
+                                 val_row *rows, size_t *n)
 {
     const val_field_errors *e = &a->g;
-    int xf = !in->grade && sph_case_expect_fail(in->c, in->kernel), q, max, rc = SPH_OK;
-    size_t npts = (size_t)in->c->fields_nx * (size_t)in->c->fields_ny;
+    int xf = !in->grade && sph_case_expect_fail(in->c, in->kernel), q, max, rc = SPH_OK, i, j;
+    size_t npts = 0;
+    for (j = 0; j < g->ny; j++)
+        for (i = 0; i < g->nx; i++)
+            npts += (size_t)val_field_point_counts(g, i, j);
     for (max = 0; max < 2 && !rc; max++)
         for (q = 0; q < VAL_FQ_N && !rc; q++) {
             char metric[sizeof rows[0].metric], base[sizeof rows[0].metric];
@@ -42,7 +46,10 @@ static int val_compare_field_set(const val_compare_input *in, const val_compare_
             r = val_compare_row(in, rows, n, metric);
             r->value = max ? e->max[q] : e->l2[q];
             r->threshold = judged ? sph_case_threshold(in->c, base, in->particles) : NAN;
-            snprintf(r->reference, sizeof r->reference, "gold fields (%zu points)", npts);
+            if (g->ncorners)
+                snprintf(r->reference, sizeof r->reference, "gold fields (%zu points, r > %g)", npts, g->exclude_r);
+            else
+                snprintf(r->reference, sizeof r->reference, "gold fields (%zu points)", npts);
             rc = val_compare_field_est(in->gold_fields, q, max, window, &r->ref_err);
             r->verdict = val_verdict_decide(r->value, r->threshold, r->ref_err, 1, xf);
             if (in->matched_fields) {
@@ -70,7 +77,7 @@ static void val_compare_field_window(const val_compare_input *in, val_field_norm
 int val_compare_field_rows(const val_compare_input *in, val_row *rows, size_t *n)
 {
     const sph_case *c = in->c;
-    val_field_grid g;
+    val_field_grid g = {0};
     val_compare_field_acc win, full;
     val_field_norms *work = NULL, *nm[3] = {in->field_norms, NULL, NULL};
     int rc;
@@ -83,6 +90,7 @@ int val_compare_field_rows(const val_compare_input *in, val_row *rows, size_t *n
     g.W = c->W;
     g.H = c->H;
     g.t_end = c->t_end;
+    val_field_grid_corners(&g, c->clamped, c->fields_corner_radius);
     rc = val_compare_case_check(in->run_fields->csv, c->name);
     if (!rc)
         rc = val_compare_case_check(in->gold_fields->csv, c->name);
@@ -103,12 +111,12 @@ int val_compare_field_rows(const val_compare_input *in, val_row *rows, size_t *n
     if (!rc) {
         val_compare_field_window(in, nm, INFINITY, &full);
         if (isnan(c->window))
-            rc = val_compare_field_set(in, &full, 1, 0, "", rows, n);
+            rc = val_compare_field_set(in, &g, &full, 1, 0, "", rows, n);
         else {
             val_compare_field_window(in, nm, c->window, &win);
-            rc = val_compare_field_set(in, &win, 1, 1, "", rows, n);
+            rc = val_compare_field_set(in, &g, &win, 1, 1, "", rows, n);
             if (!rc)
-                rc = val_compare_field_set(in, &full, 0, 0, "_full", rows, n);
+                rc = val_compare_field_set(in, &g, &full, 0, 0, "_full", rows, n);
         }
     }
     free(work);

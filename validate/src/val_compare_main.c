@@ -38,9 +38,10 @@ static void val_compare_usage(FILE *f)
           "e_u e_sigma drift (SPEC section 7: A against B, the energy drift of A) as %.6e. Exit 2: an error.\n"
           "With --period COL (ux or uy): the oscillation of column COL instead (SPEC section 7, Period):\n"
           "T_A T_B |T_A - T_B|/T_B d_A d_B |d_A - d_B| (T the mean period, d the amplitude decay per period).\n"
-          "usage: sph_compare --fields A.fields.csv --against B.fields.csv [--tmax T]\n"
+          "usage: sph_compare --fields A.fields.csv --against B.fields.csv [--tmax T] [--case CASE.ini]\n"
           "Two field files (SPEC section 7, Field errors), A against B on B's grid ('# fields_grid:') at B's\n"
-          "times t <= T: prints eu ev es eu_max ev_max es_max as %.6e. Exit 2: an error.\n"
+          "times t <= T: prints eu ev es eu_max ev_max es_max as %.6e. Exit 2: an error. With --case, the\n"
+          "points within [fields] corner_radius of its clamped-free corners are left out, as in its rows.\n"
           "A comparison whose case has [fields] nx > 0 and whose GOLD.csv has a GOLD.fields.csv reads\n"
           "RUN.fields.csv too (--grade: only when it exists): the rows eu_field ... esigma_field_max, and\n"
           "with -o ROWS.csv the norms at each time in ROWS.fields.csv.\n"
@@ -274,6 +275,16 @@ static int val_compare_fields(const val_compare_args *o)
         rc = val_field_read(o->against, &b);
     if (!rc)
         rc = val_field_grid_of(b, &g);
+    if (!rc && o->case_path) {
+        sph_case *c = NULL;
+        rc = sph_case_read(o->case_path, &c);
+        if (!rc && (fabs(c->W - g.W) > 1e-9 * fmax(c->W, c->H) || fabs(c->H - g.H) > 1e-9 * fmax(c->W, c->H)))
+            rc = sph_error(SPH_EINVAL, "%s: the field grid spans %g x %g, the case %s is %g x %g", o->against, g.W,
+                           g.H, o->case_path, c->W, c->H);
+        if (!rc)
+            val_field_grid_corners(&g, c->clamped, c->fields_corner_radius);
+        sph_case_free(c);
+    }
     if (!rc && !(norms = malloc(b->ntimes * sizeof *norms)))
         rc = sph_error(SPH_ENOMEM, "out of memory");
     if (!rc)

@@ -155,6 +155,8 @@ int val_field_grid_of(const val_field_file *gold, val_field_grid *g)
         return sph_error(SPH_EFORMAT, "%s: '# fields_grid: %s': expected NX x NY, each an integer >= 2",
                          gold->csv->path, s);
     g->W = g->H = -INFINITY;
+    g->ncorners = 0;
+    g->exclude_r = 0.0;
     for (r = 0; r < gold->nrows; r++) {
         const double *v = gold->v + r * VAL_FC_NCOLS;
         xmin = fmin(xmin, v[VAL_FC_X]);
@@ -263,6 +265,32 @@ static int val_field_slots_alloc(const val_field_grid *g, long **sg, long **sr)
     return sph_error(SPH_ENOMEM, "out of memory (a %d x %d field grid)", g->nx, g->ny);
 }
 
+void val_field_grid_corners(val_field_grid *g, const int clamped[4], double r)
+{
+    /* (0,0): bottom-left, (W,0): bottom-right, (W,H): top-right, (0,H): top-left */
+    static const int edge_a[4] = {0, 0, 2, 2}, edge_b[4] = {3, 1, 1, 3};
+    const double cx[4] = {0.0, g->W, g->W, 0.0}, cy[4] = {0.0, 0.0, g->H, g->H};
+    int k;
+    g->ncorners = 0;
+    g->exclude_r = r;
+    for (k = 0; k < 4 && r > 0.0; k++)
+        if (!clamped[edge_a[k]] != !clamped[edge_b[k]]) {
+            g->corner[g->ncorners][0] = cx[k];
+            g->corner[g->ncorners][1] = cy[k];
+            g->ncorners++;
+        }
+}
+
+int val_field_point_counts(const val_field_grid *g, int i, int j)
+{
+    const double x = i * g->W / (g->nx - 1), y = j * g->H / (g->ny - 1), tol = 1e-9 * fmax(g->W, g->H);
+    int k;
+    for (k = 0; k < g->ncorners; k++)
+        if (hypot(x - g->corner[k][0], y - g->corner[k][1]) <= g->exclude_r + tol)
+            return 0;
+    return 1;
+}
+
 int val_field_compare(const val_field_file *run, const val_field_file *gold, const val_field_grid *g,
                       val_field_norms *norms)
 {
@@ -284,6 +312,8 @@ int val_field_compare(const val_field_file *run, const val_field_file *gold, con
             for (i = 0; i < g->nx; i++) {
                 const size_t p = (size_t)j * (size_t)g->nx + (size_t)i;
                 const double *a = run->v + sr[p] * VAL_FC_NCOLS, *b = gold->v + sg[p] * VAL_FC_NCOLS;
+                if (!val_field_point_counts(g, i, j))
+                    continue;
                 /* trapezoidal weight dX dY c_i c_j, c = 1/2 on an edge index */
                 const double w = dx * dy * (i == 0 || i == g->nx - 1 ? 0.5 : 1.0) *
                                  (j == 0 || j == g->ny - 1 ? 0.5 : 1.0);

@@ -19,6 +19,10 @@ enum { VAL_FQ_U, VAL_FQ_V, VAL_FQ_SIGMA, VAL_FQ_N };
 typedef struct {
     int nx, ny;
     double W, H, t_end;
+    /* the points within exclude_r of one of the ncorners corners are left out of the norms (the stress
+       of a clamped-free corner is singular, SPEC section 7); 0 corners: every point counts */
+    double exclude_r, corner[4][2];
+    int ncorners;
 } val_field_grid;
 
 /* A field file read and indexed: its rows in v (VAL_FC_NCOLS per row), its distinct times ascending,
@@ -45,6 +49,12 @@ typedef struct {
     double l2[VAL_FQ_N], max[VAL_FQ_N];
     size_t ntimes;
 } val_field_errors;
+
+/* The corners where a clamped edge meets a free one (clamped[] indexed bottom, right, top, left) of the
+   W x H rectangle into g->corner, and g->exclude_r = r. */
+void val_field_grid_corners(val_field_grid *g, const int clamped[4], double r);
+/* 1 when grid point (i, j) counts in the norms (not within exclude_r of a listed corner). */
+int val_field_point_counts(const val_field_grid *g, int i, int j);
 
 /* Reads path: '#' metadata, the header row exactly t,X,Y,ux,uy,vx,vy,sxx,syy,sxy,szz, every cell a finite
    number (errors name the file, line and column); times within 1e-9 of the largest |t| are one time. */

@@ -251,6 +251,7 @@ int val_report_fields_plots(const val_report *rep, const sph_case *c, const char
     gf.g.W = c->W;
     gf.g.H = c->H;
     gf.g.t_end = c->t_end;
+    val_field_grid_corners(&gf.g, c->clamped, c->fields_corner_radius);
     rc = val_report_fields_time_plot(rep, c, &gf, dir, list);
     buf = malloc(2 * VAL_FQ_N * (size_t)gf.g.nx * (size_t)gf.g.ny * sizeof *buf);
     if (!rc && !buf)

@@ -172,6 +172,59 @@ static void test_field_norms_known(void **state)
     assert_near(e.l2[VAL_FQ_U], OFF_UX / sqrt(n2_u(0.5)), TOL_ROUND);
 }
 
+/* the run: the gold plus a stress error of 5 at the corner (0, 0) only */
+static void corner_fn(double t, double X, double Y, double v[8])
+{
+    gold_fn(t, X, Y, v);
+    if (X == 0.0 && Y == 0.0)
+        v[4] += 5.0;
+}
+
+/* [fields] corner_radius: with the bottom clamped the clamped-free corners are (0, 0) and (W, 0); the
+   points within the radius leave the norms (an error there only: 0 with the radius, not without), r = 0
+   leaves every point in, and the count of points that remain */
+static void test_field_corner_exclusion(void **state)
+{
+    const int clamped[4] = {1, 0, 0, 0}; /* bottom, right, top, left */
+    val_field_file *run, *gold;
+    val_field_norms nm[3];
+    val_field_grid g;
+    int i, j, n = 0;
+    (void)state;
+    write_fields("gold.fields.csv", &gold_spec, gold_fn);
+    write_fields("corner.fields.csv", &gold_spec, corner_fn);
+    run = read_fields("corner.fields.csv");
+    gold = read_fields("gold.fields.csv");
+    assert_int_equal(val_field_grid_of(gold, &g), SPH_OK);
+    assert_int_equal(g.ncorners, 0);
+    assert_int_equal(val_field_compare(run, gold, &g, nm), SPH_OK);
+    /* the corner's trapezoid weight dX dY / 4 = 1/16: e_L2 = 5 / 4, e_max = 5 */
+    assert_near(nm[2].e_l2[VAL_FQ_SIGMA], 5.0 / 4.0, TOL_ROUND);
+    assert_near(nm[2].e_max[VAL_FQ_SIGMA], 5.0, TOL_ROUND);
+    val_field_grid_corners(&g, clamped, 0.0);
+    assert_int_equal(g.ncorners, 0);
+    val_field_grid_corners(&g, clamped, 0.3); /* below the spacing 0.5: the corner points only */
+    assert_int_equal(g.ncorners, 2);
+    assert_near(g.corner[1][0], GW, 0.0);
+    assert_near(g.corner[1][1], 0.0, 0.0);
+    for (j = 0; j < g.ny; j++)
+        for (i = 0; i < g.nx; i++)
+            n += val_field_point_counts(&g, i, j);
+    assert_int_equal(n, 5 * 3 - 2);
+    assert_int_equal(val_field_compare(run, gold, &g, nm), SPH_OK);
+    assert_near(nm[2].e_l2[VAL_FQ_SIGMA], 0.0, 0.0);
+    assert_near(nm[2].e_max[VAL_FQ_SIGMA], 0.0, 0.0);
+    assert_true(nm[2].n_l2[VAL_FQ_SIGMA] > 0.0);
+    val_field_grid_corners(&g, clamped, 0.5); /* the spacing: the corners and their 2 + 2 neighbours */
+    n = 0;
+    for (j = 0; j < g.ny; j++)
+        for (i = 0; i < g.nx; i++)
+            n += val_field_point_counts(&g, i, j);
+    assert_int_equal(n, 5 * 3 - 6);
+    val_field_free(run);
+    val_field_free(gold);
+}
+
 /* the error of reading name (or of comparing it with the gold), which must contain want */
 static void expect_error(int rc, int code, const char *want)
 {
@@ -436,7 +489,7 @@ int main(void)
         cmocka_unit_test(test_field_norms_known),  cmocka_unit_test(test_field_missing_point),
         cmocka_unit_test(test_field_missing_time), cmocka_unit_test(test_field_off_grid_and_twice),
         cmocka_unit_test(test_field_bad_input),    cmocka_unit_test(test_field_rows),
-        cmocka_unit_test(test_field_rows_other_case),
+        cmocka_unit_test(test_field_rows_other_case), cmocka_unit_test(test_field_corner_exclusion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
