@@ -57,6 +57,7 @@ static const case_key keys[] = {
   {"sph", "particles", K_INTLIST, OFF(particles), NULL, NULL, 4, INF, 0, OFF(n_particles)},
   {"sph", "kernels", K_LIST, OFF(kernels), "corrected", "standard|corrected|corrected-fd", 0, 0, 0, 0},
   {"sph", "kernel", K_STR, OFF(kernel_str), "corrected", "standard|corrected|corrected-fd", 0, 0, 0, 0},
+  {"sph", "kernel_function", K_STR, OFF(kernel_function), "cubic", "cubic|wendland-c2|wendland-c4|quintic", 0, 0, 0, 0},
   {"sph", "kh", K_REAL, OFF(kh), "1.3", NULL, 1, 2, 0, 0},
   {"sph", "fd_dh", K_REAL, OFF(fd_dh), "1e-6", NULL, 0, 0.1, 1, 0},
   {"sph", "hourglass", K_STR, OFF(hourglass_str), "force", "off|force|penalty", 0, 0, 0, 0},
@@ -643,6 +644,7 @@ void sph_case_print(const sph_case *c, void *file)
           c->probe_s[0], c->probe_s[1]);
   fprintf(f, "# kernel: %s\n# kh: %.17g\n# fd_dh: %.17g\n# hourglass: %s\n# hg_coeff: %.17g\n# clamp_layers: %d\n",
           c->kernel_str, c->kh, c->fd_dh, c->hourglass_str, c->hg_coeff, c->clamp_layers);
+  fprintf(f, "# kernel_function: %s\n", c->kernel_function);
   fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n", c->deformation_str, c->force_str,
           c->skin, c->rate_update_str);
   fprintf(f, "# operator: %s\n", c->operator_str);

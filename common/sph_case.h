@@ -52,6 +52,7 @@ typedef struct {
   int particles[SPH_CASE_LIST], n_particles;
   char kernels[SPH_CASE_STR], kernel_str[SPH_CASE_STR], hourglass_str[SPH_CASE_STR];
   int kernel; /* enum sph_kernel_mode of sph_correct.h: the index in standard|corrected|corrected-fd */
+  char kernel_function[SPH_CASE_STR]; /* W(q): a sph_kernel_type of sph_kernel.h by name */
   int hourglass;
   double kh, fd_dh, hg_coeff;
   int clamp_layers;

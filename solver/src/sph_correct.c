@@ -28,37 +28,37 @@ static int correct_solve(const double M[3], const double m[2], const double x[2]
 }
 
 /* Moment sums at x: M = sum V r(x)r W, m = -sum V r W with r = x - x_b (eq. 2); beta = M^-1 m. */
-static int correct_beta(double h, const double x[2], size_t nb, const double *xb, const double *Vb, double beta[2])
+static int correct_beta(const sph_kernel_type *kf, double h, const double x[2], size_t nb, const double *xb, const double *Vb, double beta[2])
 {
   double M[3] = {0, 0, 0}, m[2] = {0, 0}, det;
   for (size_t b = 0; b < nb; b++) {
     const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
-    correct_moments_add(Vb[b] * sph_kernel_w(h, hypot(r0, r1)), r0, r1, M, m);
+    correct_moments_add(Vb[b] * sph_kernel_w(kf, h, hypot(r0, r1)), r0, r1, M, m);
   }
   return correct_solve(M, m, x, beta, &det);
 }
 
 /* alpha(x) = 1 / sum V [1 + beta.(x - x_b)] W (eq. 3); W~_b = alpha W_b [1 + beta.r] (eq. 1) */
-static int correct_alpha(double h, const double x[2], size_t nb, const double *xb, const double *Vb,
+static int correct_alpha(const sph_kernel_type *kf, double h, const double x[2], size_t nb, const double *xb, const double *Vb,
                          double beta[2], double *alpha)
 {
   double s = 0;
-  int rc = correct_beta(h, x, nb, xb, Vb, beta);
+  int rc = correct_beta(kf, h, x, nb, xb, Vb, beta);
   if (rc)
     return rc;
   for (size_t b = 0; b < nb; b++) {
     const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
-    s += Vb[b] * sph_kernel_w(h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
+    s += Vb[b] * sph_kernel_w(kf, h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
   }
   *alpha = 1.0 / s;
   return SPH_OK;
 }
 
-static double correct_value(double h, const double x[2], const double xb[2], const double beta[2],
+static double correct_value(const sph_kernel_type *kf, double h, const double x[2], const double xb[2], const double beta[2],
                             double alpha)
 {
   const double r0 = x[0] - xb[0], r1 = x[1] - xb[1];
-  return alpha * sph_kernel_w(h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
+  return alpha * sph_kernel_w(kf, h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
 }
 
 /* Exact derivative of eqs. (1)-(3): d beta = M^-1 (dm - dM beta), d alpha = -alpha^2 ds, given the
@@ -116,13 +116,13 @@ static int correct_analytic_given(const double x[2], size_t nb, const double *xb
 }
 
 /* eqs. (1)-(3) at x: the spline W_b(x) and its gradient, then their correction */
-static int correct_analytic(double h, const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt,
+static int correct_analytic(const sph_kernel_type *kf, double h, const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt,
                             double *gWt)
 {
   for (size_t b = 0; b < nb; b++) {
     const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
-    Wt[b] = sph_kernel_w(h, hypot(r[0], r[1]));
-    sph_kernel_grad(h, r, gWt + 2 * b);
+    Wt[b] = sph_kernel_w(kf, h, hypot(r[0], r[1]));
+    sph_kernel_grad(kf, h, r, gWt + 2 * b);
   }
   return correct_analytic_given(x, nb, xb, Vb, Wt, gWt);
 }
@@ -133,43 +133,43 @@ int sph_correct_given(const double x[2], size_t nb, const double *xb, const doub
 }
 
 /* Forward difference of eq. (4): (W~_b(x + dh e_k) - W~_b(x)) / dh, dh = fd_dh h. */
-static int correct_fd(double h, double fd_dh, const double x[2], size_t nb, const double *xb,
+static int correct_fd(const sph_kernel_type *kf, double h, double fd_dh, const double x[2], size_t nb, const double *xb,
                       const double *Vb, double *Wt, double *gWt)
 {
   const double dh = fd_dh * h;
   double beta[2], alpha;
-  int rc = correct_alpha(h, x, nb, xb, Vb, beta, &alpha);
+  int rc = correct_alpha(kf, h, x, nb, xb, Vb, beta, &alpha);
   if (rc)
     return rc;
   for (size_t b = 0; b < nb; b++)
-    Wt[b] = correct_value(h, x, xb + 2 * b, beta, alpha);
+    Wt[b] = correct_value(kf, h, x, xb + 2 * b, beta, alpha);
   for (int k = 0; k < 2; k++) {
     double xs[2] = {x[0], x[1]}, bs[2], as;
     xs[k] += dh;
-    rc = correct_alpha(h, xs, nb, xb, Vb, bs, &as);
+    rc = correct_alpha(kf, h, xs, nb, xb, Vb, bs, &as);
     if (rc)
       return rc;
     for (size_t b = 0; b < nb; b++)
-      gWt[2 * b + k] = (correct_value(h, xs, xb + 2 * b, bs, as) - Wt[b]) / dh;
+      gWt[2 * b + k] = (correct_value(kf, h, xs, xb + 2 * b, bs, as) - Wt[b]) / dh;
   }
   return SPH_OK;
 }
 
-int sph_correct_eval(enum sph_kernel_mode mode, double h, double fd_dh, const double x[2],
+int sph_correct_eval(enum sph_kernel_mode mode, const sph_kernel_type *kf, double h, double fd_dh, const double x[2],
                      size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt)
 {
   switch (mode) {
   case SPH_KERNEL_STANDARD:
     for (size_t b = 0; b < nb; b++) {
       const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
-      Wt[b] = sph_kernel_w(h, hypot(r[0], r[1]));
-      sph_kernel_grad(h, r, gWt + 2 * b);
+      Wt[b] = sph_kernel_w(kf, h, hypot(r[0], r[1]));
+      sph_kernel_grad(kf, h, r, gWt + 2 * b);
     }
     return SPH_OK;
   case SPH_KERNEL_CORRECTED:
-    return correct_analytic(h, x, nb, xb, Vb, Wt, gWt);
+    return correct_analytic(kf, h, x, nb, xb, Vb, Wt, gWt);
   case SPH_KERNEL_CORRECTED_FD:
-    return correct_fd(h, fd_dh, x, nb, xb, Vb, Wt, gWt);
+    return correct_fd(kf, h, fd_dh, x, nb, xb, Vb, Wt, gWt);
   }
   return sph_error(SPH_EINVAL, "unknown kernel mode %d", (int)mode);
 }

@@ -1,20 +1,23 @@
-/* Kernel modes at one evaluation point: the plain cubic spline, the fully corrected kernel of
- * eqs. (1)-(3) with its analytic gradient, or with the forward-difference gradient of eq. (4).
- * Pure maths: the caller supplies the neighbour set. */
+/* Kernel modes at one evaluation point: the plain kernel function (sph_kernel.h), the fully
+ * corrected kernel of eqs. (1)-(3) with its analytic gradient, or with the forward-difference
+ * gradient of eq. (4). Pure maths: the caller supplies the neighbour set. */
 #ifndef SPH_CORRECT_H
 #define SPH_CORRECT_H
 
 #include <stddef.h>
 
+#include "sph_kernel.h"
+
 enum sph_kernel_mode { SPH_KERNEL_STANDARD = 0, SPH_KERNEL_CORRECTED = 1, SPH_KERNEL_CORRECTED_FD = 2 };
 
 /* For each neighbour b (positions xb[2b..2b+1], volumes Vb[b]) the kernel value Wt[b] = W~_b(x)
- * and its gradient with respect to x, gWt[2b..2b+1]. fd_dh is dh/h for the FD mode.
+ * and its gradient with respect to x, gWt[2b..2b+1], of the kernel function kf with smoothing
+ * length h. fd_dh is dh/h for the FD mode.
  * Returns SPH_ESING if the moment matrix of eq. (2) is singular (too few neighbours). */
-int sph_correct_eval(enum sph_kernel_mode mode, double h, double fd_dh, const double x[2],
-                     size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt);
+int sph_correct_eval(enum sph_kernel_mode mode, const sph_kernel_type *kf, double h, double fd_dh,
+                     const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt);
 
-/* The correction of eqs. (1)-(3) with its analytic gradient when the caller has evaluated the spline:
+/* The correction of eqs. (1)-(3) with its analytic gradient when the caller has evaluated the kernel:
  * Wt[b] = W(|x - x_b|) and gWt[2b..2b+1] = grad_x W on input (any smoothing length, e.g. the
  * particle's own), W~_b(x) and grad W~_b(x) on output; SPH_ESING as sph_correct_eval. */
 int sph_correct_given(const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt, double *gWt);

@@ -47,7 +47,7 @@ static int rate_alloc(sph_model *m)
   m->form_data = r;
   if (!r)
     return sph_error(SPH_ENOMEM, "out of memory for the rate form");
-  r->verlet = sph_verlet_alloc(m->lat, m->p.kernel, m->h, m->p.fd_dh, m->p.skin * m->h);
+  r->verlet = sph_verlet_alloc(m->lat, m->p.kernel, m->p.kernel_function, m->h, m->p.fd_dh, m->p.skin * m->h);
   if (!r->verlet)
     return SPH_ENOMEM;
   r->pos = malloc(2 * n * sizeof *r->pos);

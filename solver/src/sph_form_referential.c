@@ -37,7 +37,7 @@ static int referential_alloc(sph_model *m)
   if (m->p.operator_general || m->p.force != SPH_FORCE_ADJOINT || m->p.hourglass == SPH_HG_PENALTY)
     return SPH_OK;
   int applies;
-  sph_stencil *st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, SPH_KERNEL_SUPPORT * m->h, &applies);
+  sph_stencil *st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, m->p.kernel_function->support * m->h, &applies);
   if (!st)
     return applies ? SPH_ENOMEM : SPH_OK;
   referential_lattice *d = calloc(1, sizeof *d);

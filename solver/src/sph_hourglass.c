@@ -21,7 +21,8 @@ void sph_hourglass_free(sph_hourglass *hg)
   free(hg);
 }
 
-sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref, double h, double gE)
+sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref, const sph_kernel_type *kf, double h,
+                                   double gE)
 {
   const size_t nb = (size_t)ref->rows, ne = ref->start[nb] ? (size_t)ref->start[nb] : 1;
   sph_hourglass *hg = calloc(1, sizeof *hg);
@@ -44,7 +45,7 @@ sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref
       double d[2];
       sph_lattice_offset(l, (int)a, b, d);
       const double r2 = d[0] * d[0] + d[1] * d[1];
-      hg->stiffness[e] = sph_pair_hourglass_stiffness(gE, l->V[a], l->V[b], sph_kernel_w(h, sqrt(r2)), r2);
+      hg->stiffness[e] = sph_pair_hourglass_stiffness(gE, l->V[a], l->V[b], sph_kernel_w(kf, h, sqrt(r2)), r2);
     }
   return hg;
 }
@@ -166,8 +167,8 @@ void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_op
 }
 
 /* one neighbour's terms of the indicator: w |e_ab|^2 / |X_ab|^2 into *num, w into *den */
-static inline void hourglass_residual_pair(const sph_lattice *l, double h, const double *F, const double *u, int a,
-                                           int b, double *num, double *den)
+static inline void hourglass_residual_pair(const sph_lattice *l, const sph_kernel_type *kf, double h, const double *F,
+                                           const double *u, int a, int b, double *num, double *den)
 {
   double D[2];
   sph_lattice_offset(l, a, b, D);
@@ -175,21 +176,21 @@ static inline void hourglass_residual_pair(const sph_lattice *l, double h, const
   const double x0 = X0 + u[2 * b] - u[2 * a], x1 = X1 + u[2 * b + 1] - u[2 * a + 1];
   double r[2];
   sph_pair_mismatch(F + 4 * a, F + 4 * b, X0, X1, x0, x1, r);
-  const double R2 = X0 * X0 + X1 * X1, w = sph_kernel_w(h, sqrt(R2));
+  const double R2 = X0 * X0 + X1 * X1, w = sph_kernel_w(kf, h, sqrt(R2));
   *num += w * (r[0] * r[0] + r[1] * r[1]) / R2;
   *den += w;
 }
 
-double sph_hourglass_residual(const sph_lattice *l, const sph_operator *ref, double h, const double *F,
-                              const double *u, int a)
+double sph_hourglass_residual(const sph_lattice *l, const sph_operator *ref, const sph_kernel_type *kf, double h,
+                              const double *F, const double *u, int a)
 {
   double num = 0, den = 0;
   const sph_stencil *st = ref->stencil;
   if (st && sph_stencil_force_row(st, a % l->nx, a / l->nx)) /* a released row: its neighbours by the stencil */
     for (int k = 0; k < st->K; k++)
-      hourglass_residual_pair(l, h, F, u, a, a + st->off[k], &num, &den);
+      hourglass_residual_pair(l, kf, h, F, u, a, a + st->off[k], &num, &den);
   else
     for (int e = ref->start[a]; e < ref->start[a + 1]; e++)
-      hourglass_residual_pair(l, h, F, u, a, ref->idx[e], &num, &den);
+      hourglass_residual_pair(l, kf, h, F, u, a, ref->idx[e], &num, &den);
   return den > 0 ? sqrt(num / den) : 0.0;
 }

@@ -4,6 +4,7 @@
 #ifndef SPH_HOURGLASS_H
 #define SPH_HOURGLASS_H
 
+#include "sph_kernel.h"
 #include "sph_lattice.h"
 #include "sph_operator.h"
 #include "sph_stencil.h"
@@ -19,8 +20,9 @@ typedef struct {
   int nb;                /* body particles */
 } sph_hourglass;
 
-/* gE: the coefficient times Young's modulus; h the smoothing length. */
-sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref, double h, double gE);
+/* gE: the coefficient times Young's modulus; kf the kernel function, h the smoothing length. */
+sph_hourglass *sph_hourglass_alloc(const sph_lattice *l, const sph_operator *ref, const sph_kernel_type *kf, double h,
+                                   double gE);
 void sph_hourglass_free(sph_hourglass *hg);
 
 /* The pair scalars at the deformation F and positions x (both per body particle). */
@@ -38,7 +40,7 @@ void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_op
                            const double *u, double *Pi);
 /* sqrt(sum_b W_ab |e_ab|^2 / |X_ab|^2 / sum_b W_ab) at particle a (a strain): zero for affine motion,
  * O(dx^2) for smooth fields, O(amplitude / dx) for a zero-energy mode. */
-double sph_hourglass_residual(const sph_lattice *l, const sph_operator *ref, double h, const double *F,
-                              const double *u, int a);
+double sph_hourglass_residual(const sph_lattice *l, const sph_operator *ref, const sph_kernel_type *kf, double h,
+                              const double *F, const double *u, int a);
 
 #endif

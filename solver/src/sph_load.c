@@ -26,7 +26,7 @@ void sph_load_free(sph_load *l)
 static void traction_operator(sph_load *l, const sph_case *c, const sph_model *m)
 {
   const sph_lattice *lat = m->lat;
-  const double reach = 2 * SPH_KERNEL_SUPPORT * m->h; /* B_c != 0 up to two kernel radii from an edge */
+  const double reach = 2 * m->p.kernel_function->support * m->h; /* B_c != 0 up to two kernel radii from an edge */
   for (int a = 0; a < m->nb; a++) {
     const double X = lat->X[2 * a], Y = lat->X[2 * a + 1];
     const double d[4] = {Y, c->W - X, c->H - Y, X}; /* distance to bottom, right, top, left */

@@ -70,9 +70,9 @@ sph_model *sph_model_alloc(const sph_physics *p, int nx, int ny)
     m->mass[a] = p->rho0 * m->lat->V[a];
   for (size_t a = 0; a < nb && m->nstate; a++)
     memcpy(m->state + (size_t)m->nstate * a, p->mat.type->state0, (size_t)m->nstate * sizeof *m->state);
-  m->ref = sph_operator_reference_alloc(m->lat, p->kernel, m->h, p->fd_dh);
+  m->ref = sph_operator_reference_alloc(m->lat, p->kernel, p->kernel_function, m->h, p->fd_dh);
   if (m->ref)
-    m->hourglass = sph_hourglass_alloc(m->lat, m->ref, m->h, p->hg_coeff * sph_material_young(&p->mat));
+    m->hourglass = sph_hourglass_alloc(m->lat, m->ref, p->kernel_function, m->h, p->hg_coeff * sph_material_young(&p->mat));
   if (!m->ref || !m->hourglass || p->form->alloc(m)) {
     sph_model_free(m);
     return NULL;
@@ -139,7 +139,7 @@ int sph_model_stress(sph_model *m, double *psi, int *bad_particle)
 
 double sph_model_hg_residual(const sph_model *m, const double *u, int a)
 {
-  return sph_hourglass_residual(m->lat, m->ref, m->h, m->F, u, a);
+  return sph_hourglass_residual(m->lat, m->ref, m->p.kernel_function, m->h, m->F, u, a);
 }
 
 int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)

@@ -23,6 +23,7 @@ typedef struct {
   double rho0;
   sph_material mat;
   enum sph_kernel_mode kernel;
+  const sph_kernel_type *kernel_function; /* W(q): [sph] kernel_function */
   double kh, fd_dh; /* h = kh dx; corrected-fd: dh / h */
   int hourglass;    /* enum sph_hourglass */
   double hg_coeff;

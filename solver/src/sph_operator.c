@@ -130,14 +130,15 @@ static long operator_neighbours(const sph_lattice *l, const sph_cells *cells, in
   return (long)n;
 }
 
-/* Neighbours of every body particle (within 2h, all lattice points); corrected kernel gradients
+/* Neighbours of every body particle (within the support, all lattice points); corrected kernel gradients
  * at X_a from the neighbours' lattice offsets; entries kept for body neighbours b != a, the rest
  * enters S_a only. */
-sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh)
+sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, const sph_kernel_type *kf,
+                                           double h, double fd_dh)
 {
   const int nb = l->n_body;
   sph_operator *op = calloc(1, sizeof *op);
-  const double R = SPH_KERNEL_SUPPORT * h;
+  const double R = kf->support * h;
   sph_cells *cells = sph_cells_alloc((size_t)l->n, l->X, R * (1.0 + 1e-9));
   sph_operator_buffers buf = {0};
   if (op) {
@@ -168,7 +169,7 @@ sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel
     for (size_t i = 0; i < k; i++) /* xb relative to X_a: the same inputs for every interior row */
       Vb[i] = l->V[nbr[i]];
     static const double origin[2] = {0.0, 0.0};
-    rc = sph_correct_eval(kernel, h, fd_dh, origin, k, xb, Vb, buf.Wt, gW);
+    rc = sph_correct_eval(kernel, kf, h, fd_dh, origin, k, xb, Vb, buf.Wt, gW);
     if (rc) {
       rc = sph_error(rc, "particle %d at (%g, %g): %s", a, l->X[2 * a], l->X[2 * a + 1], sph_error_message());
       break;

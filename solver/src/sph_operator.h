@@ -25,9 +25,10 @@ typedef struct {
   const struct sph_stencil *stencil; /* non-NULL: its stencil force rows are released, empty (sph_stencil.h) */
 } sph_operator;
 
-/* The corrected kernel's gradients at the reference positions: body neighbours b != a within 2h;
- * the layers and body share S_a. NULL with sph_error_message() set. */
-sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh);
+/* The kernel's gradients (mode kernel, kernel function kf) at the reference positions: body
+ * neighbours b != a within the support kf->support h; the layers and body share S_a. NULL with sph_error_message() set. */
+sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, const sph_kernel_type *kf,
+                                           double h, double fd_dh);
 void sph_operator_free(sph_operator *op);
 
 /* Helpers of the operators' builders (sph_verlet too). */

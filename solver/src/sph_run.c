@@ -44,7 +44,7 @@ static int probe_build(const sph_model *m, const double p[2], probe *pr, char *d
     snprintf(desc, len, "particle %d at (%.6g, %.6g)", a, l->X[2 * a], l->X[2 * a + 1]);
     return SPH_OK;
   }
-  sph_cells *cells = sph_cells_alloc((size_t)m->nb, l->X, SPH_KERNEL_SUPPORT * m->h);
+  sph_cells *cells = sph_cells_alloc((size_t)m->nb, l->X, m->p.kernel_function->support * m->h);
   if (!cells)
     return sph_error(SPH_ENOMEM, "out of memory");
   size_t k = sph_cells_query(cells, p, 0, NULL);
@@ -59,7 +59,7 @@ static int probe_build(const sph_model *m, const double p[2], probe *pr, char *d
       xb[2 * i + 1] = l->X[2 * pr->idx[i] + 1];
       Vb[i] = l->V[pr->idx[i]];
     }
-    rc = sph_correct_eval(SPH_KERNEL_CORRECTED, m->h, 0.0, p, k, xb, Vb, pr->w, g);
+    rc = sph_correct_eval(SPH_KERNEL_CORRECTED, m->p.kernel_function, m->h, 0.0, p, k, xb, Vb, pr->w, g);
     for (size_t i = 0; i < k && !rc; i++)
       pr->w[i] *= Vb[i];
     pr->n = (int)k;
@@ -143,7 +143,8 @@ static double lattice_disc(double r) { return M_PI * r * r + 2.0 * r + 1.0; }
 
 double sph_run_bytes(const sph_case *c, int nx, int ny)
 {
-  const double n = (double)nx * ny, support = SPH_KERNEL_SUPPORT * c->kh;
+  const sph_kernel_type *kf = sph_kernel_type_find(c->kernel_function); /* NULL: sph_run_physics rejects the case */
+  const double n = (double)nx * ny, support = (kf ? kf->support : 0.0) * c->kh;
   const int rate = c->deformation == SPH_DEFORMATION_RATE;
   /* reference operator: index, g, g^T, stiffness, reverse index, pair scalar per entry (~64 bytes);
    * the rate form's Verlet list adds index, transpose and g (24 bytes) per entry within 2h + skin */
@@ -188,6 +189,7 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   p->mat.k = c->k;
   p->mat.eta = c->eta;
   p->kernel = c->kernel;
+  p->kernel_function = sph_kernel_type_find(c->kernel_function);
   p->kh = c->kh;
   p->fd_dh = c->fd_dh;
   p->hourglass = c->hourglass;
@@ -201,6 +203,9 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   p->smoothing = c->smoothing;
   if (!p->mat.type)
     return sph_error(SPH_EINVAL, "%s: [material] model = %s is not a material of the solver", c->path, c->model_str);
+  if (!p->kernel_function)
+    return sph_error(SPH_EINVAL, "%s: [sph] kernel_function = %s is not a kernel function of the solver", c->path,
+                     c->kernel_function);
   if (p->hourglass == SPH_HG_PENALTY && (p->form->nF || p->force == SPH_FORCE_COLLOCATION))
     return sph_error(SPH_EINVAL, "%s: [sph] hourglass = penalty needs deformation = referential and force = adjoint "
                      "(the penalty acts through the referential gradient operator)", c->path);

@@ -17,6 +17,7 @@ struct sph_verlet {
   sph_operator *op;
   const sph_lattice *lat;
   enum sph_kernel_mode kernel;
+  const sph_kernel_type *kf; /* the kernel function; its support S */
   double h, fd_dh, skin; /* h: the fixed smoothing length; skin: absolute distance */
   double *x_build;       /* body positions at the last build, 2 nb */
   double *h_build;       /* each row's smoothing length at the last build, nb */
@@ -38,7 +39,8 @@ void sph_verlet_free(sph_verlet *v)
   free(v);
 }
 
-sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh, double skin)
+sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, const sph_kernel_type *kf, double h,
+                             double fd_dh, double skin)
 {
   sph_verlet *v = calloc(1, sizeof *v);
   if (!v) {
@@ -48,6 +50,7 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
   const size_t nb = (size_t)l->n_body;
   v->lat = l;
   v->kernel = kernel;
+  v->kf = kf;
   v->h = h;
   v->fd_dh = fd_dh;
   v->skin = skin;
@@ -76,7 +79,7 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
 const sph_operator *sph_verlet_operator(const sph_verlet *v) { return v->op; }
 long sph_verlet_builds(const sph_verlet *v) { return v->builds; }
 
-/* Verlet list: every lattice point b within 2 max(h_a, h_b) + skin of body particle a at the
+/* Verlet list: every lattice point b within S max(h_a, h_b) + skin of body particle a at the
  * current positions (h_b = h_a for a fixed layer point; the particle itself included: it enters the
  * kernel sums), so that b is in the list of a exactly when a is in the list of b and the force can
  * gather the transposed entries; the reverse entries, and the evaluation buffers sized to the
@@ -90,7 +93,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
     v->h_build[a] = h ? h[a] : v->h;
     hmax = fmax(hmax, v->h_build[a]);
   }
-  const double R = SPH_KERNEL_SUPPORT * hmax + v->skin;
+  const double R = v->kf->support * hmax + v->skin;
   sph_cells *cells = sph_cells_alloc((size_t)n, pos, R);
   if (!cells)
     return sph_error(SPH_ENOMEM, "out of memory building the Verlet list");
@@ -117,7 +120,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
     for (int e = e0; e < e1; e++) {
       const int j = op->idx[e];
       const double d0 = pos[2 * j] - pos[2 * a], d1 = pos[2 * j + 1] - pos[2 * a + 1];
-      const double r = SPH_KERNEL_SUPPORT * (j < nb ? fmax(v->h_build[a], v->h_build[j]) : v->h_build[a]) + v->skin;
+      const double r = v->kf->support * (j < nb ? fmax(v->h_build[a], v->h_build[j]) : v->h_build[a]) + v->skin;
       if (d0 * d0 + d1 * d1 < r * r)
         op->idx[kept++] = j;
     }
@@ -128,7 +131,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
     rc = sph_operator_buffers_reserve(&v->work[t], longest);
   if (rc)
     return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
-  /* each list in index order, so that the sums over pairs within 2h do not depend on the skin */
+  /* each list in index order, so that the sums over pairs within S h do not depend on the skin */
   for (int a = 0; a < nb; a++)
     sph_operator_sort_row(op->idx + op->start[a], (size_t)(op->start[a + 1] - op->start[a]));
   for (int a = 0; a < nb; a++)
@@ -146,7 +149,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
 
 /* Kernel gradients at the current x_a with the current volumes and row a's smoothing length h_a
  * (gather form): g_ab = V_b grad W~_b(x_a; h_a) and S_a. The spline and its gradient in the pass
- * that selects the neighbours within 2 h_a (eqs. 1-3 then correct them); the FD mode (eq. 4)
+ * that selects the neighbours within S h_a (eqs. 1-3 then correct them); the FD mode (eq. 4)
  * evaluates the kernel at shifted points itself. */
 static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, const double *h)
 {
@@ -154,6 +157,8 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
   const int nb = op->rows;
   const double fd_dh = v->fd_dh;
   const int given = v->kernel != SPH_KERNEL_CORRECTED_FD;
+  const sph_kernel_type *kf = v->kf;
+  const double S = kf->support;
   int rc = SPH_OK, first = nb; /* first: the lowest particle whose correction is singular */
 #pragma omp parallel reduction(max : rc) reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
@@ -167,7 +172,7 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
 #pragma omp for schedule(static)
     for (int a = 0; a < nb; a++) {
       const int e0 = op->start[a], ne = op->start[a + 1] - e0;
-      const double ha = h ? h[a] : v->h, hinv = 1.0 / ha, R2 = SPH_KERNEL_SUPPORT * SPH_KERNEL_SUPPORT * ha * ha;
+      const double ha = h ? h[a] : v->h, hinv = 1.0 / ha, R2 = S * S * ha * ha;
       const double xa0 = pos[2 * a], xa1 = pos[2 * a + 1];
       size_t k = 0;
       for (int e = e0; e < e0 + ne; e++) {
@@ -181,13 +186,13 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
         Vb[k] = V[j];
         if (given) { /* W_b(x_a) and grad W_b(x_a) = (dW/dr / r) (x_a - x_b) */
           double dwr;
-          sph_kernel_w_dwr(hinv, sqrt(d2), &Wt[k], &dwr);
+          sph_kernel_w_dwr(kf, hinv, sqrt(d2), &Wt[k], &dwr);
           gW[2 * k] = dwr * d0;
           gW[2 * k + 1] = dwr * d1;
         }
         map[k++] = e;
       }
-      const int bad = !given                                 ? sph_correct_eval(v->kernel, ha, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)
+      const int bad = !given                                 ? sph_correct_eval(v->kernel, kf, ha, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)
                       : v->kernel == SPH_KERNEL_CORRECTED ? sph_correct_given(pos + 2 * a, k, xb, Vb, Wt, gW)
                                                           : SPH_OK;
       if (bad) {
@@ -212,7 +217,7 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
   if (rc) {
     const double *X = v->lat->X + 2 * first, *x = pos + 2 * first;
     return sph_error(rc, "singular kernel correction in the current configuration at particle %d, reference "
-                     "position (%g, %g), current (%g, %g), h = %g (too few neighbours within 2h)", first, X[0], X[1],
+                     "position (%g, %g), current (%g, %g), h = %g (too few neighbours within the support)", first, X[0], X[1],
                      x[0], x[1], h ? h[first] : v->h);
   }
   sph_operator_fill_transposed(op);
@@ -222,16 +227,16 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
 int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h)
 {
   const int nb = v->op->rows;
-  /* the list of a holds every point within 2 h_a^build + skin at the build (at least); two points
-   * have come closer by at most 2 moved since, so it holds every point within 2 h_a now while
-   * 2 moved + 2 (h_a - h_a^build) <= skin */
+  /* the list of a holds every point within S h_a^build + skin at the build (at least); two points
+   * have come closer by at most 2 moved since, so it holds every point within S h_a now while
+   * 2 moved + S (h_a - h_a^build) <= skin */
   double moved = 0, grown = 0;
   for (int a = 0; a < nb && v->builds > 0; a++) {
     moved = fmax(moved, hypot(pos[2 * a] - v->x_build[2 * a], pos[2 * a + 1] - v->x_build[2 * a + 1]));
     if (h)
       grown = fmax(grown, h[a] - v->h_build[a]);
   }
-  const int stale = v->builds == 0 || SPH_KERNEL_SUPPORT * (moved + grown) > v->skin;
+  const int stale = v->builds == 0 || 2.0 * moved + v->kf->support * grown > v->skin;
   int rc = stale ? verlet_build(v, pos, h) : SPH_OK;
 #ifdef _OPENMP
   if (!rc && omp_get_max_threads() > v->threads) { /* more threads than at the build: more buffer sets */

@@ -1,7 +1,7 @@
 /* The current gradient operator of the rate form (SPEC section 2, eq. 6): a Verlet list over all
- * lattice points b within 2 max(h_a, h_b) + skin of each body particle a (symmetric; the particle
- * itself included, with g = 0), rebuilt when 2 (the largest displacement + the largest growth of h_a) since the last
- * build exceeds the skin, the corrected kernel's gradients at the current positions and volumes
+ * lattice points b within S max(h_a, h_b) + skin of each body particle a, S the kernel function's
+ * support (symmetric; the particle itself included, with g = 0), rebuilt when 2 (the largest
+ * displacement) + S (the largest growth of h_a) since the last build exceeds the skin, the corrected kernel's gradients at the current positions and volumes
  * with each row's own smoothing length h_a (gather form), and the workspace of their evaluation,
  * allocated with the list. */
 #ifndef SPH_VERLET_H
@@ -13,9 +13,10 @@
 
 typedef struct sph_verlet sph_verlet;
 
-sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, double h, double fd_dh, double skin);
+sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, const sph_kernel_type *kf, double h,
+                             double fd_dh, double skin);
 void sph_verlet_free(sph_verlet *v);
-/* Rebuilds the list if needed (first call, or 2 (moved + grown) > skin since the last build) and
+/* Rebuilds the list if needed (first call, or 2 moved + S grown > skin since the last build) and
  * evaluates the kernel's gradients at the positions pos and volumes V of all lattice points, row a
  * with the smoothing length h[a] (h NULL: the h given to sph_verlet_alloc). SPH_ESING if a moment
  * matrix is singular. */

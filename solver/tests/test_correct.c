@@ -1,5 +1,6 @@
-/* Corrected kernels: reproducing conditions at interior, near-edge, edge and corner particles;
- * the standard kernel's edge defect; the forward-difference gradient converging at O(dh). */
+/* Corrected kernels: reproducing conditions at interior, near-edge, edge and corner particles with
+ * every kernel function; the standard kernel's edge defect; the forward-difference gradient
+ * converging at O(dh). */
 #include "test_util.h"
 
 #include <math.h>
@@ -9,24 +10,27 @@
 #include "sph_kernel.h"
 #include "sph_lattice.h"
 
+#define NBHD_MAX 128 /* neighbours: the quintic's support 3h at h = 1.7 dx holds ~82 lattice points */
+
 typedef struct {
   size_t n;
-  double xb[2 * 64], Vb[64], Wt[64], gW[2 * 64];
+  double xb[2 * NBHD_MAX], Vb[NBHD_MAX], Wt[NBHD_MAX], gW[2 * NBHD_MAX];
 } nbhd;
 
-/* The neighbours of lattice particle a within 2h and their kernel values at X_a. */
-static void eval_at(const sph_lattice *l, int a, double h, enum sph_kernel_mode mode, double fd_dh, nbhd *s)
+/* The neighbours of lattice particle a within the support of kf and their kernel values at X_a. */
+static void eval_at(const sph_lattice *l, int a, const sph_kernel_type *kf, double h, enum sph_kernel_mode mode,
+                    double fd_dh, nbhd *s)
 {
-  sph_cells *c = sph_cells_alloc((size_t)l->n, l->X, 2 * h);
-  int idx[64];
-  s->n = sph_cells_query(c, l->X + 2 * a, 64, idx);
-  assert_true(s->n <= 64);
+  sph_cells *c = sph_cells_alloc((size_t)l->n, l->X, kf->support * h);
+  int idx[NBHD_MAX];
+  s->n = sph_cells_query(c, l->X + 2 * a, NBHD_MAX, idx);
+  assert_true(s->n <= NBHD_MAX);
   for (size_t i = 0; i < s->n; i++) {
     s->xb[2 * i] = l->X[2 * idx[i]];
     s->xb[2 * i + 1] = l->X[2 * idx[i] + 1];
     s->Vb[i] = l->V[idx[i]];
   }
-  assert_int_equal(sph_correct_eval(mode, h, fd_dh, l->X + 2 * a, s->n, s->xb, s->Vb, s->Wt, s->gW), 0);
+  assert_int_equal(sph_correct_eval(mode, kf, h, fd_dh, l->X + 2 * a, s->n, s->xb, s->Vb, s->Wt, s->gW), 0);
   sph_cells_free(c);
 }
 
@@ -64,13 +68,17 @@ static void test_corrected_reproduction(void **state)
   sph_lattice *l = sph_lattice_alloc(1, 1, 11, 11, no_clamp, 0);
   const double h = 1.3 * l->dx;
   /* conditions hold by construction up to the conditioning of the 2x2 moment solve: each sum has
-   * ~20 terms of size O(1) (gradients O(1/h) times V ~ h^2 times distances ~ h): 1e-12 */
-  for (size_t s = 0; s < sizeof samples / sizeof samples[0]; s++) {
-    const int a = samples[s][1] * 11 + samples[s][0];
-    nbhd nb;
-    eval_at(l, a, h, SPH_KERNEL_CORRECTED, 0, &nb);
-    assert_true(reproduction_error(&nb, l->X + 2 * a) <= 1e-12);
-  }
+   * 20 to 50 terms of size O(1) (gradients O(1/h) times V ~ h^2 times distances ~ h): 1e-12, for
+   * every kernel function (the quintic's 3h support holds ~50 lattice points) */
+  for (int k = 0; sph_kernel_types[k]; k++)
+    for (size_t s = 0; s < sizeof samples / sizeof samples[0]; s++) {
+      const int a = samples[s][1] * 11 + samples[s][0];
+      nbhd nb;
+      eval_at(l, a, sph_kernel_types[k], h, SPH_KERNEL_CORRECTED, 0, &nb);
+      const double e = reproduction_error(&nb, l->X + 2 * a);
+      if (e > 1e-12)
+        fail_msg("%s at particle %d: reproducing conditions off by %.3e", sph_kernel_types[k]->name, a, e);
+    }
   sph_lattice_free(l);
 }
 
@@ -81,9 +89,9 @@ static void test_standard_edge_defect(void **state)
   const double h = 1.3 * l->dx;
   nbhd nb;
   /* at an edge half the support is missing: partition of unity and gradient sums are off by O(1) */
-  eval_at(l, 5, h, SPH_KERNEL_STANDARD, 0, &nb);
+  eval_at(l, 5, &sph_kernel_cubic, h, SPH_KERNEL_STANDARD, 0, &nb);
   assert_true(reproduction_error(&nb, l->X + 10) > 0.1);
-  eval_at(l, 0, h, SPH_KERNEL_STANDARD, 0, &nb);
+  eval_at(l, 0, &sph_kernel_cubic, h, SPH_KERNEL_STANDARD, 0, &nb);
   assert_true(reproduction_error(&nb, l->X) > 0.1);
   sph_lattice_free(l);
 }
@@ -96,9 +104,9 @@ static void test_fd_gradient_order(void **state)
   for (size_t s = 0; s < sizeof samples / sizeof samples[0]; s++) {
     const int a = samples[s][1] * 11 + samples[s][0];
     nbhd ex, f1, f2;
-    eval_at(l, a, h, SPH_KERNEL_CORRECTED, 0, &ex);
-    eval_at(l, a, h, SPH_KERNEL_CORRECTED_FD, 1e-4, &f1);
-    eval_at(l, a, h, SPH_KERNEL_CORRECTED_FD, 0.5e-4, &f2);
+    eval_at(l, a, &sph_kernel_cubic, h, SPH_KERNEL_CORRECTED, 0, &ex);
+    eval_at(l, a, &sph_kernel_cubic, h, SPH_KERNEL_CORRECTED_FD, 1e-4, &f1);
+    eval_at(l, a, &sph_kernel_cubic, h, SPH_KERNEL_CORRECTED_FD, 0.5e-4, &f2);
     double e1 = 0, e2 = 0, g = 0;
     for (size_t i = 0; i < 2 * ex.n; i++) {
       e1 = fmax(e1, fabs(f1.gW[i] - ex.gW[i]));
@@ -118,22 +126,25 @@ static void test_fd_gradient_order(void **state)
 static void test_analytic_gradient_fd(void **state)
 {
   (void)state;
-  /* analytic gradient against central differences of the corrected values (O(eps^2) ~ 1e-10) */
+  /* analytic gradient against central differences of the corrected values (O(eps^2) ~ 1e-10),
+   * every kernel function */
   sph_lattice *l = sph_lattice_alloc(1, 1, 11, 11, no_clamp, 0);
   const double h = 1.3 * l->dx, eps = 1e-5 * h;
+  for (int kf = 0; sph_kernel_types[kf]; kf++)
   for (size_t s = 0; s < sizeof samples / sizeof samples[0]; s++) {
     const int a = samples[s][1] * 11 + samples[s][0];
+    const sph_kernel_type *K = sph_kernel_types[kf];
     nbhd ex;
-    eval_at(l, a, h, SPH_KERNEL_CORRECTED, 0, &ex);
+    eval_at(l, a, K, h, SPH_KERNEL_CORRECTED, 0, &ex);
     double gmax = 0;
     for (size_t i = 0; i < 2 * ex.n; i++)
       gmax = fmax(gmax, fabs(ex.gW[i]));
     for (int k = 0; k < 2; k++) {
-      double xp[2] = {l->X[2 * a], l->X[2 * a + 1]}, xm[2] = {xp[0], xp[1]}, Wp[64], Wm[64], g[128];
+      double xp[2] = {l->X[2 * a], l->X[2 * a + 1]}, xm[2] = {xp[0], xp[1]}, Wp[NBHD_MAX], Wm[NBHD_MAX], g[2 * NBHD_MAX];
       xp[k] += eps;
       xm[k] -= eps;
-      sph_correct_eval(SPH_KERNEL_CORRECTED, h, 0, xp, ex.n, ex.xb, ex.Vb, Wp, g);
-      sph_correct_eval(SPH_KERNEL_CORRECTED, h, 0, xm, ex.n, ex.xb, ex.Vb, Wm, g);
+      sph_correct_eval(SPH_KERNEL_CORRECTED, K, h, 0, xp, ex.n, ex.xb, ex.Vb, Wp, g);
+      sph_correct_eval(SPH_KERNEL_CORRECTED, K, h, 0, xm, ex.n, ex.xb, ex.Vb, Wm, g);
       for (size_t b = 0; b < ex.n; b++)
         assert_true(fabs((Wp[b] - Wm[b]) / (2 * eps) - ex.gW[2 * b + k]) < 1e-6 * gmax);
     }
@@ -147,7 +158,7 @@ static void test_singular(void **state)
   /* two collinear neighbours: the moment matrix is singular, a clear error, not a NaN */
   const double x[2] = {0, 0}, xb[4] = {0, 0, 0.1, 0}, Vb[2] = {1, 1};
   double W[2], g[4];
-  assert_int_equal(sph_correct_eval(SPH_KERNEL_CORRECTED, 0.1, 0, x, 2, xb, Vb, W, g), SPH_ESING);
+  assert_int_equal(sph_correct_eval(SPH_KERNEL_CORRECTED, &sph_kernel_cubic, 0.1, 0, x, 2, xb, Vb, W, g), SPH_ESING);
 }
 
 static void test_given_spline(void **state)
@@ -158,12 +169,13 @@ static void test_given_spline(void **state)
    * reproducing conditions hold as at the lattice's (1e-12, as test_corrected_reproduction) */
   sph_lattice *l = sph_lattice_alloc(1, 1, 11, 11, no_clamp, 0);
   const double hs[2] = {1.3 * l->dx, 1.7 * l->dx};
+  for (int k = 0; sph_kernel_types[k]; k++)
   for (int i = 0; i < 2; i++)
     for (size_t s = 0; s < sizeof samples / sizeof samples[0]; s++) {
       const int a = samples[s][1] * 11 + samples[s][0];
       nbhd ex, given;
-      eval_at(l, a, hs[i], SPH_KERNEL_CORRECTED, 0, &ex);
-      eval_at(l, a, hs[i], SPH_KERNEL_STANDARD, 0, &given);
+      eval_at(l, a, sph_kernel_types[k], hs[i], SPH_KERNEL_CORRECTED, 0, &ex);
+      eval_at(l, a, sph_kernel_types[k], hs[i], SPH_KERNEL_STANDARD, 0, &given);
       assert_int_equal(sph_correct_given(l->X + 2 * a, given.n, given.xb, given.Vb, given.Wt, given.gW), 0);
       for (size_t b = 0; b < ex.n; b++)
         assert_true(given.Wt[b] == ex.Wt[b] && given.gW[2 * b] == ex.gW[2 * b] && given.gW[2 * b + 1] == ex.gW[2 * b + 1]);

@@ -92,12 +92,17 @@ static void test_swing(void **state)
   /* kh = 1.5: lattice points at exactly 2h = 3 dx, in or out of each row's cells by rounding; the
    * operator decides by the lattice offsets, so the rows stay one stencil */
   const char *wide[] = {"time.end=0.5", "sph.kh=1.5", NULL};
+  /* the other kernel functions: the stencil of their support (the quintic's 3h: 44 offsets) */
+  const char *wc2[] = {"time.end=0.5", "sph.kernel_function=wendland-c2", NULL};
+  const char *quintic[] = {"time.end=0.5", "sph.kernel_function=quintic", NULL};
   compare("swing 441, neo-Hooke, hourglass force", path, force);
   compare("swing 441, neo-Hooke, hourglass off", path, off);
   compare("swing 441, Maxwell eta = 0.2, hourglass force", path, maxwell);
   compare("swing 441, Maxwell eta = 0.2, hourglass off", path, maxwell_off);
   compare("swing 441, standard kernel", path, standard);
   compare("swing 441, kh = 1.5", path, wide);
+  compare("swing 441, Wendland C2", path, wc2);
+  compare("swing 441, quintic spline", path, quintic);
   /* 81 x 81: stencil spans of 71 and 75 particles, longer than one sweep block (SPH_STENCIL_BLOCK) and
    * not a multiple of it */
   const char *large[] = {"time.end=0.1", "sph.particles=6561", NULL};
@@ -161,10 +166,10 @@ static void test_stencil_rows(void **state)
     sph_lattice *l = sph_lattice_alloc(t ? 2.5 : 1.0, 1.0, nx, ny, t ? left : no_clamp, t);
     assert_non_null(l);
     const double h = 1.3 * l->dx;
-    sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, h, 0.0);
+    sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h, 0.0);
     assert_non_null(op);
     int applies;
-    sph_stencil *st = sph_stencil_alloc(l, op, NULL, SPH_KERNEL_SUPPORT * h, &applies);
+    sph_stencil *st = sph_stencil_alloc(l, op, NULL, sph_kernel_cubic.support * h, &applies);
     assert_non_null(st);
     assert_int_equal(applies, 1);
     assert_int_equal(st->K, 20); /* lattice points within 2.6 dx, the particle itself excluded */
@@ -193,9 +198,9 @@ static void test_stencil_rows(void **state)
     sph_lattice_free(l);
   }
   sph_lattice *l = sph_lattice_alloc(1.0, 1.0, 9, 9, no_clamp, 0);
-  sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, 1.3 * l->dx, 0.0);
+  sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, 1.3 * l->dx, 0.0);
   int applies = -1;
-  assert_null(sph_stencil_alloc(l, op, NULL, SPH_KERNEL_SUPPORT * 1.3 * l->dx, &applies));
+  assert_null(sph_stencil_alloc(l, op, NULL, sph_kernel_cubic.support * 1.3 * l->dx, &applies));
   assert_int_equal(applies, 0);
   sph_operator_free(op);
   sph_lattice_free(l);

@@ -124,17 +124,21 @@ static void test_power_balance(void **state)
   /* the adjoint current-configuration force does work -dU/dt = -sum V0 P : (L F) at any state, to
    * rounding (1e-12 relative), with h fixed or adaptive (U depends on F alone, so h_a(F_a) adds no
    * grad-h term; J and lambda_max vary from particle to particle here, so the rows' h_a differ and
-   * the pair lists must be symmetric for the force to be the adjoint); the collocation force does not */
-  const char *cfg[][3] = {{"corrected", "adjoint", "fixed"},  {"standard", "adjoint", "fixed"},
-                          {"corrected", "adjoint", "volume"}, {"corrected", "adjoint", "stretch"},
-                          {"corrected", "collocation", "fixed"}};
-  for (int k = 0; k < 5; k++) {
+   * the pair lists must be symmetric for the force to be the adjoint), with every kernel function (the
+   * Verlet radius their support S h_a); the collocation force does not */
+  const char *cfg[][4] = {{"corrected", "adjoint", "fixed", "cubic"},      {"standard", "adjoint", "fixed", "cubic"},
+                          {"corrected", "adjoint", "volume", "cubic"},     {"corrected", "adjoint", "stretch", "cubic"},
+                          {"corrected", "adjoint", "stretch", "wendland-c2"}, {"corrected", "adjoint", "stretch", "wendland-c4"},
+                          {"corrected", "adjoint", "stretch", "quintic"},  {"corrected", "collocation", "fixed", "cubic"}};
+  const int ncfg = sizeof cfg / sizeof cfg[0];
+  for (int k = 0; k < ncfg; k++) {
     sph_case c;
-    char ke[64], fo[64], sm[64];
+    char ke[64], fo[64], sm[64], kf[64];
     snprintf(ke, sizeof ke, "sph.kernel=%s", cfg[k][0]);
     snprintf(fo, sizeof fo, "sph.force=%s", cfg[k][1]);
     snprintf(sm, sizeof sm, "sph.smoothing=%s", cfg[k][2]);
-    const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", ke, fo, sm, NULL};
+    snprintf(kf, sizeof kf, "sph.kernel_function=%s", cfg[k][3]);
+    const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", ke, fo, sm, kf, NULL};
     assert_int_equal(test_load(&c, test_base_case, set), 0);
     sph_model *m = test_model_alloc(&c, 11, 11);
     const int nb = m->nb;
@@ -160,8 +164,8 @@ static void test_power_balance(void **state)
       const double *dF = dy + 4 * nb + 4 * a;
       du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
     }
-    print_message("rate form %s/%s/%s: power %.6e, dU/dt %.6e\n", cfg[k][0], cfg[k][1], cfg[k][2], pf, du);
-    if (k < 4)
+    print_message("rate form %s/%s/%s/%s: power %.6e, dU/dt %.6e\n", cfg[k][0], cfg[k][1], cfg[k][2], cfg[k][3], pf, du);
+    if (k < ncfg - 1)
       assert_true(fabs(pf + du) < 1e-12 * sc);
     else
       assert_true(fabs(pf + du) > 1e-3 * sc);

@@ -3,6 +3,7 @@
 
 #include <math.h>
 
+#include "sph_kernel.h"
 #include "sph_model.h"
 #include "sph_rk3.h"
 #include "sph_run.h"
@@ -64,6 +65,31 @@ static void test_swing_energy(void **state)
   assert_true(dp <= 1e-5);
   assert_true(col(&s, 100, SPH_WHG) == 0.0);
   sph_series_free(&s);
+}
+
+static void test_kernel_functions_energy(void **state)
+{
+  (void)state;
+  /* every other kernel function in the default configuration (Ganzenmueller force): E + W_hg closes
+   * to the integrator's error as with the cubic spline above, O(dt^3 T) ~ 1e-6: bound 1e-5 */
+  for (int k = 1; sph_kernel_types[k]; k++) {
+    char kf[64];
+    snprintf(kf, sizeof kf, "sph.kernel_function=%s", sph_kernel_types[k]->name);
+    const char *set[] = {"sph.hourglass=force", kf, NULL};
+    sph_series s;
+    run(set, 21, &s);
+    const double E0 = col(&s, 0, SPH_E);
+    double bal = 0, kud = 0;
+    for (int i = 0; i < s.nrows; i++) {
+      bal = fmax(bal, fabs(col(&s, i, SPH_E) + col(&s, i, SPH_WHG) - E0) / E0);
+      kud = fmax(kud, fabs(col(&s, i, SPH_E) - E0) / E0);
+    }
+    print_message("swing 441, %s, force: balance %.3e, K+U drift %.3e\n", sph_kernel_types[k]->name, bal, kud);
+    assert_true(bal <= 1e-5);
+    assert_true(kud > 10 * bal);
+    assert_true(col(&s, s.nrows - 1, SPH_T) == 5.0);
+    sph_series_free(&s);
+  }
 }
 
 static void test_rk3_order(void **state)
@@ -185,6 +211,7 @@ int main(void)
 {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_swing_energy),
+      cmocka_unit_test(test_kernel_functions_energy),
       cmocka_unit_test(test_rk3_order),
       cmocka_unit_test(test_hourglass_control),
       cmocka_unit_test(test_failure_reported),
