@@ -92,8 +92,8 @@ int main(int argc, char **argv)
 #ifdef _OPENMP
   maxt = omp_get_max_threads();
 #endif
-  printf("# sph_bench %s, case %s, kernel %s, hourglass %s, deformation %s\n", SPH_CODE_VERSION, c.name, c.kernel_str,
-         c.hourglass_str, c.deformation_str);
+  printf("# sph_bench %s, case %s, kernel %s, kernel_function %s, hourglass %s, deformation %s\n", SPH_CODE_VERSION, c.name,
+         c.kernel_str, c.kernel_function, c.hourglass_str, c.deformation_str);
   printf("%9s %-8s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s %8s\n", "particles", "path", "threads", "steps", "wall_s",
          "p-steps/s", "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%", "B/p_est");
   for (int r = 0; r < nres; r++) {

@@ -74,7 +74,7 @@ static void rate_deformation(sph_model *m, const double *y)
 
 /* The adaptive smoothing length of particle a from its F: h sqrt(J) keeps h_a^2 / V_a = h^2 / V0_a
  * (the neighbour count of an isotropic deformation); h lambda_max(F), lambda_max^2 the largest
- * eigenvalue of C = F^T F, keeps the reference neighbours X_b within 2 h of X_a inside 2 h_a. */
+ * eigenvalue of C = F^T F, keeps the reference neighbours X_b within S h of X_a inside S h_a. */
 static double rate_smoothing(int mode, double h, const double F[4])
 {
   if (mode == SPH_SMOOTHING_VOLUME)

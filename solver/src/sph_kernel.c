@@ -88,7 +88,8 @@ const sph_kernel_type *sph_kernel_type_find(const char *name)
   return NULL;
 }
 
-/* W = norm / h^2 w(r / h) */
+/* W = norm / h^2 w(r / h); the cubic spline by its own pieces with s applied first, the order of
+ * the default's operations (its runs unchanged to the last bit) */
 double sph_kernel_w(const sph_kernel_type *k, double h, double r)
 {
   const double q = r / h, s = k->norm / (h * h);
@@ -97,7 +98,7 @@ double sph_kernel_w(const sph_kernel_type *k, double h, double r)
   return q < k->support ? s * k->w(q) : 0.0;
 }
 
-/* dW/dr = norm / h^3 (dw/dq)(r / h) */
+/* dW/dr = norm / h^3 (dw/dq)(r / h), the cubic spline as in sph_kernel_w */
 double sph_kernel_dw(const sph_kernel_type *k, double h, double r)
 {
   const double q = r / h, s = k->norm / (h * h * h);

@@ -147,7 +147,7 @@ double sph_run_bytes(const sph_case *c, int nx, int ny)
   const double n = (double)nx * ny, support = (kf ? kf->support : 0.0) * c->kh;
   const int rate = c->deformation == SPH_DEFORMATION_RATE;
   /* reference operator: index, g, g^T, stiffness, reverse index, pair scalar per entry (~64 bytes);
-   * the rate form's Verlet list adds index, transpose and g (24 bytes) per entry within 2h + skin */
+   * the rate form's Verlet list adds index, transpose and g (24 bytes) per entry within the support + skin */
   double per = 64.0 * lattice_disc(support);
   if (rate)
     per += 24.0 * lattice_disc(support + c->skin * c->kh) + 48.0 * 8;
