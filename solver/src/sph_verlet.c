@@ -147,6 +147,37 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   return SPH_OK;
 }
 
+/* The pairs of row a within S h_a (R2 = S^2 h_a^2) into the buffers: positions, volumes, the
+ * entries in map; with given, the kernel function's W_b(x_a) and grad W_b(x_a) = (dW/dr / r)
+ * (x_a - x_b) too; the row's g zeroed. Returns their number. Inline, called with kf the literal
+ * cubic spline or the table entry: the default's pass keeps the spline inline, no test per pair. */
+static inline size_t verlet_pairs(sph_operator *op, const double *pos, const double *V, int a, double hinv, double R2,
+                                  const sph_kernel_type *kf, int given, double *xb, double *Vb, double *Wt, double *gW,
+                                  int *map)
+{
+  const int e0 = op->start[a], e1 = op->start[a + 1];
+  const double xa0 = pos[2 * a], xa1 = pos[2 * a + 1];
+  size_t k = 0;
+  for (int e = e0; e < e1; e++) {
+    const int j = op->idx[e];
+    const double d0 = xa0 - pos[2 * j], d1 = xa1 - pos[2 * j + 1], d2 = d0 * d0 + d1 * d1;
+    op->g[2 * e] = op->g[2 * e + 1] = 0.0;
+    if (d2 >= R2)
+      continue;
+    xb[2 * k] = pos[2 * j];
+    xb[2 * k + 1] = pos[2 * j + 1];
+    Vb[k] = V[j];
+    if (given) {
+      double dwr;
+      sph_kernel_w_dwr(kf, hinv, sqrt(d2), &Wt[k], &dwr);
+      gW[2 * k] = dwr * d0;
+      gW[2 * k + 1] = dwr * d1;
+    }
+    map[k++] = e;
+  }
+  return k;
+}
+
 /* Kernel gradients at the current x_a with the current volumes and row a's smoothing length h_a
  * (gather form): g_ab = V_b grad W~_b(x_a; h_a) and S_a. The spline and its gradient in the pass
  * that selects the neighbours within S h_a (eqs. 1-3 then correct them); the FD mode (eq. 4)
@@ -159,6 +190,7 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
   const int given = v->kernel != SPH_KERNEL_CORRECTED_FD;
   const sph_kernel_type *kf = v->kf;
   const double S = kf->support;
+  const int cubic = kf == &sph_kernel_cubic;
   int rc = SPH_OK, first = nb; /* first: the lowest particle whose correction is singular */
 #pragma omp parallel reduction(max : rc) reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
@@ -171,27 +203,9 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
     int *map = b->nbr;
 #pragma omp for schedule(static)
     for (int a = 0; a < nb; a++) {
-      const int e0 = op->start[a], ne = op->start[a + 1] - e0;
       const double ha = h ? h[a] : v->h, hinv = 1.0 / ha, R2 = S * S * ha * ha;
-      const double xa0 = pos[2 * a], xa1 = pos[2 * a + 1];
-      size_t k = 0;
-      for (int e = e0; e < e0 + ne; e++) {
-        const int j = op->idx[e];
-        const double d0 = xa0 - pos[2 * j], d1 = xa1 - pos[2 * j + 1], d2 = d0 * d0 + d1 * d1;
-        op->g[2 * e] = op->g[2 * e + 1] = 0.0;
-        if (d2 >= R2)
-          continue;
-        xb[2 * k] = pos[2 * j];
-        xb[2 * k + 1] = pos[2 * j + 1];
-        Vb[k] = V[j];
-        if (given) { /* W_b(x_a) and grad W_b(x_a) = (dW/dr / r) (x_a - x_b) */
-          double dwr;
-          sph_kernel_w_dwr(kf, hinv, sqrt(d2), &Wt[k], &dwr);
-          gW[2 * k] = dwr * d0;
-          gW[2 * k + 1] = dwr * d1;
-        }
-        map[k++] = e;
-      }
+      const size_t k = cubic ? verlet_pairs(op, pos, V, a, hinv, R2, &sph_kernel_cubic, given, xb, Vb, Wt, gW, map)
+                             : verlet_pairs(op, pos, V, a, hinv, R2, kf, given, xb, Vb, Wt, gW, map);
       const int bad = !given                                 ? sph_correct_eval(v->kernel, kf, ha, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)
                       : v->kernel == SPH_KERNEL_CORRECTED ? sph_correct_given(pos + 2 * a, k, xb, Vb, Wt, gW)
                                                           : SPH_OK;
