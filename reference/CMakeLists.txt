@@ -53,6 +53,9 @@ if(TARGET sphsolid)
   add_test(NAME fem_fields COMMAND ${FEM_TESTS}/test-fields $<TARGET_FILE:sphsolid>)
   set_tests_properties(fem_fields PROPERTIES LABELS "unit;fem" TIMEOUT 120 ENVIRONMENT "${FEM_ENV}")
 endif()
+# every committed gold field file is complete: header, grid, six estimates, every point at every field time
+add_test(NAME fem_gold_fields COMMAND ${FEM_TESTS}/test-gold-fields ${FEM_DIR}/gold)
+set_tests_properties(fem_gold_fields PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 # the committed gold file is complete (101 rows, error estimate keys)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 
@@ -72,7 +75,7 @@ set_tests_properties(${fem_unit_tests} PROPERTIES LABELS "unit;fem" ENVIRONMENT 
                      TIMEOUT 120)
 
 # --- the reference study and the gold file (long: about 25 min of one core) --------------
-# `make reference` = cmake --build build --target fem_gold: reruns the gold ladder (the 7-point
+# `make reference` (reference/regenerate: fem_gold and fem_gold_maxwell side by side) = fem_gold reruns the gold ladder (the 7-point
 # rule, which removes the 3-point rule's late corner event: reference/README.md; two runs at a
 # time, the finest level first; m = 56 with 3200 steps is 1300 s of cpu) and rewrites
 # reference/gold/swing.csv and the study table in the build tree. The time, graded and Euler
@@ -99,7 +102,7 @@ endif()
 # checked against the committed gold; started first (COST), ~25 min of one core
 string(REPLACE ";" " " FEM_CASE_ARGS_SH "${FEM_CASE_ARGS}")
 add_test(NAME fem_regen_swing
-  COMMAND sh -c "${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS_SH} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/study --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv --quad 5 --levels '14:800 28:1600 56:3200' --gold-only --window 3.5 --jobs 2 && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv ${FEM_DIR}/gold/swing.csv"
+  COMMAND sh -c "${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS_SH} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/study --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv --quad 5 --levels '14:800 28:1600 56:3200' --gold-only --window 3.5 --jobs 2 && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv ${FEM_DIR}/gold/swing.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.fields.csv ${FEM_DIR}/gold/swing.fields.csv"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(fem_regen_swing PROPERTIES LABELS "nightly;fem;regen" COST 100000 TIMEOUT 5400
   ENVIRONMENT "${FEM_ENV}")
@@ -125,7 +128,7 @@ foreach(ini IN LISTS FEM_CASE_FILES)
               --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv)
     # make nightly regenerates each gold beside the committed file and checks that it is reproduced
     add_test(NAME fem_regen_${stem}
-      COMMAND sh -c "${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600 --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv")
+      COMMAND sh -c "${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600 --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.fields.csv ${FEM_DIR}/gold/${stem}.fields.csv")
     set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST 300 TIMEOUT 3600
       ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
   endif()
@@ -149,7 +152,7 @@ foreach(ini IN LISTS FEM_CASE_FILES)
               --coarse ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level/${stem}_m3_n1000.csv)
     string(REPLACE ";" " " gold_sh "${gold_cmd}")
     add_test(NAME fem_regen_${stem}
-      COMMAND sh -c "${gold_sh} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-period ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --component ${comp} --coarse ${CMAKE_CURRENT_BINARY_DIR}/regen/work/${stem}_m3_n1000.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv")
+      COMMAND sh -c "${gold_sh} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-period ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --component ${comp} --coarse ${CMAKE_CURRENT_BINARY_DIR}/regen/work/${stem}_m3_n1000.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.fields.csv ${FEM_DIR}/gold/${stem}.fields.csv")
     set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST 300 TIMEOUT 3600
       ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
     # the committed gold is complete: the period keys, the output grid, Newmark's energy

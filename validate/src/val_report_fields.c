@@ -212,8 +212,10 @@ static int val_report_map(const val_report *rep, const val_manifest_entry *m, co
             has_fem ? fem->a : "none");
     for (p = 0; p < np; p++) {
         const int i = (int)(p % (size_t)gf->g.nx), j = (int)(p / (size_t)gf->g.nx);
-        umax = fmax(umax, fmax(es[VAL_FQ_U][p], has_fem ? ef[VAL_FQ_U][p] : 0.0));
-        smax = fmax(smax, fmax(es[VAL_FQ_SIGMA][p], has_fem ? ef[VAL_FQ_SIGMA][p] : 0.0));
+        if (val_field_point_counts(&gf->g, i, j)) { /* the scale of the points the norms count */
+            umax = fmax(umax, fmax(es[VAL_FQ_U][p], has_fem ? ef[VAL_FQ_U][p] : 0.0));
+            smax = fmax(smax, fmax(es[VAL_FQ_SIGMA][p], has_fem ? ef[VAL_FQ_SIGMA][p] : 0.0));
+        }
         fprintf(f, "%.10g %.10g %.9e %.9e %.9e %.9e\n", i * gf->g.W / (gf->g.nx - 1), j * gf->g.H / (gf->g.ny - 1),
                 es[VAL_FQ_U][p], es[VAL_FQ_SIGMA][p], has_fem ? ef[VAL_FQ_U][p] : NAN,
                 has_fem ? ef[VAL_FQ_SIGMA][p] : NAN);
@@ -224,7 +226,8 @@ static int val_report_map(const val_report *rep, const val_manifest_entry *m, co
         return SPH_EIO;
     snprintf(title, sizeof title, "%s, t = %g: SPH %s %s%s%s", c->name, gf->gold->times[k], m->a, m->b,
              has_fem ? " | FEM " : "", has_fem ? fem->a : "");
-    /* one colour scale per row: the larger of the two runs' maxima (a zero map: 1) */
+    /* one colour scale per row: the larger of the two runs' maxima over the points the norms count (the
+       points near a clamped-free corner above it show in the top colour; a zero map: 1) */
     snprintf(vars, sizeof vars, "; hasfem=%d; umax=%.9e; smax=%.9e", has_fem, umax > 0.0 ? umax : 1.0,
              smax > 0.0 ? smax : 1.0);
     val_report_plot_line(list, "fieldmap.gp", stem, name, title, 1, vars);
