@@ -546,11 +546,12 @@ static int check_fields(parse_ctx *ctx)
   for (int i = 0; i < c->n_fields_maps; i++) {
     const double t = c->fields_maps[i], k = nearbyint(t / c->dt_out);
     const double tol = 1e-9 * fmax(fabs(t), c->dt_out);
-    if (!(t >= -tol && t <= c->t_end * (1 + 1e-9)) || fabs(t - k * c->dt_out) > tol || fmod(k, c->fields_every) != 0)
+    /* a map time after the end is allowed: a run shortened with --end does not reach it, and has no map */
+    if (!(t >= -tol) || fabs(t - k * c->dt_out) > tol || fmod(k, c->fields_every) != 0)
       return sph_error(SPH_EINVAL,
-                       "%s: [fields] maps: %g is not a field time (a multiple of every x output = %d x %g = %g "
-                       "in [0, %g])",
-                       key_where(ctx, "fields", "maps"), t, c->fields_every, c->dt_out, step, c->t_end);
+                       "%s: [fields] maps: %g is not a field time (a multiple >= 0 of every x output = %d x %g = "
+                       "%g)",
+                       key_where(ctx, "fields", "maps"), t, c->fields_every, c->dt_out, step);
   }
   return SPH_OK;
 }

@@ -101,7 +101,7 @@ if [ -n "$solver" ]; then
       <(grep -v '^#' "$work/$name-graded.csv" | cut -d, -f1,2,4-9) >"$work/$name.diff"; then ok "$name"
     else bad "$name" "$(head -5 "$work/$name.diff")"; fi
   }
-  "$solver" run "$source/cases/swing.ini" --particles 441 -o "$work/swing441.csv" >/dev/null 2>&1 &&
+  "$solver" run "$source/cases/swing.ini" --particles 441 --fields "$work/swing441.fields.csv" -o "$work/swing441.csv" >/dev/null 2>&1 &&
     same own_swing "$source/cases/swing.ini" "" "$work/swing441.csv" || bad own_swing "the run failed"
   "$solver" exact "$source/cases/mms.ini" -o "$work/exact.csv" >/dev/null 2>&1 &&
     "$solver" run "$source/cases/mms.ini" --particles 441 -o "$work/mms441.csv" >/dev/null 2>&1 &&
