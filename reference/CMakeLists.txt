@@ -111,24 +111,36 @@ set_tests_properties(fem_regen_swing PROPERTIES LABELS "nightly;fem;regen" COST 
 add_test(NAME fem_gold_check COMMAND ${FEM_TESTS}/test-gold-check ${FEM_DIR}/gold-check ${FEM_DIR}/gold/swing-maxwell-5.csv)
 set_tests_properties(fem_gold_check PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 
-# Gold files of the Maxwell cases (every case file with [material] model = maxwell) and of every
-# case with [fem] gold = two-level (swing-large): two Newmark levels, m = 12 / 800 steps and
-# m = 24 / 1600 steps, the error estimated by their difference (gold-two-level). `make reference`
-# runs this after fem_gold.
+# Gold files of the Maxwell cases (every case file with [material] model = maxwell): the study's gold
+# ladder, three Newmark levels m:N = 12:800, 24:1600, 48:3200 (3-point rule), the error the last level
+# difference (reference/study); and of every case with [fem] gold = two-level (swing-large): two levels,
+# m = 12 / 800 and m = 24 / 1600 steps, the error their difference (gold-two-level). `make reference`
+# runs these beside fem_gold.
 file(GLOB FEM_CASE_FILES ${SPH_CASES}/*.ini)
 set(FEM_TWO_LEVEL_COMMANDS "")
+set(FEM_MAXWELL_LEVELS "12:800 24:1600 48:3200")
 foreach(ini IN LISTS FEM_CASE_FILES)
   file(STRINGS ${ini} model_line REGEX "^[ \t]*model[ \t]*=[ \t]*maxwell")
   file(STRINGS ${ini} two_level_line REGEX "^[ \t]*gold[ \t]*=[ \t]*two-level")
-  if(model_line OR two_level_line)
-    get_filename_component(stem ${ini} NAME_WE)
+  get_filename_component(stem ${ini} NAME_WE)
+  set(regen_cmd "")
+  if(model_line)
+    list(APPEND FEM_TWO_LEVEL_COMMANDS
+      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
+              ${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/gold-maxwell/${stem}
+              --gold ${FEM_DIR}/gold/${stem}.csv --levels ${FEM_MAXWELL_LEVELS} --gold-only --jobs 2)
+    set(regen_cmd "${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem} --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --levels '${FEM_MAXWELL_LEVELS}' --gold-only --jobs 2")
+  elseif(two_level_line)
     list(APPEND FEM_TWO_LEVEL_COMMANDS
       COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
               ${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600
               --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv)
+    set(regen_cmd "${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600 --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv")
+  endif()
+  if(regen_cmd)
     # make nightly regenerates each gold beside the committed file and checks that it is reproduced
     add_test(NAME fem_regen_${stem}
-      COMMAND sh -c "${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600 --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.fields.csv ${FEM_DIR}/gold/${stem}.fields.csv")
+      COMMAND sh -c "${regen_cmd} && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.fields.csv ${FEM_DIR}/gold/${stem}.fields.csv")
     set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST 300 TIMEOUT 3600
       ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
   endif()
@@ -163,6 +175,6 @@ foreach(ini IN LISTS FEM_CASE_FILES)
 endforeach()
 if(FEM_TWO_LEVEL_COMMANDS)
   add_custom_target(fem_gold_maxwell ${FEM_TWO_LEVEL_COMMANDS}
-    USES_TERMINAL COMMENT "Two-level FEM gold files of the Maxwell cases, swing-large and the oscillating cases (about 20 min)")
+    USES_TERMINAL COMMENT "FEM gold files of the Maxwell cases (three levels), swing-large and the oscillating cases (two levels)")
   add_dependencies(fem_gold_maxwell sphsolid)
 endif()
