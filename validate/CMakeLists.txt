@@ -68,6 +68,9 @@ add_test(NAME validate_unit_compare_series COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/t
          $<TARGET_FILE:sph_compare> ${CMAKE_SOURCE_DIR}/reference/femdiff ${SPH_VALIDATE_TESTDATA}/compare-series)
 set_tests_properties(validate_unit_compare_series PROPERTIES LABELS unit TIMEOUT 60)
 # the field comparison (sph_compare --fields, the field rows, ROWS.fields.csv) on field files with known errors
+# sph-run, sph-probe-average: an output that is not a regular file is refused (exit 3), left as it was
+add_test(NAME validate_unit_out_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-out-check.sh)
+set_tests_properties(validate_unit_out_check PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME validate_unit_compare_fields COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-compare-fields.sh
          $<TARGET_FILE:sph_compare> ${SPH_VALIDATE_TESTDATA}/compare-fields)
 set_tests_properties(validate_unit_compare_fields PROPERTIES LABELS unit TIMEOUT 60)
