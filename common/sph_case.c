@@ -64,14 +64,17 @@ static const case_key keys[] = {
   {"sph", "hourglass", K_STR, OFF(hourglass_str), "force", "off|force|penalty", 0, 0, 0, 0},
   {"sph", "hg_coeff", K_REAL, OFF(hg_coeff), "1", NULL, 0, INF, 0, 0},
   {"sph", "clamp_layers", K_INT, OFF(clamp_layers), "0", NULL, 0, 8, 0, 0},
-  {"sph", "deformation", K_STR, OFF(deformation_str), "referential", "referential|rate", 0, 0, 0, 0},
+  {"sph", "deformation", K_STR, OFF(deformation_str), "referential", "referential|rate|updated", 0, 0, 0, 0},
   {"sph", "force", K_STR, OFF(force_str), "adjoint", "adjoint|collocation", 0, 0, 0, 0},
   {"sph", "skin", K_REAL, OFF(skin), "0.3", NULL, 0, 2, 0, 0},
+  /* updated form: the principal stretch of the deformation since the last reference beyond which the
+   * reference moves to the current configuration */
+  {"sph", "update_stretch", K_REAL, OFF(update_stretch), "0.3", NULL, 0, 1, 1, 0},
   {"sph", "variants_kernels", K_LIST, OFF(variants_kernels), "standard, corrected, corrected-fd",
    "standard|corrected|corrected-fd", 0, 0, 0, 0},
-  /* rate-<smoothing>: the rate form with [sph] smoothing = <smoothing> (rate alone: fixed h) */
-  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate, rate-volume",
-   "referential|rate|rate-volume|rate-stretch", 0, 0, 0, 0},
+  /* <form>-<smoothing>: the rate or updated form with [sph] smoothing = <smoothing> (alone: fixed h) */
+  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate, rate-volume, updated-volume",
+   "referential|rate|rate-volume|rate-stretch|updated|updated-volume|updated-stretch", 0, 0, 0, 0},
   {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0, 0},
   {"sph", "operator", K_STR, OFF(operator_str), "auto", "auto|general", 0, 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},
@@ -571,7 +574,9 @@ static int check_case(parse_ctx *ctx)
   c->hourglass = !strcmp(c->hourglass_str, "off") ? SPH_HG_OFF
                  : !strcmp(c->hourglass_str, "force") ? SPH_HG_FORCE
                                                       : SPH_HG_PENALTY;
-  c->deformation = !strcmp(c->deformation_str, "rate") ? SPH_DEFORMATION_RATE : SPH_DEFORMATION_REFERENTIAL;
+  c->deformation = !strcmp(c->deformation_str, "rate")      ? SPH_DEFORMATION_RATE
+                   : !strcmp(c->deformation_str, "updated") ? SPH_DEFORMATION_UPDATED
+                                                            : SPH_DEFORMATION_REFERENTIAL;
   c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
   c->rate_exp = !strcmp(c->rate_update_str, "exp");
   c->operator_general = !strcmp(c->operator_str, "general");
@@ -703,7 +708,7 @@ void sph_case_print(const sph_case *c, void *file)
   fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n", c->deformation_str, c->force_str,
           c->skin, c->rate_update_str);
   fprintf(f, "# operator: %s\n", c->operator_str);
-  fprintf(f, "# smoothing: %s\n", c->smoothing_str);
+  fprintf(f, "# smoothing: %s\n# update_stretch: %.17g\n", c->smoothing_str, c->update_stretch);
   if (c->fields_nx) { /* [fields], when the case has a field grid */
     fprintf(f, "# fields_grid: %d x %d\n# fields_every: %d\n# fields_maps:", c->fields_nx, c->fields_ny,
             c->fields_every);

@@ -16,7 +16,7 @@
 enum sph_edge { SPH_EDGE_BOTTOM = 0, SPH_EDGE_RIGHT = 1, SPH_EDGE_TOP = 2, SPH_EDGE_LEFT = 3 };
 enum sph_model_kind { SPH_MODEL_NEOHOOKE = 0, SPH_MODEL_MAXWELL = 1 };
 enum sph_hourglass { SPH_HG_OFF = 0, SPH_HG_FORCE = 1, SPH_HG_PENALTY = 2 };
-enum sph_deformation { SPH_DEFORMATION_REFERENTIAL = 0, SPH_DEFORMATION_RATE = 1 };
+enum sph_deformation { SPH_DEFORMATION_REFERENTIAL = 0, SPH_DEFORMATION_RATE = 1, SPH_DEFORMATION_UPDATED = 2 };
 /* rate form: h fixed, or h_a = h sqrt(J_a) (the current volume), or h_a = h lambda_max(F_a) */
 enum sph_smoothing { SPH_SMOOTHING_FIXED = 0, SPH_SMOOTHING_VOLUME = 1, SPH_SMOOTHING_STRETCH = 2 };
 enum sph_force_form { SPH_FORCE_ADJOINT = 0, SPH_FORCE_COLLOCATION = 1 };
@@ -58,7 +58,8 @@ typedef struct {
   int clamp_layers;
   char deformation_str[SPH_CASE_STR], force_str[SPH_CASE_STR];
   int deformation, force; /* enum sph_deformation, enum sph_force_form */
-  double skin;            /* rate form: Verlet skin as a fraction of h */
+  double skin;            /* rate and updated forms: Verlet skin as a fraction of h */
+  double update_stretch;  /* updated form: the stretch since the reference that moves it */
   char rate_update_str[SPH_CASE_STR];
   char operator_str[SPH_CASE_STR]; /* referential form: auto (the lattice stencil where it applies) | general (CSR rows) */
   int operator_general;            /* 1: the general CSR operator everywhere */

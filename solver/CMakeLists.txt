@@ -20,3 +20,6 @@ endif()
 
 add_executable(sph_bench bench.c)
 target_link_libraries(sph_bench PRIVATE sph)
+
+add_executable(sph_move_jump move_jump.c)
+target_link_libraries(sph_move_jump PRIVATE sph)

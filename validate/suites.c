@@ -537,10 +537,9 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
           arg(&cmd, "--breakdown-status"), arg(&cmd, "1,2"), arg(&cmd, "--breakdown-match");
           arg(&cmd, "step [0-9]+, t = "), arg(&cmd, "--"), arg(&cmd, "%s", P->solver), arg(&cmd, "run");
           arg(&cmd, "%s", ini), arg(&cmd, "--particles"), arg(&cmd, "%d", n), arg(&cmd, "--kernel"), arg(&cmd, "%s", k);
-          /* de = rate-<smoothing>: the rate form with that smoothing length */
-          const int adaptive = !strncmp(de, "rate-", 5);
-          const char *sm = adaptive ? de + 5 : "fixed";
-          arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%.*s", adaptive ? 4 : (int)strlen(de), de);
+          /* de = <form>-<smoothing>: the rate or updated form with that smoothing length */
+          const char *dash = strchr(de, '-'), *sm = dash ? dash + 1 : "fixed";
+          arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%.*s", dash ? (int)(dash - de) : (int)strlen(de), de);
           arg(&cmd, "--set"), arg(&cmd, "sph.smoothing=%s", sm);
           arg(&cmd, "--set"), arg(&cmd, "sph.force=%s", fo);
           str(name, sizeof name, "sphvar_%s", id);

@@ -3,7 +3,10 @@
  * current positions and volumes V_b = J_b V_b^0 at every right-hand side, and the internal force
  * the adjoint of that operator applied to V sigma (or its collocation form). Two table entries:
  * "rate" integrates dF/dt = L F with the rest of the state; "rate-exp" advances F <- exp(dt L) F in
- * every Euler substep of the integrator. State y = [u (2 nb), v (2 nb), F (4 nb), W_hg, W_ext]. */
+ * every Euler substep of the integrator. State y = [u (2 nb), v (2 nb), F (4 nb), W_hg, W_ext].
+ * The updated form (a third entry) shares the operator, its smoothing lengths and the force: F = F_r F_0
+ * with F_r by the operator of a reference moved to the current configuration after a step whose
+ * stretch since the last move exceeds [sph] update_stretch; state y = [u, v, W_hg, W_ext]. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,12 +21,14 @@
 #include "sph_verlet.h"
 
 typedef struct {
-  sph_verlet *verlet; /* the current operator */
-  double *pos;        /* positions of all lattice points, 2 n (layers at rest) */
-  double *V;          /* current volumes of all lattice points, n (layers: V0) */
+  sph_verlet *verlet; /* the current operator (updated form: the operator at the reference) */
+  double *pos;        /* positions of all lattice points, 2 n (layers at rest); updated: the reference */
+  double *V;          /* current volumes of all lattice points, n (layers: V0); updated: at the reference */
   double *h;          /* smoothing length per body particle (adaptive smoothing), NULL: fixed h */
-  double *L;          /* velocity gradient per body particle, 4 each */
-  double *Vsigma;     /* V_a sigma_a = V0_a P_a F_a^T per body particle, 4 each */
+  double *L;          /* velocity gradient per body particle, 4 each; updated: F_r */
+  double *Vsigma;     /* V0_a P_a F_a^T per body particle, 4 each (rate: V_a sigma_a); updated: V0_a P_a F_0a^T */
+  double *F0;         /* updated form: F at the reference, 4 per body particle */
+  long updates;       /* updated form: moves of the reference */
 } rate_data;
 
 static void rate_free(void *data)
@@ -37,6 +42,7 @@ static void rate_free(void *data)
   free(r->h);
   free(r->L);
   free(r->Vsigma);
+  free(r->F0);
   free(r);
 }
 
@@ -83,6 +89,52 @@ static double rate_smoothing(int mode, double h, const double F[4])
   return h * sqrt(0.5 * (c11 + c22 + hypot(c11 - c22, 2.0 * c12)));
 }
 
+/* The stress, T_a = V0_a P_a Fs_a^T, the hourglass scalars and the adjoint (or collocation) force through
+ * op, after F and x are set (t1: when that part began, for the timers) */
+static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const double *Fs, const double *y,
+                      double *dydt, double t1)
+{
+  const int nb = m->nb;
+  const double *st = m->nstate ? m->state : NULL;
+  const size_t bad = sph_material_piola(&m->p.mat, (size_t)nb, m->F, st, m->lat->V, m->Pi, NULL);
+  if (bad) {
+    const int a = (int)bad - 1;
+    return sph_error(SPH_EJAC, "J <= 0 at particle %d, reference position (%g, %g)", a, m->lat->X[2 * a],
+                     m->lat->X[2 * a + 1]);
+  }
+  for (int a = 0; a < nb; a++) { /* rate: V sigma = V0 P F^T (the Kirchhoff stress times V0) */
+    const double *P = m->Pi + 4 * a, *F = Fs + 4 * a;
+    double *S = r->Vsigma + 4 * a;
+    S[0] = P[0] * F[0] + P[1] * F[1];
+    S[1] = P[0] * F[2] + P[1] * F[3];
+    S[2] = P[2] * F[0] + P[3] * F[1];
+    S[3] = P[2] * F[2] + P[3] * F[3];
+  }
+  const double t2 = sph_clock();
+  m->timers.stress += t2 - t1;
+  const int ganz = m->p.hourglass == SPH_HG_FORCE;
+  if (ganz)
+    sph_hourglass_scalars(m->hourglass, m->lat, m->ref, m->F, m->x);
+  const double t3 = sph_clock();
+  m->timers.hourglass += t3 - t2;
+  const sph_force_terms terms = {.nb = nb,
+                                 .op = op,
+                                 .T = r->Vsigma,
+                                 .V = r->V,
+                                 .ref = m->ref,
+                                 .hg_scalar = ganz ? m->hourglass->scalar : NULL,
+                                 .penalty = NULL,
+                                 .x = m->x,
+                                 .mass = m->mass,
+                                 .fixed = m->lat->fixed};
+  const double *vv = y + 2 * nb;
+  dydt[m->whg_index] = m->p.force == SPH_FORCE_COLLOCATION ? sph_force_collocation(&terms, 0, vv, dydt)
+                                                            : sph_force_adjoint(&terms, vv, dydt);
+  m->timers.force += sph_clock() - t3;
+  m->timers.rhs_calls++;
+  return SPH_OK;
+}
+
 static int rate_rhs(sph_model *m, const double *y, double *dydt)
 {
   rate_data *r = m->form_data;
@@ -123,44 +175,7 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   }
   const double t1 = sph_clock();
   m->timers.F += t1 - t0;
-  const double *st = m->nstate ? m->state : NULL;
-  const size_t bad = sph_material_piola(&m->p.mat, (size_t)nb, m->F, st, m->lat->V, m->Pi, NULL);
-  if (bad) {
-    const int a = (int)bad - 1;
-    return sph_error(SPH_EJAC, "J <= 0 at particle %d, reference position (%g, %g)", a, m->lat->X[2 * a],
-                     m->lat->X[2 * a + 1]);
-  }
-  for (int a = 0; a < nb; a++) { /* V sigma = V0 P F^T (the Kirchhoff stress times V0) */
-    const double *P = m->Pi + 4 * a, *F = m->F + 4 * a;
-    double *S = r->Vsigma + 4 * a;
-    S[0] = P[0] * F[0] + P[1] * F[1];
-    S[1] = P[0] * F[2] + P[1] * F[3];
-    S[2] = P[2] * F[0] + P[3] * F[1];
-    S[3] = P[2] * F[2] + P[3] * F[3];
-  }
-  const double t2 = sph_clock();
-  m->timers.stress += t2 - t1;
-  const int ganz = m->p.hourglass == SPH_HG_FORCE;
-  if (ganz)
-    sph_hourglass_scalars(m->hourglass, m->lat, m->ref, m->F, m->x);
-  const double t3 = sph_clock();
-  m->timers.hourglass += t3 - t2;
-  const sph_force_terms terms = {.nb = nb,
-                                 .op = op,
-                                 .T = r->Vsigma,
-                                 .V = r->V,
-                                 .ref = m->ref,
-                                 .hg_scalar = ganz ? m->hourglass->scalar : NULL,
-                                 .penalty = NULL,
-                                 .x = m->x,
-                                 .mass = m->mass,
-                                 .fixed = m->lat->fixed};
-  const double *vv = y + 2 * nb;
-  dydt[m->whg_index] = m->p.force == SPH_FORCE_COLLOCATION ? sph_force_collocation(&terms, 0, vv, dydt)
-                                                            : sph_force_adjoint(&terms, vv, dydt);
-  m->timers.force += sph_clock() - t3;
-  m->timers.rhs_calls++;
-  return SPH_OK;
+  return rate_force(m, r, op, m->F, y, dydt, t1);
 }
 
 /* u, v, W_hg, W_ext forward, F <- exp(dt L) F with L of the last right-hand side (eq. 9) */
@@ -203,3 +218,116 @@ const sph_form_type sph_form_rate_exp = {.name = "rate-exp",
                                          .deformation = rate_deformation,
                                          .rhs = rate_rhs,
                                          .euler = rate_euler_exp};
+
+/* The updated form. The reference: positions Xr (r->pos), volumes Vr = J V0 (r->V), smoothing lengths
+ * (r->h) and F_0 (r->F0) at the last move; F_r,a = 1 + sum_b V_b w_b (x) grad W~_b(Xr_a) - w_a (x) S_a
+ * with w = x - Xr (eq. 8 on the reference), F_a = F_r,a F_0a. U depends on F_r through the fixed
+ * operator, so dU/dt = sum_a (V0_a P_a F_0a^T) : dF_r,a/dt and the adjoint of the operator on
+ * T_a = V0_a P_a F_0a^T is -dU/dx (no grad-h term between moves). A move sets Xr = x, F_0 = F: then
+ * w = 0 exactly, F_r = 1 and F is unchanged. */
+static int updated_alloc(sph_model *m)
+{
+  int rc = rate_alloc(m);
+  if (rc)
+    return rc;
+  rate_data *r = m->form_data;
+  const size_t nb = (size_t)m->nb;
+  if (!(r->F0 = malloc(4 * nb * sizeof *r->F0)))
+    return sph_error(SPH_ENOMEM, "out of memory for the updated form");
+  memcpy(r->pos, m->lat->X, 2 * nb * sizeof *r->pos);
+  for (size_t a = 0; a < nb; a++) {
+    r->F0[4 * a] = r->F0[4 * a + 3] = 1.0;
+    r->F0[4 * a + 1] = r->F0[4 * a + 2] = 0.0;
+    if (r->h)
+      r->h[a] = m->h;
+  }
+  rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h);
+  m->timers.rebuilds = sph_verlet_builds(r->verlet);
+  return rc;
+}
+
+static void updated_deformation(sph_model *m, const double *y)
+{
+  rate_data *r = m->form_data;
+  const int nb = m->nb;
+  const sph_operator *op = sph_verlet_operator(r->verlet);
+  const double *X = m->lat->X, *Xr = r->pos;
+  for (int a = 0; a < 2 * nb; a++)
+    m->x[a] = X[a] + y[a];
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++) {
+    double G[4] = {0, 0, 0, 0};
+    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+      const int b = op->idx[e];
+      if (b >= nb) /* a layer: at rest at its reference */
+        continue;
+      sph_pair_gradient(m->x[2 * b] - Xr[2 * b], m->x[2 * b + 1] - Xr[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
+    }
+    const double w0 = m->x[2 * a] - Xr[2 * a], w1 = m->x[2 * a + 1] - Xr[2 * a + 1];
+    const double s0 = op->S[2 * a], s1 = op->S[2 * a + 1], *F0 = r->F0 + 4 * a;
+    double *R = r->L + 4 * a, *F = m->F + 4 * a;
+    R[0] = 1.0 + G[0] - w0 * s0;
+    R[1] = G[1] - w0 * s1;
+    R[2] = G[2] - w1 * s0;
+    R[3] = 1.0 + G[3] - w1 * s1;
+    F[0] = R[0] * F0[0] + R[1] * F0[2];
+    F[1] = R[0] * F0[1] + R[1] * F0[3];
+    F[2] = R[2] * F0[0] + R[3] * F0[2];
+    F[3] = R[2] * F0[1] + R[3] * F0[3];
+  }
+}
+
+static int updated_rhs(sph_model *m, const double *y, double *dydt)
+{
+  rate_data *r = m->form_data;
+  const double t0 = sph_clock();
+  updated_deformation(m, y);
+  const double t1 = sph_clock();
+  m->timers.F += t1 - t0;
+  return rate_force(m, r, sph_verlet_operator(r->verlet), r->F0, y, dydt, t1);
+}
+
+/* The largest principal stretch deviation |lambda - 1| of F_r over the moving body particles */
+static double updated_stretch(const sph_model *m, const rate_data *r)
+{
+  double smax = 0.0;
+  for (int a = 0; a < m->nb; a++) {
+    if (m->lat->fixed[a])
+      continue;
+    const double *R = r->L + 4 * a;
+    const double c11 = R[0] * R[0] + R[2] * R[2], c22 = R[1] * R[1] + R[3] * R[3], c12 = R[0] * R[1] + R[2] * R[3];
+    const double mid = 0.5 * (c11 + c22), rad = 0.5 * hypot(c11 - c22, 2.0 * c12); /* eigenvalues of F_r^T F_r */
+    smax = fmax(smax, fmax(fabs(sqrt(mid + rad) - 1.0), fabs(sqrt(fmax(mid - rad, 0.0)) - 1.0)));
+  }
+  return smax;
+}
+
+static int updated_step(sph_model *m, const double *y)
+{
+  rate_data *r = m->form_data;
+  updated_deformation(m, y);
+  if (!(updated_stretch(m, r) > m->p.update_stretch))
+    return SPH_OK;
+  const int nb = m->nb;
+  memcpy(r->F0, m->F, 4 * (size_t)nb * sizeof *r->F0);
+  memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
+  for (int a = 0; a < nb; a++) {
+    const double *F = m->F + 4 * a;
+    r->V[a] = m->lat->V[a] * (F[0] * F[3] - F[1] * F[2]); /* V = J V0 */
+    if (r->h)
+      r->h[a] = rate_smoothing(m->p.smoothing, m->h, F);
+  }
+  const int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h);
+  m->timers.rebuilds = sph_verlet_builds(r->verlet);
+  m->timers.reference_updates = ++r->updates;
+  return rc;
+}
+
+const sph_form_type sph_form_updated = {.name = "updated",
+                                        .nF = 0,
+                                        .alloc = updated_alloc,
+                                        .free = rate_free,
+                                        .deformation = updated_deformation,
+                                        .rhs = updated_rhs,
+                                        .euler = NULL,
+                                        .step = updated_step};

@@ -33,7 +33,7 @@ void sph_model_free(sph_model *m)
 
 sph_model *sph_model_alloc(const sph_physics *p, int nx, int ny)
 {
-  if (p->hourglass == SPH_HG_PENALTY && (p->form->nF || p->force == SPH_FORCE_COLLOCATION)) {
+  if (p->hourglass == SPH_HG_PENALTY && (p->form != &sph_form_referential || p->force == SPH_FORCE_COLLOCATION)) {
     sph_error(SPH_EINVAL, "hourglass = penalty needs deformation = referential and force = adjoint");
     return NULL;
   }
@@ -181,11 +181,8 @@ int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
   return SPH_OK;
 }
 
-int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD)
+static int model_material_update(sph_model *m, const double *y, double dt, double *dD)
 {
-  *dD = 0.0;
-  if (!m->nstate)
-    return SPH_OK;
   sph_model_deformation(m, y);
   int rc = sph_model_stress(m, m->psi, NULL); /* psi at the new F with the state of step n */
   if (rc)
@@ -201,4 +198,13 @@ int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD)
   }
   *dD = d;
   return SPH_OK;
+}
+
+int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD)
+{
+  *dD = 0.0;
+  int rc = m->nstate ? model_material_update(m, y, dt, dD) : SPH_OK;
+  if (!rc && m->p.form->step)
+    rc = m->p.form->step(m, y);
+  return rc;
 }

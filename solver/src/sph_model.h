@@ -29,16 +29,18 @@ typedef struct {
   double hg_coeff;
   const sph_form_type *form;
   int force;        /* enum sph_force_form */
-  double skin;      /* rate form: Verlet skin as a fraction of h */
+  double skin;      /* rate and updated forms: Verlet skin as a fraction of h */
+  double update_stretch; /* updated form: the stretch since the reference that moves it */
   int operator_general; /* referential form: 1 forces the general CSR path (no lattice stencil) */
-  int smoothing;    /* rate form: enum sph_smoothing (sph_case.h) */
+  int smoothing;    /* rate and updated forms: enum sph_smoothing (sph_case.h) */
 } sph_physics;
 
 typedef struct {
   double F, stress, force, hourglass; /* seconds spent per phase of the right-hand side */
   double step;                 /* seconds in the integrator, right-hand sides included */
   long rhs_calls;
-  long rebuilds;               /* neighbour-list builds (rate form) */
+  long rebuilds;               /* neighbour-list builds (rate and updated forms) */
+  long reference_updates;      /* updated form: moves of the reference configuration */
   long lattice_calls;          /* right-hand sides by the lattice path (referential form, sph_stencil.h) */
 } sph_timers;
 
@@ -80,7 +82,8 @@ void sph_model_deformation(sph_model *m, const double *y);
 /* Pi_a = V_a P(F_a), and psi_a when psi is not NULL; SPH_EJAC with the first bad particle in *bad. */
 int sph_model_stress(sph_model *m, double *psi, int *bad);
 
-/* After a step: the material state update (eq. 16) at the new F; dD = the step's dissipation. */
+/* After a step: the material state update (eq. 16) at the new F, dD = the step's dissipation; then the
+ * form's own update (sph_form_type.step). */
 int sph_model_update_state(sph_model *m, const double *y, double dt, double *dD);
 
 typedef struct {

@@ -82,7 +82,8 @@ int sph_output_series(const char *path, const sph_case *c, const sph_series *s, 
   fprintf(f, "# probe_u: %s\n# probe_s: %s\n", s->probe_u, s->probe_s);
   fprintf(f, "# dt: %.17g\n# dt_min: %.17g\n# dt_max: %.17g\n# steps: %ld\n", s->dt_nominal, s->dt_min, s->dt_max,
           s->steps);
-  fprintf(f, "# threads: %d\n# wall_time_s: %.3f\n# neighbour_rebuilds: %ld\n", s->threads, s->wall, s->rebuilds);
+  fprintf(f, "# threads: %d\n# wall_time_s: %.3f\n# neighbour_rebuilds: %ld\n# reference_updates: %ld\n", s->threads,
+          s->wall, s->rebuilds, s->reference_updates);
   if (s->ncol == SPH_NCOL)
     fprintf(f, "# exact: 1\n# load: body force V_a b(X_a, t) and the traction P(F*) N as nodal forces ([sph] traction)\n");
   for (int j = 0; j < s->ncol; j++)

@@ -145,9 +145,10 @@ double sph_run_bytes(const sph_case *c, int nx, int ny)
 {
   const sph_kernel_type *kf = sph_kernel_type_find(c->kernel_function); /* NULL: sph_run_physics rejects the case */
   const double n = (double)nx * ny, support = (kf ? kf->support : 0.0) * c->kh;
-  const int rate = c->deformation == SPH_DEFORMATION_RATE;
+  const int rate = c->deformation == SPH_DEFORMATION_RATE || c->deformation == SPH_DEFORMATION_UPDATED;
   /* reference operator: index, g, g^T, stiffness, reverse index, pair scalar per entry (~64 bytes);
-   * the rate form's Verlet list adds index, transpose and g (24 bytes) per entry within the support + skin */
+   * the rate and updated forms' Verlet list adds index, transpose and g (24 bytes) per entry within the
+   * support + skin */
   double per = 64.0 * lattice_disc(support);
   if (rate)
     per += 24.0 * lattice_disc(support + c->skin * c->kh) + 48.0 * 8;
@@ -194,11 +195,13 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   p->fd_dh = c->fd_dh;
   p->hourglass = c->hourglass;
   p->hg_coeff = c->hg_coeff;
-  p->form = c->deformation != SPH_DEFORMATION_RATE ? &sph_form_referential
-            : c->rate_exp                          ? &sph_form_rate_exp
-                                                   : &sph_form_rate;
+  p->form = c->deformation == SPH_DEFORMATION_UPDATED ? &sph_form_updated
+            : c->deformation != SPH_DEFORMATION_RATE  ? &sph_form_referential
+            : c->rate_exp                             ? &sph_form_rate_exp
+                                                      : &sph_form_rate;
   p->force = c->force;
   p->skin = c->skin;
+  p->update_stretch = c->update_stretch;
   p->operator_general = c->operator_general;
   p->smoothing = c->smoothing;
   if (!p->mat.type)
@@ -206,7 +209,10 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   if (!p->kernel_function)
     return sph_error(SPH_EINVAL, "%s: [sph] kernel_function = %s is not a kernel function of the solver", c->path,
                      c->kernel_function);
-  if (p->hourglass == SPH_HG_PENALTY && (p->form->nF || p->force == SPH_FORCE_COLLOCATION))
+  if (p->form == &sph_form_updated && p->force == SPH_FORCE_COLLOCATION)
+    return sph_error(SPH_EINVAL, "%s: [sph] deformation = updated needs force = adjoint (its stress acts through "
+                     "the reference's operator on V0 P F_0^T, not on V sigma)", c->path);
+  if (p->hourglass == SPH_HG_PENALTY && (p->form != &sph_form_referential || p->force == SPH_FORCE_COLLOCATION))
     return sph_error(SPH_EINVAL, "%s: [sph] hourglass = penalty needs deformation = referential and force = adjoint "
                      "(the penalty acts through the referential gradient operator)", c->path);
   return SPH_OK;
@@ -349,6 +355,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   s->wall = sph_clock() - t_start;
   s->timers = m->timers;
   s->rebuilds = m->timers.rebuilds;
+  s->reference_updates = m->timers.reference_updates;
   if (o && o->progress && !rc)
     fprintf(stderr, "sphsolid: %s %dx%d done, %ld steps, %.2f s\n", c->name, nx, ny, s->steps, s->wall);
   probe_free(&pu);

@@ -24,7 +24,8 @@ typedef struct {
   int nx, ny, threads;
   char probe_u[128], probe_s[128]; /* how each probe was evaluated */
   sph_timers timers;
-  long rebuilds; /* rate form: Verlet-list builds */
+  long rebuilds; /* rate and updated forms: Verlet-list builds */
+  long reference_updates; /* updated form: moves of the reference */
 } sph_series;
 
 /* A snapshot of output time number k at time t; a non-zero return stops the run with that code. */

@@ -175,6 +175,72 @@ static void test_power_balance(void **state)
   }
 }
 
+/* U of the state y (sph_model_diagnose) */
+static double stored_energy(sph_model *m, const double *y)
+{
+  sph_diag d;
+  assert_int_equal(sph_model_diagnose(m, y, &d), 0);
+  return d.U;
+}
+
+static void test_updated_power_balance(void **state)
+{
+  (void)state;
+  /* the updated form's force is -dU/dx at any state after a move of the reference: sum f.v = -dU/dt,
+   * dU/dt by central differences along v (step 1e-5: truncation ~1e-10, rounding ~1e-16 U / 1e-5 of
+   * the scale; 1e-8 relative leaves room for both); h fixed or following J at the move */
+  const char *sm[] = {"sph.smoothing=fixed", "sph.smoothing=volume", "sph.smoothing=stretch"};
+  for (int k = 0; k < 3; k++) {
+    sph_case c;
+    const char *set[] = {"geometry.clamped=left", "sph.deformation=updated", "sph.hourglass=off", "sph.particles=121",
+                         "sph.update_stretch=1e-9", sm[k], NULL};
+    assert_int_equal(test_load(&c, test_base_case, set), 0);
+    sph_model *m = test_model_alloc(&c, 11, 11);
+    const int nb = m->nb;
+    const size_t n = sph_model_state_size(m);
+    double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy), *z = calloc(n, sizeof *z);
+    assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
+    for (int pass = 0; pass < 2; pass++) /* a deformed reference, then a further deformation of it */
+      for (int a = 0; a < nb; a++) {
+        if (m->lat->fixed[a])
+          continue;
+        const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
+        y[2 * a] += (pass ? 0.02 : 0.05) * sin(3 * X + Y + pass);
+        y[2 * a + 1] += (pass ? 0.03 : 0.04) * cos(2 * X - Y + pass) * X;
+        y[2 * nb + 2 * a] = 0.3 * sin(2 * Y + X);
+        y[2 * nb + 2 * a + 1] = 0.2 * cos(X * X);
+        if (pass == 0 && a == nb - 1) {
+          double dD;
+          assert_int_equal(sph_model_update_state(m, y, 1e-3, &dD), 0); /* moves the reference here */
+        }
+      }
+    assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+    double pf = 0, sc = 0;
+    for (int a = 0; a < nb; a++)
+      for (int i = 0; i < 2; i++) {
+        const double f = m->mass[a] * dy[2 * nb + 2 * a + i], v = y[2 * nb + 2 * a + i];
+        pf += f * v;
+        sc += fabs(f * v);
+      }
+    const double eps = 1e-5;
+    memcpy(z, y, n * sizeof *z);
+    for (int i = 0; i < 2 * nb; i++)
+      z[i] = y[i] + eps * y[2 * nb + i];
+    const double up = stored_energy(m, z);
+    for (int i = 0; i < 2 * nb; i++)
+      z[i] = y[i] - eps * y[2 * nb + i];
+    const double du = (up - stored_energy(m, z)) / (2 * eps);
+    print_message("updated form %s: power %.9e, dU/dt %.9e, reference moves %ld\n", sm[k], pf, du,
+                  m->timers.reference_updates);
+    assert_true(m->timers.reference_updates == 1);
+    assert_true(fabs(pf + du) < 1e-8 * sc);
+    free(y);
+    free(dy);
+    free(z);
+    sph_model_free(m);
+  }
+}
+
 static void run(const char *const *set, sph_series *s)
 {
   sph_case c;
@@ -250,12 +316,80 @@ static void test_rebuilds(void **state)
   }
 }
 
+static void test_updated_move(void **state)
+{
+  (void)state;
+  /* a move of the reference sets Xr = x and F_0 = F, so w = x - Xr = 0 and F_r = 1 exactly: F, and
+   * with it U and the stress, are the same to the last bit before and after */
+  sph_case c;
+  const char *set[] = {"geometry.clamped=bottom", "sph.deformation=updated", "sph.particles=121", "sph.smoothing=volume",
+                       "sph.update_stretch=1e-9", NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  sph_model *m = test_model_alloc(&c, 11, 11);
+  const int nb = m->nb;
+  const size_t n = sph_model_state_size(m);
+  double *y = calloc(n, sizeof *y), *F = malloc(4 * (size_t)nb * sizeof *F);
+  assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
+  for (int round = 0; round < 3; round++) {
+    for (int a = 0; a < nb; a++)
+      if (!m->lat->fixed[a]) {
+        const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
+        y[2 * a] += 0.04 * Y * sin(2 * X + round);
+        y[2 * a + 1] += -0.03 * Y * Y * cos(X - round);
+      }
+    sph_model_deformation(m, y);
+    memcpy(F, m->F, 4 * (size_t)nb * sizeof *F);
+    double dD;
+    assert_int_equal(sph_model_update_state(m, y, 1e-3, &dD), 0);
+    assert_int_equal(m->timers.reference_updates, round + 1);
+    sph_model_deformation(m, y);
+    for (int i = 0; i < 4 * nb; i++)
+      assert_true(m->F[i] == F[i]);
+  }
+  free(y);
+  free(F);
+  sph_model_free(m);
+}
+
+static void test_updated_without_moves(void **state)
+{
+  (void)state;
+  /* with no move the updated form is the referential form: the same operator built from positions
+   * (X_b - X_a) instead of lattice offsets, equal to rounding; swing at 441 to T = 1 with the
+   * hourglass force: measured 2e-15 (u) and 6e-13 (sigma) of the amplitudes, the rounding of g grown
+   * by the dynamics; asserted 1e-11 (a discrepancy of the operators would be O(h^2) = 1e-3) */
+  const char *ref[] = {"time.end=1", "sph.operator=general", NULL};
+  const char *upd[] = {"time.end=1", "sph.deformation=updated", "sph.update_stretch=1", NULL};
+  sph_series a, b;
+  run(ref, &a);
+  run(upd, &b);
+  assert_int_equal(a.nrows, b.nrows);
+  double au = 0, as = 0, du = 0, ds = 0;
+  for (int i = 0; i < a.nrows; i++) {
+    for (int j = SPH_UX; j <= SPH_UY; j++) {
+      au = fmax(au, fabs(col(&a, i, j)));
+      du = fmax(du, fabs(col(&a, i, j) - col(&b, i, j)));
+    }
+    for (int j = SPH_SXX; j <= SPH_SZZ; j++) {
+      as = fmax(as, fabs(col(&a, i, j)));
+      ds = fmax(ds, fabs(col(&a, i, j) - col(&b, i, j)));
+    }
+  }
+  print_message("updated form without moves: u %.3e of %.3f, sigma %.3e of %.3f, moves %ld\n", du, au, ds, as,
+                b.reference_updates);
+  assert_int_equal(b.reference_updates, 0);
+  assert_true(du <= 1e-11 * au && ds <= 1e-11 * as);
+  sph_series_free(&a);
+  sph_series_free(&b);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_expm),         cmocka_unit_test(test_affine_history),
       cmocka_unit_test(test_power_balance), cmocka_unit_test(test_swing_rate_vs_referential),
-      cmocka_unit_test(test_rebuilds),
+      cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
+      cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
