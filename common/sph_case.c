@@ -84,8 +84,11 @@ static const case_key keys[] = {
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0, 0},
   {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0, 0},
   {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark", 0, 0, 0, 0},
-  /* two-level: reference/gold-two-level (as for every Maxwell case); study: reference/study */
+  /* how make reference makes the gold (reference/CMakeLists.txt): two-level: reference/gold-two-level;
+   * study: reference/study, on the levels m:N of gold_levels with the quadrature gold_quad when given */
   {"fem", "gold", K_STR, OFF(fem_gold), "study", "study|two-level", 0, 0, 0, 0},
+  {"fem", "gold_levels", K_STR, OFF(fem_gold_levels), "", NULL, 0, 0, 0, 0},
+  {"fem", "gold_quad", K_STR, OFF(fem_gold_quad), "2", "2|5", 0, 0, 0, 0},
   {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0, 0},
   {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1, 0},
   {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0, 0},
@@ -584,6 +587,17 @@ static int check_case(parse_ctx *ctx)
                  : !strcmp(c->smoothing_str, "stretch") ? SPH_SMOOTHING_STRETCH
                                                         : SPH_SMOOTHING_FIXED;
   c->traction_operator = !strcmp(c->traction_str, "operator");
+  for (const char *p = c->fem_gold_levels; *p;) { /* m:N m:N ...: whole numbers >= 1 */
+    char *end;
+    errno = 0;
+    const long m = strtol(p, &end, 10), n = *end == ':' ? strtol(end + 1, &end, 10) : 0;
+    if (errno || m < 1 || m > 100000 || n < 1 || n > 100000000 || (*end && *end != ' '))
+      return sph_error(SPH_EINVAL, "%s: [fem] gold_levels = '%s': expected levels m:N (mesh m >= 1, steps N >= 1) "
+                       "separated by spaces", key_where(ctx, "fem", "gold_levels"), c->fem_gold_levels);
+    p = end + strspn(end, " ");
+  }
+  if (c->fem_gold_levels[0] && strcmp(c->fem_gold, "study"))
+    return sph_error(SPH_EINVAL, "%s: [fem] gold_levels needs gold = study", key_where(ctx, "fem", "gold_levels"));
   if (strpbrk(c->name, ", \t/"))
     return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word (no spaces, commas or slashes)",
                      key_where(ctx, "case", "name"), c->name);

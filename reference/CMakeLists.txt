@@ -113,18 +113,39 @@ set_tests_properties(fem_gold_check PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 
 # Gold files of the Maxwell cases (every case file with [material] model = maxwell): the study's gold
 # ladder, three Newmark levels m:N = 12:800, 24:1600, 48:3200 (3-point rule), the error the last level
-# difference (reference/study); and of every case with [fem] gold = two-level (swing-large): two levels,
-# m = 12 / 800 and m = 24 / 1600 steps, the error their difference (gold-two-level). `make reference`
-# runs these beside fem_gold.
+# difference (reference/study); of every case with [fem] gold_levels (swing-large): the study's gold
+# ladder on those levels with [fem] gold_quad; and of every case with [fem] gold = two-level: two
+# levels, m = 12 / 800 and m = 24 / 1600 steps, the error their difference (gold-two-level).
+# `make reference` runs these beside fem_gold.
 file(GLOB FEM_CASE_FILES ${SPH_CASES}/*.ini)
 set(FEM_TWO_LEVEL_COMMANDS "")
 set(FEM_MAXWELL_LEVELS "12:800 24:1600 48:3200")
 foreach(ini IN LISTS FEM_CASE_FILES)
   file(STRINGS ${ini} model_line REGEX "^[ \t]*model[ \t]*=[ \t]*maxwell")
   file(STRINGS ${ini} two_level_line REGEX "^[ \t]*gold[ \t]*=[ \t]*two-level")
+  file(STRINGS ${ini} levels_line REGEX "^[ \t]*gold_levels[ \t]*=[ \t]*[0-9]")
+  file(STRINGS ${ini} quad_line REGEX "^[ \t]*gold_quad[ \t]*=[ \t]*[25]")
+  file(STRINGS ${ini} window_line REGEX "^[ \t]*window[ \t]*=[ \t]*[0-9]")
   get_filename_component(stem ${ini} NAME_WE)
   set(regen_cmd "")
-  if(model_line)
+  if(levels_line) # [fem] gold_levels (and gold_quad, [thresholds] window): the study's gold ladder on them
+    string(REGEX REPLACE "^[ \t]*gold_levels[ \t]*=[ \t]*([0-9: ]*[0-9]).*" "\\1" levels "${levels_line}")
+    set(quad 2)
+    if(quad_line)
+      string(REGEX REPLACE "^[ \t]*gold_quad[ \t]*=[ \t]*([25]).*" "\\1" quad "${quad_line}")
+    endif()
+    set(window_args "")
+    if(window_line)
+      string(REGEX REPLACE "^[ \t]*window[ \t]*=[ \t]*([0-9.eE+-]+).*" "\\1" window "${window_line}")
+      set(window_args --window ${window})
+    endif()
+    string(REPLACE ";" " " window_sh "${window_args}")
+    list(APPEND FEM_TWO_LEVEL_COMMANDS
+      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
+              ${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/gold-study/${stem}
+              --gold ${FEM_DIR}/gold/${stem}.csv --levels ${levels} --quad ${quad} ${window_args} --gold-only --jobs 2)
+    set(regen_cmd "${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem} --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --levels '${levels}' --quad ${quad} ${window_sh} --gold-only --jobs 2")
+  elseif(model_line)
     list(APPEND FEM_TWO_LEVEL_COMMANDS
       COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
               ${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/gold-maxwell/${stem}
