@@ -78,6 +78,15 @@ static void rate_deformation(sph_model *m, const double *y)
     m->x[a] = m->lat->X[a] + y[a];
 }
 
+/* C = A B of 2 x 2 matrices stored by rows */
+static inline void rate_product(const double A[4], const double B[4], double C[4])
+{
+  C[0] = A[0] * B[0] + A[1] * B[2];
+  C[1] = A[0] * B[1] + A[1] * B[3];
+  C[2] = A[2] * B[0] + A[3] * B[2];
+  C[3] = A[2] * B[1] + A[3] * B[3];
+}
+
 /* The adaptive smoothing length of particle a from its F: h sqrt(J) keeps h_a^2 / V_a = h^2 / V0_a
  * (the neighbour count of an isotropic deformation); h lambda_max(F), lambda_max^2 the largest
  * eigenvalue of C = F^T F, keeps the reference neighbours X_b within S h of X_a inside S h_a. */
@@ -168,10 +177,7 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
     L[1] = G[1] - v[2 * a] * s1;
     L[2] = G[2] - v[2 * a + 1] * s0;
     L[3] = G[3] - v[2 * a + 1] * s1;
-    dF[0] = L[0] * Fa[0] + L[1] * Fa[2];
-    dF[1] = L[0] * Fa[1] + L[1] * Fa[3];
-    dF[2] = L[2] * Fa[0] + L[3] * Fa[2];
-    dF[3] = L[2] * Fa[1] + L[3] * Fa[3];
+    rate_product(L, Fa, dF);
   }
   const double t1 = sph_clock();
   m->timers.F += t1 - t0;
@@ -196,10 +202,7 @@ static void rate_euler_exp(sph_model *m, double dt, const double *y, const doubl
     double E[4];
     sph_expm2(A, E);
     double *Fo = out + 4 * nb + 4 * a;
-    Fo[0] = E[0] * F[0] + E[1] * F[2];
-    Fo[1] = E[0] * F[1] + E[1] * F[3];
-    Fo[2] = E[2] * F[0] + E[3] * F[2];
-    Fo[3] = E[2] * F[1] + E[3] * F[3];
+    rate_product(E, F, Fo);
   }
 }
 
@@ -270,10 +273,7 @@ static void updated_deformation(sph_model *m, const double *y)
     R[1] = G[1] - w0 * s1;
     R[2] = G[2] - w1 * s0;
     R[3] = 1.0 + G[3] - w1 * s1;
-    F[0] = R[0] * F0[0] + R[1] * F0[2];
-    F[1] = R[0] * F0[1] + R[1] * F0[3];
-    F[2] = R[2] * F0[0] + R[3] * F0[2];
-    F[3] = R[2] * F0[1] + R[3] * F0[3];
+    rate_product(R, F0, F);
   }
 }
 
