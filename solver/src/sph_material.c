@@ -1,47 +1,97 @@
 #include "sph_material.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
-/* J = det F of gradient i; on J <= 0 or non-finite: zero stress, 0 returned, *bad set once */
-static double material_jacobian(size_t i, const double *F, double *P, double *psi, size_t *bad)
+/* The stress loops run over blocks of this many gradients: J and its cube root for the block first,
+ * then the rest in a loop without branches or calls (the compiler vectorises it). */
+#define MATERIAL_BLOCK 64
+
+/* the scale of a gradient without one */
+static const double material_ones[MATERIAL_BLOCK] = {
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+    1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+
+static inline int material_admissible(double J) { return (J > 0.0) & (J <= DBL_MAX); } /* J > 0, finite */
+
+/* J = det F of n <= MATERIAL_BLOCK gradients and c = cbrt(J) (libm); a gradient with J <= 0 or
+ * non-finite gets J = 1 (its stress is zeroed afterwards by material_reject). Returns the index + 1 of
+ * the first such gradient, 0 if none. */
+static size_t material_jacobians(size_t n, const double *F, double *J, double *c)
 {
-  const double J = F[4 * i] * F[4 * i + 3] - F[4 * i + 1] * F[4 * i + 2];
-  if (J > 0.0 && isfinite(J))
-    return J;
-  if (!*bad)
-    *bad = i + 1;
-  P[4 * i] = P[4 * i + 1] = P[4 * i + 2] = P[4 * i + 3] = 0.0;
-  if (psi)
-    psi[i] = 0.0;
-  return 0.0;
+  int ok = 1;
+  for (size_t i = 0; i < n; i++) {
+    J[i] = F[4 * i] * F[4 * i + 3] - F[4 * i + 1] * F[4 * i + 2];
+    ok &= material_admissible(J[i]);
+  }
+  size_t bad = 0;
+  if (!ok)
+    for (size_t i = n; i-- > 0;)
+      if (!material_admissible(J[i])) {
+        bad = i + 1;
+        J[i] = 1.0;
+      }
+  for (size_t i = 0; i < n; i++)
+    c[i] = cbrt(J[i]);
+  return bad;
 }
 
-/* eq. (11): tau = mu dev(Bbar) + k/10 (J^5 - J^-5) 1, P = tau F^-T; eq. (12): psi = mu/2 (tr Bbar - 3) + k/50 (J^5 + J^-5 - 2) */
+/* P = 0 and psi = 0 (psi: NULL, none) for the gradients of the block with J <= 0 or non-finite */
+static void material_reject(size_t n, const double *F, double *P, double *psi)
+{
+  for (size_t i = 0; i < n; i++)
+    if (!material_admissible(F[4 * i] * F[4 * i + 3] - F[4 * i + 1] * F[4 * i + 2])) {
+      P[4 * i] = P[4 * i + 1] = P[4 * i + 2] = P[4 * i + 3] = 0.0;
+      if (psi)
+        psi[i] = 0.0;
+    }
+}
+
+/* eq. (11): tau = mu dev(Bbar) + k/10 (J^5 - J^-5) 1, P = tau F^-T; eq. (12): psi = mu/2 (tr Bbar - 3) + k/50 (J^5 + J^-5 - 2);
+ * one block, J and c = cbrt(J) given (with_psi: a compile-time constant at each call) */
+static inline void neohooke_block(const sph_material *m, size_t n, const double *restrict F, const double *restrict J,
+                                  const double *restrict c, const double *restrict scale, double *restrict P,
+                                  double *restrict psi, const int with_psi)
+{
+  const double mu = m->mu, k10 = 0.1 * m->k;
+  for (size_t i = 0; i < n; i++) {
+    const double a = F[4 * i], b = F[4 * i + 1], cc = F[4 * i + 2], d = F[4 * i + 3], Ji = J[i];
+    const double r = 1.0 / c[i], j23 = r * r; /* J^(-2/3) */
+    const double B11 = a * a + b * b, B22 = cc * cc + d * d, B12 = a * cc + b * d;
+    const double tr3 = j23 * (B11 + B22 + 1.0) / 3.0;
+    const double J2 = Ji * Ji, J5 = J2 * J2 * Ji, Jm5 = 1.0 / J5;
+    const double p = k10 * (J5 - Jm5);
+    const double t11 = mu * (j23 * B11 - tr3) + p, t22 = mu * (j23 * B22 - tr3) + p, t12 = mu * j23 * B12;
+    const double s = scale[i] / Ji; /* F^-T = (1/J) [[d, -c], [-b, a]] */
+    P[4 * i] = s * (t11 * d - t12 * b);
+    P[4 * i + 1] = s * (-t11 * cc + t12 * a);
+    P[4 * i + 2] = s * (t12 * d - t22 * b);
+    P[4 * i + 3] = s * (-t12 * cc + t22 * a);
+    if (with_psi)
+      psi[i] = 0.5 * mu * (3.0 * tr3 - 3.0) + 0.2 * k10 * (J5 + Jm5 - 2.0);
+  }
+}
+
 static size_t neohooke_piola(const sph_material *m, size_t n, const double *F, const double *state,
                              const double *scale, double *P, double *psi)
 {
   (void)state;
-  const double mu = m->mu, k10 = 0.1 * m->k;
   size_t bad = 0;
-  for (size_t i = 0; i < n; i++) {
-    const double a = F[4 * i], b = F[4 * i + 1], c = F[4 * i + 2], d = F[4 * i + 3];
-    const double J = material_jacobian(i, F, P, psi, &bad);
-    if (J == 0.0)
-      continue;
-    const double r = 1.0 / cbrt(J), j23 = r * r; /* J^(-2/3) */
-    const double B11 = a * a + b * b, B22 = c * c + d * d, B12 = a * c + b * d;
-    const double tr3 = j23 * (B11 + B22 + 1.0) / 3.0;
-    const double J2 = J * J, J5 = J2 * J2 * J, Jm5 = 1.0 / J5;
-    const double p = k10 * (J5 - Jm5);
-    const double t11 = mu * (j23 * B11 - tr3) + p, t22 = mu * (j23 * B22 - tr3) + p, t12 = mu * j23 * B12;
-    const double s = (scale ? scale[i] : 1.0) / J; /* F^-T = (1/J) [[d, -c], [-b, a]] */
-    P[4 * i] = s * (t11 * d - t12 * b);
-    P[4 * i + 1] = s * (-t11 * c + t12 * a);
-    P[4 * i + 2] = s * (t12 * d - t22 * b);
-    P[4 * i + 3] = s * (-t12 * c + t22 * a);
+  double J[MATERIAL_BLOCK], c[MATERIAL_BLOCK];
+  for (size_t i0 = 0; i0 < n; i0 += MATERIAL_BLOCK) {
+    const size_t nk = n - i0 < MATERIAL_BLOCK ? n - i0 : MATERIAL_BLOCK;
+    const size_t b = material_jacobians(nk, F + 4 * i0, J, c);
+    const double *sk = scale ? scale + i0 : material_ones;
     if (psi)
-      psi[i] = 0.5 * mu * (3.0 * tr3 - 3.0) + 0.2 * k10 * (J5 + Jm5 - 2.0);
+      neohooke_block(m, nk, F + 4 * i0, J, c, sk, P + 4 * i0, psi + i0, 1);
+    else
+      neohooke_block(m, nk, F + 4 * i0, J, c, sk, P + 4 * i0, NULL, 0);
+    if (b) {
+      material_reject(nk, F + 4 * i0, P + 4 * i0, psi ? psi + i0 : NULL);
+      if (!bad)
+        bad = i0 + b;
+    }
   }
   return bad;
 }
@@ -77,36 +127,55 @@ static double neohooke_cauchy(const sph_material *m, const double F[4], const do
 
 /* eqs. (13)-(14): P = F T~, T~ = mu C^-1 (Cbar Ci^-1)^D + k/10 (J^5 - J^-5) C^-1,
  * psi = mu/2 (tr(Cbar Ci^-1) - 3) + k/50 (J^5 + J^-5 - 2), with
- * C^-1 (Cbar Ci^-1)^D = J^(-2/3) [Ci^-1 - tr(C Ci^-1)/3 C^-1] on the in-plane block and the 33 entry */
-static size_t maxwell_piola(const sph_material *m, size_t n, const double *F, const double *Ci,
-                            const double *scale, double *P, double *psi)
+ * C^-1 (Cbar Ci^-1)^D = J^(-2/3) [Ci^-1 - tr(C Ci^-1)/3 C^-1] on the in-plane block and the 33 entry;
+ * one block, J and c = cbrt(J) given (with_psi: a compile-time constant at each call) */
+static inline void maxwell_block(const sph_material *m, size_t n, const double *restrict F, const double *restrict Ci,
+                                 const double *restrict J, const double *restrict c, const double *restrict scale,
+                                 double *restrict P, double *restrict psi, const int with_psi)
 {
   const double mu = m->mu, k10 = 0.1 * m->k;
-  size_t bad = 0;
   for (size_t i = 0; i < n; i++) {
-    const double a = F[4 * i], b = F[4 * i + 1], c = F[4 * i + 2], d = F[4 * i + 3];
-    const double J = material_jacobian(i, F, P, psi, &bad);
-    if (J == 0.0)
-      continue;
-    const double r = 1.0 / cbrt(J), j23 = r * r;
-    const double C11 = a * a + c * c, C12 = a * b + c * d, C22 = b * b + d * d; /* C = F^T F */
+    const double a = F[4 * i], b = F[4 * i + 1], cc = F[4 * i + 2], d = F[4 * i + 3], Ji = J[i];
+    const double r = 1.0 / c[i], j23 = r * r;
+    const double C11 = a * a + cc * cc, C12 = a * b + cc * d, C22 = b * b + d * d; /* C = F^T F */
     const double *q = Ci + 4 * i; /* {Ci11, Ci12, Ci22, Ci33} */
     const double dq = q[0] * q[2] - q[1] * q[1];
     const double i11 = q[2] / dq, i12 = -q[1] / dq, i22 = q[0] / dq, i33 = 1.0 / q[3]; /* Ci^-1 */
     const double tr3 = (C11 * i11 + 2.0 * C12 * i12 + C22 * i22 + i33) / 3.0;          /* tr(C Ci^-1)/3 */
-    const double J2 = J * J, J5 = J2 * J2 * J, Jm5 = 1.0 / J5;
+    const double J2 = Ji * Ji, J5 = J2 * J2 * Ji, Jm5 = 1.0 / J5;
     const double p = k10 * (J5 - Jm5), iJ2 = 1.0 / J2;
     const double c11 = C22 * iJ2, c12 = -C12 * iJ2, c22 = C11 * iJ2; /* C^-1, det C = J^2 */
-    const double s = scale ? scale[i] : 1.0;
+    const double s = scale[i];
     const double T11 = mu * j23 * (i11 - tr3 * c11) + p * c11;
     const double T12 = mu * j23 * (i12 - tr3 * c12) + p * c12;
     const double T22 = mu * j23 * (i22 - tr3 * c22) + p * c22;
     P[4 * i] = s * (a * T11 + b * T12); /* P = F T~ */
     P[4 * i + 1] = s * (a * T12 + b * T22);
-    P[4 * i + 2] = s * (c * T11 + d * T12);
-    P[4 * i + 3] = s * (c * T12 + d * T22);
-    if (psi)
+    P[4 * i + 2] = s * (cc * T11 + d * T12);
+    P[4 * i + 3] = s * (cc * T12 + d * T22);
+    if (with_psi)
       psi[i] = 0.5 * mu * (3.0 * j23 * tr3 - 3.0) + 0.2 * k10 * (J5 + Jm5 - 2.0);
+  }
+}
+
+static size_t maxwell_piola(const sph_material *m, size_t n, const double *F, const double *Ci,
+                            const double *scale, double *P, double *psi)
+{
+  size_t bad = 0;
+  double J[MATERIAL_BLOCK], c[MATERIAL_BLOCK];
+  for (size_t i0 = 0; i0 < n; i0 += MATERIAL_BLOCK) {
+    const size_t nk = n - i0 < MATERIAL_BLOCK ? n - i0 : MATERIAL_BLOCK;
+    const size_t b = material_jacobians(nk, F + 4 * i0, J, c);
+    const double *sk = scale ? scale + i0 : material_ones;
+    if (psi)
+      maxwell_block(m, nk, F + 4 * i0, Ci + 4 * i0, J, c, sk, P + 4 * i0, psi + i0, 1);
+    else
+      maxwell_block(m, nk, F + 4 * i0, Ci + 4 * i0, J, c, sk, P + 4 * i0, NULL, 0);
+    if (b) {
+      material_reject(nk, F + 4 * i0, P + 4 * i0, psi ? psi + i0 : NULL);
+      if (!bad)
+        bad = i0 + b;
+    }
   }
   return bad;
 }

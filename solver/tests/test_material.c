@@ -77,6 +77,43 @@ static void test_bad_jacobian(void **state)
   assert_int_equal(sph_material_piola(&mat, 2, F, NULL, NULL, P, NULL), 2);
 }
 
+/* Every material: a call on many gradients (several blocks, some with J <= 0, infinite or NaN) gives
+ * each gradient the P and psi of a call on that gradient alone, bit for bit (the same operations in the
+ * same order), zero P and psi at the rejected ones, and the index + 1 of the first rejected. */
+static void test_blocks_equal_single(void **state)
+{
+  (void)state;
+  enum { N = 150 };
+  static double F[4 * N], Ci[4 * N], V[N], P[4 * N], Q[4 * N], psi[N];
+  for (int i = 0; i < N; i++) {
+    for (int q = 0; q < 4; q++) {
+      F[4 * i + q] = Fs[i % 4][q] * (1.0 + 1e-3 * (i % 7));
+      Ci[4 * i + q] = Cis[i % 3][q];
+    }
+    V[i] = 1.0 / (1.0 + i);
+  }
+  F[4 * 70 + 3] = -F[4 * 70 + 3]; /* J < 0 */
+  F[4 * 100] = NAN;
+  F[4 * 149 + 1] = HUGE_VAL;
+  for (int t = 0; sph_material_types[t]; t++) {
+    const sph_material m = {sph_material_types[t], 1.25, 68.0, 0.2};
+    const double *st = m.type->nstate ? Ci : NULL;
+    assert_int_equal(sph_material_piola(&m, N, F, st, V, P, psi), 71);
+    assert_int_equal(sph_material_piola(&m, N, F, st, NULL, Q, NULL), 71);
+    for (int i = 0; i < N; i++) {
+      const int bad = i == 70 || i == 100 || i == 149;
+      double P1[4], psi1, Q1[4];
+      assert_int_equal(sph_material_piola(&m, 1, F + 4 * i, st ? st + 4 * i : NULL, V + i, P1, &psi1), bad);
+      assert_int_equal(sph_material_piola(&m, 1, F + 4 * i, st ? st + 4 * i : NULL, NULL, Q1, NULL), bad);
+      assert_memory_equal(P + 4 * i, P1, sizeof P1);
+      assert_memory_equal(Q + 4 * i, Q1, sizeof Q1);
+      assert_memory_equal(psi + i, &psi1, sizeof psi1);
+      if (bad)
+        assert_true(P1[0] == 0.0 && P1[1] == 0.0 && P1[2] == 0.0 && P1[3] == 0.0 && psi1 == 0.0);
+    }
+  }
+}
+
 static double mpsi(const double F[4], const double Ci[4])
 {
   double P[4], psi;
@@ -255,6 +292,7 @@ int main(void)
       cmocka_unit_test(test_reference_state),
       cmocka_unit_test(test_objectivity),         cmocka_unit_test(test_cauchy_consistent),
       cmocka_unit_test(test_bad_jacobian),
+      cmocka_unit_test(test_blocks_equal_single),
       cmocka_unit_test(test_maxwell_piola_is_derivative),
       cmocka_unit_test(test_maxwell_elastic_limit),
       cmocka_unit_test(test_maxwell_update_unimodular),
