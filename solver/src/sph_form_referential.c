@@ -63,20 +63,28 @@ static int referential_release(sph_model *m)
   return d ? sph_stencil_release(d->st, m->ref, &m->hourglass->stiffness) : SPH_OK;
 }
 
-/* F_a = 1 + G - u_a (x) S_a with G = sum_b V_b u_b (x) grad W~_b(X_a) (eq. 8), and x_a = X_a + u_a */
-static inline void referential_finish(sph_model *m, int a, const double *u, const double G[4], double s0, double s1)
+/* F_a = 1 + G - u_a (x) S_a with G = sum_b V_b u_b (x) grad W~_b(X_a) (eq. 8), and x_a = X_a + u_a; with
+ * P (the lattice path) also into the planes F (0-3) and x (4-5) of P */
+static inline void referential_finish(sph_model *m, int a, const double *u, const double G[4], double s0, double s1,
+                                      double *P)
 {
   const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
-  m->x[2 * a] = m->lat->X[2 * a] + ua0;
-  m->x[2 * a + 1] = m->lat->X[2 * a + 1] + ua1;
-  m->F[4 * a] = 1.0 + G[0] - ua0 * s0;
-  m->F[4 * a + 1] = G[1] - ua0 * s1;
-  m->F[4 * a + 2] = G[2] - ua1 * s0;
-  m->F[4 * a + 3] = 1.0 + G[3] - ua1 * s1;
+  const double x0 = m->lat->X[2 * a] + ua0, x1 = m->lat->X[2 * a + 1] + ua1;
+  const double F0 = 1.0 + G[0] - ua0 * s0, F1 = G[1] - ua0 * s1, F2 = G[2] - ua1 * s0, F3 = 1.0 + G[3] - ua1 * s1;
+  m->x[2 * a] = x0;
+  m->x[2 * a + 1] = x1;
+  m->F[4 * a] = F0;
+  m->F[4 * a + 1] = F1;
+  m->F[4 * a + 2] = F2;
+  m->F[4 * a + 3] = F3;
+  if (P) {
+    const size_t n = (size_t)m->nb;
+    P[a] = F0, P[n + a] = F1, P[2 * n + a] = F2, P[3 * n + a] = F3, P[4 * n + a] = x0, P[5 * n + a] = x1;
+  }
 }
 
-/* F and x at particles a0 <= a < a1 by their general rows */
-static inline void referential_general(sph_model *m, const double *u, int a0, int a1)
+/* F and x at particles a0 <= a < a1 by their general rows (P: as referential_finish) */
+static inline void referential_general(sph_model *m, const double *u, int a0, int a1, double *P)
 {
   const sph_operator *op = m->ref;
   for (int a = a0; a < a1; a++) {
@@ -85,17 +93,22 @@ static inline void referential_general(sph_model *m, const double *u, int a0, in
       const int b = op->idx[e];
       sph_pair_gradient(u[2 * b], u[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
     }
-    referential_finish(m, a, u, G, op->S[2 * a], op->S[2 * a + 1]);
+    referential_finish(m, a, u, G, op->S[2 * a], op->S[2 * a + 1], P);
   }
 }
 
 /* the same by the stencil: neighbours a + off[k], entries g[k]. Blocks of SPH_STENCIL_BLOCK consecutive
  * particles, the entry k outer and the particle inner (a loop the compiler vectorises); each particle's
- * sum still runs over k in order, so the sums are those of the particle-outer loop bit for bit. */
-static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1)
+ * sum still runs over k in order, so the sums are those of the particle-outer loop bit for bit. F and x
+ * go to the model's arrays and the planes P. */
+static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1,
+                                       double *restrict P)
 {
   const int K = st->K, *off = st->off;
+  const size_t nb = (size_t)m->nb;
   const double *g = st->g, S0 = st->S[0], S1 = st->S[1];
+  const double *restrict X = m->lat->X;
+  double *restrict x = m->x, *restrict F = m->F;
   for (int c0 = a0; c0 < a1; c0 += SPH_STENCIL_BLOCK) {
     const int n = a1 - c0 < SPH_STENCIL_BLOCK ? a1 - c0 : SPH_STENCIL_BLOCK;
     double G0[SPH_STENCIL_BLOCK], G1[SPH_STENCIL_BLOCK], G2[SPH_STENCIL_BLOCK], G3[SPH_STENCIL_BLOCK];
@@ -111,24 +124,30 @@ static inline void referential_stencil(sph_model *m, const sph_stencil *st, cons
         G0[i] = G[0], G1[i] = G[1], G2[i] = G[2], G3[i] = G[3];
       }
     }
-    for (int i = 0; i < n; i++) {
-      const double G[4] = {G0[i], G1[i], G2[i], G3[i]};
-      referential_finish(m, c0 + i, u, G, S0, S1);
+    for (int i = 0; i < n; i++) { /* referential_finish over the block */
+      const int a = c0 + i;
+      const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
+      const double x0 = X[2 * a] + ua0, x1 = X[2 * a + 1] + ua1;
+      const double F0 = 1.0 + G0[i] - ua0 * S0, F1 = G1[i] - ua0 * S1, F2 = G2[i] - ua1 * S0,
+                   F3 = 1.0 + G3[i] - ua1 * S1;
+      x[2 * a] = x0, x[2 * a + 1] = x1;
+      F[4 * a] = F0, F[4 * a + 1] = F1, F[4 * a + 2] = F2, F[4 * a + 3] = F3;
+      P[a] = F0, P[nb + a] = F1, P[2 * nb + a] = F2, P[3 * nb + a] = F3, P[4 * nb + a] = x0, P[5 * nb + a] = x1;
     }
   }
 }
 
 /* F and x of lattice row j: its stencil rows by the stencil, the rest by their rows */
-static void referential_row(sph_model *m, const sph_stencil *st, const double *u, int j)
+static void referential_row(sph_model *m, const sph_stencil *st, const double *u, int j, double *P)
 {
   const int nx = m->lat->nx, row = j * nx;
   if (j < st->f0[1] || j > st->f1[1]) {
-    referential_general(m, u, row, row + nx);
+    referential_general(m, u, row, row + nx, P);
     return;
   }
-  referential_general(m, u, row, row + st->f0[0]);
-  referential_stencil(m, st, u, row + st->f0[0], row + st->f1[0] + 1);
-  referential_general(m, u, row + st->f1[0] + 1, row + nx);
+  referential_general(m, u, row, row + st->f0[0], P);
+  referential_stencil(m, st, u, row + st->f0[0], row + st->f1[0] + 1, P);
+  referential_general(m, u, row + st->f1[0] + 1, row + nx, P);
 }
 
 static void referential_deformation(sph_model *m, const double *u)
@@ -139,12 +158,19 @@ static void referential_deformation(sph_model *m, const double *u)
     const sph_stencil *st = d->st;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
     for (int j = 0; j < m->lat->ny; j++)
-      referential_row(m, st, u, j);
+      referential_row(m, st, u, j, d->P);
     return;
   }
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++)
-    referential_general(m, u, a, a + 1);
+    referential_general(m, u, a, a + 1, NULL);
+}
+
+/* the stress planes the stencil sweeps read: plane q of P holds Pi[4 a + q] at a, a0 <= a < a1 */
+static inline void referential_stress_planes(double *restrict P, size_t nb, const double *restrict Pi, int a0, int a1)
+{
+  for (int a = a0; a < a1; a++)
+    P[a] = Pi[4 * a], P[nb + a] = Pi[4 * a + 1], P[2 * nb + a] = Pi[4 * a + 2], P[3 * nb + a] = Pi[4 * a + 3];
 }
 
 /* The lattice path: F and Pi = V P(F) per lattice row while the row is in cache, then the force. */
@@ -158,19 +184,12 @@ static int referential_rhs_lattice(sph_model *m, const referential_lattice *d, c
 #pragma omp parallel for schedule(static) reduction(min : bad) if (nb >= SPH_OMP_MIN)
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
-    referential_row(m, st, u, j);
+    referential_row(m, st, u, j, d->P);
     const size_t b = sph_material_piola(&m->p.mat, (size_t)nx, m->F + 4 * row, ns ? m->state + (size_t)ns * row : NULL,
                                         m->lat->V + row, m->Pi + 4 * row, NULL);
     if (b && row + (int)b - 1 < bad)
       bad = row + (int)b - 1;
-    for (int a = row; a < row + nx; a++) { /* the planes the stencil sweeps read */
-      for (int q = 0; q < 4; q++)
-        d->P[(size_t)q * nb + a] = m->F[4 * a + q];
-      for (int q = 0; q < 2; q++)
-        d->P[(size_t)(4 + q) * nb + a] = m->x[2 * a + q];
-      for (int q = 0; q < 4; q++)
-        d->P[(size_t)(6 + q) * nb + a] = m->Pi[4 * a + q];
-    }
+    referential_stress_planes(d->P + 6 * (size_t)nb, (size_t)nb, m->Pi, row, row + nx);
   }
   if (bad != INT_MAX) /* the general stress pass names the particle */
     return sph_model_stress(m, NULL, NULL);
