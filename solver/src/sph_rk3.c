@@ -35,7 +35,7 @@ static void rk3_euler(sph_euler_fn euler, void *params, long n, double dt, const
     euler(dt, y, k, out, params);
     return;
   }
-#pragma omp parallel for schedule(static) if (n >= 64 * SPH_OMP_MIN)
+#pragma omp parallel for schedule(static) if (n >= SPH_OMP_MIN_VECTOR)
   for (long i = 0; i < n; i++)
     out[i] = y[i] + dt * k[i];
 }
@@ -53,14 +53,14 @@ int sph_rk3_step(sph_rk3_workspace *w, sph_rhs_fn f, sph_euler_fn euler, void *p
   if (rc)
     return rc;
   rk3_euler(euler, params, n, dt, y1, k, e);
-#pragma omp parallel for schedule(static) if (n >= 64 * SPH_OMP_MIN)
+#pragma omp parallel for schedule(static) if (n >= SPH_OMP_MIN_VECTOR)
   for (long i = 0; i < n; i++)
     y1[i] = 0.75 * y[i] + 0.25 * e[i];
   rc = f(t + 0.5 * dt, y1, k, params);
   if (rc)
     return rc;
   rk3_euler(euler, params, n, dt, y1, k, e);
-#pragma omp parallel for schedule(static) if (n >= 64 * SPH_OMP_MIN)
+#pragma omp parallel for schedule(static) if (n >= SPH_OMP_MIN_VECTOR)
   for (long i = 0; i < n; i++)
     y[i] = (1.0 / 3.0) * y[i] + (2.0 / 3.0) * e[i];
   return 0;
