@@ -17,8 +17,8 @@
 /* form_data on the lattice path, NULL for the general path */
 typedef struct {
   sph_stencil *st;
-  double *P; /* 12 planes of nb (component q of particle a at q nb + a): F (4), x (2), the stress times
-              * the volume (4), read by the hourglass and the force sweeps, then u (2), read by the F sweep */
+  double *P; /* 10 planes of nb (component q of particle a at q nb + a): F (4), x (2), then the stress
+              * times the volume (4), read by the hourglass and the force sweeps */
 } referential_lattice;
 
 static void referential_free(void *data)
@@ -43,7 +43,7 @@ static int referential_alloc(sph_model *m)
   referential_lattice *d = calloc(1, sizeof *d);
   if (d) {
     d->st = st;
-    d->P = malloc(12 * (size_t)m->nb * sizeof *d->P);
+    d->P = malloc(10 * (size_t)m->nb * sizeof *d->P);
   }
   if (!d || !d->P) {
     if (d)
@@ -97,11 +97,11 @@ static inline void referential_general(sph_model *m, const double *u, int a0, in
   }
 }
 
-/* the same by the stencil: neighbours a + off[k], entries g[k], u from the planes U (u_0 at a, u_1 at
- * nb + a). Blocks of SPH_STENCIL_BLOCK consecutive particles, the entry k outer and the particle inner
- * (a loop the compiler vectorises); each particle's sum still runs over k in order, so the sums are
- * those of the particle-outer loop bit for bit. F and x go to the model's arrays and the planes P. */
-static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *restrict U, int a0, int a1,
+/* the same by the stencil: neighbours a + off[k], entries g[k]. Blocks of SPH_STENCIL_BLOCK consecutive
+ * particles, the entry k outer and the particle inner (a loop the compiler vectorises); each particle's
+ * sum still runs over k in order, so the sums are those of the particle-outer loop bit for bit. F and x
+ * go to the model's arrays and the planes P. */
+static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1,
                                        double *restrict P)
 {
   const int K = st->K, *off = st->off;
@@ -115,22 +115,21 @@ static inline void referential_stencil(sph_model *m, const sph_stencil *st, cons
     for (int i = 0; i < n; i++)
       G0[i] = G1[i] = G2[i] = G3[i] = 0.0;
     for (int k = 0; k < K; k += 2) { /* two entries a pass (K is even): half the accumulator traffic */
-      const double *restrict b0 = U + c0 + off[k], *restrict b1 = b0 + nb;
-      const double *restrict e0 = U + c0 + off[k + 1], *restrict e1 = e0 + nb;
+      const double *ub = u + 2 * (c0 + off[k]), *uc = u + 2 * (c0 + off[k + 1]);
       const double g0 = g[2 * k], g1 = g[2 * k + 1], h0 = g[2 * k + 2], h1 = g[2 * k + 3];
-      for (int i = 0; i < n; i++) { /* sph_pair_gradient of entry k, then of entry k + 1 */
-        G0[i] = (G0[i] + b0[i] * g0) + e0[i] * h0;
-        G1[i] = (G1[i] + b0[i] * g1) + e0[i] * h1;
-        G2[i] = (G2[i] + b1[i] * g0) + e1[i] * h0;
-        G3[i] = (G3[i] + b1[i] * g1) + e1[i] * h1;
+      for (int i = 0; i < n; i++) {
+        double G[4] = {G0[i], G1[i], G2[i], G3[i]};
+        sph_pair_gradient(ub[2 * i], ub[2 * i + 1], g0, g1, G);
+        sph_pair_gradient(uc[2 * i], uc[2 * i + 1], h0, h1, G);
+        G0[i] = G[0], G1[i] = G[1], G2[i] = G[2], G3[i] = G[3];
       }
     }
-    const double *restrict ua0 = U + c0, *restrict ua1 = U + nb + c0;
     for (int i = 0; i < n; i++) { /* referential_finish over the block */
-      const size_t a = (size_t)(c0 + i);
-      const double x0 = X[2 * a] + ua0[i], x1 = X[2 * a + 1] + ua1[i];
-      const double F0 = 1.0 + G0[i] - ua0[i] * S0, F1 = G1[i] - ua0[i] * S1, F2 = G2[i] - ua1[i] * S0,
-                   F3 = 1.0 + G3[i] - ua1[i] * S1;
+      const int a = c0 + i;
+      const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
+      const double x0 = X[2 * a] + ua0, x1 = X[2 * a + 1] + ua1;
+      const double F0 = 1.0 + G0[i] - ua0 * S0, F1 = G1[i] - ua0 * S1, F2 = G2[i] - ua1 * S0,
+                   F3 = 1.0 + G3[i] - ua1 * S1;
       x[2 * a] = x0, x[2 * a + 1] = x1;
       F[4 * a] = F0, F[4 * a + 1] = F1, F[4 * a + 2] = F2, F[4 * a + 3] = F3;
       P[a] = F0, P[nb + a] = F1, P[2 * nb + a] = F2, P[3 * nb + a] = F3, P[4 * nb + a] = x0, P[5 * nb + a] = x1;
@@ -138,8 +137,7 @@ static inline void referential_stencil(sph_model *m, const sph_stencil *st, cons
   }
 }
 
-/* F and x of lattice row j: its stencil rows by the stencil (u from the planes 10-11 of P), the rest by
- * their rows */
+/* F and x of lattice row j: its stencil rows by the stencil, the rest by their rows */
 static void referential_row(sph_model *m, const sph_stencil *st, const double *u, int j, double *P)
 {
   const int nx = m->lat->nx, row = j * nx;
@@ -148,16 +146,8 @@ static void referential_row(sph_model *m, const sph_stencil *st, const double *u
     return;
   }
   referential_general(m, u, row, row + st->f0[0], P);
-  referential_stencil(m, st, P + 10 * (size_t)m->nb, row + st->f0[0], row + st->f1[0] + 1, P);
+  referential_stencil(m, st, u, row + st->f0[0], row + st->f1[0] + 1, P);
   referential_general(m, u, row + st->f1[0] + 1, row + nx, P);
-}
-
-/* the planes the F sweep reads: u_0 at a, u_1 at nb + a */
-static void referential_u_planes(double *restrict U, int nb, const double *restrict u)
-{
-#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (int a = 0; a < nb; a++)
-    U[a] = u[2 * a], U[nb + a] = u[2 * a + 1];
 }
 
 static void referential_deformation(sph_model *m, const double *u)
@@ -166,7 +156,6 @@ static void referential_deformation(sph_model *m, const double *u)
   const referential_lattice *d = m->form_data;
   if (d) {
     const sph_stencil *st = d->st;
-    referential_u_planes(d->P + 10 * (size_t)nb, nb, u);
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
     for (int j = 0; j < m->lat->ny; j++)
       referential_row(m, st, u, j, d->P);
@@ -191,7 +180,6 @@ static int referential_rhs_lattice(sph_model *m, const referential_lattice *d, c
   const int nb = m->nb, nx = m->lat->nx, ny = m->lat->ny, ns = m->nstate;
   const double *u = y, *v = y + 2 * nb;
   double t0 = sph_clock();
-  referential_u_planes(d->P + 10 * (size_t)nb, nb, u);
   int bad = INT_MAX;
 #pragma omp parallel for schedule(static) reduction(min : bad) if (nb >= SPH_OMP_MIN)
   for (int j = 0; j < ny; j++) {
