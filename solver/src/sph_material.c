@@ -73,20 +73,23 @@ static inline void neohooke_block(const sph_material *m, size_t n, const double 
   }
 }
 
-static size_t neohooke_piola(const sph_material *m, size_t n, const double *F, const double *state,
-                             const double *scale, double *P, double *psi)
+/* one block of gradients, J and c = cbrt(J) given; state: nstate numbers a gradient */
+typedef void material_block_fn(const sph_material *m, size_t n, const double *F, const double *state, const double *J,
+                               const double *c, const double *scale, double *P, double *psi);
+
+/* the piola of a material by blocks of MATERIAL_BLOCK gradients: J and the cube roots, the block, then
+ * the rejected gradients zeroed; returns the index + 1 of the first rejected, 0 if none */
+static size_t material_piola_blocks(const sph_material *m, size_t n, const double *F, const double *state,
+                                    const double *scale, double *P, double *psi, material_block_fn *block)
 {
-  (void)state;
+  const size_t ns = (size_t)m->type->nstate;
   size_t bad = 0;
   double J[MATERIAL_BLOCK], c[MATERIAL_BLOCK];
   for (size_t i0 = 0; i0 < n; i0 += MATERIAL_BLOCK) {
     const size_t nk = n - i0 < MATERIAL_BLOCK ? n - i0 : MATERIAL_BLOCK;
     const size_t b = material_jacobians(nk, F + 4 * i0, J, c);
-    const double *sk = scale ? scale + i0 : material_ones;
-    if (psi)
-      neohooke_block(m, nk, F + 4 * i0, J, c, sk, P + 4 * i0, psi + i0, 1);
-    else
-      neohooke_block(m, nk, F + 4 * i0, J, c, sk, P + 4 * i0, NULL, 0);
+    block(m, nk, F + 4 * i0, state ? state + ns * i0 : NULL, J, c, scale ? scale + i0 : material_ones, P + 4 * i0,
+          psi ? psi + i0 : NULL);
     if (b) {
       material_reject(nk, F + 4 * i0, P + 4 * i0, psi ? psi + i0 : NULL);
       if (!bad)
@@ -94,6 +97,22 @@ static size_t neohooke_piola(const sph_material *m, size_t n, const double *F, c
     }
   }
   return bad;
+}
+
+static void neohooke_blocks(const sph_material *m, size_t n, const double *F, const double *state, const double *J,
+                            const double *c, const double *scale, double *P, double *psi)
+{
+  (void)state;
+  if (psi)
+    neohooke_block(m, n, F, J, c, scale, P, psi, 1);
+  else
+    neohooke_block(m, n, F, J, c, scale, P, NULL, 0);
+}
+
+static size_t neohooke_piola(const sph_material *m, size_t n, const double *F, const double *state,
+                             const double *scale, double *P, double *psi)
+{
+  return material_piola_blocks(m, n, F, state, scale, P, psi, neohooke_blocks);
 }
 
 /* psi of eq. (12), the same operations as neohooke_piola */
@@ -158,26 +177,19 @@ static inline void maxwell_block(const sph_material *m, size_t n, const double *
   }
 }
 
+static void maxwell_blocks(const sph_material *m, size_t n, const double *F, const double *Ci, const double *J,
+                           const double *c, const double *scale, double *P, double *psi)
+{
+  if (psi)
+    maxwell_block(m, n, F, Ci, J, c, scale, P, psi, 1);
+  else
+    maxwell_block(m, n, F, Ci, J, c, scale, P, NULL, 0);
+}
+
 static size_t maxwell_piola(const sph_material *m, size_t n, const double *F, const double *Ci,
                             const double *scale, double *P, double *psi)
 {
-  size_t bad = 0;
-  double J[MATERIAL_BLOCK], c[MATERIAL_BLOCK];
-  for (size_t i0 = 0; i0 < n; i0 += MATERIAL_BLOCK) {
-    const size_t nk = n - i0 < MATERIAL_BLOCK ? n - i0 : MATERIAL_BLOCK;
-    const size_t b = material_jacobians(nk, F + 4 * i0, J, c);
-    const double *sk = scale ? scale + i0 : material_ones;
-    if (psi)
-      maxwell_block(m, nk, F + 4 * i0, Ci + 4 * i0, J, c, sk, P + 4 * i0, psi + i0, 1);
-    else
-      maxwell_block(m, nk, F + 4 * i0, Ci + 4 * i0, J, c, sk, P + 4 * i0, NULL, 0);
-    if (b) {
-      material_reject(nk, F + 4 * i0, P + 4 * i0, psi ? psi + i0 : NULL);
-      if (!bad)
-        bad = i0 + b;
-    }
-  }
-  return bad;
+  return material_piola_blocks(m, n, F, Ci, scale, P, psi, maxwell_blocks);
 }
 
 /* psi of eq. (14), the same operations as maxwell_piola */
