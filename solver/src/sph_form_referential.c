@@ -114,7 +114,21 @@ static inline void referential_stencil(sph_model *m, const sph_stencil *st, cons
     double G0[SPH_STENCIL_BLOCK], G1[SPH_STENCIL_BLOCK], G2[SPH_STENCIL_BLOCK], G3[SPH_STENCIL_BLOCK];
     for (int i = 0; i < n; i++)
       G0[i] = G1[i] = G2[i] = G3[i] = 0.0;
-    for (int k = 0; k < K; k += 2) { /* two entries a pass (K is even): half the accumulator traffic */
+    int k = 0;
+    for (; k + 4 <= K; k += 4) { /* four entries a pass: a quarter of the accumulator traffic */
+      const double *ub = u + 2 * (c0 + off[k]), *uc = u + 2 * (c0 + off[k + 1]);
+      const double *ud = u + 2 * (c0 + off[k + 2]), *ue = u + 2 * (c0 + off[k + 3]);
+      const double *gk = g + 2 * k;
+      for (int i = 0; i < n; i++) {
+        double G[4] = {G0[i], G1[i], G2[i], G3[i]};
+        sph_pair_gradient(ub[2 * i], ub[2 * i + 1], gk[0], gk[1], G);
+        sph_pair_gradient(uc[2 * i], uc[2 * i + 1], gk[2], gk[3], G);
+        sph_pair_gradient(ud[2 * i], ud[2 * i + 1], gk[4], gk[5], G);
+        sph_pair_gradient(ue[2 * i], ue[2 * i + 1], gk[6], gk[7], G);
+        G0[i] = G[0], G1[i] = G[1], G2[i] = G[2], G3[i] = G[3];
+      }
+    }
+    for (; k < K; k += 2) { /* the rest two a pass (K is even) */
       const double *ub = u + 2 * (c0 + off[k]), *uc = u + 2 * (c0 + off[k + 1]);
       const double g0 = g[2 * k], g1 = g[2 * k + 1], h0 = g[2 * k + 2], h1 = g[2 * k + 3];
       for (int i = 0; i < n; i++) {
