@@ -97,6 +97,27 @@ static inline void referential_general(sph_model *m, const double *u, int a0, in
   }
 }
 
+/* Stencil entries a pass of the F sweep: its accumulators are loaded and stored once a pass. */
+#define REFERENTIAL_PASS 4
+
+/* entries k <= k + j < k + E of the stencil into the sums G of the block of n particles from c0 (E <=
+ * REFERENTIAL_PASS, a compile-time constant at each call: the entry loop unrolls, the particle loop
+ * vectorises); each particle's sums still take the entries in order */
+static inline void referential_stencil_pass(const sph_stencil *st, const double *u, int c0, int n, int k, const int E,
+                                            double *restrict G0, double *restrict G1, double *restrict G2,
+                                            double *restrict G3)
+{
+  const double *g = st->g + 2 * k, *ue[REFERENTIAL_PASS];
+  for (int j = 0; j < E; j++)
+    ue[j] = u + 2 * (c0 + st->off[k + j]);
+  for (int i = 0; i < n; i++) {
+    double G[4] = {G0[i], G1[i], G2[i], G3[i]};
+    for (int j = 0; j < E; j++)
+      sph_pair_gradient(ue[j][2 * i], ue[j][2 * i + 1], g[2 * j], g[2 * j + 1], G);
+    G0[i] = G[0], G1[i] = G[1], G2[i] = G[2], G3[i] = G[3];
+  }
+}
+
 /* the same by the stencil: neighbours a + off[k], entries g[k]. Blocks of SPH_STENCIL_BLOCK consecutive
  * particles, the entry k outer and the particle inner (a loop the compiler vectorises); each particle's
  * sum still runs over k in order, so the sums are those of the particle-outer loop bit for bit. F and x
@@ -104,9 +125,9 @@ static inline void referential_general(sph_model *m, const double *u, int a0, in
 static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1,
                                        double *restrict P)
 {
-  const int K = st->K, *off = st->off;
+  const int K = st->K;
   const size_t nb = (size_t)m->nb;
-  const double *g = st->g, S0 = st->S[0], S1 = st->S[1];
+  const double S0 = st->S[0], S1 = st->S[1];
   const double *restrict X = m->lat->X;
   double *restrict x = m->x, *restrict F = m->F;
   for (int c0 = a0; c0 < a1; c0 += SPH_STENCIL_BLOCK) {
@@ -115,29 +136,10 @@ static inline void referential_stencil(sph_model *m, const sph_stencil *st, cons
     for (int i = 0; i < n; i++)
       G0[i] = G1[i] = G2[i] = G3[i] = 0.0;
     int k = 0;
-    for (; k + 4 <= K; k += 4) { /* four entries a pass: a quarter of the accumulator traffic */
-      const double *ub = u + 2 * (c0 + off[k]), *uc = u + 2 * (c0 + off[k + 1]);
-      const double *ud = u + 2 * (c0 + off[k + 2]), *ue = u + 2 * (c0 + off[k + 3]);
-      const double *gk = g + 2 * k;
-      for (int i = 0; i < n; i++) {
-        double G[4] = {G0[i], G1[i], G2[i], G3[i]};
-        sph_pair_gradient(ub[2 * i], ub[2 * i + 1], gk[0], gk[1], G);
-        sph_pair_gradient(uc[2 * i], uc[2 * i + 1], gk[2], gk[3], G);
-        sph_pair_gradient(ud[2 * i], ud[2 * i + 1], gk[4], gk[5], G);
-        sph_pair_gradient(ue[2 * i], ue[2 * i + 1], gk[6], gk[7], G);
-        G0[i] = G[0], G1[i] = G[1], G2[i] = G[2], G3[i] = G[3];
-      }
-    }
-    for (; k < K; k += 2) { /* the rest two a pass (K is even) */
-      const double *ub = u + 2 * (c0 + off[k]), *uc = u + 2 * (c0 + off[k + 1]);
-      const double g0 = g[2 * k], g1 = g[2 * k + 1], h0 = g[2 * k + 2], h1 = g[2 * k + 3];
-      for (int i = 0; i < n; i++) {
-        double G[4] = {G0[i], G1[i], G2[i], G3[i]};
-        sph_pair_gradient(ub[2 * i], ub[2 * i + 1], g0, g1, G);
-        sph_pair_gradient(uc[2 * i], uc[2 * i + 1], h0, h1, G);
-        G0[i] = G[0], G1[i] = G[1], G2[i] = G[2], G3[i] = G[3];
-      }
-    }
+    for (; k + REFERENTIAL_PASS <= K; k += REFERENTIAL_PASS)
+      referential_stencil_pass(st, u, c0, n, k, REFERENTIAL_PASS, G0, G1, G2, G3);
+    for (; k < K; k += 2) /* the rest two a pass (K is even) */
+      referential_stencil_pass(st, u, c0, n, k, 2, G0, G1, G2, G3);
     for (int i = 0; i < n; i++) { /* referential_finish over the block */
       const int a = c0 + i;
       const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
