@@ -85,12 +85,13 @@ static inline void force_lattice_general(const sph_force_terms *t, const sph_ste
 {
   const sph_operator *op = t->op;
   const double *x = t->x, *T = t->T;
+  const int *slot = st->slot;
   for (int e = op->start[c]; e < op->start[c + 1]; e++) {
     const int a = op->idx[e];
     sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
     if (ganz) {
       const int lo = a < c ? a : c, d = a < c ? c - a : a - c;
-      const double sc = t->hg_half[(size_t)st->half[d - 1] * t->nb + lo];
+      const double sc = t->hg_half[slot ? (size_t)slot[e] : (size_t)st->half[d - 1] * t->nb + lo];
       h[0] += sc * (x[2 * a] - x[2 * c]);
       h[1] += sc * (x[2 * a + 1] - x[2 * c + 1]);
     }

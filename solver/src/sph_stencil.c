@@ -1,5 +1,6 @@
 #include "sph_stencil.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -17,12 +18,15 @@ void sph_stencil_free(sph_stencil *s)
   free(s->up);
   free(s->q);
   free(s->half);
+  free(s->slot);
   free(s);
 }
 
 size_t sph_stencil_bytes(const sph_stencil *s)
 {
-  return s ? sizeof *s + (size_t)s->K * (3 * sizeof(int) + 7 * sizeof(double)) + (size_t)s->dmax * sizeof(int) : 0;
+  return s ? sizeof *s + (size_t)s->K * (3 * sizeof(int) + 7 * sizeof(double)) + (size_t)s->dmax * sizeof(int) +
+                 s->nslot * sizeof(int)
+           : 0;
 }
 
 /* the entry of the stencil at offset d, -1 if none */
@@ -162,7 +166,7 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   return s;
 }
 
-int sph_stencil_release(const sph_stencil *s, sph_operator *ref, double **stiffness)
+int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
 {
   const int nb = ref->rows, nx = s->nx;
   size_t kept = 0;
@@ -173,8 +177,10 @@ int sph_stencil_release(const sph_stencil *s, sph_operator *ref, double **stiffn
   int *idx = malloc(cap * sizeof *idx);
   double *g = malloc(2 * cap * sizeof *g), *gT = malloc(2 * cap * sizeof *gT);
   double *k = stiffness && *stiffness ? malloc(cap * sizeof *k) : NULL;
-  if (!idx || !g || !gT || (stiffness && *stiffness && !k)) {
-    free(idx), free(g), free(gT), free(k);
+  const int slots = (size_t)s->Kh * (size_t)nb <= INT_MAX; /* else the force finds each pair's place */
+  int *slot = slots ? malloc(cap * sizeof *slot) : NULL;
+  if (!idx || !g || !gT || (stiffness && *stiffness && !k) || (slots && !slot)) {
+    free(idx), free(g), free(gT), free(k), free(slot);
     return sph_error(SPH_ENOMEM, "out of memory compacting the reference operator");
   }
   size_t n = 0;
@@ -193,6 +199,10 @@ int sph_stencil_release(const sph_stencil *s, sph_operator *ref, double **stiffn
       gT[2 * n + 1] = ref->g_transposed[2 * e + 1];
       if (k)
         k[n] = (*stiffness)[e];
+      if (slot) {
+        const int b = ref->idx[e], d = b > a ? b - a : a - b;
+        slot[n] = s->half[d - 1] * nb + (b < a ? b : a);
+      }
     }
   }
   ref->start[nb] = (int)n;
@@ -203,6 +213,9 @@ int sph_stencil_release(const sph_stencil *s, sph_operator *ref, double **stiffn
     free(*stiffness);
     *stiffness = k;
   }
+  free(s->slot);
+  s->slot = slot;
+  s->nslot = slot ? cap : 0;
   ref->stencil = s;
   return SPH_OK;
 }

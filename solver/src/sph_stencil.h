@@ -39,6 +39,10 @@ typedef struct sph_stencil {
   int *q;      /* K: the half-stencil entry of the pair, from the lower index */
   int dmax;    /* the largest offset */
   int *half;   /* dmax: the half-stencil entry of offset d at half[d - 1], -1 if none */
+  /* After sph_stencil_release, per entry e (pair a, b) of the rows kept: the pair's place in a per-pair
+   * array, the plane of half[|b - a| - 1] at min(a, b) (sph_stencil_pair's layout); NULL before. */
+  int *slot;
+  size_t nslot; /* entries of slot */
 } sph_stencil;
 
 /* The stencil of the reference operator ref on lattice l (stiffness: per ref entry, NULL: none), with
@@ -68,9 +72,10 @@ static inline size_t sph_stencil_pair(const sph_stencil *s, int nb, int c, int k
 
 /* Releases the rows of ref that the lattice path never reads, the stencil force rows (their sums, F,
  * force and hourglass scalars, all by the stencil): their entries, and theirs in *stiffness (per
- * entry, NULL: none), go; ref->reverse goes; ref->stencil = s marks the released rows (empty). For a
- * run whose loads have read the operator already. SPH_OK, or SPH_ENOMEM with ref unchanged. */
-int sph_stencil_release(const sph_stencil *s, sph_operator *ref, double **stiffness);
+ * entry, NULL: none), go; ref->reverse goes; ref->stencil = s marks the released rows (empty); s->slot
+ * is filled for the rows kept. For a run whose loads have read the operator already. SPH_OK, or
+ * SPH_ENOMEM with ref unchanged. */
+int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness);
 
 /* The stencil's bytes. */
 size_t sph_stencil_bytes(const sph_stencil *s);

@@ -192,6 +192,23 @@ static void test_stencil_rows(void **state)
       }
     print_message("%d x %d lattice: %d stencil rows of %d\n", nx, ny, rows, nx * ny);
     assert_true(rows > 0);
+    /* released: the stencil force rows empty; each kept entry's slot is the pair's place of
+     * sph_stencil_pair (the stencil entry at its offset, seen from the row) */
+    assert_null(st->slot);
+    assert_int_equal(sph_stencil_release(st, op, NULL), SPH_OK);
+    assert_non_null(st->slot);
+    assert_true(st->nslot >= (size_t)op->start[op->rows]);
+    for (int a = 0; a < op->rows; a++) {
+      if (sph_stencil_force_row(st, a % nx, a / nx))
+        assert_int_equal(op->start[a + 1], op->start[a]);
+      for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+        int k = 0;
+        while (k < st->K && st->off[k] != op->idx[e] - a)
+          k++;
+        assert_true(k < st->K);
+        assert_int_equal(st->slot[e], (int)sph_stencil_pair(st, op->rows, a, k));
+      }
+    }
     sph_stencil_free(st);
     /* a lattice too small for a stencil force row: no stencil, no error */
     sph_operator_free(op);
