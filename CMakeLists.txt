@@ -7,7 +7,21 @@ set(CMAKE_C_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_C_FLAGS_RELEASE "-O3 -march=x86-64-v2 -DNDEBUG")
+# The instruction set: x86-64-v3 (AVX2) where the building machine has it, else x86-64-v2, and no FMA
+# either way (-mno-fma: gcc 12 fuses a multiply-add in a vectorised loop tail even in ISO C mode), so
+# that both builds give the same numbers bit for bit (README "Benchmark"); the binaries run where they
+# are built. -DSPH_MARCH="..." chooses the flags.
+if(NOT DEFINED SPH_MARCH)
+  include(CheckCSourceRuns)
+  check_c_source_runs("int main(void) { __builtin_cpu_init(); return !__builtin_cpu_supports(\"x86-64-v3\"); }"
+                      SPH_CPU_X86_64_V3)
+  if(SPH_CPU_X86_64_V3)
+    set(SPH_MARCH "-march=x86-64-v3 -mno-fma")
+  else()
+    set(SPH_MARCH "-march=x86-64-v2")
+  endif()
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O3 ${SPH_MARCH} -DNDEBUG")
 add_compile_options(-Wall -Wextra -pedantic)
 
 find_package(PkgConfig REQUIRED)

@@ -16,6 +16,15 @@ void sph_output_versions(FILE *f)
 #ifdef __VERSION__
   fprintf(f, "# compiler: gcc-compatible %s\n", __VERSION__);
 #endif
+#if defined(__AVX2__) && !defined(__FMA__)
+  fprintf(f, "# instruction_set: x86-64-v3 (AVX2), no FMA\n");
+#elif defined(__AVX2__)
+  fprintf(f, "# instruction_set: x86-64-v3 (AVX2) with FMA\n");
+#elif defined(__SSE4_2__)
+  fprintf(f, "# instruction_set: x86-64-v2 (SSE4.2)\n");
+#else
+  fprintf(f, "# instruction_set: baseline\n");
+#endif
   fprintf(f, "# gsl: %s\n# freefem: %s\n# gmsh: %s\n", GSL_VERSION, SPH_FREEFEM_VERSION, SPH_GMSH_VERSION);
 }
 
