@@ -99,6 +99,7 @@ int main(int argc, char **argv)
     fprintf(stderr, "sph_move_jump: PARTICLES '%s': expected a whole number in [4, 1e8]\n", argv[2]);
     return 1;
   }
+  errno = 0;
   const double T = strtod(argv[3], &end);
   if (end == argv[3] || *end || errno || !isfinite(T) || T < 0) {
     fprintf(stderr, "sph_move_jump: TIME '%s': expected a finite number >= 0\n", argv[3]);
@@ -115,6 +116,8 @@ int main(int argc, char **argv)
   }
   sph_case c;
   int rc = sph_case_load(&c, argv[1], nset, set);
+  if (!rc && T > c.t_end)
+    rc = sph_error(SPH_EINVAL, "TIME %g: beyond the case's [time] end = %g", T, c.t_end);
   if (!rc)
     rc = move_jump(&c, (int)n, T);
   if (rc) {

@@ -170,8 +170,8 @@ static int val_compare_tmax(const val_compare_args *o, double *tmax)
     if (!o->tmax)
         return SPH_OK;
     *tmax = strtod(o->tmax, &end);
-    if (end == o->tmax || *end || isnan(*tmax))
-        return sph_error(SPH_EUSAGE, "--tmax %s: not a number", o->tmax);
+    if (end == o->tmax || *end || !(*tmax > 0))
+        return sph_error(SPH_EUSAGE, "--tmax %s: expected a positive time", o->tmax);
     return SPH_OK;
 }
 

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "val_field.h"
+#include "val_cli.h"
 
 /* the gold's field file, read, and the case's grid */
 typedef struct {
@@ -63,8 +64,10 @@ int val_report_fields_any(const val_report *rep, const sph_case *c)
 /* The FEM run matched to SPH entry m (its rows' matched reference "fem <label>"), or NULL. */
 static const val_manifest_entry *val_report_matched_fem(const val_report *rep, const val_manifest_entry *m)
 {
-    long n = strtol(m->a, NULL, 10);
+    long n;
     size_t i, j;
+    if (val_cli_count(m->a, &n))
+        return NULL;
     for (i = 0; i < rep->nrows; i++) {
         const val_row *r = &rep->rows[i];
         if (strcmp(r->case_name, m->case_name) || r->particles != n || strcmp(r->kernel, m->b) ||
