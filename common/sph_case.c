@@ -90,6 +90,9 @@ static const case_key keys[] = {
   {"fem", "gold_levels", K_STR, OFF(fem_gold_levels), "", NULL, 0, 0, 0, 0},
   {"fem", "gold_quad", K_STR, OFF(fem_gold_quad), "2", "2|5", 0, 0, 0, 0},
   {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0, 0},
+  /* Newton's linear solver and when its tangent is assembled (reference/hyper.edp) */
+  {"fem", "linear_solver", K_STR, OFF(fem_linear_solver), "cg", "cg|umfpack", 0, 0, 0, 0},
+  {"fem", "tangent", K_STR, OFF(fem_tangent), "step", "step|keep", 0, 0, 0, 0},
   {"fem", "newton_tol", K_REAL, OFF(newton_tol), "1e-10", NULL, 0, 1, 1, 0},
   {"fem", "newton_max", K_INT, OFF(newton_max), "25", NULL, 1, 1000, 0, 0},
   {"ladder", "particles", K_INTLIST, OFF(ladder_particles), "", NULL, 4, INF, 0, OFF(n_ladder_particles)},

@@ -80,6 +80,8 @@ typedef struct {
   char fem_gold[SPH_CASE_STR]; /* how make reference makes the gold: study | two-level */
   char fem_gold_levels[SPH_CASE_STR]; /* study: its levels "m:N m:N ..." ("": the recipe in reference/CMakeLists.txt) */
   char fem_gold_quad[SPH_CASE_STR];   /* study: the quadrature of stress, energy and tangent, 2 or 5 */
+  char fem_linear_solver[SPH_CASE_STR]; /* Newton's linear solver: cg | umfpack */
+  char fem_tangent[SPH_CASE_STR];     /* Newton's tangent: step (at each predictor) | keep (across steps) */
   double newton_tol;
   /* [ladder]: refinement levels of the harness (labels nightly, paper) */
   int ladder_particles[SPH_CASE_LIST], n_ladder_particles, ladder_long[SPH_CASE_LIST], n_ladder_long;

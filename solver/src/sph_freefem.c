@@ -54,5 +54,6 @@ int sph_case_write_freefem(const sph_case *c, void *file)
           c->fields_nx, c->fields_ny, c->fields_every);
   fprintf(f, "int femSteps = %d;  string femScheme = \"%s\";  real newtonTol = %.17g;  int newtonMax = %d;\n",
           c->steps, c->scheme, c->newton_tol, c->newton_max);
+  fprintf(f, "string femSolver = \"%s\";  string femTangent = \"%s\";\n", c->fem_linear_solver, c->fem_tangent);
   return ferror(f) ? sph_error(SPH_EIO, "write error in the FreeFEM include") : SPH_OK;
 }
