@@ -56,6 +56,9 @@ endif()
 # every committed gold field file is complete: header, grid, six estimates, every point at every field time
 add_test(NAME fem_gold_fields COMMAND ${FEM_TESTS}/test-gold-fields ${FEM_DIR}/gold)
 set_tests_properties(fem_gold_fields PROPERTIES LABELS "unit;fem" TIMEOUT 60)
+# the gold's error estimate on known inputs: Richardson, the unconfirmed order below 1, the difference
+add_test(NAME fem_estimate COMMAND ${FEM_TESTS}/test-estimate)
+set_tests_properties(fem_estimate PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 # the committed gold file is complete (101 rows, error estimate keys)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 
@@ -74,128 +77,97 @@ endif()
 set_tests_properties(${fem_unit_tests} PROPERTIES LABELS "unit;fem" ENVIRONMENT "${FEM_ENV}"
                      TIMEOUT 120)
 
-# --- the reference study and the gold file (long: about 25 min of one core) --------------
-# `make reference` (reference/regenerate: fem_gold and fem_gold_maxwell side by side) = fem_gold reruns the gold ladder (the 7-point
-# rule, which removes the 3-point rule's late corner event: reference/README.md; two runs at a
-# time, the finest level first; m = 56 with 3200 steps is 1300 s of cpu) and rewrites
-# reference/gold/swing.csv and the study table in the build tree. The time, graded and Euler
-# ladders of the study are not part of the gold: reference/study without --gold-only runs them.
-if(TARGET sphsolid)
-  set(FEM_CASE_ARGS --sphsolid $<TARGET_FILE:sphsolid>)
-  set(FEM_DEPENDS sphsolid)
-else()
-  set(FEM_CASE_ARGS --case-idp ${FEM_TESTS}/swing-case.idp)
-  set(FEM_DEPENDS "")
-endif()
-add_custom_target(fem_gold
-  COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV}
-          nice -n 10 ${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS}
-          --work ${CMAKE_CURRENT_BINARY_DIR}/study --gold ${FEM_DIR}/gold/swing.csv
-          --quad 5 --levels "14:800 28:1600 56:3200" --gold-only --window 3.5 --jobs 2
-  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-  USES_TERMINAL
-  COMMENT "FEM reference study and gold file (long)")
-if(FEM_DEPENDS)
-  add_dependencies(fem_gold ${FEM_DEPENDS})
-endif()
-# make nightly: the gold ladder again into the build tree (the reference with its estimate),
-# checked against the committed gold; started first (COST), ~25 min of one core
-string(REPLACE ";" " " FEM_CASE_ARGS_SH "${FEM_CASE_ARGS}")
-add_test(NAME fem_regen_swing
-  COMMAND sh -c "${FEM_DIR}/study ${SPH_CASES}/swing.ini ${FEM_CASE_ARGS_SH} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/study --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv --quad 5 --levels '14:800 28:1600 56:3200' --gold-only --window 3.5 --jobs 2 && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.csv ${FEM_DIR}/gold/swing.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/swing.fields.csv ${FEM_DIR}/gold/swing.fields.csv"
-  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(fem_regen_swing PROPERTIES LABELS "nightly;fem;regen" COST 100000 TIMEOUT 5400
-  ENVIRONMENT "${FEM_ENV}")
 # the regeneration check itself: identical files pass, a 0.1 % change of one value or a missing
 # column fails naming the column
 add_test(NAME fem_gold_check COMMAND ${FEM_TESTS}/test-gold-check ${FEM_DIR}/gold-check ${FEM_DIR}/gold/swing-maxwell-5.csv)
 set_tests_properties(fem_gold_check PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 
-# Gold files of the Maxwell cases (every case file with [material] model = maxwell): the study's gold
-# ladder, three Newmark levels m:N = 12:800, 24:1600, 48:3200 (3-point rule), the error the last level
-# difference (reference/study); of every case with [fem] gold_levels (swing-large): the study's gold
-# ladder on those levels with [fem] gold_quad; and of every case with [fem] gold = two-level: two
-# levels, m = 12 / 800 and m = 24 / 1600 steps, the error their difference (gold-two-level).
-# `make reference` runs these beside fem_gold.
+
+# --- the gold files (long; `make reference` = reference/regenerate) --------------------------
+# Every case file with a gold recipe gets a target fem_gold_<case> that rewrites
+# reference/gold/<case>.csv and <case>.fields.csv, a nightly test fem_regen_<case> (label regen) that
+# makes the gold again in the build tree and checks that it reproduces the committed files, and a line
+# of golds.txt: `make reference` runs those commands two at a time, the costliest first (by the cpu
+# time the committed gold records), each level run after run on one core. The recipe, from the case:
+#  [fem] gold_levels (with gold_quad and [thresholds] window): the study's gold ladder on those levels
+#    (reference/study; the error from the level differences);
+#  [material] model = maxwell without gold_levels: the same on m:N = 12:800 24:1600 48:3200;
+#  [fem] gold = two-level: gold-two-level on m = 12 / 800 and m = 24 / 1600 steps (their difference);
+#  [period] component = ux|uy: gold-two-level on 3 and 5 square cells across the thickness with 1000
+#    and 2000 steps (dt = 1e-3 fails in Newton at t = 0.025 on m = 5 at Vf = 0.05), then gold-period
+#    (the period and amplitude-decay estimates from the same two levels).
+# In a command, @GOLD@ is the gold file written, @WORK@ the working directory and @JOBS@ the runs at
+# a time (2 for a target alone, 1 in make reference, which runs two golds at a time).
 file(GLOB FEM_CASE_FILES ${SPH_CASES}/*.ini)
-set(FEM_TWO_LEVEL_COMMANDS "")
 set(FEM_MAXWELL_LEVELS "12:800 24:1600 48:3200")
+string(REPLACE ";" " " FEM_ENV_SH "${FEM_ENV}")
+set(FEM_GOLD_LIST "")
 foreach(ini IN LISTS FEM_CASE_FILES)
   file(STRINGS ${ini} model_line REGEX "^[ \t]*model[ \t]*=[ \t]*maxwell")
   file(STRINGS ${ini} two_level_line REGEX "^[ \t]*gold[ \t]*=[ \t]*two-level")
   file(STRINGS ${ini} levels_line REGEX "^[ \t]*gold_levels[ \t]*=[ \t]*[0-9]")
   file(STRINGS ${ini} quad_line REGEX "^[ \t]*gold_quad[ \t]*=[ \t]*[25]")
   file(STRINGS ${ini} window_line REGEX "^[ \t]*window[ \t]*=[ \t]*[0-9]")
+  file(STRINGS ${ini} period_line REGEX "^[ \t]*component[ \t]*=[ \t]*u[xy]")
   get_filename_component(stem ${ini} NAME_WE)
-  set(regen_cmd "")
-  if(levels_line) # [fem] gold_levels (and gold_quad, [thresholds] window): the study's gold ladder on them
-    string(REGEX REPLACE "^[ \t]*gold_levels[ \t]*=[ \t]*([0-9: ]*[0-9]).*" "\\1" levels "${levels_line}")
+  set(gold_cmd "")
+  if(levels_line OR model_line)
+    set(levels ${FEM_MAXWELL_LEVELS})
+    if(levels_line)
+      string(REGEX REPLACE "^[ \t]*gold_levels[ \t]*=[ \t]*([0-9: ]*[0-9]).*" "\\1" levels "${levels_line}")
+    endif()
     set(quad 2)
     if(quad_line)
       string(REGEX REPLACE "^[ \t]*gold_quad[ \t]*=[ \t]*([25]).*" "\\1" quad "${quad_line}")
     endif()
-    set(window_args "")
+    set(window_sh "")
     if(window_line)
       string(REGEX REPLACE "^[ \t]*window[ \t]*=[ \t]*([0-9.eE+-]+).*" "\\1" window "${window_line}")
-      set(window_args --window ${window})
+      set(window_sh "--window ${window}")
     endif()
-    string(REPLACE ";" " " window_sh "${window_args}")
-    list(APPEND FEM_TWO_LEVEL_COMMANDS
-      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
-              ${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/gold-study/${stem}
-              --gold ${FEM_DIR}/gold/${stem}.csv --levels ${levels} --quad ${quad} ${window_args} --gold-only --jobs 2)
-    set(regen_cmd "${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem} --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --levels '${levels}' --quad ${quad} ${window_sh} --gold-only --jobs 2")
-  elseif(model_line)
-    list(APPEND FEM_TWO_LEVEL_COMMANDS
-      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
-              ${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/gold-maxwell/${stem}
-              --gold ${FEM_DIR}/gold/${stem}.csv --levels ${FEM_MAXWELL_LEVELS} --gold-only --jobs 2)
-    set(regen_cmd "${FEM_DIR}/study ${ini} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem} --gold ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --levels '${FEM_MAXWELL_LEVELS}' --gold-only --jobs 2")
+    set(gold_cmd "${FEM_DIR}/study ${ini} --work @WORK@ --gold @GOLD@ --levels '${levels}' --quad ${quad} ${window_sh} --gold-only --jobs @JOBS@")
   elseif(two_level_line)
-    list(APPEND FEM_TWO_LEVEL_COMMANDS
-      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
-              ${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600
-              --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv)
-    set(regen_cmd "${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600 --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv")
-  endif()
-  if(regen_cmd)
-    # make nightly regenerates each gold beside the committed file and checks that it is reproduced
-    add_test(NAME fem_regen_${stem}
-      COMMAND sh -c "${regen_cmd} && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.fields.csv ${FEM_DIR}/gold/${stem}.fields.csv")
-    set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST 300 TIMEOUT 3600
-      ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
-  endif()
-endforeach()
-# Gold files of the oscillating cases (a case file with [period] component = ux or uy: the plate):
-# gold-two-level on 3 and 5 square cells across the thickness with 1000 and 2000 Newmark steps
-# (dt = 1e-3, 5e-4; with dt = 1e-3 Newton fails at t = 0.025 on m = 5 at Vf = 0.05), then gold-period
-# adds the period and amplitude-decay estimates from the same two levels; about 5.5 min of one core
-# per case.
-foreach(ini IN LISTS FEM_CASE_FILES)
-  file(STRINGS ${ini} period_line REGEX "^[ \t]*component[ \t]*=[ \t]*u[xy]")
-  if(period_line)
-    get_filename_component(stem ${ini} NAME_WE)
+    set(gold_cmd "${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600 --work @WORK@ -o @GOLD@")
+  elseif(period_line)
     string(REGEX REPLACE ".*=[ \t]*(u[xy]).*" "\\1" comp "${period_line}")
-    set(gold_cmd ${FEM_DIR}/gold-two-level ${ini} --coarse 3:1000 --fine 5:2000)
-    list(APPEND FEM_TWO_LEVEL_COMMANDS
-      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid>
-              ${gold_cmd} --work ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level -o ${FEM_DIR}/gold/${stem}.csv
-      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV}
-              ${FEM_DIR}/gold-period ${FEM_DIR}/gold/${stem}.csv --component ${comp}
-              --coarse ${CMAKE_CURRENT_BINARY_DIR}/gold-two-level/${stem}_m3_n1000.csv)
-    string(REPLACE ";" " " gold_sh "${gold_cmd}")
-    add_test(NAME fem_regen_${stem}
-      COMMAND sh -c "${gold_sh} --work ${CMAKE_CURRENT_BINARY_DIR}/regen/work -o ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv && ${FEM_DIR}/gold-period ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv --component ${comp} --coarse ${CMAKE_CURRENT_BINARY_DIR}/regen/work/${stem}_m3_n1000.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv ${FEM_DIR}/gold/${stem}.csv && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.fields.csv ${FEM_DIR}/gold/${stem}.fields.csv")
-    set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST 300 TIMEOUT 3600
-      ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
+    set(gold_cmd "${FEM_DIR}/gold-two-level ${ini} --coarse 3:1000 --fine 5:2000 --work @WORK@ -o @GOLD@ && ${FEM_DIR}/gold-period @GOLD@ --component ${comp} --coarse @WORK@/${stem}_m3_n1000.csv")
     # the committed gold is complete: the period keys, the output grid, Newmark's energy
     add_test(NAME fem_gold_${stem} COMMAND ${FEM_TESTS}/test-gold-period ${FEM_DIR}/gold/${stem}.csv ${ini}
              $<TARGET_FILE:sphsolid>)
     set_tests_properties(fem_gold_${stem} PROPERTIES LABELS "unit;fem" TIMEOUT 60)
   endif()
+  if(gold_cmd)
+    set(gold ${FEM_DIR}/gold/${stem}.csv)
+    # the cost: the cpu seconds of the committed gold's finest run (0 for a new gold)
+    set(cost 0)
+    if(EXISTS ${gold})
+      file(STRINGS ${gold} cpu_line REGEX "^# cpu_time_s: [0-9]")
+      if(cpu_line)
+        string(REGEX REPLACE "^# cpu_time_s: ([0-9]+).*" "\\1" cost "${cpu_line}")
+      endif()
+    endif()
+    string(REPLACE "@GOLD@" "${gold}" target_cmd "${gold_cmd}")
+    string(REPLACE "@WORK@" "${CMAKE_CURRENT_BINARY_DIR}/gold-work/${stem}" target_cmd "${target_cmd}")
+    string(REPLACE "@JOBS@" "1" pool_cmd "${target_cmd}")
+    string(REPLACE "@JOBS@" "2" target_cmd "${target_cmd}")
+    add_custom_target(fem_gold_${stem}
+      COMMAND ${CMAKE_COMMAND} -E env ${FEM_ENV} SPHSOLID=$<TARGET_FILE:sphsolid> sh -c "${target_cmd}"
+      USES_TERMINAL COMMENT "FEM gold file of ${stem} (long)")
+    add_dependencies(fem_gold_${stem} sphsolid)
+    string(APPEND FEM_GOLD_LIST "${cost}\t${stem}\t${gold}\texport ${FEM_ENV_SH} SPHSOLID=$<TARGET_FILE:sphsolid>; ${pool_cmd}\n")
+    # make nightly: the gold again in the build tree, checked against the committed files
+    set(regen ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv)
+    string(REPLACE "@GOLD@" "${regen}" regen_cmd "${gold_cmd}")
+    string(REPLACE "@WORK@" "${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}" regen_cmd "${regen_cmd}")
+    string(REPLACE "@JOBS@" "2" regen_cmd "${regen_cmd}")
+    add_test(NAME fem_regen_${stem}
+      COMMAND sh -c "${regen_cmd} && ${FEM_DIR}/gold-check ${regen} ${gold} && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.fields.csv ${FEM_DIR}/gold/${stem}.fields.csv"
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    # COST: the costliest start first; the timeout allows a loaded machine 3x the committed cpu time
+    math(EXPR regen_timeout "3600 + 3 * ${cost}")
+    set_tests_properties(fem_regen_${stem} PROPERTIES LABELS "nightly;fem;regen" COST ${cost}
+      TIMEOUT ${regen_timeout} ENVIRONMENT "${FEM_ENV};SPHSOLID=$<TARGET_FILE:sphsolid>")
+  endif()
 endforeach()
-if(FEM_TWO_LEVEL_COMMANDS)
-  add_custom_target(fem_gold_maxwell ${FEM_TWO_LEVEL_COMMANDS}
-    USES_TERMINAL COMMENT "FEM gold files of the Maxwell cases (three levels), swing-large and the oscillating cases (two levels)")
-  add_dependencies(fem_gold_maxwell sphsolid)
-endif()
+# golds.txt: cost <TAB> case <TAB> gold file <TAB> the command that makes it (reference/regenerate)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/golds.txt CONTENT "${FEM_GOLD_LIST}")

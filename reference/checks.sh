@@ -31,10 +31,16 @@ commit_tmp() { # path: $path.tmp, complete, becomes $path
 }
 # observed order of two successive level differences (levels a factor 2 apart)
 order() { awk -v a="$1" -v b="$2" 'BEGIN { if (a > 0 && b > 0) printf "%.2f", log(a/b)/log(2); else printf "-" }'; }
-estimate() {   # d_last p_prev p_last -> "est method"
+# estimate d_last p_prev p_last -> "est method": the error of the finest level from the last level
+# difference d and the observed orders. Richardson d / (2^p - 1) when the last two orders agree within
+# 25 % (p_last >= 0.3); otherwise the larger of d and d / (2^p_last - 1) for an observed 0 < p_last < 1
+# (an error C h^p with p < 1 is larger than the difference that halving h makes), else d.
+estimate() {
   awk -v d="$1" -v p1="$2" -v p2="$3" 'BEGIN {
     if (p1 != "" && p2 != "" && p1 != "-" && p2 != "-" && p2 >= 0.3 && (p1 - p2 <= 0.25*(p1 > p2 ? p1 : p2)) && (p2 - p1 <= 0.25*(p1 > p2 ? p1 : p2)))
       printf "%.3e richardson(p=%.2f)", d/(2^p2 - 1), p2
+    else if (p2 != "" && p2 != "-" && p2 > 0 && p2 < 1)
+      printf "%.3e richardson_unconfirmed(p=%s,%s_not_stable)", d/(2^p2 - 1), p1, p2
     else printf "%.3e difference(p=%s,%s_not_stable)", d, p1, p2 }'
 }
 # case_has_fields CASE.ini [CASE.idp]: true when the case has a [fields] sample grid (fieldNX >= 2 in
