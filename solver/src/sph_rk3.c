@@ -2,12 +2,19 @@
 
 #include <stdlib.h>
 
+#include "sph_error.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 sph_rk3_workspace *sph_rk3_alloc(size_t n)
 {
   sph_rk3_workspace *w = malloc(sizeof *w);
   if (!w)
     return NULL;
   w->n = n;
+  w->split = (sph_rk3_split){.units = (long)n, .per_unit = 1, .nseg = 1, .width = {1}};
   w->k = malloc(n * sizeof *w->k);
   w->y1 = malloc(n * sizeof *w->y1);
   w->e = malloc(n * sizeof *w->e);
@@ -28,40 +35,78 @@ void sph_rk3_free(sph_rk3_workspace *w)
   free(w);
 }
 
-static void rk3_euler(sph_euler_fn euler, void *params, long n, double dt, const double *y, const double *k,
-                      double *out)
+int sph_rk3_split_set(sph_rk3_workspace *w, const sph_rk3_split *s)
 {
-  if (euler) {
-    euler(dt, y, k, out, params);
-    return;
+  if (s->units < 1 || s->per_unit < 1 || s->nseg < 1 || s->nseg > SPH_RK3_SEGMENTS)
+    return sph_error(SPH_EINVAL, "integrator split: %ld units of %ld items in %d segments", s->units, s->per_unit,
+                     s->nseg);
+  size_t covered = 0;
+  for (int g = 0; g < s->nseg; g++) {
+    if (s->width[g] < 1)
+      return sph_error(SPH_EINVAL, "integrator split: segment %d has width %d", g, s->width[g]);
+    covered += (size_t)s->width[g] * (size_t)s->units * (size_t)s->per_unit;
   }
-#pragma omp parallel for schedule(static) if (n >= SPH_OMP_MIN_VECTOR)
-  for (long i = 0; i < n; i++)
-    out[i] = y[i] + dt * k[i];
+  if (covered > w->n)
+    return sph_error(SPH_EINVAL, "integrator split: %zu entries in the segments, %zu in the state", covered, w->n);
+  w->split = *s;
+  return SPH_OK;
+}
+
+/* out[i] = a y[i] + b z[i] (out may be y or z). Each thread takes the units schedule(static) gives it
+ * (libgomp: one contiguous range, the first units % threads threads one unit more) in every segment; the
+ * scalars after the segments go to the last thread. */
+static void rk3_combine(const sph_rk3_workspace *w, double a, const double *y, double b, const double *z, double *out)
+{
+  const sph_rk3_split *s = &w->split;
+  const long n = (long)w->n;
+#pragma omp parallel if (n >= SPH_OMP_MIN_VECTOR)
+  {
+#ifdef _OPENMP
+    const long nt = omp_get_num_threads(), id = omp_get_thread_num();
+#else
+    const long nt = 1, id = 0;
+#endif
+    const long q = s->units / nt, r = s->units % nt;
+    const long u0 = id * q + (id < r ? id : r), u1 = u0 + q + (id < r);
+    long base = 0;
+    for (int g = 0; g < s->nseg; g++) {
+      const long per = (long)s->width[g] * s->per_unit, end = base + per * s->units;
+      for (long i = base + per * u0; i < base + per * u1; i++)
+        out[i] = a * y[i] + b * z[i];
+      base = end;
+    }
+    if (id == nt - 1)
+      for (long i = base; i < n; i++)
+        out[i] = a * y[i] + b * z[i];
+  }
+}
+
+static void rk3_euler(const sph_rk3_workspace *w, sph_euler_fn euler, void *params, double dt, const double *y,
+                      const double *k, double *out)
+{
+  if (euler)
+    euler(dt, y, k, out, params);
+  else /* y + dt k: 1 y is y exactly */
+    rk3_combine(w, 1.0, y, dt, k, out);
 }
 
 /* y1 = E(y); y2 = 3/4 y + 1/4 E(y1); y = 1/3 y + 2/3 E(y2), E the forward-Euler substep */
 int sph_rk3_step(sph_rk3_workspace *w, sph_rhs_fn f, sph_euler_fn euler, void *params, double t, double dt, double *y)
 {
-  const long n = (long)w->n;
   double *k = w->k, *y1 = w->y1, *e = w->e;
   int rc = f(t, y, k, params);
   if (rc)
     return rc;
-  rk3_euler(euler, params, n, dt, y, k, y1);
+  rk3_euler(w, euler, params, dt, y, k, y1);
   rc = f(t + dt, y1, k, params);
   if (rc)
     return rc;
-  rk3_euler(euler, params, n, dt, y1, k, e);
-#pragma omp parallel for schedule(static) if (n >= SPH_OMP_MIN_VECTOR)
-  for (long i = 0; i < n; i++)
-    y1[i] = 0.75 * y[i] + 0.25 * e[i];
+  rk3_euler(w, euler, params, dt, y1, k, e);
+  rk3_combine(w, 0.75, y, 0.25, e, y1);
   rc = f(t + 0.5 * dt, y1, k, params);
   if (rc)
     return rc;
-  rk3_euler(euler, params, n, dt, y1, k, e);
-#pragma omp parallel for schedule(static) if (n >= SPH_OMP_MIN_VECTOR)
-  for (long i = 0; i < n; i++)
-    y[i] = (1.0 / 3.0) * y[i] + (2.0 / 3.0) * e[i];
+  rk3_euler(w, euler, params, dt, y1, k, e);
+  rk3_combine(w, 1.0 / 3.0, y, 2.0 / 3.0, e, y);
   return 0;
 }

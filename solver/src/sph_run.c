@@ -283,6 +283,10 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   s->rows = malloc((size_t)nout * SPH_NCOL * sizeof *s->rows);
   probe pu = {0}, ps = {0};
   int rc = (!y || !w || !s->rows) ? sph_error(SPH_ENOMEM, "out of memory") : SPH_OK;
+  if (!rc) {
+    const sph_rk3_split sp = sph_system_split(&sys);
+    rc = sph_rk3_split_set(w, &sp);
+  }
   if (!rc)
     rc = sph_run_initial_state(c, m, load, y);
   s->ncol = load ? SPH_NCOL : SPH_NCOL_BASE;

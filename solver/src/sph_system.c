@@ -21,3 +21,13 @@ static void system_euler(double dt, const double *y, const double *k, double *ou
 }
 
 sph_euler_fn sph_system_euler(const sph_system *s) { return sph_model_euler(s->model) ? system_euler : NULL; }
+
+sph_rk3_split sph_system_split(const sph_system *s)
+{
+  const sph_model *m = s->model;
+  const int rows = m->p.form == &sph_form_referential && m->form_data;
+  sph_rk3_split sp = {.units = rows ? m->lat->ny : m->nb, .per_unit = rows ? m->lat->nx : 1, .nseg = 2, .width = {2, 2}};
+  if (m->p.form->nF)
+    sp.width[sp.nseg++] = m->p.form->nF;
+  return sp;
+}
