@@ -10,6 +10,10 @@ if(OpenMP_C_FOUND)
   target_link_libraries(sph PUBLIC OpenMP::OpenMP_C)
 endif()
 add_dependencies(sph sph_version)
+# the rate form's kernel loop vectorises with sqrt that sets no errno (its argument is a squared distance)
+# and both pieces of the spline evaluated (no trap on the division of the piece not selected); neither
+# option changes a result
+set_source_files_properties(src/sph_verlet.c PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
 add_executable(sphsolid main.c)
 target_link_libraries(sphsolid PRIVATE sph)

@@ -5,14 +5,15 @@
 #include "sph_error.h"
 #include "sph_kernel.h"
 
-/* One neighbour's share of the moment sums of eq. (2): M += vw r r^T, m -= vw r, r = x - x_b */
-static inline void correct_moments_add(double vw, double r0, double r1, double M[3], double m[2])
+/* One neighbour's share of the moment sums of eq. (2): M += vw r r^T, m -= vw r, r = x - x_b; M at a[0],
+ * a[st], a[2 st], m at a[3 st], a[4 st] */
+static inline void correct_moments_add(double vw, double r0, double r1, double *a, size_t st)
 {
-  M[0] += vw * r0 * r0;
-  M[1] += vw * r0 * r1;
-  M[2] += vw * r1 * r1;
-  m[0] -= vw * r0;
-  m[1] -= vw * r1;
+  a[0] += vw * r0 * r0;
+  a[st] += vw * r0 * r1;
+  a[2 * st] += vw * r1 * r1;
+  a[3 * st] -= vw * r0;
+  a[4 * st] -= vw * r1;
 }
 
 /* beta = M^-1 m (eq. 2) and det M; SPH_ESING if M is singular */
@@ -30,12 +31,12 @@ static int correct_solve(const double M[3], const double m[2], const double x[2]
 /* Moment sums at x: M = sum V r(x)r W, m = -sum V r W with r = x - x_b (eq. 2); beta = M^-1 m. */
 static int correct_beta(const sph_kernel_type *kf, double h, const double x[2], size_t nb, const double *xb, const double *Vb, double beta[2])
 {
-  double M[3] = {0, 0, 0}, m[2] = {0, 0}, det;
+  double a[5] = {0, 0, 0, 0, 0}, det; /* M, m */
   for (size_t b = 0; b < nb; b++) {
     const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
-    correct_moments_add(Vb[b] * sph_kernel_w(kf, h, hypot(r0, r1)), r0, r1, M, m);
+    correct_moments_add(Vb[b] * sph_kernel_w(kf, h, hypot(r0, r1)), r0, r1, a, 1);
   }
-  return correct_solve(M, m, x, beta, &det);
+  return correct_solve(a, a + 3, x, beta, &det);
 }
 
 /* alpha(x) = 1 / sum V [1 + beta.(x - x_b)] W (eq. 3); W~_b = alpha W_b [1 + beta.r] (eq. 1) */
@@ -61,57 +62,133 @@ static double correct_value(const sph_kernel_type *kf, double h, const double x[
   return alpha * sph_kernel_w(kf, h, hypot(r0, r1)) * (1.0 + beta[0] * r0 + beta[1] * r1);
 }
 
+/* The moment sums of the analytic gradient, in a[CORRECT_SUMS]: M (3) and m (2) of eq. (2), then
+ * d/dx_0 of M (3) and m (2), then d/dx_1 of M (3) and m (2) */
+#define CORRECT_SUMS 15
+
+/* One neighbour's terms of those sums (sum q at a[q st]): r = x - x_b, vw = V_b W_b, vg = V_b grad W_b;
+ * dr/dx_k = e_k */
+static inline void correct_pair_moments(double r0, double r1, double vw, double vg0, double vg1, double *a, size_t st)
+{
+  correct_moments_add(vw, r0, r1, a, st);
+  a[5 * st] += 2.0 * r0 * vw + r0 * r0 * vg0;
+  a[6 * st] += r1 * vw + r0 * r1 * vg0;
+  a[7 * st] += r1 * r1 * vg0;
+  a[8 * st] -= vw + r0 * vg0;
+  a[9 * st] -= r1 * vg0;
+  a[10 * st] += r0 * r0 * vg1;
+  a[11 * st] += r0 * vw + r0 * r1 * vg1;
+  a[12 * st] += 2.0 * r1 * vw + r1 * r1 * vg1;
+  a[13 * st] -= r0 * vg1;
+  a[14 * st] -= vw + r1 * vg1;
+}
+
+/* beta = M^-1 m (eq. 2) and d beta / dx_k = M^-1 (dm - dM beta) from the sums a; SPH_ESING as correct_solve */
+static int correct_coefficients(const double x[2], const double a[CORRECT_SUMS], double beta[2], double dbeta[2][2])
+{
+  double det = 0; /* set by correct_solve */
+  const double *M = a;
+  const int rc = correct_solve(M, a + 3, x, beta, &det);
+  if (rc)
+    return rc;
+  for (int k = 0; k < 2; k++) {
+    const double *dM = a + 5 + 5 * k, *dm = a + 8 + 5 * k;
+    const double q0 = dm[0] - (dM[0] * beta[0] + dM[1] * beta[1]);
+    const double q1 = dm[1] - (dM[1] * beta[0] + dM[2] * beta[1]);
+    dbeta[k][0] = (M[2] * q0 - M[1] * q1) / det;
+    dbeta[k][1] = (M[0] * q1 - M[1] * q0) / det;
+  }
+  return SPH_OK;
+}
+
+/* One neighbour of eq. (1) before alpha: c = 1 + beta.r, *w <- c W_b, g <- d(c W_b)/dx = dc W_b + c grad W_b;
+ * the sums s = sum V c W and ds = sum V d(c W)/dx of eq. (3). db = (beta, d beta/dx_0, d beta/dx_1). */
+static inline void correct_pair_linear(double r0, double r1, double V, double b0, double b1, double d00, double d01,
+                                       double d10, double d11, double *w, double *g0, double *g1, double *s, double *ds0,
+                                       double *ds1)
+{
+  const double c = 1.0 + b0 * r0 + b1 * r1;
+  *s += V * c * *w;
+  const double dc0 = d00 * r0 + d01 * r1 + b0, dc1 = d10 * r0 + d11 * r1 + b1;
+  *g0 = dc0 * *w + c * *g0;
+  *ds0 += V * *g0;
+  *g1 = dc1 * *w + c * *g1;
+  *ds1 += V * *g1;
+  *w = c * *w;
+}
+
+/* alpha = 1 / s (eq. 3) applied: W~ = alpha c W, grad W~ = alpha d(c W)/dx - alpha^2 ds c W */
+static inline void correct_pair_alpha(double alpha, double ds0, double ds1, double *w, double *g0, double *g1)
+{
+  *g0 = alpha * *g0 - alpha * alpha * ds0 * *w;
+  *g1 = alpha * *g1 - alpha * alpha * ds1 * *w;
+  *w *= alpha;
+}
+
 /* Exact derivative of eqs. (1)-(3): d beta = M^-1 (dm - dM beta), d alpha = -alpha^2 ds, given the
  * spline's W_b(x) in Wt and grad W_b(x) in gWt (overwritten by W~_b, grad W~_b). */
 static int correct_analytic_given(const double x[2], size_t nb, const double *xb, const double *Vb, double *Wt,
                                   double *gWt)
 {
-  double M[3] = {0, 0, 0}, mv[2] = {0, 0}, dM[2][3] = {{0}}, dm[2][2] = {{0}};
-  for (size_t b = 0; b < nb; b++) {
-    const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
-    const double vw = Vb[b] * Wt[b], vg0 = Vb[b] * gWt[2 * b], vg1 = Vb[b] * gWt[2 * b + 1];
-    correct_moments_add(vw, r0, r1, M, mv);
-    /* d/dx_k of M = sum V r r^T W and m = -sum V r W, dr/dx_k = e_k, written out per k */
-    dM[0][0] += 2.0 * r0 * vw + r0 * r0 * vg0;
-    dM[0][1] += r1 * vw + r0 * r1 * vg0;
-    dM[0][2] += r1 * r1 * vg0;
-    dm[0][0] -= vw + r0 * vg0;
-    dm[0][1] -= r1 * vg0;
-    dM[1][0] += r0 * r0 * vg1;
-    dM[1][1] += r0 * vw + r0 * r1 * vg1;
-    dM[1][2] += 2.0 * r1 * vw + r1 * r1 * vg1;
-    dm[1][0] -= r0 * vg1;
-    dm[1][1] -= vw + r1 * vg1;
-  }
-  double beta[2] = {0, 0}, det = 0; /* set by correct_solve */
-  const int rc = correct_solve(M, mv, x, beta, &det);
+  double a[CORRECT_SUMS] = {0};
+  for (size_t b = 0; b < nb; b++)
+    correct_pair_moments(x[0] - xb[2 * b], x[1] - xb[2 * b + 1], Vb[b] * Wt[b], Vb[b] * gWt[2 * b],
+                         Vb[b] * gWt[2 * b + 1], a, 1);
+  double beta[2], dbeta[2][2];
+  const int rc = correct_coefficients(x, a, beta, dbeta);
   if (rc)
     return rc;
-  double dbeta[2][2];
-  for (int k = 0; k < 2; k++) {
-    const double q0 = dm[k][0] - (dM[k][0] * beta[0] + dM[k][1] * beta[1]);
-    const double q1 = dm[k][1] - (dM[k][1] * beta[0] + dM[k][2] * beta[1]);
-    dbeta[k][0] = (M[2] * q0 - M[1] * q1) / det;
-    dbeta[k][1] = (M[0] * q1 - M[1] * q0) / det;
-  }
-  double s = 0, ds[2] = {0, 0};
-  for (size_t b = 0; b < nb; b++) {
-    const double r[2] = {x[0] - xb[2 * b], x[1] - xb[2 * b + 1]};
-    const double w = Wt[b], c = 1.0 + beta[0] * r[0] + beta[1] * r[1];
-    s += Vb[b] * c * w;
-    for (int k = 0; k < 2; k++) {
-      const double dc = dbeta[k][0] * r[0] + dbeta[k][1] * r[1] + beta[k];
-      gWt[2 * b + k] = dc * w + c * gWt[2 * b + k]; /* d(W c), alpha applied below */
-      ds[k] += Vb[b] * gWt[2 * b + k];
-    }
-    Wt[b] = c * w;
-  }
+  double s = 0, ds0 = 0, ds1 = 0;
+  for (size_t b = 0; b < nb; b++)
+    correct_pair_linear(x[0] - xb[2 * b], x[1] - xb[2 * b + 1], Vb[b], beta[0], beta[1], dbeta[0][0], dbeta[0][1],
+                        dbeta[1][0], dbeta[1][1], &Wt[b], &gWt[2 * b], &gWt[2 * b + 1], &s, &ds0, &ds1);
   const double alpha = 1.0 / s;
-  for (size_t b = 0; b < nb; b++) {
-    for (int k = 0; k < 2; k++)
-      gWt[2 * b + k] = alpha * gWt[2 * b + k] - alpha * alpha * ds[k] * Wt[b];
-    Wt[b] *= alpha;
+  for (size_t b = 0; b < nb; b++)
+    correct_pair_alpha(alpha, ds0, ds1, &Wt[b], &gWt[2 * b], &gWt[2 * b + 1]);
+  return SPH_OK;
+}
+
+int sph_correct_given_lanes(int rows, const double *x, size_t K, const double *r0, const double *r1, const double *Vb,
+                            double *Wt, double *g0, double *g1, int bad[SPH_CORRECT_LANES])
+{
+  enum { L = SPH_CORRECT_LANES };
+  double a[CORRECT_SUMS * L] = {0}; /* sum q of lane l at L q + l */
+  for (size_t i = 0; i < K; i++) /* the lanes' sums side by side, each in its entries' order */
+#pragma omp simd
+    for (int l = 0; l < L; l++) {
+      const size_t m = L * i + (size_t)l;
+      correct_pair_moments(r0[m], r1[m], Vb[m] * Wt[m], Vb[m] * g0[m], Vb[m] * g1[m], a + l, L);
+    }
+  double c[6][L] = {{0}}; /* beta, d beta/dx_0, d beta/dx_1 per lane */
+  int nbad = 0;
+  for (int l = 0; l < L && l < rows; l++) {
+    double t[CORRECT_SUMS], beta[2], dbeta[2][2];
+    for (int q = 0; q < CORRECT_SUMS; q++)
+      t[q] = a[L * q + l];
+    bad[l] = correct_coefficients(x + 2 * l, t, beta, dbeta) != SPH_OK;
+    nbad += bad[l];
+    c[0][l] = beta[0], c[1][l] = beta[1], c[2][l] = dbeta[0][0], c[3][l] = dbeta[0][1], c[4][l] = dbeta[1][0],
+    c[5][l] = dbeta[1][1];
   }
+  if (nbad)
+    return SPH_ESING;
+  double s[L] = {0}, ds0[L] = {0}, ds1[L] = {0};
+  for (size_t i = 0; i < K; i++)
+#pragma omp simd
+    for (int l = 0; l < L; l++) {
+      const size_t m = L * i + (size_t)l;
+      correct_pair_linear(r0[m], r1[m], Vb[m], c[0][l], c[1][l], c[2][l], c[3][l], c[4][l], c[5][l], &Wt[m], &g0[m],
+                          &g1[m], &s[l], &ds0[l], &ds1[l]);
+    }
+  double alpha[L];
+  for (int l = 0; l < L; l++)
+    alpha[l] = 1.0 / s[l];
+  for (size_t i = 0; i < K; i++)
+#pragma omp simd
+    for (int l = 0; l < L; l++) {
+      const size_t m = L * i + (size_t)l;
+      correct_pair_alpha(alpha[l], ds0[l], ds1[l], &Wt[m], &g0[m], &g1[m]);
+    }
   return SPH_OK;
 }
 

@@ -36,20 +36,18 @@ double sph_kernel_dw(const sph_kernel_type *k, double h, double r);
 /* grad_x W(|x - xb|) = dW/dr (x - xb)/r, zero at r = 0. */
 void sph_kernel_grad(const sph_kernel_type *k, double h, const double d[2], double g[2]);
 
-/* W(h, r) and (dW/dr) / r of the cubic spline in one evaluation from hinv = 1 / h (no division
- * inside r < h), finite at r = 0 (grad W = (dW/dr / r) d); both 0 for r >= 2h. */
+/* W(h, r) and (dW/dr) / r of the cubic spline in one evaluation from hinv = 1 / h, finite at r = 0 (grad W = (dW/dr / r) d); both 0 for r >= 2h. */
 static inline void sph_kernel_cubic_w_dwr(double hinv, double r, double *w, double *dwr)
 {
-  const double q = r * hinv, s = (10.0 / (7.0 * M_PI)) * hinv * hinv;
-  if (q < 1.0) {
-    *w = s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    *dwr = s * hinv * hinv * (-3.0 + 2.25 * q); /* (-3 q + 9/4 q^2) / (h q) */
-  } else if (q < 2.0) {
-    const double t = 2.0 - q;
-    *w = s * 0.25 * t * t * t;
-    *dwr = -s * hinv * 0.75 * t * t / r;
-  } else
-    *w = *dwr = 0.0;
+  /* both pieces computed, then selected: no branch, so a loop over pairs vectorises (the outer piece's
+   * division by r = 0 is never selected) */
+  const double q = r * hinv, s = (10.0 / (7.0 * M_PI)) * hinv * hinv, t = 2.0 - q;
+  const double w_in = s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+  const double d_in = s * hinv * hinv * (-3.0 + 2.25 * q); /* (-3 q + 9/4 q^2) / (h q) */
+  const double w_out = s * 0.25 * t * t * t;
+  const double d_out = -s * hinv * 0.75 * t * t / r;
+  *w = q < 1.0 ? w_in : q < 2.0 ? w_out : 0.0;
+  *dwr = q < 1.0 ? d_in : q < 2.0 ? d_out : 0.0;
 }
 
 /* The same for any kernel function; the cubic spline inline, the others through their table.

@@ -128,7 +128,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   }
   op->start[nb] = (int)kept;
   for (int t = 0; t < v->threads && !rc; t++)
-    rc = sph_operator_buffers_reserve(&v->work[t], longest);
+    rc = sph_operator_buffers_reserve(&v->work[t], SPH_CORRECT_LANES * longest); /* verlet_rows' lanes */
   if (rc)
     return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
   /* each list in index order, so that the sums over pairs within S h do not depend on the skin */
@@ -148,12 +148,9 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
 }
 
 /* The pairs of row a within S h_a (R2 = S^2 h_a^2) into the buffers: positions, volumes, the
- * entries in map; with given, the kernel function's W_b(x_a) and grad W_b(x_a) = (dW/dr / r)
- * (x_a - x_b) too; the row's g zeroed. Returns their number. Inline, called with kf the literal
- * cubic spline or the table entry: the default's pass keeps the spline inline, no test per pair. */
-static inline size_t verlet_pairs(sph_operator *op, const double *pos, const double *V, int a, double hinv, double R2,
-                                  const sph_kernel_type *kf, int given, double *xb, double *Vb, double *Wt, double *gW,
-                                  int *map)
+ * entries in map; the row's g zeroed. Returns their number. */
+static size_t verlet_pairs(sph_operator *op, const double *pos, const double *V, int a, double R2, double *xb,
+                           double *Vb, int *map)
 {
   const int e0 = op->start[a], e1 = op->start[a + 1];
   const double xa0 = pos[2 * a], xa1 = pos[2 * a + 1];
@@ -167,30 +164,131 @@ static inline size_t verlet_pairs(sph_operator *op, const double *pos, const dou
     xb[2 * k] = pos[2 * j];
     xb[2 * k + 1] = pos[2 * j + 1];
     Vb[k] = V[j];
-    if (given) {
-      double dwr;
-      sph_kernel_w_dwr(kf, hinv, sqrt(d2), &Wt[k], &dwr);
-      gW[2 * k] = dwr * d0;
-      gW[2 * k + 1] = dwr * d1;
-    }
     map[k++] = e;
   }
   return k;
 }
 
+/* g_ab and S_a of row a from its entries' V_b grad W~_b (lane l of SPH_CORRECT_LANES, entry i at L i + l):
+ * the particle itself and the pairs beyond S h_a (V_b = 0, verlet_kernel_store) get g = 0 */
+static void verlet_row_store(sph_operator *op, int a, int l, const double *Vb, const double *g0, const double *g1)
+{
+  enum { L = SPH_CORRECT_LANES };
+  double s0 = 0, s1 = 0;
+  for (int e = op->start[a], i = 0; e < op->start[a + 1]; e++, i++) {
+    const size_t m = L * (size_t)i + (size_t)l;
+    if (Vb[m] == 0.0 || op->idx[e] == a) {
+      op->g[2 * e] = op->g[2 * e + 1] = 0.0;
+      continue;
+    }
+    op->g[2 * e] = Vb[m] * g0[m];
+    op->g[2 * e + 1] = Vb[m] * g1[m];
+    s0 += op->g[2 * e];
+    s1 += op->g[2 * e + 1];
+  }
+  op->S[2 * a] = s0;
+  op->S[2 * a + 1] = s1;
+}
+
+/* One entry of verlet_rows from the kernel function's w and dwr = (dW/dr) / r at d2 = |r|^2: W and
+ * grad W = dwr r within S h (d2 < R2); beyond, W = grad W = 0 and V_b = 0 (the mark verlet_row_store
+ * reads: no pair has V_b = 0) */
+static inline void verlet_kernel_store(size_t m, double d2, double R2, double w, double dwr, const double *r0,
+                                       const double *r1, double *Vb, double *Wt, double *g0, double *g1)
+{
+  const int within = d2 < R2;
+  Vb[m] = within ? Vb[m] : 0.0;
+  Wt[m] = within ? w : 0.0;
+  g0[m] = within ? dwr * r0[m] : 0.0;
+  g1[m] = within ? dwr * r1[m] : 0.0;
+}
+
+/* The kernel of the K x SPH_CORRECT_LANES entries of verlet_rows (lane l: 1 / h_l, R2_l = S^2 h_l^2):
+ * the cubic spline inline (the loop vectorises), any other kernel function through its table */
+static void verlet_kernels(const sph_kernel_type *kf, size_t K, const double *hinv, const double *R2,
+                           const double *r0, const double *r1, double *Vb, double *Wt, double *g0, double *g1)
+{
+  enum { L = SPH_CORRECT_LANES };
+  if (kf == &sph_kernel_cubic) {
+    for (size_t i = 0; i < K; i++)
+#pragma omp simd
+      for (int l = 0; l < L; l++) {
+        const size_t m = L * i + (size_t)l;
+        const double d2 = r0[m] * r0[m] + r1[m] * r1[m];
+        double w, dwr;
+        sph_kernel_cubic_w_dwr(hinv[l], sqrt(d2), &w, &dwr);
+        verlet_kernel_store(m, d2, R2[l], w, dwr, r0, r1, Vb, Wt, g0, g1);
+      }
+    return;
+  }
+  for (size_t m = 0; m < L * K; m++) {
+    const double d2 = r0[m] * r0[m] + r1[m] * r1[m];
+    double w, dwr;
+    sph_kernel_w_dwr(kf, hinv[m % L], sqrt(d2), &w, &dwr);
+    verlet_kernel_store(m, d2, R2[m % L], w, dwr, r0, r1, Vb, Wt, g0, g1);
+  }
+}
+
+/* Rows a0 <= a < a0 + rows (rows <= SPH_CORRECT_LANES) side by side, entry i of lane l at L i + l (the
+ * shorter lists padded with V = 0): r = x_a - x_b, V_b, the kernel function's W and grad W within S h_a
+ * (pairs beyond: 0, V_b = 0) in one vectorised pass over every entry of the lists, then the correction of eqs.
+ * (1)-(3) of all lanes at once (sph_correct_given_lanes; corrected: 0 leaves the kernel function's),
+ * then g and S. The same numbers as the pairs compacted one row at a time bit for bit: the kernel's
+ * formula per pair is the same and the pairs beyond S h_a and the padding add exact zeros to the sums,
+ * which run over each row's entries in order. Returns the first singular row, or -1. */
+static int verlet_rows(sph_operator *op, const double *pos, const double *V, const double *h, double h0,
+                              double S, const sph_kernel_type *kf, int corrected, int a0, int rows,
+                              sph_operator_buffers *b)
+{
+  enum { L = SPH_CORRECT_LANES };
+  double *r0 = b->xb, *r1 = b->xb + b->cap, *Vb = b->Vb, *Wt = b->Wt, *g0 = b->gW, *g1 = b->gW + b->cap;
+  double hinv[L], R2[L];
+  size_t K = 0;
+  for (int l = 0; l < L; l++) {
+    const int a = a0 + l;
+    const double ha = l < rows && h ? h[a] : h0;
+    hinv[l] = 1.0 / ha;
+    R2[l] = S * S * ha * ha;
+    const size_t n = l < rows ? (size_t)(op->start[a + 1] - op->start[a]) : 0;
+    K = n > K ? n : K;
+  }
+  for (int l = 0; l < L; l++) {
+    const int a = a0 + l;
+    const size_t n = l < rows ? (size_t)(op->start[a + 1] - op->start[a]) : 0;
+    const int *idx = l < rows ? op->idx + op->start[a] : NULL;
+    for (size_t i = 0; i < n; i++) {
+      const int j = idx[i];
+      r0[L * i + l] = pos[2 * a] - pos[2 * j];
+      r1[L * i + l] = pos[2 * a + 1] - pos[2 * j + 1];
+      Vb[L * i + l] = V[j];
+    }
+    for (size_t i = n; i < K; i++)
+      r0[L * i + l] = r1[L * i + l] = Vb[L * i + l] = 0.0;
+  }
+  verlet_kernels(kf, K, hinv, R2, r0, r1, Vb, Wt, g0, g1);
+  int bad[L] = {0};
+  if (corrected && sph_correct_given_lanes(rows, pos + 2 * a0, K, r0, r1, Vb, Wt, g0, g1, bad))
+    for (int l = 0; l < rows; l++)
+      if (bad[l])
+        return a0 + l;
+  for (int l = 0; l < rows; l++)
+    verlet_row_store(op, a0 + l, l, Vb, g0, g1);
+  return -1;
+}
+
 /* Kernel gradients at the current x_a with the current volumes and row a's smoothing length h_a
- * (gather form): g_ab = V_b grad W~_b(x_a; h_a) and S_a. The spline and its gradient in the pass
- * that selects the neighbours within S h_a (eqs. 1-3 then correct them); the FD mode (eq. 4)
- * evaluates the kernel at shifted points itself. */
+ * (gather form): g_ab = V_b grad W~_b(x_a; h_a) and S_a. The kernel function and its gradient with
+ * the selection of the neighbours within S h_a, SPH_CORRECT_LANES rows at a time (verlet_rows; eqs.
+ * 1-3 then correct them); the FD mode (eq. 4) evaluates the kernel at shifted points itself. */
 static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, const double *h)
 {
+  enum { L = SPH_CORRECT_LANES };
   sph_operator *op = v->op;
   const int nb = op->rows;
   const double fd_dh = v->fd_dh;
-  const int given = v->kernel != SPH_KERNEL_CORRECTED_FD;
+  const int given = v->kernel != SPH_KERNEL_CORRECTED_FD, corrected = v->kernel == SPH_KERNEL_CORRECTED;
   const sph_kernel_type *kf = v->kf;
   const double S = kf->support;
-  const int cubic = kf == &sph_kernel_cubic;
   int rc = SPH_OK, first = nb; /* first: the lowest particle whose correction is singular */
 #pragma omp parallel reduction(max : rc) reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
@@ -199,33 +297,41 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
 #else
     sph_operator_buffers *b = &v->work[0];
 #endif
-    double *xb = b->xb, *Vb = b->Vb, *Wt = b->Wt, *gW = b->gW;
-    int *map = b->nbr;
+    if (given) {
 #pragma omp for schedule(static)
-    for (int a = 0; a < nb; a++) {
-      const double ha = h ? h[a] : v->h, hinv = 1.0 / ha, R2 = S * S * ha * ha;
-      const size_t k = cubic ? verlet_pairs(op, pos, V, a, hinv, R2, &sph_kernel_cubic, given, xb, Vb, Wt, gW, map)
-                             : verlet_pairs(op, pos, V, a, hinv, R2, kf, given, xb, Vb, Wt, gW, map);
-      const int bad = !given                                 ? sph_correct_eval(v->kernel, kf, ha, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)
-                      : v->kernel == SPH_KERNEL_CORRECTED ? sph_correct_given(pos + 2 * a, k, xb, Vb, Wt, gW)
-                                                          : SPH_OK;
-      if (bad) {
-        rc = SPH_ESING;
-        first = a < first ? a : first;
-        continue;
+      for (int a0 = 0; a0 < nb; a0 += L) {
+        const int rows = nb - a0 < L ? nb - a0 : L;
+        const int bad = verlet_rows(op, pos, V, h, v->h, S, kf, corrected, a0, rows, b);
+        if (bad >= 0) {
+          rc = SPH_ESING;
+          first = bad < first ? bad : first;
+        }
       }
-      double s0 = 0, s1 = 0;
-      for (size_t i = 0; i < k; i++) {
-        const int e = map[i];
-        if (op->idx[e] == a)
+    } else {
+      double *xb = b->xb, *Vb = b->Vb, *Wt = b->Wt, *gW = b->gW;
+      int *map = b->nbr;
+#pragma omp for schedule(static)
+      for (int a = 0; a < nb; a++) {
+        const double ha = h ? h[a] : v->h;
+        const size_t k = verlet_pairs(op, pos, V, a, S * S * ha * ha, xb, Vb, map);
+        if (sph_correct_eval(v->kernel, kf, ha, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)) {
+          rc = SPH_ESING;
+          first = a < first ? a : first;
           continue;
-        op->g[2 * e] = Vb[i] * gW[2 * i];
-        op->g[2 * e + 1] = Vb[i] * gW[2 * i + 1];
-        s0 += op->g[2 * e];
-        s1 += op->g[2 * e + 1];
+        }
+        double s0 = 0, s1 = 0;
+        for (size_t i = 0; i < k; i++) {
+          const int e = map[i];
+          if (op->idx[e] == a)
+            continue;
+          op->g[2 * e] = Vb[i] * gW[2 * i];
+          op->g[2 * e + 1] = Vb[i] * gW[2 * i + 1];
+          s0 += op->g[2 * e];
+          s1 += op->g[2 * e + 1];
+        }
+        op->S[2 * a] = s0;
+        op->S[2 * a + 1] = s1;
       }
-      op->S[2 * a] = s0;
-      op->S[2 * a + 1] = s1;
     }
   }
   if (rc) {
