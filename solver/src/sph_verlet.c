@@ -141,6 +141,8 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
       for (int i = b < nb ? op->start[b] : 0; b < nb && i < op->start[b + 1] && f < 0; i++)
         f = op->idx[i] == a ? i : -1;
       op->reverse[e] = f;
+      if (f < 0) /* b a layer: no transposed entry (verlet_rows writes the others) */
+        op->g_transposed[2 * e] = op->g_transposed[2 * e + 1] = 0.0;
     }
   memcpy(v->x_build, pos, 2 * (size_t)nb * sizeof *pos);
   v->builds++;
@@ -167,27 +169,6 @@ static size_t verlet_pairs(sph_operator *op, const double *pos, const double *V,
     map[k++] = e;
   }
   return k;
-}
-
-/* g_ab and S_a of row a from its entries' V_b grad W~_b (lane l of SPH_CORRECT_LANES, entry i at L i + l):
- * the particle itself and the pairs beyond S h_a (V_b = 0, verlet_kernel_store) get g = 0 */
-static void verlet_row_store(sph_operator *op, int a, int l, const double *Vb, const double *g0, const double *g1)
-{
-  enum { L = SPH_CORRECT_LANES };
-  double s0 = 0, s1 = 0;
-  for (int e = op->start[a], i = 0; e < op->start[a + 1]; e++, i++) {
-    const size_t m = L * (size_t)i + (size_t)l;
-    if (Vb[m] == 0.0 || op->idx[e] == a) {
-      op->g[2 * e] = op->g[2 * e + 1] = 0.0;
-      continue;
-    }
-    op->g[2 * e] = Vb[m] * g0[m];
-    op->g[2 * e + 1] = Vb[m] * g1[m];
-    s0 += op->g[2 * e];
-    s1 += op->g[2 * e + 1];
-  }
-  op->S[2 * a] = s0;
-  op->S[2 * a + 1] = s1;
 }
 
 /* One entry of verlet_rows from the kernel function's w and dwr = (dW/dr) / r at d2 = |r|^2: W and
@@ -233,7 +214,7 @@ static void verlet_kernels(const sph_kernel_type *kf, size_t K, const double *hi
  * shorter lists padded with V = 0): r = x_a - x_b, V_b, the kernel function's W and grad W within S h_a
  * (pairs beyond: 0, V_b = 0) in one vectorised pass over every entry of the lists, then the correction of eqs.
  * (1)-(3) of all lanes at once (sph_correct_given_lanes; corrected: 0 leaves the kernel function's),
- * then g and S. The same numbers as the pairs compacted one row at a time bit for bit: the kernel's
+ * then g, S and the transposed entries g_ba. The same numbers as the pairs compacted one row at a time bit for bit: the kernel's
  * formula per pair is the same and the pairs beyond S h_a and the padding add exact zeros to the sums,
  * which run over each row's entries in order. Returns the first singular row, or -1. */
 static int verlet_rows(sph_operator *op, const double *pos, const double *V, const double *h, double h0,
@@ -243,6 +224,7 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
   enum { L = SPH_CORRECT_LANES };
   double *r0 = b->xb, *r1 = b->xb + b->cap, *Vb = b->Vb, *Wt = b->Wt, *g0 = b->gW, *g1 = b->gW + b->cap;
   double hinv[L], R2[L];
+  int self[L] = {0}; /* the entry of the particle itself in each list */
   size_t K = 0;
   for (int l = 0; l < L; l++) {
     const int a = a0 + l;
@@ -258,6 +240,7 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
     const int *idx = l < rows ? op->idx + op->start[a] : NULL;
     for (size_t i = 0; i < n; i++) {
       const int j = idx[i];
+      self[l] = j == a ? (int)i : self[l];
       r0[L * i + l] = pos[2 * a] - pos[2 * j];
       r1[L * i + l] = pos[2 * a + 1] - pos[2 * j + 1];
       Vb[L * i + l] = V[j];
@@ -271,8 +254,38 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
     for (int l = 0; l < rows; l++)
       if (bad[l])
         return a0 + l;
+  /* g_ab = V_b grad W~_b, 0 beyond S h_a (V_b = 0 there) and at the particle itself; S_a their sum in
+   * each row's order */
+  for (size_t i = 0; i < K; i++)
+#pragma omp simd
+    for (int l = 0; l < L; l++) {
+      const size_t m = L * i + (size_t)l;
+      g0[m] = Vb[m] != 0.0 ? Vb[m] * g0[m] : 0.0;
+      g1[m] = Vb[m] != 0.0 ? Vb[m] * g1[m] : 0.0;
+    }
   for (int l = 0; l < rows; l++)
-    verlet_row_store(op, a0 + l, l, Vb, g0, g1);
+    g0[L * self[l] + l] = g1[L * self[l] + l] = 0.0;
+  double s0[L] = {0}, s1[L] = {0};
+  for (size_t i = 0; i < K; i++)
+#pragma omp simd
+    for (int l = 0; l < L; l++) {
+      s0[l] += g0[L * i + l];
+      s1[l] += g1[L * i + l];
+    }
+  double *gT = op->g_transposed;
+  for (int l = 0; l < rows; l++) { /* the row's entries, and each as the transposed entry of its reverse */
+    const int a = a0 + l;
+    for (int e = op->start[a], i = 0; e < op->start[a + 1]; e++, i++) {
+      const size_t m = L * (size_t)i + (size_t)l;
+      const int f = op->reverse[e];
+      op->g[2 * e] = g0[m];
+      op->g[2 * e + 1] = g1[m];
+      if (f >= 0)
+        gT[2 * f] = g0[m], gT[2 * f + 1] = g1[m];
+    }
+    op->S[2 * a] = s0[l];
+    op->S[2 * a + 1] = s1[l];
+  }
   return -1;
 }
 
@@ -340,7 +353,8 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
                      "position (%g, %g), current (%g, %g), h = %g (too few neighbours within the support)", first, X[0], X[1],
                      x[0], x[1], h ? h[first] : v->h);
   }
-  sph_operator_fill_transposed(op);
+  if (!given) /* verlet_rows writes the transposed entries itself */
+    sph_operator_fill_transposed(op);
   return SPH_OK;
 }
 
