@@ -156,27 +156,21 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
     r->V[a] = m->lat->V[a] * (Fs[4 * a] * Fs[4 * a + 3] - Fs[4 * a + 1] * Fs[4 * a + 2]); /* V = J V0 */
   for (int a = 0; r->h && a < nb; a++)
     r->h[a] = rate_smoothing(m->p.smoothing, m->h, Fs + 4 * a);
-  int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h);
+  /* L_a = sum_b V_b (v_b - v_a) (x) grad W~_b(x_a)  (eq. 6, layers at rest) = G_a - v_a (x) S_a, G_a of the
+   * operator's build; dF/dt = L F (eq. 9) */
+  int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h, v, r->L);
   m->timers.rebuilds = sph_verlet_builds(r->verlet);
   if (rc)
     return rc;
   const sph_operator *op = sph_verlet_operator(r->verlet);
-  /* L_a = sum_b V_b (v_b - v_a) (x) grad W~_b(x_a)  (eq. 6, layers at rest); dF/dt = L F (eq. 9) */
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
-    double G[4] = {0, 0, 0, 0};
-    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
-      const int b = op->idx[e];
-      if (b >= nb)
-        continue;
-      sph_pair_gradient(v[2 * b], v[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
-    }
     const double s0 = op->S[2 * a], s1 = op->S[2 * a + 1], *Fa = m->F + 4 * a;
     double *L = r->L + 4 * a, *dF = dydt + 4 * nb + 4 * a;
-    L[0] = G[0] - v[2 * a] * s0;
-    L[1] = G[1] - v[2 * a] * s1;
-    L[2] = G[2] - v[2 * a + 1] * s0;
-    L[3] = G[3] - v[2 * a + 1] * s1;
+    L[0] -= v[2 * a] * s0;
+    L[1] -= v[2 * a] * s1;
+    L[2] -= v[2 * a + 1] * s0;
+    L[3] -= v[2 * a + 1] * s1;
     rate_product(L, Fa, dF);
   }
   const double t1 = sph_clock();
@@ -244,7 +238,7 @@ static int updated_alloc(sph_model *m)
     if (r->h)
       r->h[a] = m->h;
   }
-  rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h);
+  rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h, NULL, NULL);
   m->timers.rebuilds = sph_verlet_builds(r->verlet);
   return rc;
 }
@@ -317,7 +311,7 @@ static int updated_step(sph_model *m, const double *y)
     if (r->h)
       r->h[a] = rate_smoothing(m->p.smoothing, m->h, F);
   }
-  const int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h);
+  const int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h, NULL, NULL);
   m->timers.rebuilds = sph_verlet_builds(r->verlet);
   m->timers.reference_updates = ++r->updates;
   return rc;

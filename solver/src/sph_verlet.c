@@ -7,6 +7,7 @@
 #include "sph_cells.h"
 #include "sph_error.h"
 #include "sph_kernel.h"
+#include "sph_pair.h"
 #include "sph_parallel.h"
 
 #ifdef _OPENMP
@@ -128,7 +129,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   }
   op->start[nb] = (int)kept;
   for (int t = 0; t < v->threads && !rc; t++)
-    rc = sph_operator_buffers_reserve(&v->work[t], SPH_CORRECT_LANES * longest); /* verlet_rows' lanes */
+    rc = sph_operator_buffers_reserve(&v->work[t], 2 * SPH_CORRECT_LANES * longest); /* verlet_rows' lanes */
   if (rc)
     return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
   /* each list in index order, so that the sums over pairs within S h do not depend on the skin */
@@ -218,11 +219,14 @@ static void verlet_kernels(const sph_kernel_type *kf, size_t K, const double *hi
  * formula per pair is the same and the pairs beyond S h_a and the padding add exact zeros to the sums,
  * which run over each row's entries in order. Returns the first singular row, or -1. */
 static int verlet_rows(sph_operator *op, const double *pos, const double *V, const double *h, double h0,
-                              double S, const sph_kernel_type *kf, int corrected, int a0, int rows,
-                              sph_operator_buffers *b)
+                       double S, const sph_kernel_type *kf, int corrected, int a0, int rows, const double *w,
+                       double *G, sph_operator_buffers *b)
 {
   enum { L = SPH_CORRECT_LANES };
-  double *r0 = b->xb, *r1 = b->xb + b->cap, *Vb = b->Vb, *Wt = b->Wt, *g0 = b->gW, *g1 = b->gW + b->cap;
+  const size_t C = b->cap / 2; /* entries of the lanes: the buffers hold twice that */
+  double *r0 = b->xb, *r1 = b->xb + C, *w0 = b->xb + 2 * C, *w1 = b->xb + 3 * C, *Vb = b->Vb, *Wt = b->Wt;
+  double *g0 = b->gW, *g1 = b->gW + C;
+  const int nb = op->rows;
   double hinv[L], R2[L];
   int self[L] = {0}; /* the entry of the particle itself in each list */
   size_t K = 0;
@@ -244,9 +248,11 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
       r0[L * i + l] = pos[2 * a] - pos[2 * j];
       r1[L * i + l] = pos[2 * a + 1] - pos[2 * j + 1];
       Vb[L * i + l] = V[j];
+      if (w) /* a layer at rest: w = 0 */
+        w0[L * i + l] = j < nb ? w[2 * j] : 0.0, w1[L * i + l] = j < nb ? w[2 * j + 1] : 0.0;
     }
     for (size_t i = n; i < K; i++)
-      r0[L * i + l] = r1[L * i + l] = Vb[L * i + l] = 0.0;
+      r0[L * i + l] = r1[L * i + l] = Vb[L * i + l] = w0[L * i + l] = w1[L * i + l] = 0.0;
   }
   verlet_kernels(kf, K, hinv, R2, r0, r1, Vb, Wt, g0, g1);
   int bad[L] = {0};
@@ -272,6 +278,20 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
       s0[l] += g0[L * i + l];
       s1[l] += g1[L * i + l];
     }
+  if (w) { /* G_a = sum_b w_b (x) g_ab in each row's order */
+    double G0[L] = {0}, G1[L] = {0}, G2[L] = {0}, G3[L] = {0};
+    for (size_t i = 0; i < K; i++)
+#pragma omp simd
+      for (int l = 0; l < L; l++) {
+        const size_t m = L * i + (size_t)l;
+        G0[l] += w0[m] * g0[m]; /* sph_pair_gradient, lane by lane */
+        G1[l] += w0[m] * g1[m];
+        G2[l] += w1[m] * g0[m];
+        G3[l] += w1[m] * g1[m];
+      }
+    for (int l = 0; l < rows; l++)
+      G[4 * (a0 + l)] = G0[l], G[4 * (a0 + l) + 1] = G1[l], G[4 * (a0 + l) + 2] = G2[l], G[4 * (a0 + l) + 3] = G3[l];
+  }
   double *gT = op->g_transposed;
   for (int l = 0; l < rows; l++) { /* the row's entries, and each as the transposed entry of its reverse */
     const int a = a0 + l;
@@ -293,7 +313,8 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
  * (gather form): g_ab = V_b grad W~_b(x_a; h_a) and S_a. The kernel function and its gradient with
  * the selection of the neighbours within S h_a, SPH_CORRECT_LANES rows at a time (verlet_rows; eqs.
  * 1-3 then correct them); the FD mode (eq. 4) evaluates the kernel at shifted points itself. */
-static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, const double *h)
+static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w,
+                            double *G)
 {
   enum { L = SPH_CORRECT_LANES };
   sph_operator *op = v->op;
@@ -314,7 +335,7 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
 #pragma omp for schedule(static)
       for (int a0 = 0; a0 < nb; a0 += L) {
         const int rows = nb - a0 < L ? nb - a0 : L;
-        const int bad = verlet_rows(op, pos, V, h, v->h, S, kf, corrected, a0, rows, b);
+        const int bad = verlet_rows(op, pos, V, h, v->h, S, kf, corrected, a0, rows, w, G, b);
         if (bad >= 0) {
           rc = SPH_ESING;
           first = bad < first ? bad : first;
@@ -353,12 +374,24 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
                      "position (%g, %g), current (%g, %g), h = %g (too few neighbours within the support)", first, X[0], X[1],
                      x[0], x[1], h ? h[first] : v->h);
   }
-  if (!given) /* verlet_rows writes the transposed entries itself */
-    sph_operator_fill_transposed(op);
+  if (given) /* verlet_rows wrote the transposed entries and G */
+    return SPH_OK;
+  sph_operator_fill_transposed(op);
+  if (w)
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+    for (int a = 0; a < nb; a++) {
+      double Ga[4] = {0, 0, 0, 0};
+      for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+        const int j = op->idx[e];
+        if (j < nb) /* a layer: at rest */
+          sph_pair_gradient(w[2 * j], w[2 * j + 1], op->g[2 * e], op->g[2 * e + 1], Ga);
+      }
+      G[4 * a] = Ga[0], G[4 * a + 1] = Ga[1], G[4 * a + 2] = Ga[2], G[4 * a + 3] = Ga[3];
+    }
   return SPH_OK;
 }
 
-int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h)
+int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w, double *G)
 {
   const int nb = v->op->rows;
   /* the list of a holds every point within S h_a^build + skin at the build (at least); two points
@@ -387,5 +420,5 @@ int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const d
       return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
   }
 #endif
-  return rc ? rc : verlet_gradients(v, pos, V, h);
+  return rc ? rc : verlet_gradients(v, pos, V, h, w, G);
 }

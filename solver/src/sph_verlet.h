@@ -20,7 +20,9 @@ void sph_verlet_free(sph_verlet *v);
  * evaluates the kernel's gradients at the positions pos and volumes V of all lattice points, row a
  * with the smoothing length h[a] (h NULL: the h given to sph_verlet_alloc). SPH_ESING if a moment
  * matrix is singular. */
-int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h);
+/* With w (2 per body particle), also G_a = sum_b w_b (x) g_ab over the body neighbours (4 per body
+ * particle, as sph_pair_gradient; layers at rest), computed while each row is in cache. */
+int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w, double *G);
 const sph_operator *sph_verlet_operator(const sph_verlet *v);
 long sph_verlet_builds(const sph_verlet *v);
 
