@@ -219,7 +219,7 @@ static void verlet_kernels(const sph_kernel_type *kf, size_t K, const double *hi
  * formula per pair is the same and the pairs beyond S h_a and the padding add exact zeros to the sums,
  * which run over each row's entries in order. Returns the first singular row, or -1. */
 static int verlet_rows(sph_operator *op, const double *pos, const double *V, const double *h, double h0,
-                       double S, const sph_kernel_type *kf, int corrected, int a0, int rows, const double *w,
+                       double hinv0, double R20, double S, const sph_kernel_type *kf, int corrected, int a0, int rows, const double *w,
                        double *G, sph_operator_buffers *b)
 {
   enum { L = SPH_CORRECT_LANES };
@@ -230,11 +230,11 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
   double hinv[L], R2[L];
   int self[L] = {0}; /* the entry of the particle itself in each list */
   size_t K = 0;
-  for (int l = 0; l < L; l++) {
+  for (int l = 0; l < L; l++) { /* h fixed: 1 / h and S^2 h^2 given */
     const int a = a0 + l;
     const double ha = l < rows && h ? h[a] : h0;
-    hinv[l] = 1.0 / ha;
-    R2[l] = S * S * ha * ha;
+    hinv[l] = h ? 1.0 / ha : hinv0;
+    R2[l] = h ? S * S * ha * ha : R20;
     const size_t n = l < rows ? (size_t)(op->start[a + 1] - op->start[a]) : 0;
     K = n > K ? n : K;
   }
@@ -322,7 +322,7 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
   const double fd_dh = v->fd_dh;
   const int given = v->kernel != SPH_KERNEL_CORRECTED_FD, corrected = v->kernel == SPH_KERNEL_CORRECTED;
   const sph_kernel_type *kf = v->kf;
-  const double S = kf->support;
+  const double S = kf->support, hinv0 = 1.0 / v->h, R20 = S * S * v->h * v->h;
   int rc = SPH_OK, first = nb; /* first: the lowest particle whose correction is singular */
 #pragma omp parallel reduction(max : rc) reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
@@ -335,7 +335,7 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
 #pragma omp for schedule(static)
       for (int a0 = 0; a0 < nb; a0 += L) {
         const int rows = nb - a0 < L ? nb - a0 : L;
-        const int bad = verlet_rows(op, pos, V, h, v->h, S, kf, corrected, a0, rows, w, G, b);
+        const int bad = verlet_rows(op, pos, V, h, v->h, hinv0, R20, S, kf, corrected, a0, rows, w, G, b);
         if (bad >= 0) {
           rc = SPH_ESING;
           first = bad < first ? bad : first;
