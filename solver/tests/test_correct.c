@@ -184,10 +184,65 @@ static void test_given_spline(void **state)
   sph_lattice_free(l);
 }
 
+static void test_given_lanes(void **state)
+{
+  (void)state;
+  /* four rows side by side (a corner, an edge and two interior particles: different neighbour counts,
+   * the shorter padded with V = 0) give each row's sph_correct_given to the last bit: the same
+   * operations on the same values in the same order, the padding adding exact zeros; rows < 4 leaves
+   * the lanes after them unused */
+  enum { L = SPH_CORRECT_LANES };
+  sph_lattice *l = sph_lattice_alloc(1, 1, 11, 11, no_clamp, 0);
+  const double h = 1.3 * l->dx;
+  const int rows[L] = {0, 5, 60, 61};
+  nbhd one[L];
+  size_t K = 0;
+  for (int r = 0; r < L; r++) {
+    eval_at(l, rows[r], &sph_kernel_cubic, h, SPH_KERNEL_STANDARD, 0, &one[r]);
+    K = one[r].n > K ? one[r].n : K;
+  }
+  assert_true(one[0].n < one[1].n && one[1].n < one[2].n);
+  double x[2 * L], r0[L * NBHD_MAX], r1[L * NBHD_MAX], Vb[L * NBHD_MAX], Wt[L * NBHD_MAX], g0[L * NBHD_MAX],
+      g1[L * NBHD_MAX];
+  for (int used = 1; used <= L; used++) {
+    for (int r = 0; r < L; r++) {
+      x[2 * r] = l->X[2 * rows[r]], x[2 * r + 1] = l->X[2 * rows[r] + 1];
+      for (size_t i = 0; i < K; i++) {
+        const size_t m = L * i + (size_t)r;
+        const int in = i < one[r].n && r < used;
+        r0[m] = in ? x[2 * r] - one[r].xb[2 * i] : 0.0, r1[m] = in ? x[2 * r + 1] - one[r].xb[2 * i + 1] : 0.0;
+        Vb[m] = in ? one[r].Vb[i] : 0.0, Wt[m] = in ? one[r].Wt[i] : 0.0;
+        g0[m] = in ? one[r].gW[2 * i] : 0.0, g1[m] = in ? one[r].gW[2 * i + 1] : 0.0;
+      }
+    }
+    int bad[L];
+    assert_int_equal(sph_correct_given_lanes(used, x, K, r0, r1, Vb, Wt, g0, g1, bad), 0);
+    for (int r = 0; r < used; r++) {
+      nbhd ref = one[r];
+      assert_int_equal(sph_correct_given(x + 2 * r, ref.n, ref.xb, ref.Vb, ref.Wt, ref.gW), 0);
+      for (size_t i = 0; i < ref.n; i++) {
+        const size_t m = L * i + (size_t)r;
+        assert_true(Wt[m] == ref.Wt[i] && g0[m] == ref.gW[2 * i] && g1[m] == ref.gW[2 * i + 1]);
+      }
+    }
+  }
+  /* a lane with two collinear neighbours is singular: reported in bad, the others not */
+  for (size_t i = 0; i < K; i++)
+    for (int r = 0; r < L; r++)
+      if (r == 2 && i >= 2)
+        Vb[L * i + (size_t)r] = 0.0;
+      else if (r == 2)
+        r0[L * i + (size_t)r] = 0.1 * (double)i, r1[L * i + (size_t)r] = 0.0, Vb[L * i + (size_t)r] = 1.0;
+  int bad[L];
+  assert_int_equal(sph_correct_given_lanes(L, x, K, r0, r1, Vb, Wt, g0, g1, bad), SPH_ESING);
+  assert_true(!bad[0] && !bad[1] && bad[2] && !bad[3]);
+  sph_lattice_free(l);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_given_spline),
+      cmocka_unit_test(test_given_spline),           cmocka_unit_test(test_given_lanes),
       cmocka_unit_test(test_corrected_reproduction), cmocka_unit_test(test_standard_edge_defect),
       cmocka_unit_test(test_fd_gradient_order),      cmocka_unit_test(test_analytic_gradient_fd),
       cmocka_unit_test(test_singular),

@@ -10,6 +10,7 @@
 #include "sph_model.h"
 #include "sph_rk3.h"
 #include "sph_run.h"
+#include "sph_verlet.h"
 
 static void test_expm(void **state)
 {
@@ -383,6 +384,76 @@ static void test_updated_without_moves(void **state)
   sph_series_free(&b);
 }
 
+static void test_verlet_rows(void **state)
+{
+  (void)state;
+  /* the current operator, four rows side by side with every entry of the lists (verlet_rows), against
+   * each row's pairs within S h_a corrected one row at a time (sph_correct_given), on a moved lattice
+   * with h fixed and per row: the same numbers to the last bit (the same operations in the same order;
+   * the pairs beyond S h_a and the padding add exact zeros); S, G = sum w_b (x) g_ab and the transposed
+   * entries likewise */
+  const int clamp[4] = {0, 0, 1, 0};
+  sph_lattice *l = sph_lattice_alloc(1, 1, 13, 11, clamp, 2);
+  const int nb = l->n_body, n = l->n;
+  const double h0 = 1.3 * l->dx, S = sph_kernel_cubic.support;
+  double *pos = malloc(2 * (size_t)n * sizeof *pos), *V = malloc((size_t)n * sizeof *V);
+  double *hs = malloc((size_t)nb * sizeof *hs), *w = malloc(2 * (size_t)nb * sizeof *w);
+  double *G = malloc(4 * (size_t)nb * sizeof *G);
+  for (int a = 0; a < n; a++) { /* a smooth shear and swelling of the body, the layers at rest */
+    const double X = l->X[2 * a], Y = l->X[2 * a + 1], q = a < nb ? 1.0 : 0.0;
+    pos[2 * a] = X + q * 0.05 * Y * Y, pos[2 * a + 1] = Y + q * 0.02 * sin(3 * X);
+    V[a] = l->V[a] * (1.0 + q * 0.1 * X);
+  }
+  for (int a = 0; a < nb; a++)
+    hs[a] = h0 * (1.0 + 0.1 * l->X[2 * a]), w[2 * a] = cos(a), w[2 * a + 1] = sin(2.0 * a);
+  for (int adaptive = 0; adaptive < 2; adaptive++) {
+    sph_verlet *v = sph_verlet_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h0, 0, 0.3 * h0);
+    const double *h = adaptive ? hs : NULL;
+    assert_int_equal(sph_verlet_update(v, pos, V, h, w, G), 0);
+    const sph_operator *op = sph_verlet_operator(v);
+    for (int a = 0; a < nb; a++) {
+      const double ha = h ? h[a] : h0, R2 = S * S * ha * ha, hinv = 1.0 / ha;
+      double xb[2 * 64], Vb[64], Wt[64], gW[2 * 64], s0 = 0, s1 = 0, Ga[4] = {0, 0, 0, 0};
+      int map[64], k = 0;
+      for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+        const int j = op->idx[e];
+        const double d0 = pos[2 * a] - pos[2 * j], d1 = pos[2 * a + 1] - pos[2 * j + 1], d2 = d0 * d0 + d1 * d1;
+        if (d2 >= R2)
+          continue;
+        assert_true(k < 64);
+        double dwr;
+        sph_kernel_w_dwr(&sph_kernel_cubic, hinv, sqrt(d2), &Wt[k], &dwr);
+        xb[2 * k] = pos[2 * j], xb[2 * k + 1] = pos[2 * j + 1], Vb[k] = V[j];
+        gW[2 * k] = dwr * d0, gW[2 * k + 1] = dwr * d1;
+        map[k++] = e;
+      }
+      assert_int_equal(sph_correct_given(pos + 2 * a, (size_t)k, xb, Vb, Wt, gW), 0);
+      int i = 0;
+      for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+        const int j = op->idx[e], within = i < k && map[i] == e;
+        const double g0 = within && j != a ? Vb[i] * gW[2 * i] : 0.0, g1 = within && j != a ? Vb[i] * gW[2 * i + 1] : 0.0;
+        i += within;
+        assert_true(op->g[2 * e] == g0 && op->g[2 * e + 1] == g1);
+        if (within && j != a)
+          s0 += g0, s1 += g1;
+        if (j < nb) {
+          Ga[0] += w[2 * j] * op->g[2 * e], Ga[1] += w[2 * j] * op->g[2 * e + 1];
+          Ga[2] += w[2 * j + 1] * op->g[2 * e], Ga[3] += w[2 * j + 1] * op->g[2 * e + 1];
+        }
+        const int f = op->reverse[e];
+        assert_true(op->g_transposed[2 * e] == (f >= 0 ? op->g[2 * f] : 0.0));
+        assert_true(op->g_transposed[2 * e + 1] == (f >= 0 ? op->g[2 * f + 1] : 0.0));
+      }
+      assert_true(op->S[2 * a] == s0 && op->S[2 * a + 1] == s1);
+      for (int q = 0; q < 4; q++)
+        assert_true(G[4 * a + q] == Ga[q]);
+    }
+    sph_verlet_free(v);
+  }
+  free(pos), free(V), free(hs), free(w), free(G);
+  sph_lattice_free(l);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -390,6 +461,7 @@ int main(void)
       cmocka_unit_test(test_power_balance), cmocka_unit_test(test_swing_rate_vs_referential),
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
+      cmocka_unit_test(test_verlet_rows),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
