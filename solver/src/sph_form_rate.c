@@ -184,13 +184,12 @@ static void rate_euler_exp(sph_model *m, double dt, const double *y, const doubl
   const rate_data *r = m->form_data;
   const int nb = m->nb;
   const size_t iw = m->whg_index;
-#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (long i = 0; i < 4L * nb; i++)
-    out[i] = y[i] + dt * k[i];
   out[iw] = y[iw] + dt * k[iw];
   out[iw + 1] = y[iw + 1] + dt * k[iw + 1];
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (int a = 0; a < nb; a++) {
+  for (int a = 0; a < nb; a++) { /* each thread its particles' u, v and F, as in the right-hand side */
+    for (int i = 2 * a; i < 2 * a + 2; i++)
+      out[i] = y[i] + dt * k[i], out[2 * nb + i] = y[2 * nb + i] + dt * k[2 * nb + i];
     const double *L = r->L + 4 * a, *F = y + 4 * nb + 4 * a;
     const double A[4] = {dt * L[0], dt * L[1], dt * L[2], dt * L[3]};
     double E[4];
