@@ -31,6 +31,8 @@ validate: build
 
 bench: build
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 25921
+	@echo "# what two cores give to independent work: two one-thread runs at once against one alone"
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 1681 6561 25921 --operator auto --threads 1 --processes 2
 	@echo "# one million particles, the lattice path, one thread: the memory figure"
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 1002001 --budget 2e7 --operator auto --threads 1
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate

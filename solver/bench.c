@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "sph_case.h"
 #include "sph_error.h"
@@ -32,20 +34,77 @@ static int bench_number(const char *what, const char *text, double lo, double hi
   return 0;
 }
 
+/* np copies of the run cc at once, one thread each, in child processes started together: the sum of their
+ * particle-steps/s (what the machine's cores give to independent work, against the threads of one run).
+ * 0, or 2 with the message on stderr. */
+static int bench_processes(int np, const sph_case *cc, int nx, int ny, int particles, double *sum, double *lo,
+                           double *hi)
+{
+  int fd[2];
+  if (pipe(fd)) {
+    fprintf(stderr, "sph_bench: --processes: pipe: %s\n", strerror(errno));
+    return 2;
+  }
+  fflush(stdout);
+  int started = 0, rc = 0;
+  for (; started < np; started++) {
+    const pid_t pid = fork();
+    if (pid < 0) {
+      fprintf(stderr, "sph_bench: --processes: fork: %s\n", strerror(errno));
+      rc = 2;
+      break;
+    }
+    if (pid == 0) { /* the child: one run on one thread, its rate down the pipe */
+      close(fd[0]);
+#ifdef _OPENMP
+      omp_set_num_threads(1);
+#endif
+      sph_series s;
+      const sph_run_opts o = {0};
+      if (sph_run(cc, nx, ny, &o, &s)) {
+        fprintf(stderr, "sph_bench: %s\n", sph_error_message());
+        _exit(2);
+      }
+      const double rate = (double)particles * (double)s.steps / s.timers.step;
+      _exit(write(fd[1], &rate, sizeof rate) == (ssize_t)sizeof rate ? 0 : 3);
+    }
+  }
+  close(fd[1]);
+  *sum = 0, *lo = HUGE_VAL, *hi = 0;
+  double rate;
+  int got = 0;
+  while (read(fd[0], &rate, sizeof rate) == (ssize_t)sizeof rate) {
+    *sum += rate, *lo = fmin(*lo, rate), *hi = fmax(*hi, rate);
+    got++;
+  }
+  close(fd[0]);
+  for (int k = 0; k < started; k++) {
+    int st;
+    if (wait(&st) < 0 || !WIFEXITED(st) || WEXITSTATUS(st))
+      rc = 2;
+  }
+  if (!rc && got != np) {
+    fprintf(stderr, "sph_bench: --processes: %d of %d runs reported\n", got, np);
+    rc = 2;
+  }
+  return rc;
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 2 || argv[1][0] == '-') {
     fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--budget PS] [--operator auto|general|both]\n"
-                    "                 [--threads 1|all|both] [--set section.key=value ...]\n"
+                    "                 [--threads 1|all|both] [--processes N] [--set section.key=value ...]\n"
                     "Runs each resolution for about PS particle-steps (default 2e7, at least 20 steps) with\n"
                     "each operator path (default both: sph.operator = auto, then general) and thread count\n"
-                    "(default both: one, then all), and prints particle-steps/s and the phase split.\n");
+                    "(default both: one, then all), and prints particle-steps/s and the phase split; with\n"
+                    "--processes N (2-64) also N one-thread runs in N processes at once, their sum.\n");
     return 1;
   }
   int res[16], nres = 0;
   double budget = 2e7;
   char *set[32];
-  int nset = 0, op_lo = 0, op_hi = 1, thr_one = 1, thr_all = 1;
+  int nset = 0, op_lo = 0, op_hi = 1, thr_one = 1, thr_all = 1, procs = 1;
   for (int i = 2; i < argc; i++) {
     double x;
     if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 30)
@@ -69,6 +128,10 @@ int main(int argc, char **argv)
       }
       thr_one = strcmp(o, "all") != 0;
       thr_all = strcmp(o, "1") != 0;
+    } else if (!strcmp(argv[i], "--processes") && i + 1 < argc) {
+      if (bench_number("--processes", argv[++i], 2, 64, &x) || x != floor(x))
+        return 1;
+      procs = (int)x;
     } else if (nres < 16 && argv[i][0] != '-') {
       if (bench_number("particle count", argv[i], 4, 1e9, &x) || x != floor(x))
         return 1;
@@ -138,6 +201,14 @@ int main(int argc, char **argv)
                sph_run_bytes(&cc, nx, ny) / res[r]);
         fflush(stdout);
         sph_series_free(&s);
+        if (procs > 1 && ti == 0 && t == 1) { /* the same run in procs processes at once */
+          double sum, lo, hi;
+          if (bench_processes(procs, &cc, nx, ny, res[r], &sum, &lo, &hi))
+            return 2;
+          printf("%9d %-8s %5dx1 %7ld %9s %12.4g %14.4g  (each %.4g-%.4g; one alone above: %.4g)\n", res[r], path, procs,
+                 s.steps, "-", sum, sum / procs, lo, hi, rate);
+          fflush(stdout);
+        }
       }
   }
   struct rusage ru;
@@ -151,6 +222,7 @@ int main(int argc, char **argv)
          "# per lattice row, sigma%% then 0); force%%: internal force and the hourglass force's gather;\n"
          "# hg%%: the hourglass pair pass (Ganzenmueller scalars or penalty);\n"
          "# upd%%: the integrator's vector updates; B/p_est: the run's memory estimate per particle, the\n"
-         "# figure sphsolid checks against the machine's memory before allocating.\n");
+         "# figure sphsolid checks against the machine's memory before allocating.\n"
+         "# threads Nx1 (--processes N): N one-thread runs in N processes started together, p-steps/s their sum.\n");
   return 0;
 }
