@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "sph_error.h"
+#include "sph_parallel.h"
 #include "sph_kernel.h"
 
 /* One neighbour's share of the moment sums of eq. (2): M += vw r r^T, m -= vw r, r = x - x_b; M at a[0],
@@ -154,7 +155,7 @@ int sph_correct_given_lanes(int rows, const double *x, size_t K, const double *r
   enum { L = SPH_CORRECT_LANES };
   double a[CORRECT_SUMS * L] = {0}; /* sum q of lane l at L q + l */
   for (size_t i = 0; i < K; i++) /* the lanes' sums side by side, each in its entries' order */
-#pragma omp simd
+SPH_SIMD
     for (int l = 0; l < L; l++) {
       const size_t m = L * i + (size_t)l;
       correct_pair_moments(r0[m], r1[m], Vb[m] * Wt[m], Vb[m] * g0[m], Vb[m] * g1[m], a + l, L);
@@ -174,7 +175,7 @@ int sph_correct_given_lanes(int rows, const double *x, size_t K, const double *r
     return SPH_ESING;
   double s[L] = {0}, ds0[L] = {0}, ds1[L] = {0};
   for (size_t i = 0; i < K; i++)
-#pragma omp simd
+SPH_SIMD
     for (int l = 0; l < L; l++) {
       const size_t m = L * i + (size_t)l;
       correct_pair_linear(r0[m], r1[m], Vb[m], c[0][l], c[1][l], c[2][l], c[3][l], c[4][l], c[5][l], &Wt[m], &g0[m],
@@ -184,7 +185,7 @@ int sph_correct_given_lanes(int rows, const double *x, size_t K, const double *r
   for (int l = 0; l < L; l++)
     alpha[l] = 1.0 / s[l];
   for (size_t i = 0; i < K; i++)
-#pragma omp simd
+SPH_SIMD
     for (int l = 0; l < L; l++) {
       const size_t m = L * i + (size_t)l;
       correct_pair_alpha(alpha[l], ds0[l], ds1[l], &Wt[m], &g0[m], &g1[m]);

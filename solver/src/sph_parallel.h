@@ -1,4 +1,4 @@
-/* The threshold of the OpenMP particle loops. */
+/* The threshold of the OpenMP particle loops; the lane loops' vectorisation. */
 #ifndef SPH_PARALLEL_H
 #define SPH_PARALLEL_H
 
@@ -10,5 +10,19 @@
  * this many state entries, the state of SPH_OMP_MIN particles (u and v: 4 entries each): with the
  * particle loops, so a right-hand side in parallel is not followed by an update on one thread. */
 #define SPH_OMP_MIN_VECTOR (4 * SPH_OMP_MIN)
+
+/* Before a loop over independent lanes (no sum across them, so the same numbers either way): asks the
+ * compiler to vectorise it (OpenMP simd), which gcc 12 does not do on its own where each lane updates
+ * its own sums. Empty under clang's AddressSanitizer, whose instrumentation prevents it (a warning). */
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SPH_LANES_NO_SIMD 1
+#endif
+#endif
+#if defined(_OPENMP) && !defined(SPH_LANES_NO_SIMD)
+#define SPH_SIMD _Pragma("omp simd")
+#else
+#define SPH_SIMD
+#endif
 
 #endif

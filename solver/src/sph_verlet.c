@@ -193,7 +193,7 @@ static void verlet_kernels(const sph_kernel_type *kf, size_t K, const double *hi
   enum { L = SPH_CORRECT_LANES };
   if (kf == &sph_kernel_cubic) {
     for (size_t i = 0; i < K; i++)
-#pragma omp simd
+SPH_SIMD
       for (int l = 0; l < L; l++) {
         const size_t m = L * i + (size_t)l;
         const double d2 = r0[m] * r0[m] + r1[m] * r1[m];
@@ -263,7 +263,7 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
   /* g_ab = V_b grad W~_b, 0 beyond S h_a (V_b = 0 there) and at the particle itself; S_a their sum in
    * each row's order */
   for (size_t i = 0; i < K; i++)
-#pragma omp simd
+SPH_SIMD
     for (int l = 0; l < L; l++) {
       const size_t m = L * i + (size_t)l;
       g0[m] = Vb[m] != 0.0 ? Vb[m] * g0[m] : 0.0;
@@ -273,7 +273,7 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
     g0[L * self[l] + l] = g1[L * self[l] + l] = 0.0;
   double s0[L] = {0}, s1[L] = {0};
   for (size_t i = 0; i < K; i++)
-#pragma omp simd
+SPH_SIMD
     for (int l = 0; l < L; l++) {
       s0[l] += g0[L * i + l];
       s1[l] += g1[L * i + l];
@@ -281,7 +281,7 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
   if (w) { /* G_a = sum_b w_b (x) g_ab in each row's order */
     double G0[L] = {0}, G1[L] = {0}, G2[L] = {0}, G3[L] = {0};
     for (size_t i = 0; i < K; i++)
-#pragma omp simd
+SPH_SIMD
       for (int l = 0; l < L; l++) {
         const size_t m = L * i + (size_t)l;
         G0[l] += w0[m] * g0[m]; /* sph_pair_gradient, lane by lane */
