@@ -97,7 +97,8 @@ set_tests_properties(fem_gold_check PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 #    and 2000 steps (dt = 1e-3 fails in Newton at t = 0.025 on m = 5 at Vf = 0.05), then gold-period
 #    (the period and amplitude-decay estimates from the same two levels).
 # In a command, @GOLD@ is the gold file written, @WORK@ the working directory and @JOBS@ the runs at
-# a time (2 for a target alone, 1 in make reference, which runs two golds at a time).
+# a time (2 for a target alone; 1 in make reference and in the nightly tests, which run two golds at
+# a time, the costliest first: CTest's COST).
 file(GLOB FEM_CASE_FILES ${SPH_CASES}/*.ini)
 set(FEM_MAXWELL_LEVELS "12:800 24:1600 48:3200")
 string(REPLACE ";" " " FEM_ENV_SH "${FEM_ENV}")
@@ -159,7 +160,7 @@ foreach(ini IN LISTS FEM_CASE_FILES)
     set(regen ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.csv)
     string(REPLACE "@GOLD@" "${regen}" regen_cmd "${gold_cmd}")
     string(REPLACE "@WORK@" "${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}" regen_cmd "${regen_cmd}")
-    string(REPLACE "@JOBS@" "2" regen_cmd "${regen_cmd}")
+    string(REPLACE "@JOBS@" "1" regen_cmd "${regen_cmd}")   # ctest -j runs two of them at a time
     add_test(NAME fem_regen_${stem}
       COMMAND sh -c "${regen_cmd} && ${FEM_DIR}/gold-check ${regen} ${gold} && ${FEM_DIR}/gold-check ${CMAKE_CURRENT_BINARY_DIR}/regen/${stem}.fields.csv ${FEM_DIR}/gold/${stem}.fields.csv"
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
