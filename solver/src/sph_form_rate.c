@@ -28,6 +28,8 @@ typedef struct {
   double *L;          /* velocity gradient per body particle, 4 each; updated: F_r */
   double *Vsigma;     /* V0_a P_a F_a^T per body particle, 4 each (rate: V_a sigma_a); updated: V0_a P_a F_0a^T */
   double *F0;         /* updated form: F at the reference, 4 per body particle */
+  double *u_F;        /* updated form: the displacements m->x and m->F were last computed from, 2 per body particle */
+  int F_current;      /* updated form: u_F holds them (the step's check leaves F for the next right-hand side) */
   long updates;       /* updated form: moves of the reference */
 } rate_data;
 
@@ -43,6 +45,7 @@ static void rate_free(void *data)
   free(r->L);
   free(r->Vsigma);
   free(r->F0);
+  free(r->u_F);
   free(r);
 }
 
@@ -228,7 +231,7 @@ static int updated_alloc(sph_model *m)
     return rc;
   rate_data *r = m->form_data;
   const size_t nb = (size_t)m->nb;
-  if (!(r->F0 = malloc(4 * nb * sizeof *r->F0)))
+  if (!(r->F0 = malloc(4 * nb * sizeof *r->F0)) || !(r->u_F = malloc(2 * nb * sizeof *r->u_F)))
     return sph_error(SPH_ENOMEM, "out of memory for the updated form");
   memcpy(r->pos, m->lat->X, 2 * nb * sizeof *r->pos);
   for (size_t a = 0; a < nb; a++) {
@@ -248,6 +251,7 @@ static void updated_deformation(sph_model *m, const double *y)
   const int nb = m->nb;
   const sph_operator *op = sph_verlet_operator(r->verlet);
   const double *X = m->lat->X, *Xr = r->pos;
+  r->F_current = 0;
   for (int a = 0; a < 2 * nb; a++)
     m->x[a] = X[a] + y[a];
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
@@ -274,7 +278,10 @@ static int updated_rhs(sph_model *m, const double *y, double *dydt)
 {
   rate_data *r = m->form_data;
   const double t0 = sph_clock();
-  updated_deformation(m, y);
+  /* F depends on u alone between moves: the step's check computed it at the state the next step starts from */
+  if (!r->F_current || memcmp(r->u_F, y, 2 * (size_t)m->nb * sizeof *y))
+    updated_deformation(m, y);
+  r->F_current = 0;
   const double t1 = sph_clock();
   m->timers.F += t1 - t0;
   return rate_force(m, r, sph_verlet_operator(r->verlet), r->F0, y, dydt, t1);
@@ -298,10 +305,13 @@ static double updated_stretch(const sph_model *m, const rate_data *r)
 static int updated_step(sph_model *m, const double *y)
 {
   rate_data *r = m->form_data;
-  updated_deformation(m, y);
-  if (!(updated_stretch(m, r) > m->p.update_stretch))
-    return SPH_OK;
   const int nb = m->nb;
+  updated_deformation(m, y);
+  if (!(updated_stretch(m, r) > m->p.update_stretch)) {
+    memcpy(r->u_F, y, 2 * (size_t)nb * sizeof *y);
+    r->F_current = 1;
+    return SPH_OK;
+  }
   memcpy(r->F0, m->F, 4 * (size_t)nb * sizeof *r->F0);
   memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
   for (int a = 0; a < nb; a++) {
