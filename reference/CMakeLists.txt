@@ -39,6 +39,9 @@ add_test(NAME fem_maxwell_swing COMMAND ${FEM_TESTS}/test-maxwell-swing dissipat
 add_test(NAME fem_maxwell_elastic COMMAND ${FEM_TESTS}/test-maxwell-swing elastic)
 # run-fem failure paths: non-zero exit, message, no output file
 add_test(NAME fem_runfem_errors COMMAND ${FEM_TESTS}/test-runfem-errors)
+# code_version: the commit at the start, -dirty for changed code, not for rewritten golds
+add_test(NAME fem_code_version COMMAND ${FEM_TESTS}/test-code-version)
+set_tests_properties(fem_code_version PROPERTIES SKIP_RETURN_CODE 77)
 # study's and gold-two-level's bad input refused before any run, one line, exit 1 or 3
 add_test(NAME fem_script_errors COMMAND ${FEM_TESTS}/test-script-errors)
 # the study's gold does not depend on --jobs (levels in parallel), wall time printed per run
@@ -63,7 +66,7 @@ set_tests_properties(fem_estimate PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 
 set(fem_unit_tests fem_material fem_tangent fem_labels_uniform fem_labels_graded
-    fem_energy_newmark fem_energy_euler fem_runfem_errors fem_script_errors fem_gold_file
+    fem_energy_newmark fem_energy_euler fem_runfem_errors fem_code_version fem_script_errors fem_gold_file
     fem_maxwell_material fem_maxwell_update fem_maxwell_swing fem_maxwell_elastic)
 # exact (manufactured) cases, the include from sphsolid export-freefem (README "Exact cases"):
 # u* in P2 with a* = 0 is reproduced at every node to 1e-9 (Newmark m = 3, Euler on a graded
