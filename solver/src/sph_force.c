@@ -165,7 +165,7 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
                                    double *dydt, const int ganz)
 {
   double whg = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : whg) if (t->nb >= SPH_OMP_MIN)
+#pragma omp for schedule(static) nowait
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->d0[1] || j > st->d1[1]) {

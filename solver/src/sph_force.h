@@ -32,7 +32,10 @@ double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt
 /* sph_force_adjoint on the lattice with the referential operator (t->op = t->ref): the stencil force
  * rows' sums by the stencil st (the stress and x from t->T_planes, t->x_planes), the others by their rows,
  * the Ganzenmueller scalars from t->hg_half.
- * The same sums in the same order as sph_force_adjoint: equal to it bit for bit on one thread. */
+ * The same sums in the same order as sph_force_adjoint: equal to it bit for bit on one thread.
+ * Called by every thread of a parallel region, an orphaned schedule(static) loop over the lattice rows
+ * without a barrier at its end, each thread's part of dW_hg/dt returned on it (outside a parallel
+ * region: all rows, the whole sum). */
 double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
                          double *dydt);
 

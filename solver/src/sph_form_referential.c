@@ -5,6 +5,10 @@
 #include <limits.h>
 #include <stdlib.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "sph_clock.h"
 #include "sph_error.h"
 #include "sph_force.h"
@@ -19,6 +23,10 @@ typedef struct {
   sph_stencil *st;
   double *P; /* 10 planes of nb (component q of particle a at q nb + a): F (4), x (2), then the stress
               * times the volume (4), read by the hourglass and the force sweeps */
+  /* shared by the threads of a right-hand side: the first particle with J <= 0 (INT_MAX: none), the
+   * threads' sum of dW_hg/dt, the code of the general stress pass */
+  int bad, rc;
+  double whg;
 } referential_lattice;
 
 static void referential_free(void *data)
@@ -43,6 +51,7 @@ static int referential_alloc(sph_model *m)
   referential_lattice *d = calloc(1, sizeof *d);
   if (d) {
     d->st = st;
+    d->bad = INT_MAX;
     d->P = malloc(10 * (size_t)m->nb * sizeof *d->P);
   }
   if (!d || !d->P) {
@@ -189,15 +198,18 @@ static inline void referential_stress_planes(double *restrict P, size_t nb, cons
     P[a] = Pi[4 * a], P[nb + a] = Pi[4 * a + 1], P[2 * nb + a] = Pi[4 * a + 2], P[3 * nb + a] = Pi[4 * a + 3];
 }
 
-/* The lattice path: F and Pi = V P(F) per lattice row while the row is in cache, then the force. */
-static int referential_rhs_lattice(sph_model *m, const referential_lattice *d, const double *y, double *dydt)
+/* The lattice path on every thread of a parallel region (or outside one): F and Pi = V P(F) per lattice
+ * row while the row is in cache, the hourglass scalars, then the force, each an orphaned
+ * schedule(static) loop over the lattice rows ending in a barrier (the next reads the neighbours' rows);
+ * thread 0 writes dW_hg/dt and the timers. The same code on every thread. */
+static int referential_rhs_team(sph_model *m, referential_lattice *d, const double *y, double *dydt)
 {
   const sph_stencil *st = d->st;
   const int nb = m->nb, nx = m->lat->nx, ny = m->lat->ny, ns = m->nstate;
   const double *u = y, *v = y + 2 * nb;
   double t0 = sph_clock();
   int bad = INT_MAX;
-#pragma omp parallel for schedule(static) reduction(min : bad) if (nb >= SPH_OMP_MIN)
+#pragma omp for schedule(static) nowait
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     referential_row(m, st, u, j, d->P);
@@ -207,15 +219,27 @@ static int referential_rhs_lattice(sph_model *m, const referential_lattice *d, c
       bad = row + (int)b - 1;
     referential_stress_planes(d->P + 6 * (size_t)nb, (size_t)nb, m->Pi, row, row + nx);
   }
-  if (bad != INT_MAX) /* the general stress pass names the particle */
-    return sph_model_stress(m, NULL, NULL);
+  if (bad != INT_MAX) {
+#pragma omp critical(referential_bad)
+    if (bad < d->bad)
+      d->bad = bad;
+  }
+#pragma omp barrier
+  if (d->bad != INT_MAX) { /* on every thread: the general stress pass names the particle */
+#pragma omp barrier
+#pragma omp master
+    {
+      d->bad = INT_MAX;
+      d->rc = sph_model_stress(m, NULL, NULL);
+    }
+#pragma omp barrier
+    return d->rc;
+  }
   double t1 = sph_clock();
-  m->timers.F += t1 - t0;
   const int ganz = m->p.hourglass == SPH_HG_FORCE;
   if (ganz)
     sph_hourglass_scalars_lattice(m->hourglass, st, m->lat, m->ref, m->F, m->x, d->P);
   double t2 = sph_clock();
-  m->timers.hourglass += t2 - t1;
   const sph_force_terms terms = {.nb = nb,
                                  .op = m->ref,
                                  .T = m->Pi,
@@ -226,11 +250,39 @@ static int referential_rhs_lattice(sph_model *m, const referential_lattice *d, c
                                  .hg_half = ganz ? m->hourglass->half_scalar : NULL,
                                  .T_planes = d->P + 6 * (size_t)nb,
                                  .x_planes = d->P + 4 * (size_t)nb};
-  dydt[m->whg_index] = sph_force_lattice(&terms, st, nx, ny, v, dydt);
-  m->timers.force += sph_clock() - t2;
-  m->timers.rhs_calls++;
-  m->timers.lattice_calls++;
+  const double whg = sph_force_lattice(&terms, st, nx, ny, v, dydt);
+#pragma omp atomic /* two threads: 0 + a + b either way, as a reduction */
+  d->whg += whg;
+#pragma omp barrier
+#pragma omp master
+  {
+    dydt[m->whg_index] = d->whg;
+    d->whg = 0.0;
+    m->timers.F += t1 - t0;
+    m->timers.hourglass += t2 - t1;
+    m->timers.force += sph_clock() - t2;
+    m->timers.rhs_calls++;
+    m->timers.lattice_calls++;
+  }
   return SPH_OK;
+}
+
+/* The lattice path: inside the integrator's parallel region (sph_rk3_split.team) on its threads, else
+ * in a parallel region of its own above SPH_OMP_MIN particles. */
+static int referential_rhs_lattice(sph_model *m, referential_lattice *d, const double *y, double *dydt)
+{
+#ifdef _OPENMP
+  if (omp_in_parallel())
+    return referential_rhs_team(m, d, y, dydt);
+#endif
+  int rc = SPH_OK;
+#pragma omp parallel if (m->nb >= SPH_OMP_MIN)
+  {
+    const int r = referential_rhs_team(m, d, y, dydt);
+#pragma omp master
+    rc = r;
+  }
+  return rc;
 }
 
 static int referential_rhs(sph_model *m, const double *y, double *dydt)

@@ -127,7 +127,7 @@ void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, con
   const int nx = l->nx, ny = l->ny, nb = ref->rows;
   double *s = hg->half_scalar;
   const double *k = hg->stiffness;
-#pragma omp parallel for schedule(static) if (ref->rows >= SPH_OMP_MIN)
+#pragma omp for schedule(static)
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->f0[1] || j > st->f1[1]) {

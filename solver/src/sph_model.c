@@ -94,6 +94,7 @@ int sph_model_rhs(double t, const double *y, double *dydt, void *params)
 {
   (void)t;
   sph_model *m = params;
+#pragma omp master /* in the integrator's team (sph_rk3_split.team): thread 0 writes the scalars */
   dydt[m->whg_index + 1] = 0.0;
   return m->p.form->rhs(m, y, dydt);
 }

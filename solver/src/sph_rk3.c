@@ -52,32 +52,39 @@ int sph_rk3_split_set(sph_rk3_workspace *w, const sph_rk3_split *s)
   return SPH_OK;
 }
 
-/* out[i] = a y[i] + b z[i] (out may be y or z). Each thread takes the units schedule(static) gives it
- * (libgomp: one contiguous range, the first units % threads threads one unit more) in every segment; the
- * scalars after the segments go to the last thread. */
-static void rk3_combine(const sph_rk3_workspace *w, double a, const double *y, double b, const double *z, double *out)
+/* out[i] = a y[i] + b z[i] (out may be y or z) on the entries of thread id of nt: the units
+ * schedule(static) gives it (libgomp: one contiguous range, the first units % nt threads one unit more)
+ * in every segment, the scalars after the segments on thread `last` */
+static void rk3_combine_part(const sph_rk3_workspace *w, long nt, long id, long last, double a, const double *y,
+                             double b, const double *z, double *out)
 {
   const sph_rk3_split *s = &w->split;
   const long n = (long)w->n;
-#pragma omp parallel if (n >= SPH_OMP_MIN_VECTOR)
+  const long q = s->units / nt, r = s->units % nt;
+  const long u0 = id * q + (id < r ? id : r), u1 = u0 + q + (id < r);
+  long base = 0;
+  for (int g = 0; g < s->nseg; g++) {
+    const long per = (long)s->width[g] * s->per_unit, end = base + per * s->units;
+    for (long i = base + per * u0; i < base + per * u1; i++)
+      out[i] = a * y[i] + b * z[i];
+    base = end;
+  }
+  if (id == last)
+    for (long i = base; i < n; i++)
+      out[i] = a * y[i] + b * z[i];
+}
+
+/* the same over all entries, the threads of a parallel region of its own; the scalars on the last thread */
+static void rk3_combine(const sph_rk3_workspace *w, double a, const double *y, double b, const double *z, double *out)
+{
+#pragma omp parallel if ((long)w->n >= SPH_OMP_MIN_VECTOR)
   {
 #ifdef _OPENMP
     const long nt = omp_get_num_threads(), id = omp_get_thread_num();
 #else
     const long nt = 1, id = 0;
 #endif
-    const long q = s->units / nt, r = s->units % nt;
-    const long u0 = id * q + (id < r ? id : r), u1 = u0 + q + (id < r);
-    long base = 0;
-    for (int g = 0; g < s->nseg; g++) {
-      const long per = (long)s->width[g] * s->per_unit, end = base + per * s->units;
-      for (long i = base + per * u0; i < base + per * u1; i++)
-        out[i] = a * y[i] + b * z[i];
-      base = end;
-    }
-    if (id == nt - 1)
-      for (long i = base; i < n; i++)
-        out[i] = a * y[i] + b * z[i];
+    rk3_combine_part(w, nt, id, nt - 1, a, y, b, z, out);
   }
 }
 
@@ -90,9 +97,47 @@ static void rk3_euler(const sph_rk3_workspace *w, sph_euler_fn euler, void *para
     rk3_combine(w, 1.0, y, dt, k, out);
 }
 
+/* The step of sph_rk3_step in one parallel region (split.team): every thread calls f and updates the
+ * entries it wrote in f (thread 0 the scalars, which f writes on thread 0); a barrier before each f,
+ * which reads its neighbours' entries. The same element-wise operations: the same numbers. */
+static int rk3_step_team(sph_rk3_workspace *w, sph_rhs_fn f, void *params, double t, double dt, double *y)
+{
+  double *k = w->k, *y1 = w->y1, *e = w->e;
+  int status = 0;
+#pragma omp parallel
+  {
+#ifdef _OPENMP
+    const long nt = omp_get_num_threads(), id = omp_get_thread_num();
+#else
+    const long nt = 1, id = 0;
+#endif
+    int rc = f(t, y, k, params);
+    if (!rc) {
+      rk3_combine_part(w, nt, id, 0, 1.0, y, dt, k, y1);
+#pragma omp barrier
+      rc = f(t + dt, y1, k, params);
+    }
+    if (!rc) {
+      rk3_combine_part(w, nt, id, 0, 1.0, y1, dt, k, e);
+      rk3_combine_part(w, nt, id, 0, 0.75, y, 0.25, e, y1);
+#pragma omp barrier
+      rc = f(t + 0.5 * dt, y1, k, params);
+    }
+    if (!rc) {
+      rk3_combine_part(w, nt, id, 0, 1.0, y1, dt, k, e);
+      rk3_combine_part(w, nt, id, 0, 1.0 / 3.0, y, 2.0 / 3.0, e, y);
+    }
+    if (id == 0) /* f returns the same code on every thread */
+      status = rc;
+  }
+  return status;
+}
+
 /* y1 = E(y); y2 = 3/4 y + 1/4 E(y1); y = 1/3 y + 2/3 E(y2), E the forward-Euler substep */
 int sph_rk3_step(sph_rk3_workspace *w, sph_rhs_fn f, sph_euler_fn euler, void *params, double t, double dt, double *y)
 {
+  if (w->split.team && !euler)
+    return rk3_step_team(w, f, params, t, dt, y);
   double *k = w->k, *y1 = w->y1, *e = w->e;
   int rc = f(t, y, k, params);
   if (rc)

@@ -23,6 +23,11 @@ typedef struct {
   long units, per_unit;
   int nseg;
   int width[SPH_RK3_SEGMENTS];
+  /* 1: the step runs in one parallel region. Every thread of it calls f, whose loops over the units are
+   * orphaned schedule(static) worksharing loops ending in a barrier, whose scalars after the segments
+   * are written by thread 0, and which returns the same code on every thread; the updates of a thread's
+   * units then need no barrier after f, only one before the next f. euler must be NULL. */
+  int team;
 } sph_rk3_split;
 
 typedef struct {

@@ -18,7 +18,8 @@ int sph_system_rhs(double t, const double *y, double *dydt, void *params);
 sph_euler_fn sph_system_euler(const sph_system *s);
 /* The integrator's split of the vector updates (sph_rk3_split): the particles of u, v and F as the
  * right-hand side's loops split them, lattice rows on the referential form's lattice path, particles
- * elsewhere. */
+ * elsewhere; the step in one parallel region (team) on the lattice path without loads above
+ * SPH_OMP_MIN particles. */
 sph_rk3_split sph_system_split(const sph_system *s);
 
 #endif
