@@ -79,19 +79,19 @@ double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt
 }
 
 /* f += -sum_a T_a g_ac over the general row of c, h += s_ca x_ca (the pair's scalar stored at its lower
- * index) */
+ * index; slot: found by st->slot, a compile-time constant at each call, so the other way is not computed
+ * beside it) */
 static inline void force_lattice_general(const sph_force_terms *t, const sph_stencil *st, int c, double f[2],
-                                         double h[2], const int ganz)
+                                         double h[2], const int ganz, const int slot)
 {
   const sph_operator *op = t->op;
   const double *x = t->x, *T = t->T;
-  const int *slot = st->slot;
   for (int e = op->start[c]; e < op->start[c + 1]; e++) {
     const int a = op->idx[e];
     sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
     if (ganz) {
       const int lo = a < c ? a : c, d = a < c ? c - a : a - c;
-      const double sc = t->hg_half[slot ? (size_t)slot[e] : (size_t)st->half[d - 1] * t->nb + lo];
+      const double sc = t->hg_half[slot ? (size_t)st->slot[e] : (size_t)st->half[d - 1] * t->nb + lo];
       h[0] += sc * (x[2 * a] - x[2 * c]);
       h[1] += sc * (x[2 * a + 1] - x[2 * c + 1]);
     }
@@ -105,7 +105,10 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
 {
   for (int c = c0; c < c1; c++) {
     double f[2] = {0, 0}, h[2] = {0, 0}, s[2];
-    force_lattice_general(t, st, c, f, h, ganz);
+    if (ganz && st->slot)
+      force_lattice_general(t, st, c, f, h, 1, 1);
+    else
+      force_lattice_general(t, st, c, f, h, ganz, 0);
     sph_pair_apply(t->T + 4 * c, t->op->S[2 * c], t->op->S[2 * c + 1], s);
     f[0] += s[0];
     f[1] += s[1];
