@@ -4,7 +4,9 @@
 
 /* Particle loops run in parallel only above this many particles: below it the threads' start-up and
  * barriers cost more than the loop, and far more on a loaded machine. */
+#ifndef SPH_OMP_MIN /* -DSPH_OMP_MIN=N: another threshold, for measuring it */
 #define SPH_OMP_MIN 2048
+#endif
 
 /* The integrator's vector updates (element-wise: any split gives the same numbers) run in parallel above
  * this many state entries, the state of SPH_OMP_MIN particles (u and v: 4 entries each): with the
