@@ -4,6 +4,10 @@
 
 #include <math.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "sph_kernel.h"
 #include "sph_stencil.h"
 
@@ -140,6 +144,46 @@ static void test_rectangle(void **state)
 }
 
 /* where the lattice path does not apply the general path runs: the penalty, the collocation force */
+/* Two threads against one on the lattice path above SPH_OMP_MIN particles, where the RK3 step runs in one
+ * parallel region (sph_rk3_split.team): every update is element-wise on the thread that computed it, so
+ * the series are equal bit for bit but for dW_hg/dt, the sum of the threads' two partial sums instead of
+ * one running sum: Whg and E (which contains it) within 1e-12 of their largest value (2304 terms of
+ * one sign or both, a few hundred ulp at most, integrated over the steps). */
+static void test_threads(void **state)
+{
+  (void)state;
+#ifdef _OPENMP
+  const char *path = case_file(test_base_case);
+  const char *set[] = {"time.end=0.05", "time.output=0.01", "sph.particles=2304", NULL};
+  sph_series one, two;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  run(path, set, "sph.operator=auto", 1, &one);
+  omp_set_num_threads(2);
+  run(path, set, "sph.operator=auto", 1, &two);
+  omp_set_num_threads(threads);
+  assert_int_equal(one.nrows, two.nrows);
+  assert_true(one.nrows > 1);
+  for (int j = 0; j < one.ncol; j++) {
+    const int with_whg = !strcmp(sph_col_names[j], "Whg") || !strcmp(sph_col_names[j], "E");
+    double scale = 0.0, diff = 0.0;
+    for (int i = 0; i < one.nrows; i++) {
+      scale = fmax(scale, fabs(col(&one, i, j)));
+      diff = fmax(diff, fabs(col(&one, i, j) - col(&two, i, j)));
+    }
+    if (with_whg)
+      assert_true(diff <= 1e-12 * scale);
+    else if (diff != 0.0)
+      fail_msg("column %s: two threads differ from one by %g", sph_col_names[j], diff);
+  }
+  sph_series_free(&one);
+  sph_series_free(&two);
+  unlink(path);
+#else
+  skip();
+#endif
+}
+
 static void test_general_only(void **state)
 {
   (void)state;
@@ -227,6 +271,6 @@ int main(void)
 {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_stencil_rows), cmocka_unit_test(test_swing),
                                      cmocka_unit_test(test_mms), cmocka_unit_test(test_rectangle),
-                                     cmocka_unit_test(test_general_only)};
+                                     cmocka_unit_test(test_general_only), cmocka_unit_test(test_threads)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
