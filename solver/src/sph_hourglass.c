@@ -107,17 +107,15 @@ static inline void hourglass_span_stencil(double *restrict s, int nb, const sph_
   }
 }
 
-/* the same by the reference rows */
-static inline void hourglass_span_rows(double *s, int nb, const sph_stencil *st, const sph_lattice *l,
-                                       const sph_operator *ref, const double *stiffness, const double *F,
-                                       const double *x, int c0, int c1)
+/* the same by the reference rows; the offset X_a - X_c of the pair's half-stencil entry (the same
+ * lattice offset, sph_lattice_offset, so the same bits) */
+static inline void hourglass_span_rows(double *s, int nb, const sph_stencil *st, const sph_operator *ref,
+                                       const double *stiffness, const double *F, const double *x, int c0, int c1)
 {
   for (int c = c0; c < c1; c++)
     for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
-      const int a = ref->idx[e];
-      double D[2];
-      sph_lattice_offset(l, c, a, D);
-      s[(size_t)st->half[a - c - 1] * nb + c] = hourglass_pair(F, x, c, a, D, stiffness[e]);
+      const int a = ref->idx[e], q = st->half[a - c - 1];
+      s[(size_t)q * nb + c] = hourglass_pair(F, x, c, a, st->dX + 2 * st->up[q], stiffness[e]);
     }
 }
 
@@ -131,12 +129,12 @@ void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, con
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->f0[1] || j > st->f1[1]) {
-      hourglass_span_rows(s, nb, st, l, ref, k, F, x, row, row + nx);
+      hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + nx);
       continue;
     }
-    hourglass_span_rows(s, nb, st, l, ref, k, F, x, row, row + st->f0[0]);
+    hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + st->f0[0]);
     hourglass_span_stencil(s, nb, st, P, row + st->f0[0], row + st->f1[0] + 1);
-    hourglass_span_rows(s, nb, st, l, ref, k, F, x, row + st->f1[0] + 1, row + nx);
+    hourglass_span_rows(s, nb, st, ref, k, F, x, row + st->f1[0] + 1, row + nx);
   }
 }
 
