@@ -132,7 +132,8 @@ static inline void force_lattice_stencil(const sph_force_terms *t, const sph_ste
     for (int i = 0; i < n; i++)
       f0[i] = f1[i] = h0[i] = h1[i] = 0.0;
     const double *xc = X + b0;
-    for (int k = 0; k < K; k += 2) { /* two entries a pass (K is even): half the accumulator traffic */
+    int k = 0;
+    for (; k + 2 <= K; k += 2) { /* two entries a pass: half the accumulator traffic */
       const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
       const double *Pa = P + b0 + off[k], *Pb = P + b0 + off[k + 1];
       for (int i = 0; i < n; i++) {
@@ -150,6 +151,23 @@ static inline void force_lattice_stencil(const sph_force_terms *t, const sph_ste
           const double sa = ha[i], sb = hb[i];
           h0[i] = (h0[i] + sa * (xa[i] - xc[i])) + sb * (xb[i] - xc[i]);
           h1[i] = (h1[i] + sa * (xa[i + nb] - xc[i + nb])) + sb * (xb[i + nb] - xc[i + nb]);
+        }
+      }
+    }
+    if (k < K) { /* the last entry of an odd K (a band row) */
+      const double g0 = gT[2 * k], g1 = gT[2 * k + 1];
+      const double *Pa = P + b0 + off[k];
+      for (int i = 0; i < n; i++) {
+        const double Ta[4] = {Pa[i], Pa[i + nb], Pa[i + 2 * nb], Pa[i + 3 * nb]};
+        double f[2] = {f0[i], f1[i]};
+        sph_pair_force(Ta, g0, g1, f);
+        f0[i] = f[0], f1[i] = f[1];
+      }
+      if (ganz) {
+        const double *xa = X + b0 + off[k], *ha = hs + sph_stencil_pair(st, nb, b0, k);
+        for (int i = 0; i < n; i++) {
+          h0[i] += ha[i] * (xa[i] - xc[i]);
+          h1[i] += ha[i] * (xa[i + nb] - xc[i + nb]);
         }
       }
     }
@@ -172,7 +190,15 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->d0[1] || j > st->d1[1]) {
-      force_lattice_rows(t, st, row, row + nx, v, dydt, ganz, &whg);
+      const sph_stencil *b = st->band ? st->band[j] : NULL;
+      if (!b) {
+        force_lattice_rows(t, st, row, row + nx, v, dydt, ganz, &whg);
+        continue;
+      }
+      /* a band row away from the corners: one row of the operator along it, swept like the stencil */
+      force_lattice_rows(t, st, row, row + st->d0[0], v, dydt, ganz, &whg);
+      force_lattice_stencil(t, b, row + st->d0[0], row + st->d1[0] + 1, v, dydt, ganz, &whg);
+      force_lattice_rows(t, st, row + st->d1[0] + 1, row + nx, v, dydt, ganz, &whg);
       continue;
     }
     force_lattice_rows(t, st, row, row + st->d0[0], v, dydt, ganz, &whg);

@@ -3,6 +3,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "sph_error.h"
 
@@ -19,6 +20,10 @@ void sph_stencil_free(sph_stencil *s)
   free(s->q);
   free(s->half);
   free(s->slot);
+  if (s->band)
+    for (int j = 0; j < s->ny; j++)
+      sph_stencil_free(s->band[j]);
+  free(s->band);
   free(s);
 }
 
@@ -166,8 +171,58 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   return s;
 }
 
+/* the reference row of a = j nx + d0[0] as a stencil when every row of lattice row j at d0[0] <= i <= d1[0]
+ * has its offsets, g_transposed and S bit for bit and no layer; NULL if not (or out of memory: the rows
+ * serve either way) */
+static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *ref, int j)
+{
+  const int nb = ref->rows, a0 = j * s->nx + s->d0[0], e0 = ref->start[a0], K = ref->start[a0 + 1] - e0;
+  if (K < 1)
+    return NULL;
+  for (int a = a0; a <= j * s->nx + s->d1[0]; a++) {
+    const int e1 = ref->start[a];
+    if (ref->start[a + 1] - e1 != K || memcmp(ref->S + 2 * a, ref->S + 2 * a0, 2 * sizeof *ref->S) ||
+        memcmp(ref->g_transposed + 2 * e1, ref->g_transposed + 2 * e0, 2 * (size_t)K * sizeof *ref->g_transposed))
+      return NULL;
+    for (int e = 0; e < K; e++) {
+      const int b = ref->idx[e1 + e], d = abs(b - a);
+      if (b >= nb || b - a != ref->idx[e0 + e] - a0 || d < 1 || d > s->dmax || s->half[d - 1] < 0)
+        return NULL;
+    }
+  }
+  sph_stencil *r = calloc(1, sizeof *r);
+  if (r) {
+    r->K = K;
+    r->off = malloc((size_t)K * sizeof *r->off);
+    r->q = malloc((size_t)K * sizeof *r->q);
+    r->gT = malloc(2 * (size_t)K * sizeof *r->gT);
+  }
+  if (!r || !r->off || !r->q || !r->gT) {
+    sph_stencil_free(r);
+    return NULL;
+  }
+  for (int e = 0; e < K; e++) {
+    r->off[e] = ref->idx[e0 + e] - a0;
+    r->q[e] = s->half[abs(r->off[e]) - 1];
+    r->gT[2 * e] = ref->g_transposed[2 * (e0 + e)];
+    r->gT[2 * e + 1] = ref->g_transposed[2 * (e0 + e) + 1];
+  }
+  r->S[0] = ref->S[2 * a0];
+  r->S[1] = ref->S[2 * a0 + 1];
+  return r;
+}
+
 int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
 {
+  if (!s->band && s->nx > 0) { /* the band's lattice rows by one row each, where they are one */
+    s->ny = ref->rows / s->nx;
+    s->band = calloc((size_t)s->ny, sizeof *s->band);
+    if (s->band)
+      for (int j = 0; j < s->ny; j++)
+        if (j < s->d0[1] || j > s->d1[1])
+          s->band[j] = stencil_band_row(s, ref, j);
+  }
+
   const int nb = ref->rows, nx = s->nx;
   size_t kept = 0;
   for (int a = 0; a < nb; a++)

@@ -43,6 +43,11 @@ typedef struct sph_stencil {
    * array, the plane of half[|b - a| - 1] at min(a, b) (sph_stencil_pair's layout); NULL before. */
   int *slot;
   size_t nslot; /* entries of slot */
+  /* The lattice rows j outside [d0[1], d1[1]] whose reference rows at d0[0] <= i <= d1[0] are one row
+   * (offsets, g_transposed and S equal bit for bit, no layer): band[j] that row as a stencil (K, off, gT,
+   * S, q; K may be odd), NULL where not; set by sph_stencil_release; ny entries, NULL before. */
+  struct sph_stencil **band;
+  int ny;
 } sph_stencil;
 
 /* The stencil of the reference operator ref on lattice l (stiffness: per ref entry, NULL: none), with
