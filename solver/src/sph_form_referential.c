@@ -147,8 +147,10 @@ static inline void referential_stencil(sph_model *m, const sph_stencil *st, cons
     int k = 0;
     for (; k + REFERENTIAL_PASS <= K; k += REFERENTIAL_PASS)
       referential_stencil_pass(st, u, c0, n, k, REFERENTIAL_PASS, G0, G1, G2, G3);
-    for (; k < K; k += 2) /* the rest two a pass (K is even) */
+    for (; k + 2 <= K; k += 2) /* the rest two a pass */
       referential_stencil_pass(st, u, c0, n, k, 2, G0, G1, G2, G3);
+    if (k < K) /* the last of an odd K (a band row) */
+      referential_stencil_pass(st, u, c0, n, k, 1, G0, G1, G2, G3);
     for (int i = 0; i < n; i++) { /* referential_finish over the block */
       const int a = c0 + i;
       const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
@@ -166,12 +168,16 @@ static inline void referential_stencil(sph_model *m, const sph_stencil *st, cons
 static void referential_row(sph_model *m, const sph_stencil *st, const double *u, int j, double *P)
 {
   const int nx = m->lat->nx, row = j * nx;
+  const sph_stencil *by = st; /* a band row away from the corners: one row of the operator along it */
   if (j < st->f0[1] || j > st->f1[1]) {
-    referential_general(m, u, row, row + nx, P);
-    return;
+    by = st->fband ? st->fband[j] : NULL;
+    if (!by) {
+      referential_general(m, u, row, row + nx, P);
+      return;
+    }
   }
   referential_general(m, u, row, row + st->f0[0], P);
-  referential_stencil(m, st, u, row + st->f0[0], row + st->f1[0] + 1, P);
+  referential_stencil(m, by, u, row + st->f0[0], row + st->f1[0] + 1, P);
   referential_general(m, u, row + st->f1[0] + 1, row + nx, P);
 }
 

@@ -20,10 +20,12 @@ void sph_stencil_free(sph_stencil *s)
   free(s->q);
   free(s->half);
   free(s->slot);
-  if (s->band)
-    for (int j = 0; j < s->ny; j++)
-      sph_stencil_free(s->band[j]);
+  for (int j = 0; j < s->ny; j++) {
+    sph_stencil_free(s->band ? s->band[j] : NULL);
+    sph_stencil_free(s->fband ? s->fband[j] : NULL);
+  }
   free(s->band);
+  free(s->fband);
   free(s);
 }
 
@@ -171,18 +173,20 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   return s;
 }
 
-/* the reference row of a = j nx + d0[0] as a stencil when every row of lattice row j at d0[0] <= i <= d1[0]
- * has its offsets, g_transposed and S bit for bit and no layer; NULL if not (or out of memory: the rows
- * serve either way) */
-static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *ref, int j)
+/* the reference row of a = j nx + i0 as a stencil when every row of lattice row j at i0 <= i <= i1 has its
+ * offsets, entries (g_transposed with transposed, else g) and S bit for bit and no layer; NULL if not
+ * (or out of memory: the rows serve either way) */
+static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *ref, int j, int i0, int i1,
+                                     int transposed)
 {
-  const int nb = ref->rows, a0 = j * s->nx + s->d0[0], e0 = ref->start[a0], K = ref->start[a0 + 1] - e0;
+  const int nb = ref->rows, a0 = j * s->nx + i0, e0 = ref->start[a0], K = ref->start[a0 + 1] - e0;
+  const double *G = transposed ? ref->g_transposed : ref->g;
   if (K < 1)
     return NULL;
-  for (int a = a0; a <= j * s->nx + s->d1[0]; a++) {
+  for (int a = a0; a <= j * s->nx + i1; a++) {
     const int e1 = ref->start[a];
     if (ref->start[a + 1] - e1 != K || memcmp(ref->S + 2 * a, ref->S + 2 * a0, 2 * sizeof *ref->S) ||
-        memcmp(ref->g_transposed + 2 * e1, ref->g_transposed + 2 * e0, 2 * (size_t)K * sizeof *ref->g_transposed))
+        memcmp(G + 2 * e1, G + 2 * e0, 2 * (size_t)K * sizeof *G))
       return NULL;
     for (int e = 0; e < K; e++) {
       const int b = ref->idx[e1 + e], d = abs(b - a);
@@ -191,21 +195,26 @@ static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *r
     }
   }
   sph_stencil *r = calloc(1, sizeof *r);
+  double *rg = NULL;
   if (r) {
     r->K = K;
     r->off = malloc((size_t)K * sizeof *r->off);
     r->q = malloc((size_t)K * sizeof *r->q);
-    r->gT = malloc(2 * (size_t)K * sizeof *r->gT);
+    rg = malloc(2 * (size_t)K * sizeof *rg);
+    if (transposed)
+      r->gT = rg;
+    else
+      r->g = rg;
   }
-  if (!r || !r->off || !r->q || !r->gT) {
+  if (!r || !r->off || !r->q || !rg) {
     sph_stencil_free(r);
     return NULL;
   }
   for (int e = 0; e < K; e++) {
     r->off[e] = ref->idx[e0 + e] - a0;
     r->q[e] = s->half[abs(r->off[e]) - 1];
-    r->gT[2 * e] = ref->g_transposed[2 * (e0 + e)];
-    r->gT[2 * e + 1] = ref->g_transposed[2 * (e0 + e) + 1];
+    rg[2 * e] = G[2 * (e0 + e)];
+    rg[2 * e + 1] = G[2 * (e0 + e) + 1];
   }
   r->S[0] = ref->S[2 * a0];
   r->S[1] = ref->S[2 * a0 + 1];
@@ -217,10 +226,13 @@ int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
   if (!s->band && s->nx > 0) { /* the band's lattice rows by one row each, where they are one */
     s->ny = ref->rows / s->nx;
     s->band = calloc((size_t)s->ny, sizeof *s->band);
-    if (s->band)
-      for (int j = 0; j < s->ny; j++)
-        if (j < s->d0[1] || j > s->d1[1])
-          s->band[j] = stencil_band_row(s, ref, j);
+    s->fband = calloc((size_t)s->ny, sizeof *s->fband);
+    for (int j = 0; j < s->ny; j++) {
+      if (s->band && (j < s->d0[1] || j > s->d1[1]))
+        s->band[j] = stencil_band_row(s, ref, j, s->d0[0], s->d1[0], 1);
+      if (s->fband && (j < s->f0[1] || j > s->f1[1]))
+        s->fband[j] = stencil_band_row(s, ref, j, s->f0[0], s->f1[0], 0);
+    }
   }
 
   const int nb = ref->rows, nx = s->nx;
