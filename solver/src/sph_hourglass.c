@@ -107,6 +107,27 @@ static inline void hourglass_span_stencil(double *restrict s, int nb, const sph_
   }
 }
 
+/* the same by a band row's pairs b (sph_stencil.hband): pair e of every particle into plane q[e] */
+static inline void hourglass_span_band(double *restrict s, int nb, const sph_stencil *b, const double *restrict P,
+                                       int c0, int c1)
+{
+  const size_t n = (size_t)nb;
+  const double *F0 = P, *F1 = P + n, *F2 = P + 2 * n, *F3 = P + 3 * n, *y0 = P + 4 * n, *y1 = P + 5 * n;
+  for (int e = 0; e < b->K; e++) {
+    const int d = b->off[e];
+    const double *D = b->dX + 2 * e, kk = b->k[e];
+    double *sq = s + (size_t)b->q[e] * n;
+    const double *A0 = F0 + d, *A1 = F1 + d, *A2 = F2 + d, *A3 = F3 + d, *z0 = y0 + d, *z1 = y1 + d;
+    for (int c = c0; c < c1; c++) {
+      const double Fc[4] = {F0[c], F1[c], F2[c], F3[c]}, Fa[4] = {A0[c], A1[c], A2[c], A3[c]};
+      const double x0 = z0[c] - y0[c], x1 = z1[c] - y1[c];
+      double m[2];
+      sph_pair_mismatch(Fc, Fa, D[0], D[1], x0, x1, m);
+      sq[c] = sph_pair_hourglass_scalar(kk, m, x0, x1);
+    }
+  }
+}
+
 /* the same by the reference rows; the offset X_a - X_c of the pair's half-stencil entry (the same
  * lattice offset, sph_lattice_offset, so the same bits) */
 static inline void hourglass_span_rows(double *s, int nb, const sph_stencil *st, const sph_operator *ref,
@@ -129,7 +150,14 @@ void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, con
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->f0[1] || j > st->f1[1]) {
-      hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + nx);
+      const sph_stencil *b = st->hband ? st->hband[j] : NULL;
+      if (!b) {
+        hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + nx);
+        continue;
+      }
+      hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + st->f0[0]);
+      hourglass_span_band(s, nb, b, P, row + st->f0[0], row + st->f1[0] + 1);
+      hourglass_span_rows(s, nb, st, ref, k, F, x, row + st->f1[0] + 1, row + nx);
       continue;
     }
     hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + st->f0[0]);

@@ -23,9 +23,11 @@ void sph_stencil_free(sph_stencil *s)
   for (int j = 0; j < s->ny; j++) {
     sph_stencil_free(s->band ? s->band[j] : NULL);
     sph_stencil_free(s->fband ? s->fband[j] : NULL);
+    sph_stencil_free(s->hband ? s->hband[j] : NULL);
   }
   free(s->band);
   free(s->fband);
+  free(s->hband);
   free(s);
 }
 
@@ -221,13 +223,59 @@ static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *r
   return r;
 }
 
+/* the pairs from the lower index of the reference row of a = j nx + i0 (its entries b > a) as a stencil
+ * when every row of lattice row j at i0 <= i <= i1 has their offsets and stiffness k bit for bit: K pairs,
+ * off, q the pair's plane (half[off - 1]), dX the stencil's offset of that plane (the same lattice
+ * offset), k; NULL if not */
+static sph_stencil *stencil_band_pairs(const sph_stencil *s, const sph_operator *ref, const double *k, int j, int i0,
+                                       int i1)
+{
+  const int a0 = j * s->nx + i0, e0 = ref->upper[a0], K = ref->start[a0 + 1] - e0;
+  if (K < 1 || !k)
+    return NULL;
+  for (int a = a0; a <= j * s->nx + i1; a++) {
+    const int e1 = ref->upper[a];
+    if (ref->start[a + 1] - e1 != K || memcmp(k + e1, k + e0, (size_t)K * sizeof *k))
+      return NULL;
+    for (int e = 0; e < K; e++) {
+      const int d = ref->idx[e1 + e] - a;
+      if (d != ref->idx[e0 + e] - a0 || d < 1 || d > s->dmax || s->half[d - 1] < 0)
+        return NULL;
+    }
+  }
+  sph_stencil *r = calloc(1, sizeof *r);
+  if (r) {
+    r->K = K;
+    r->off = malloc((size_t)K * sizeof *r->off);
+    r->q = malloc((size_t)K * sizeof *r->q);
+    r->dX = malloc(2 * (size_t)K * sizeof *r->dX);
+    r->k = malloc((size_t)K * sizeof *r->k);
+  }
+  if (!r || !r->off || !r->q || !r->dX || !r->k) {
+    sph_stencil_free(r);
+    return NULL;
+  }
+  for (int e = 0; e < K; e++) {
+    const int d = ref->idx[e0 + e] - a0, q = s->half[d - 1];
+    r->off[e] = d;
+    r->q[e] = q;
+    r->dX[2 * e] = s->dX[2 * s->up[q]];
+    r->dX[2 * e + 1] = s->dX[2 * s->up[q] + 1];
+    r->k[e] = k[e0 + e];
+  }
+  return r;
+}
+
 int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
 {
   if (!s->band && s->nx > 0) { /* the band's lattice rows by one row each, where they are one */
     s->ny = ref->rows / s->nx;
     s->band = calloc((size_t)s->ny, sizeof *s->band);
     s->fband = calloc((size_t)s->ny, sizeof *s->fband);
+    s->hband = calloc((size_t)s->ny, sizeof *s->hband);
     for (int j = 0; j < s->ny; j++) {
+      if (s->hband && (j < s->f0[1] || j > s->f1[1]))
+        s->hband[j] = stencil_band_pairs(s, ref, stiffness ? *stiffness : NULL, j, s->f0[0], s->f1[0]);
       if (s->band && (j < s->d0[1] || j > s->d1[1]))
         s->band[j] = stencil_band_row(s, ref, j, s->d0[0], s->d1[0], 1);
       if (s->fband && (j < s->f0[1] || j > s->f1[1]))

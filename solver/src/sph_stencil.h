@@ -46,8 +46,10 @@ typedef struct sph_stencil {
   /* The lattice rows j outside [d0[1], d1[1]] whose reference rows at d0[0] <= i <= d1[0] are one row
    * (offsets, g_transposed and S equal bit for bit, no layer): band[j] that row as a stencil (K, off, gT,
    * S, q; K may be odd), NULL where not; fband[j] likewise for F: j outside [f0[1], f1[1]],
-   * f0[0] <= i <= f1[0], g instead of gT. Set by sph_stencil_release; ny entries each, NULL before. */
-  struct sph_stencil **band, **fband;
+   * f0[0] <= i <= f1[0], g instead of gT; hband[j] there the pairs from the lower index (K, off, q the
+   * pair's plane, dX, k; the stiffness equal bit for bit). Set by sph_stencil_release; ny entries each,
+   * NULL before. */
+  struct sph_stencil **band, **fband, **hband;
   int ny;
 } sph_stencil;
 
