@@ -3,7 +3,8 @@
  * the same corrected gradients to the same relative neighbours, so one stencil serves all of them.
  * Two boxes of lattice indices: the stencil rows (F by the stencil) and, inside them by the stencil's
  * reach, the rows whose neighbours are all stencil rows (the adjoint force by the stencil too). Every
- * other row keeps its row of the general operator. */
+ * other row keeps its row of the general operator; where a band lattice row's rows are one row along it
+ * (the top and bottom bands away from the corners), it is swept by that row (band, fband, hband). */
 #ifndef SPH_STENCIL_H
 #define SPH_STENCIL_H
 
