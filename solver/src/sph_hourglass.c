@@ -85,25 +85,29 @@ static inline double hourglass_pair(const double *F, const double *x, int c, int
   return sph_pair_hourglass_scalar(k, d, x0, x1);
 }
 
-/* particles c0 <= c < c1 by the stencil, F and x from the planes P: the half-stencil entry outer, the
- * particle inner (vectorised) */
+/* the scalars of the pairs (c, c + d), c0 <= c < c1, offset D, stiffness kk, into sq[c]; F and x from the
+ * planes P (a loop the compiler vectorises) */
+static inline void hourglass_span_offset(double *restrict sq, size_t n, const double *restrict P, int d,
+                                         const double D[2], double kk, int c0, int c1)
+{
+  const double *F0 = P, *F1 = P + n, *F2 = P + 2 * n, *F3 = P + 3 * n, *y0 = P + 4 * n, *y1 = P + 5 * n;
+  const double *A0 = F0 + d, *A1 = F1 + d, *A2 = F2 + d, *A3 = F3 + d, *z0 = y0 + d, *z1 = y1 + d;
+  for (int c = c0; c < c1; c++) {
+    const double Fc[4] = {F0[c], F1[c], F2[c], F3[c]}, Fa[4] = {A0[c], A1[c], A2[c], A3[c]};
+    const double x0 = z0[c] - y0[c], x1 = z1[c] - y1[c];
+    double e[2];
+    sph_pair_mismatch(Fc, Fa, D[0], D[1], x0, x1, e);
+    sq[c] = sph_pair_hourglass_scalar(kk, e, x0, x1);
+  }
+}
+
+/* particles c0 <= c < c1 by the stencil: the half-stencil entry outer, the particle inner */
 static inline void hourglass_span_stencil(double *restrict s, int nb, const sph_stencil *st, const double *restrict P,
                                           int c0, int c1)
 {
-  const size_t n = (size_t)nb;
-  const double *F0 = P, *F1 = P + n, *F2 = P + 2 * n, *F3 = P + 3 * n, *y0 = P + 4 * n, *y1 = P + 5 * n;
   for (int q = 0; q < st->Kh; q++) {
-    const int k = st->up[q], d = st->off[k];
-    const double *D = st->dX + 2 * k, kk = st->k[k];
-    double *sq = s + (size_t)q * nb;
-    const double *A0 = F0 + d, *A1 = F1 + d, *A2 = F2 + d, *A3 = F3 + d, *z0 = y0 + d, *z1 = y1 + d;
-    for (int c = c0; c < c1; c++) {
-      const double Fc[4] = {F0[c], F1[c], F2[c], F3[c]}, Fa[4] = {A0[c], A1[c], A2[c], A3[c]};
-      const double x0 = z0[c] - y0[c], x1 = z1[c] - y1[c];
-      double e[2];
-      sph_pair_mismatch(Fc, Fa, D[0], D[1], x0, x1, e);
-      sq[c] = sph_pair_hourglass_scalar(kk, e, x0, x1);
-    }
+    const int k = st->up[q];
+    hourglass_span_offset(s + (size_t)q * nb, (size_t)nb, P, st->off[k], st->dX + 2 * k, st->k[k], c0, c1);
   }
 }
 
@@ -111,21 +115,8 @@ static inline void hourglass_span_stencil(double *restrict s, int nb, const sph_
 static inline void hourglass_span_band(double *restrict s, int nb, const sph_stencil *b, const double *restrict P,
                                        int c0, int c1)
 {
-  const size_t n = (size_t)nb;
-  const double *F0 = P, *F1 = P + n, *F2 = P + 2 * n, *F3 = P + 3 * n, *y0 = P + 4 * n, *y1 = P + 5 * n;
-  for (int e = 0; e < b->K; e++) {
-    const int d = b->off[e];
-    const double *D = b->dX + 2 * e, kk = b->k[e];
-    double *sq = s + (size_t)b->q[e] * n;
-    const double *A0 = F0 + d, *A1 = F1 + d, *A2 = F2 + d, *A3 = F3 + d, *z0 = y0 + d, *z1 = y1 + d;
-    for (int c = c0; c < c1; c++) {
-      const double Fc[4] = {F0[c], F1[c], F2[c], F3[c]}, Fa[4] = {A0[c], A1[c], A2[c], A3[c]};
-      const double x0 = z0[c] - y0[c], x1 = z1[c] - y1[c];
-      double m[2];
-      sph_pair_mismatch(Fc, Fa, D[0], D[1], x0, x1, m);
-      sq[c] = sph_pair_hourglass_scalar(kk, m, x0, x1);
-    }
-  }
+  for (int e = 0; e < b->K; e++)
+    hourglass_span_offset(s + (size_t)b->q[e] * nb, (size_t)nb, P, b->off[e], b->dX + 2 * e, b->k[e], c0, c1);
 }
 
 /* the same by the reference rows; the offset X_a - X_c of the pair's half-stencil entry (the same
