@@ -79,19 +79,19 @@ double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt
 }
 
 /* f += -sum_a T_a g_ac over the general row of c, h += s_ca x_ca (the pair's scalar stored at its lower
- * index) */
+ * index; slot: found by st->slot, a compile-time constant at each call, so the other way is not computed
+ * beside it) */
 static inline void force_lattice_general(const sph_force_terms *t, const sph_stencil *st, int c, double f[2],
-                                         double h[2], const int ganz)
+                                         double h[2], const int ganz, const int slot)
 {
   const sph_operator *op = t->op;
   const double *x = t->x, *T = t->T;
-  const int *slot = st->slot;
   for (int e = op->start[c]; e < op->start[c + 1]; e++) {
     const int a = op->idx[e];
     sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
     if (ganz) {
       const int lo = a < c ? a : c, d = a < c ? c - a : a - c;
-      const double sc = t->hg_half[slot ? (size_t)slot[e] : (size_t)st->half[d - 1] * t->nb + lo];
+      const double sc = t->hg_half[slot ? (size_t)st->slot[e] : (size_t)st->half[d - 1] * t->nb + lo];
       h[0] += sc * (x[2 * a] - x[2 * c]);
       h[1] += sc * (x[2 * a + 1] - x[2 * c + 1]);
     }
@@ -105,7 +105,10 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
 {
   for (int c = c0; c < c1; c++) {
     double f[2] = {0, 0}, h[2] = {0, 0}, s[2];
-    force_lattice_general(t, st, c, f, h, ganz);
+    if (ganz && st->slot)
+      force_lattice_general(t, st, c, f, h, 1, 1);
+    else
+      force_lattice_general(t, st, c, f, h, ganz, 0);
     sph_pair_apply(t->T + 4 * c, t->op->S[2 * c], t->op->S[2 * c + 1], s);
     f[0] += s[0];
     f[1] += s[1];
@@ -129,7 +132,8 @@ static inline void force_lattice_stencil(const sph_force_terms *t, const sph_ste
     for (int i = 0; i < n; i++)
       f0[i] = f1[i] = h0[i] = h1[i] = 0.0;
     const double *xc = X + b0;
-    for (int k = 0; k < K; k += 2) { /* two entries a pass (K is even): half the accumulator traffic */
+    int k = 0;
+    for (; k + 2 <= K; k += 2) { /* two entries a pass: half the accumulator traffic */
       const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
       const double *Pa = P + b0 + off[k], *Pb = P + b0 + off[k + 1];
       for (int i = 0; i < n; i++) {
@@ -150,6 +154,23 @@ static inline void force_lattice_stencil(const sph_force_terms *t, const sph_ste
         }
       }
     }
+    if (k < K) { /* the last entry of an odd K (a band row) */
+      const double g0 = gT[2 * k], g1 = gT[2 * k + 1];
+      const double *Pa = P + b0 + off[k];
+      for (int i = 0; i < n; i++) {
+        const double Ta[4] = {Pa[i], Pa[i + nb], Pa[i + 2 * nb], Pa[i + 3 * nb]};
+        double f[2] = {f0[i], f1[i]};
+        sph_pair_force(Ta, g0, g1, f);
+        f0[i] = f[0], f1[i] = f[1];
+      }
+      if (ganz) {
+        const double *xa = X + b0 + off[k], *ha = hs + sph_stencil_pair(st, nb, b0, k);
+        for (int i = 0; i < n; i++) {
+          h0[i] += ha[i] * (xa[i] - xc[i]);
+          h1[i] += ha[i] * (xa[i + nb] - xc[i + nb]);
+        }
+      }
+    }
     for (int i = 0; i < n; i++) {
       const int c = b0 + i;
       double f[2] = {f0[i], f1[i]}, h[2] = {h0[i], h1[i]}, s[2];
@@ -165,11 +186,19 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
                                    double *dydt, const int ganz)
 {
   double whg = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : whg) if (t->nb >= SPH_OMP_MIN)
+#pragma omp for schedule(static) nowait
   for (int j = 0; j < ny; j++) {
     const int row = j * nx;
     if (j < st->d0[1] || j > st->d1[1]) {
-      force_lattice_rows(t, st, row, row + nx, v, dydt, ganz, &whg);
+      const sph_stencil *b = st->band ? st->band[j] : NULL;
+      if (!b) {
+        force_lattice_rows(t, st, row, row + nx, v, dydt, ganz, &whg);
+        continue;
+      }
+      /* a band row away from the corners: one row of the operator along it, swept like the stencil */
+      force_lattice_rows(t, st, row, row + st->d0[0], v, dydt, ganz, &whg);
+      force_lattice_stencil(t, b, row + st->d0[0], row + st->d1[0] + 1, v, dydt, ganz, &whg);
+      force_lattice_rows(t, st, row + st->d1[0] + 1, row + nx, v, dydt, ganz, &whg);
       continue;
     }
     force_lattice_rows(t, st, row, row + st->d0[0], v, dydt, ganz, &whg);

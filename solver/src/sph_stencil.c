@@ -3,6 +3,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "sph_error.h"
 
@@ -19,6 +20,14 @@ void sph_stencil_free(sph_stencil *s)
   free(s->q);
   free(s->half);
   free(s->slot);
+  for (int j = 0; j < s->ny; j++) {
+    sph_stencil_free(s->band ? s->band[j] : NULL);
+    sph_stencil_free(s->fband ? s->fband[j] : NULL);
+    sph_stencil_free(s->hband ? s->hband[j] : NULL);
+  }
+  free(s->band);
+  free(s->fband);
+  free(s->hband);
   free(s);
 }
 
@@ -166,8 +175,114 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   return s;
 }
 
+/* the reference row of a = j nx + i0 as a stencil when every row of lattice row j at i0 <= i <= i1 has its
+ * offsets, entries (g_transposed with transposed, else g) and S bit for bit and no layer; NULL if not
+ * (or out of memory: the rows serve either way) */
+static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *ref, int j, int i0, int i1,
+                                     int transposed)
+{
+  const int nb = ref->rows, a0 = j * s->nx + i0, e0 = ref->start[a0], K = ref->start[a0 + 1] - e0;
+  const double *G = transposed ? ref->g_transposed : ref->g;
+  if (K < 1)
+    return NULL;
+  for (int a = a0; a <= j * s->nx + i1; a++) {
+    const int e1 = ref->start[a];
+    if (ref->start[a + 1] - e1 != K || memcmp(ref->S + 2 * a, ref->S + 2 * a0, 2 * sizeof *ref->S) ||
+        memcmp(G + 2 * e1, G + 2 * e0, 2 * (size_t)K * sizeof *G))
+      return NULL;
+    for (int e = 0; e < K; e++) {
+      const int b = ref->idx[e1 + e], d = abs(b - a);
+      if (b >= nb || b - a != ref->idx[e0 + e] - a0 || d < 1 || d > s->dmax || s->half[d - 1] < 0)
+        return NULL;
+    }
+  }
+  sph_stencil *r = calloc(1, sizeof *r);
+  double *rg = NULL;
+  if (r) {
+    r->K = K;
+    r->off = malloc((size_t)K * sizeof *r->off);
+    r->q = malloc((size_t)K * sizeof *r->q);
+    rg = malloc(2 * (size_t)K * sizeof *rg);
+    if (transposed)
+      r->gT = rg;
+    else
+      r->g = rg;
+  }
+  if (!r || !r->off || !r->q || !rg) {
+    sph_stencil_free(r);
+    return NULL;
+  }
+  for (int e = 0; e < K; e++) {
+    r->off[e] = ref->idx[e0 + e] - a0;
+    r->q[e] = s->half[abs(r->off[e]) - 1];
+    rg[2 * e] = G[2 * (e0 + e)];
+    rg[2 * e + 1] = G[2 * (e0 + e) + 1];
+  }
+  r->S[0] = ref->S[2 * a0];
+  r->S[1] = ref->S[2 * a0 + 1];
+  return r;
+}
+
+/* the pairs from the lower index of the reference row of a = j nx + i0 (its entries b > a) as a stencil
+ * when every row of lattice row j at i0 <= i <= i1 has their offsets and stiffness k bit for bit: K pairs,
+ * off, q the pair's plane (half[off - 1]), dX the stencil's offset of that plane (the same lattice
+ * offset), k; NULL if not */
+static sph_stencil *stencil_band_pairs(const sph_stencil *s, const sph_operator *ref, const double *k, int j, int i0,
+                                       int i1)
+{
+  const int a0 = j * s->nx + i0, e0 = ref->upper[a0], K = ref->start[a0 + 1] - e0;
+  if (K < 1 || !k)
+    return NULL;
+  for (int a = a0; a <= j * s->nx + i1; a++) {
+    const int e1 = ref->upper[a];
+    if (ref->start[a + 1] - e1 != K || memcmp(k + e1, k + e0, (size_t)K * sizeof *k))
+      return NULL;
+    for (int e = 0; e < K; e++) {
+      const int d = ref->idx[e1 + e] - a;
+      if (d != ref->idx[e0 + e] - a0 || d < 1 || d > s->dmax || s->half[d - 1] < 0)
+        return NULL;
+    }
+  }
+  sph_stencil *r = calloc(1, sizeof *r);
+  if (r) {
+    r->K = K;
+    r->off = malloc((size_t)K * sizeof *r->off);
+    r->q = malloc((size_t)K * sizeof *r->q);
+    r->dX = malloc(2 * (size_t)K * sizeof *r->dX);
+    r->k = malloc((size_t)K * sizeof *r->k);
+  }
+  if (!r || !r->off || !r->q || !r->dX || !r->k) {
+    sph_stencil_free(r);
+    return NULL;
+  }
+  for (int e = 0; e < K; e++) {
+    const int d = ref->idx[e0 + e] - a0, q = s->half[d - 1];
+    r->off[e] = d;
+    r->q[e] = q;
+    r->dX[2 * e] = s->dX[2 * s->up[q]];
+    r->dX[2 * e + 1] = s->dX[2 * s->up[q] + 1];
+    r->k[e] = k[e0 + e];
+  }
+  return r;
+}
+
 int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
 {
+  if (!s->band && s->nx > 0) { /* the band's lattice rows by one row each, where they are one */
+    s->ny = ref->rows / s->nx;
+    s->band = calloc((size_t)s->ny, sizeof *s->band);
+    s->fband = calloc((size_t)s->ny, sizeof *s->fband);
+    s->hband = calloc((size_t)s->ny, sizeof *s->hband);
+    for (int j = 0; j < s->ny; j++) {
+      if (s->hband && (j < s->f0[1] || j > s->f1[1]))
+        s->hband[j] = stencil_band_pairs(s, ref, stiffness ? *stiffness : NULL, j, s->f0[0], s->f1[0]);
+      if (s->band && (j < s->d0[1] || j > s->d1[1]))
+        s->band[j] = stencil_band_row(s, ref, j, s->d0[0], s->d1[0], 1);
+      if (s->fband && (j < s->f0[1] || j > s->f1[1]))
+        s->fband[j] = stencil_band_row(s, ref, j, s->f0[0], s->f1[0], 0);
+    }
+  }
+
   const int nb = ref->rows, nx = s->nx;
   size_t kept = 0;
   for (int a = 0; a < nb; a++)

@@ -3,7 +3,8 @@
  * the same corrected gradients to the same relative neighbours, so one stencil serves all of them.
  * Two boxes of lattice indices: the stencil rows (F by the stencil) and, inside them by the stencil's
  * reach, the rows whose neighbours are all stencil rows (the adjoint force by the stencil too). Every
- * other row keeps its row of the general operator. */
+ * other row keeps its row of the general operator; where a band lattice row's rows are one row along it
+ * (the top and bottom bands away from the corners), it is swept by that row (band, fband, hband). */
 #ifndef SPH_STENCIL_H
 #define SPH_STENCIL_H
 
@@ -43,6 +44,14 @@ typedef struct sph_stencil {
    * array, the plane of half[|b - a| - 1] at min(a, b) (sph_stencil_pair's layout); NULL before. */
   int *slot;
   size_t nslot; /* entries of slot */
+  /* The lattice rows j outside [d0[1], d1[1]] whose reference rows at d0[0] <= i <= d1[0] are one row
+   * (offsets, g_transposed and S equal bit for bit, no layer): band[j] that row as a stencil (K, off, gT,
+   * S, q; K may be odd), NULL where not; fband[j] likewise for F: j outside [f0[1], f1[1]],
+   * f0[0] <= i <= f1[0], g instead of gT; hband[j] there the pairs from the lower index (K, off, q the
+   * pair's plane, dX, k; the stiffness equal bit for bit). Set by sph_stencil_release; ny entries each,
+   * NULL before. */
+  struct sph_stencil **band, **fband, **hband;
+  int ny;
 } sph_stencil;
 
 /* The stencil of the reference operator ref on lattice l (stiffness: per ref entry, NULL: none), with
