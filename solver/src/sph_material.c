@@ -2,7 +2,6 @@
 
 #include <float.h>
 #include <math.h>
-#include <stdint.h>
 #include <string.h>
 
 /* The stress loops run over blocks of this many gradients: J and its cube root for the block first,
@@ -16,56 +15,15 @@ static const double material_ones[MATERIAL_BLOCK] = {
 
 static inline int material_admissible(double J) { return (J > 0.0) & (J <= DBL_MAX); } /* J > 0, finite */
 
-/* 2^(k/3), k = -2..2 */
-static const double material_cbrt_factor[5] = {1.0 / 1.5874010519681994748, 1.0 / 1.2599210498948731648, 1.0,
-                                               1.2599210498948731648, 1.5874010519681994748};
-
-/* cbrt(x) for a normal x > 0 by the operations of glibc's cbrt (sysdeps/ieee754/dbl-64/s_cbrt.c): x = xm 2^e,
- * xm in [0.5, 1); a degree-6 polynomial u ~ xm^(1/3), one Halley step u (u^3 + 2 xm) / (2 u^3 + xm), times
- * 2^((e mod 3) / 3), times 2^(e div 3). frexp and ldexp by the exponent bits (exact for a normal x and a
- * normal result), so no calls and a loop of it vectorises; equal to glibc's cbrt bit for bit
- * (solver.material: test_cbrt). The stress of every path and form, and the energy, use it. */
-static inline double material_cbrt(double x)
-{
-  union {
-    double d;
-    uint64_t u;
-  } v = {.d = x}, p;
-  const int e = (int)(v.u >> 52) - 1022; /* x > 0: no sign bit */
-  v.u = (v.u & 0x000fffffffffffffULL) | 0x3fe0000000000000ULL;
-  const double xm = v.d;
-  const double u =
-      (0.354895765043919860 +
-       ((1.50819193781584896 +
-         ((-2.11499494167371287 +
-           ((2.44693122563534430 + ((-1.83469277483613086 + (0.784932344976639262 - 0.145263899385486377 * xm) * xm) *
-                                    xm)) *
-            xm)) *
-          xm)) *
-        xm));
-  const double t2 = u * u * u;
-  const int r = e % 3, ar = r < 0 ? -r : r; /* -2..2; selects two deep, not a table or a chain of five:
-                                              * those leave the loop scalar (gcc 12) */
-  const double fp = ar == 1 ? material_cbrt_factor[3] : material_cbrt_factor[4];
-  const double fn = ar == 1 ? material_cbrt_factor[1] : material_cbrt_factor[0];
-  const double f = ar == 0 ? material_cbrt_factor[2] : r > 0 ? fp : fn;
-  const double ym = u * (t2 + 2.0 * xm) / (2.0 * t2 + xm) * f;
-  p.u = (uint64_t)(1023 + e / 3) << 52;
-  return ym * p.d;
-}
-
-double sph_material_cbrt(double x) { return x >= DBL_MIN && x <= DBL_MAX ? material_cbrt(x) : cbrt(x); }
-
-/* J = det F of n <= MATERIAL_BLOCK gradients and c = cbrt(J) (material_cbrt; libm's for a subnormal J); a
- * gradient with J <= 0 or non-finite gets J = 1 (its stress is zeroed afterwards by material_reject).
- * Returns the index + 1 of the first such gradient, 0 if none. */
+/* J = det F of n <= MATERIAL_BLOCK gradients and c = cbrt(J) (libm); a gradient with J <= 0 or
+ * non-finite gets J = 1 (its stress is zeroed afterwards by material_reject). Returns the index + 1 of
+ * the first such gradient, 0 if none. */
 static size_t material_jacobians(size_t n, const double *F, double *J, double *c)
 {
-  int ok = 1, normal = 1;
+  int ok = 1;
   for (size_t i = 0; i < n; i++) {
     J[i] = F[4 * i] * F[4 * i + 3] - F[4 * i + 1] * F[4 * i + 2];
     ok &= material_admissible(J[i]);
-    normal &= J[i] >= DBL_MIN;
   }
   size_t bad = 0;
   if (!ok)
@@ -75,11 +33,7 @@ static size_t material_jacobians(size_t n, const double *F, double *J, double *c
         J[i] = 1.0;
       }
   for (size_t i = 0; i < n; i++)
-    c[i] = material_cbrt(J[i]);
-  if (!normal)
-    for (size_t i = 0; i < n; i++)
-      if (J[i] < DBL_MIN)
-        c[i] = cbrt(J[i]);
+    c[i] = cbrt(J[i]);
   return bad;
 }
 
@@ -166,7 +120,7 @@ static double neohooke_energy(const sph_material *m, const double F[4], const do
 {
   (void)state;
   const double a = F[0], b = F[1], c = F[2], d = F[3];
-  const double J = a * d - b * c, r = 1.0 / sph_material_cbrt(J), j23 = r * r;
+  const double J = a * d - b * c, r = 1.0 / cbrt(J), j23 = r * r;
   const double B11 = a * a + b * b, B22 = c * c + d * d;
   const double tr3 = j23 * (B11 + B22 + 1.0) / 3.0;
   const double J2 = J * J, J5 = J2 * J2 * J, Jm5 = 1.0 / J5;
@@ -242,7 +196,7 @@ static size_t maxwell_piola(const sph_material *m, size_t n, const double *F, co
 static double maxwell_energy(const sph_material *m, const double F[4], const double *q)
 {
   const double a = F[0], b = F[1], c = F[2], d = F[3];
-  const double J = a * d - b * c, r = 1.0 / sph_material_cbrt(J), j23 = r * r;
+  const double J = a * d - b * c, r = 1.0 / cbrt(J), j23 = r * r;
   const double C11 = a * a + c * c, C12 = a * b + c * d, C22 = b * b + d * d;
   const double dq = q[0] * q[2] - q[1] * q[1];
   const double i11 = q[2] / dq, i12 = -q[1] / dq, i22 = q[0] / dq, i33 = 1.0 / q[3];

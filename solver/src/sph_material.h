@@ -70,10 +70,6 @@ static inline void sph_material_update(const sph_material *m, double dt, const d
 }
 static inline int sph_material_nstate(const sph_material *m) { return m->type->nstate; }
 
-/* The cube root the stress and the energies use: glibc's cbrt algorithm without its frexp and ldexp calls
- * for a normal x > 0 (equal to it bit for bit), libm's cbrt otherwise. */
-double sph_material_cbrt(double x);
-
 /* Longitudinal wave speed sqrt((k + 4 mu / 3) / rho0) (SPEC section 9). */
 double sph_material_wave_speed(const sph_material *m, double rho0);
 

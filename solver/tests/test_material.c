@@ -1,9 +1,7 @@
 /* Materials: P = dpsi/dF for every table entry (test_table_piola_is_energy_derivative), stress-free reference, objectivity, Cauchy = P F^T / J. */
 #include "test_util.h"
 
-#include <float.h>
 #include <math.h>
-#include <string.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -121,30 +119,6 @@ static double mpsi(const double F[4], const double Ci[4])
   double P[4], psi;
   sph_material_piola(&mxw, 1, F, Ci, NULL, P, &psi);
   return psi;
-}
-
-/* sph_material_cbrt against libm over every exponent residue, subnormals and the ends of the range:
- * both within an ulp of x^(1/3), so within 1 ulp of each other; the same algorithm as glibc's, so equal
- * bit for bit there (what keeps the stress equal to the libm one). */
-static void test_cbrt(void **state)
-{
-  (void)state;
-  unsigned long long s = 88172645463325252ULL;
-  const double ends[] = {DBL_MIN, nextafter(DBL_MIN, 1.0), DBL_MAX, 1.0, 0.5, 2.0, 8.0, 0.125, 4.9e-324, 1e-310};
-  for (int i = 0; i < 200000 + 10; i++) {
-    double x;
-    if (i < 10)
-      x = ends[i];
-    else { /* random mantissa, exponent uniform over the normal and subnormal range */
-      s ^= s << 13, s ^= s >> 7, s ^= s << 17;
-      x = ldexp(1.0 + (double)(s >> 11) / 9007199254740992.0, (int)(s % 2098) - 1074);
-    }
-    const double a = cbrt(x), c = sph_material_cbrt(x);
-    assert_true(fabs(c - a) <= nextafter(a, HUGE_VAL) - a);
-#if defined(__GLIBC__)
-    assert_true(memcmp(&a, &c, sizeof a) == 0);
-#endif
-  }
 }
 
 static void test_maxwell_piola_is_derivative(void **state)
@@ -319,7 +293,6 @@ int main(void)
       cmocka_unit_test(test_objectivity),         cmocka_unit_test(test_cauchy_consistent),
       cmocka_unit_test(test_bad_jacobian),
       cmocka_unit_test(test_blocks_equal_single),
-      cmocka_unit_test(test_cbrt),
       cmocka_unit_test(test_maxwell_piola_is_derivative),
       cmocka_unit_test(test_maxwell_elastic_limit),
       cmocka_unit_test(test_maxwell_update_unimodular),
