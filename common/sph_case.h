@@ -65,6 +65,9 @@ typedef struct {
   int operator_general;            /* 1: the general CSR operator everywhere */
   char smoothing_str[SPH_CASE_STR];
   int smoothing;          /* enum sph_smoothing */
+  double referential_band; /* rate form: rows within this many h of the band's set keep the reference kernels */
+  char referential_band_set_str[SPH_CASE_STR];
+  int referential_band_corners; /* 1: the set is the clamped-free corners, 0: the clamped particles */
   char traction_str[SPH_CASE_STR]; /* exact cases: how the traction becomes nodal forces */
   int traction_operator;           /* 1: operator (the gradient's own boundary flux), 0: trapezoid */
   /* the variants study (harness, label paper): lists of kernels, deformation and force forms */

@@ -226,3 +226,38 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
   }
   return whg;
 }
+
+double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt)
+{
+  const int nb = cur->nb, ganz = ref->hg_scalar != NULL;
+  const sph_operator *oc = cur->op, *o0 = ref->op;
+  const double *x = ref->x;
+  double whg = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
+  for (int c = 0; c < nb; c++) {
+    double f[2] = {0, 0}, h[2] = {0, 0}, s[2];
+    for (int e = oc->start[c]; e < oc->start[c + 1]; e++) {
+      const int a = oc->idx[e];
+      if (a < nb) /* a fixed layer: at rest, no stress */
+        sph_pair_force(cur->T + 4 * a, oc->g_transposed[2 * e], oc->g_transposed[2 * e + 1], f);
+    }
+    sph_pair_apply(cur->T + 4 * c, oc->S[2 * c], oc->S[2 * c + 1], s);
+    f[0] += s[0];
+    f[1] += s[1];
+    for (int e = o0->start[c]; e < o0->start[c + 1]; e++) {
+      const int a = o0->idx[e];
+      if (a >= nb)
+        continue;
+      sph_pair_force(ref->T + 4 * a, o0->g_transposed[2 * e], o0->g_transposed[2 * e + 1], f);
+      if (ganz) {
+        h[0] += ref->hg_scalar[e] * (x[2 * a] - x[2 * c]);
+        h[1] += ref->hg_scalar[e] * (x[2 * a + 1] - x[2 * c + 1]);
+      }
+    }
+    sph_pair_apply(ref->T + 4 * c, o0->S[2 * c], o0->S[2 * c + 1], s);
+    f[0] += s[0];
+    f[1] += s[1];
+    whg -= force_finish(ref, c, f, h, v, dydt);
+  }
+  return whg;
+}

@@ -36,6 +36,13 @@ double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt
 double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
                          double *dydt);
 
+/* The adjoint force of an operator whose row a is row a of cur->op or of the reference operator ref->op
+ * (= ref->ref), the stress of each row in the T of its own operator and 0 in the other's:
+ * f_c = -sum_a cur.T_a g_ac + cur.T_c S_c - sum_a ref.T_a g0_ac + ref.T_c S0_c (eq. 5 of each) plus ref's
+ * hourglass force; outputs as sph_force_adjoint. ref.T = 0: sph_force_adjoint on cur (hourglass on ref's
+ * lists) bit for bit up to the sign of zeros; cur.T = 0: sph_force_adjoint on ref likewise. */
+double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt);
+
 /* f_c = V_c sum_a (T_a / V_a - T_c / V_c) g_ca over body neighbours (V_c Div at x_c), plus the
  * hourglass forces; same outputs. ratio_in_sum: the referential form's association,
  * sum_a (V_c / V_a) T_a g_ca - T_c sum_a g_ca; else the rate form's, V_c sum_a T_a g_ca / V_a - T_c sum_a g_ca. */

@@ -6,7 +6,11 @@
  * every Euler substep of the integrator. State y = [u (2 nb), v (2 nb), F (4 nb), W_hg, W_ext].
  * The updated form (a third entry) shares the operator, its smoothing lengths and the force: F = F_r F_0
  * with F_r by the operator of a reference moved to the current configuration after a step whose
- * stretch since the last move exceeds [sph] update_stretch; state y = [u, v, W_hg, W_ext]. */
+ * stretch since the last move exceeds [sph] update_stretch; state y = [u, v, W_hg, W_ext].
+ * The referential band ([sph] referential_band = d > 0): the rows a within d h of the clamped particles
+ * (or of the clamped-free corners) in the reference keep the reference kernels, F_a by eq. 8 from u
+ * (the state's F of such a row stays 1) and T_a = V0_a P_a through the reference operator's adjoint;
+ * every row is the adjoint pair of its own gradient, so K + U + W_hg is still conserved. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,6 +35,8 @@ typedef struct {
   double *u_F;        /* updated form: the displacements m->x and m->F were last computed from, 2 per body particle */
   int F_current;      /* updated form: u_F holds them (the step's check leaves F for the next right-hand side) */
   long updates;       /* updated form: moves of the reference */
+  unsigned char *band; /* rows of the referential band, nb; NULL: no band */
+  double *Tref;       /* the band rows' V0_a P_a, 0 elsewhere, 4 per body particle */
 } rate_data;
 
 static void rate_free(void *data)
@@ -46,7 +52,36 @@ static void rate_free(void *data)
   free(r->Vsigma);
   free(r->F0);
   free(r->u_F);
+  free(r->band);
+  free(r->Tref);
   free(r);
+}
+
+/* The band: body rows within d h (reference distance, 1e-9 dx of slack for the lattice's rounding) of the
+ * clamped body particles, or of the clamped-free corners (the ends of a clamped edge whose other edge
+ * there is free). Sets r->band, r->Tref and the rows the current operator skips. */
+static int rate_band_alloc(sph_model *m, rate_data *r)
+{
+  const int nb = m->nb;
+  const double R = m->p.referential_band * m->h + 1e-9 * m->lat->dx, W = m->p.W, H = m->p.H, *X = m->lat->X;
+  const int *cl = m->p.clamped; /* bottom, right, top, left; corner k between edge k and edge k + 1 */
+  const double corner[4][2] = {{W, 0}, {W, H}, {0, H}, {0, 0}};
+  r->band = calloc((size_t)nb, 1);
+  r->Tref = calloc(4 * (size_t)nb, sizeof *r->Tref);
+  if (!r->band || !r->Tref)
+    return sph_error(SPH_ENOMEM, "out of memory for the referential band");
+  for (int a = 0; a < nb; a++) {
+    double d2 = HUGE_VAL;
+    for (int k = 0; m->p.referential_band_corners && k < 4; k++)
+      if (cl[k] != cl[(k + 1) % 4])
+        d2 = fmin(d2, pow(X[2 * a] - corner[k][0], 2) + pow(X[2 * a + 1] - corner[k][1], 2));
+    for (int b = 0; !m->p.referential_band_corners && b < nb; b++)
+      if (m->lat->fixed[b])
+        d2 = fmin(d2, pow(X[2 * a] - X[2 * b], 2) + pow(X[2 * a + 1] - X[2 * b + 1], 2));
+    r->band[a] = d2 <= R * R;
+  }
+  sph_verlet_skip(r->verlet, r->band);
+  return SPH_OK;
 }
 
 static int rate_alloc(sph_model *m)
@@ -69,16 +104,31 @@ static int rate_alloc(sph_model *m)
     return sph_error(SPH_ENOMEM, "out of memory for the rate form");
   memcpy(r->V, m->lat->V, n * sizeof *r->V);
   memcpy(r->pos + 2 * nb, m->lat->X + 2 * nb, 2 * (n - nb) * sizeof *r->pos);
-  return SPH_OK;
+  return m->p.referential_band > 0 ? rate_band_alloc(m, r) : SPH_OK;
 }
 
-/* F from the state, x = X + u */
+/* F from the state, x = X + u; the band rows' F_a = 1 + sum_b V0_b u_b (x) grad0 W~_b(X_a) - u_a (x) S0_a
+ * (eq. 8, the referential form's sums in its order) */
 static void rate_deformation(sph_model *m, const double *y)
 {
+  const rate_data *r = m->form_data;
   const int nb = m->nb;
   memcpy(m->F, y + 4 * nb, 4 * (size_t)nb * sizeof *m->F);
   for (int a = 0; a < 2 * nb; a++)
     m->x[a] = m->lat->X[a] + y[a];
+  const sph_operator *op = m->ref;
+  for (int a = 0; r->band && a < nb; a++) {
+    if (!r->band[a])
+      continue;
+    double G[4] = {0, 0, 0, 0};
+    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+      const int b = op->idx[e];
+      sph_pair_gradient(y[2 * b], y[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
+    }
+    const double u0 = y[2 * a], u1 = y[2 * a + 1], s0 = op->S[2 * a], s1 = op->S[2 * a + 1];
+    double *F = m->F + 4 * a;
+    F[0] = 1.0 + G[0] - u0 * s0, F[1] = G[1] - u0 * s1, F[2] = G[2] - u1 * s0, F[3] = 1.0 + G[3] - u1 * s1;
+  }
 }
 
 /* C = A B of 2 x 2 matrices stored by rows */
@@ -122,6 +172,11 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
     S[2] = P[2] * F[0] + P[3] * F[1];
     S[3] = P[2] * F[2] + P[3] * F[3];
   }
+  for (int a = 0; r->band && a < nb; a++) /* a band row: T_a = V0_a P_a through the reference operator */
+    for (int q = 0; q < 4; q++) {
+      r->Tref[4 * a + q] = r->band[a] ? m->Pi[4 * a + q] : 0.0;
+      r->Vsigma[4 * a + q] = r->band[a] ? 0.0 : r->Vsigma[4 * a + q];
+    }
   const double t2 = sph_clock();
   m->timers.stress += t2 - t1;
   const int ganz = m->p.hourglass == SPH_HG_FORCE;
@@ -140,8 +195,15 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
                                  .mass = m->mass,
                                  .fixed = m->lat->fixed};
   const double *vv = y + 2 * nb;
-  dydt[m->whg_index] = m->p.force == SPH_FORCE_COLLOCATION ? sph_force_collocation(&terms, 0, vv, dydt)
-                                                            : sph_force_adjoint(&terms, vv, dydt);
+  if (r->band) { /* each row's stress through its own operator, the hourglass force on the reference lists */
+    sph_force_terms cur = terms, band = terms;
+    cur.hg_scalar = NULL;
+    band.op = m->ref;
+    band.T = r->Tref;
+    dydt[m->whg_index] = sph_force_adjoint_mixed(&cur, &band, vv, dydt);
+  } else
+    dydt[m->whg_index] = m->p.force == SPH_FORCE_COLLOCATION ? sph_force_collocation(&terms, 0, vv, dydt)
+                                                              : sph_force_adjoint(&terms, vv, dydt);
   m->timers.force += sph_clock() - t3;
   m->timers.rhs_calls++;
   return SPH_OK;
@@ -151,7 +213,7 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
 {
   rate_data *r = m->form_data;
   const int nb = m->nb;
-  const double *v = y + 2 * nb, *Fs = y + 4 * nb;
+  const double *v = y + 2 * nb, *Fs = m->F; /* F of the state; the band's rows: eq. 8 */
   const double t0 = sph_clock();
   rate_deformation(m, y);
   memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
@@ -160,7 +222,7 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   for (int a = 0; r->h && a < nb; a++)
     r->h[a] = rate_smoothing(m->p.smoothing, m->h, Fs + 4 * a);
   /* L_a = sum_b V_b (v_b - v_a) (x) grad W~_b(x_a)  (eq. 6, layers at rest) = G_a - v_a (x) S_a, G_a of the
-   * operator's build; dF/dt = L F (eq. 9) */
+   * operator's build; dF/dt = L F (eq. 9); a band row: L_a = 0 (its row is skipped), dF/dt = 0 */
   int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h, v, r->L);
   m->timers.rebuilds = sph_verlet_builds(r->verlet);
   if (rc)

@@ -204,6 +204,8 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   p->update_stretch = c->update_stretch;
   p->operator_general = c->operator_general;
   p->smoothing = c->smoothing;
+  p->referential_band = c->referential_band;
+  p->referential_band_corners = c->referential_band_corners;
   if (!p->mat.type)
     return sph_error(SPH_EINVAL, "%s: [material] model = %s is not a material of the solver", c->path, c->model_str);
   if (!p->kernel_function)
@@ -212,6 +214,10 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   if (p->form == &sph_form_updated && p->force == SPH_FORCE_COLLOCATION)
     return sph_error(SPH_EINVAL, "%s: [sph] deformation = updated needs force = adjoint (its stress acts through "
                      "the reference's operator on V0 P F_0^T, not on V sigma)", c->path);
+  if (p->referential_band > 0 && (p->form == &sph_form_referential || p->form == &sph_form_updated ||
+                                  p->force == SPH_FORCE_COLLOCATION))
+    return sph_error(SPH_EINVAL, "%s: [sph] referential_band = %g needs deformation = rate and force = adjoint (the "
+                     "band's rows act through the reference operator's adjoint)", c->path, p->referential_band);
   if (p->hourglass == SPH_HG_PENALTY && (p->form != &sph_form_referential || p->force == SPH_FORCE_COLLOCATION))
     return sph_error(SPH_EINVAL, "%s: [sph] hourglass = penalty needs deformation = referential and force = adjoint "
                      "(the penalty acts through the referential gradient operator)", c->path);

@@ -23,6 +23,7 @@ struct sph_verlet {
   double *x_build;       /* body positions at the last build, 2 nb */
   double *h_build;       /* each row's smoothing length at the last build, nb */
   long builds;
+  const unsigned char *skip; /* rows kept at zero (sph_verlet_skip), NULL: none */
   int threads;              /* buffer sets in work */
   sph_operator_buffers *work; /* one set per thread, sized to the longest list */
 };
@@ -77,6 +78,7 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
   return v;
 }
 
+void sph_verlet_skip(sph_verlet *v, const unsigned char *skip) { v->skip = skip; }
 const sph_operator *sph_verlet_operator(const sph_verlet *v) { return v->op; }
 long sph_verlet_builds(const sph_verlet *v) { return v->builds; }
 
@@ -309,6 +311,43 @@ SPH_SIMD
   return -1;
 }
 
+/* A skipped row a: g_ab = 0, the transposed entries g_ab = 0 in the rows b, S_a = 0, G_a = 0 */
+static void verlet_zero_row(sph_operator *op, int a, double *G)
+{
+  for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+    const int f = op->reverse[e];
+    op->g[2 * e] = op->g[2 * e + 1] = 0.0;
+    if (f >= 0)
+      op->g_transposed[2 * f] = op->g_transposed[2 * f + 1] = 0.0;
+  }
+  op->S[2 * a] = op->S[2 * a + 1] = 0.0;
+  if (G)
+    G[4 * a] = G[4 * a + 1] = G[4 * a + 2] = G[4 * a + 3] = 0.0;
+}
+
+/* verlet_rows on the block of rows a0 <= a < a0 + rows without the skipped ones: each run of consecutive
+ * rows kept side by side (the lanes are independent, so the numbers are those of any grouping), the skipped
+ * rows zeroed. Returns the first singular row, or -1. */
+static int verlet_rows_kept(const unsigned char *skip, sph_operator *op, const double *pos, const double *V,
+                            const double *h, double h0, double hinv0, double R20, double S, const sph_kernel_type *kf,
+                            int corrected, int a0, int rows, const double *w, double *G, sph_operator_buffers *b)
+{
+  for (int a = a0; a < a0 + rows;) {
+    if (skip[a]) {
+      verlet_zero_row(op, a++, G);
+      continue;
+    }
+    int n = 1;
+    while (a + n < a0 + rows && !skip[a + n])
+      n++;
+    const int bad = verlet_rows(op, pos, V, h, h0, hinv0, R20, S, kf, corrected, a, n, w, G, b);
+    if (bad >= 0)
+      return bad;
+    a += n;
+  }
+  return -1;
+}
+
 /* Kernel gradients at the current x_a with the current volumes and row a's smoothing length h_a
  * (gather form): g_ab = V_b grad W~_b(x_a; h_a) and S_a. The kernel function and its gradient with
  * the selection of the neighbours within S h_a, SPH_CORRECT_LANES rows at a time (verlet_rows; eqs.
@@ -335,7 +374,8 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
 #pragma omp for schedule(static)
       for (int a0 = 0; a0 < nb; a0 += L) {
         const int rows = nb - a0 < L ? nb - a0 : L;
-        const int bad = verlet_rows(op, pos, V, h, v->h, hinv0, R20, S, kf, corrected, a0, rows, w, G, b);
+        const int bad = v->skip ? verlet_rows_kept(v->skip, op, pos, V, h, v->h, hinv0, R20, S, kf, corrected, a0, rows, w, G, b)
+                                : verlet_rows(op, pos, V, h, v->h, hinv0, R20, S, kf, corrected, a0, rows, w, G, b);
         if (bad >= 0) {
           rc = SPH_ESING;
           first = bad < first ? bad : first;
@@ -346,6 +386,10 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
       int *map = b->nbr;
 #pragma omp for schedule(static)
       for (int a = 0; a < nb; a++) {
+        if (v->skip && v->skip[a]) {
+          verlet_zero_row(op, a, NULL);
+          continue;
+        }
         const double ha = h ? h[a] : v->h;
         const size_t k = verlet_pairs(op, pos, V, a, S * S * ha * ha, xb, Vb, map);
         if (sph_correct_eval(v->kernel, kf, ha, fd_dh, pos + 2 * a, k, xb, Vb, Wt, gW)) {

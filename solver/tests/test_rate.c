@@ -8,6 +8,7 @@
 
 #include "sph_expm.h"
 #include "sph_model.h"
+#include "sph_pair.h"
 #include "sph_rk3.h"
 #include "sph_run.h"
 #include "sph_verlet.h"
@@ -293,6 +294,134 @@ static void test_swing_rate_vs_referential(void **state)
   sph_series_free(&a2);
 }
 
+/* Whether body particle a is in the band of d h around the clamped particles (corners 0) or the
+ * clamped-free corners of the unit square clamped at the bottom (corners 1): the rule of the solver,
+ * restated */
+static int in_band(const sph_model *m, int a, double d, int corners)
+{
+  const double *X = m->lat->X, R = d * m->h + 1e-9 * m->lat->dx;
+  if (corners)
+    return hypot(X[2 * a], X[2 * a + 1]) <= R || hypot(X[2 * a] - 1.0, X[2 * a + 1]) <= R;
+  for (int b = 0; b < m->nb; b++)
+    if (m->lat->fixed[b] && hypot(X[2 * a] - X[2 * b], X[2 * a + 1] - X[2 * b + 1]) <= R)
+      return 1;
+  return 0;
+}
+
+static void test_band_power_balance(void **state)
+{
+  (void)state;
+  /* the referential band: each row the adjoint pair of its own gradient, so the force does work
+   * -dU/dt = -(sum_band V0 P : dF0/dt + sum_rest V0 P : L F) at any state, to rounding (1e-12 relative,
+   * as for the rate form alone), dF0/dt = sum_b v_b (x) g0_ab - v_a (x) S0_a the time derivative of eq. 8
+   * at the band's rows (their F by eq. 8 from u: m->F after the right-hand side), with h fixed or
+   * adaptive, the band around the clamped particles or the corners, with the hourglass force (its own
+   * power is dW_hg/dt) or without */
+  const char *cfg[][4] = {{"fixed", "clamped", "2", "off"},   {"volume", "clamped", "2", "off"},
+                          {"volume", "corners", "2.5", "off"}, {"stretch", "clamped", "1", "off"},
+                          {"volume", "clamped", "2", "force"}};
+  const double width[] = {2, 2, 2.5, 1, 2}; /* the bands of cfg */
+  for (size_t k = 0; k < sizeof cfg / sizeof cfg[0]; k++) {
+    sph_case c;
+    char sm[64], se[64], bd[64], hg[64];
+    snprintf(sm, sizeof sm, "sph.smoothing=%s", cfg[k][0]);
+    snprintf(se, sizeof se, "sph.referential_band_set=%s", cfg[k][1]);
+    snprintf(bd, sizeof bd, "sph.referential_band=%s", cfg[k][2]);
+    snprintf(hg, sizeof hg, "sph.hourglass=%s", cfg[k][3]);
+    const char *set[] = {"geometry.clamped=bottom", "sph.deformation=rate", "sph.particles=121", sm, se, bd, hg, NULL};
+    assert_int_equal(test_load(&c, test_base_case, set), 0);
+    sph_model *m = test_model_alloc(&c, 11, 11);
+    assert_non_null(m);
+    const int nb = m->nb;
+    const size_t n = sph_model_state_size(m);
+    double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
+    assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
+    int nband = 0;
+    for (int a = 0; a < nb; a++) {
+      const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1], q = m->lat->fixed[a] ? 0.0 : 1.0;
+      y[2 * a] = q * 0.05 * Y * sin(3 * X + Y);
+      y[2 * a + 1] = q * 0.04 * Y * cos(2 * X - Y);
+      y[2 * nb + 2 * a] = q * 0.3 * sin(2 * Y + X);
+      y[2 * nb + 2 * a + 1] = q * 0.2 * cos(X * X);
+      double *F = y + 4 * nb + 4 * a;
+      F[0] = 1.05 + 0.2 * sin(a), F[1] = 0.1, F[2] = -0.03, F[3] = 0.97 + 0.1 * cos(a);
+      nband += in_band(m, a, width[k], cfg[k][1][1] == 'o');
+    }
+    assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+    const double *v = y + 2 * nb;
+    double pf = 0, du = 0, sc = 0, P[4];
+    for (int a = 0; a < nb; a++) {
+      const double fx = m->mass[a] * dy[2 * nb + 2 * a], fy = m->mass[a] * dy[2 * nb + 2 * a + 1];
+      pf += fx * v[2 * a] + fy * v[2 * a + 1];
+      sc += fabs(fx * v[2 * a]) + fabs(fy * v[2 * a + 1]);
+      sph_material_piola(&m->p.mat, 1, m->F + 4 * a, NULL, NULL, P, NULL);
+      double dF[4] = {0, 0, 0, 0};
+      if (in_band(m, a, width[k], cfg[k][1][1] == 'o')) {
+        const sph_operator *op = m->ref;
+        for (int e = op->start[a]; e < op->start[a + 1]; e++)
+          sph_pair_gradient(v[2 * op->idx[e]], v[2 * op->idx[e] + 1], op->g[2 * e], op->g[2 * e + 1], dF);
+        dF[0] -= v[2 * a] * op->S[2 * a], dF[1] -= v[2 * a] * op->S[2 * a + 1];
+        dF[2] -= v[2 * a + 1] * op->S[2 * a], dF[3] -= v[2 * a + 1] * op->S[2 * a + 1];
+        for (int q = 0; q < 4; q++) /* the state's F of a band row stays */
+          assert_true(dy[4 * nb + 4 * a + q] == 0.0);
+      } else
+        memcpy(dF, dy + 4 * nb + 4 * a, sizeof dF);
+      du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
+    }
+    const double whg = dy[m->whg_index]; /* dW_hg/dt = -sum v . f_hg: the stress part of the power is pf + whg */
+    print_message("band %s/%s/%s/hg %s: %d band rows of %d, power %.6e, dU/dt %.6e, dW_hg/dt %.6e\n", cfg[k][0],
+                  cfg[k][1], cfg[k][2], cfg[k][3], nband, nb, pf, du, whg);
+    assert_true(nband > 0 && nband < nb);
+    assert_true(fabs(pf + whg + du) < 1e-12 * sc);
+    free(y);
+    free(dy);
+    sph_model_free(m);
+  }
+}
+
+static void test_band_limits(void **state)
+{
+  (void)state;
+  /* (1) a band covering every particle is the referential form: the same F by eq. 8 in the same order,
+   * the same stress and the same adjoint sums (the current rows add exact zeros), so swing at 441 to
+   * T = 1 agrees to the last bit on one thread (measured 0); asserted to 1e-13 of the amplitudes, room
+   * for the threads' reduction of W_hg (a difference of the operators would be O(h^2) = 1e-3).
+   * (2) an empty band (no clamped particle) adds exact zeros to the rate form's sums: band 0 and the
+   * empty band agree to the last bit (up to the sign of zeros) */
+  const char *ref[] = {"time.end=1", NULL};
+  const char *full[] = {"time.end=1", "sph.deformation=rate", "sph.smoothing=volume", "sph.referential_band=100", NULL};
+  const char *off[] = {"time.end=0.5", "geometry.clamped=none", "sph.deformation=rate", "sph.smoothing=volume", NULL};
+  const char *empty[] = {"time.end=0.5", "geometry.clamped=none", "sph.deformation=rate", "sph.smoothing=volume",
+                         "sph.referential_band=3", NULL};
+  sph_series a, b, c2, d;
+  run(ref, &a);
+  run(full, &b);
+  run(off, &c2);
+  run(empty, &d);
+  assert_int_equal(a.nrows, b.nrows);
+  assert_int_equal(c2.nrows, d.nrows);
+  double au = 0, as = 0, du = 0, ds = 0;
+  for (int i = 0; i < a.nrows; i++) {
+    for (int j = SPH_UX; j <= SPH_UY; j++) {
+      au = fmax(au, fabs(col(&a, i, j)));
+      du = fmax(du, fabs(col(&a, i, j) - col(&b, i, j)));
+    }
+    for (int j = SPH_SXX; j <= SPH_SZZ; j++) {
+      as = fmax(as, fabs(col(&a, i, j)));
+      ds = fmax(ds, fabs(col(&a, i, j) - col(&b, i, j)));
+    }
+  }
+  print_message("full band vs referential: u %.3e of %.3f, sigma %.3e of %.3f\n", du, au, ds, as);
+  assert_true(du <= 1e-13 * au && ds <= 1e-13 * as);
+  for (int i = 0; i < c2.nrows; i++)
+    for (int j = SPH_UX; j <= SPH_E; j++)
+      assert_true(col(&c2, i, j) == col(&d, i, j));
+  sph_series_free(&a);
+  sph_series_free(&b);
+  sph_series_free(&c2);
+  sph_series_free(&d);
+}
+
 static void test_rebuilds(void **state)
 {
   (void)state;
@@ -461,7 +590,8 @@ int main(void)
       cmocka_unit_test(test_power_balance), cmocka_unit_test(test_swing_rate_vs_referential),
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
-      cmocka_unit_test(test_verlet_rows),
+      cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_band_power_balance),
+      cmocka_unit_test(test_band_limits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
