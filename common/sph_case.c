@@ -73,15 +73,19 @@ static const case_key keys[] = {
   {"sph", "variants_kernels", K_LIST, OFF(variants_kernels), "standard, corrected, corrected-fd",
    "standard|corrected|corrected-fd", 0, 0, 0, 0},
   /* <form>-<smoothing>: the rate or updated form with [sph] smoothing = <smoothing> (alone: fixed h) */
-  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation), "referential, rate, rate-volume, updated-volume",
-   "referential|rate|rate-volume|rate-stretch|updated|updated-volume|updated-stretch", 0, 0, 0, 0},
+  /* <form>-<smoothing>-band: with [sph] referential_band = variants_band (adjoint force only) */
+  {"sph", "variants_deformation", K_LIST, OFF(variants_deformation),
+   "referential, rate, rate-volume, rate-band, rate-volume-band, updated-volume",
+   "referential|rate|rate-volume|rate-stretch|rate-band|rate-volume-band|rate-stretch-band|updated|updated-volume|"
+   "updated-stretch", 0, 0, 0, 0},
+  {"sph", "variants_band", K_REAL, OFF(variants_band), "8", NULL, 0, 1000, 1, 0},
   {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0, 0},
   {"sph", "operator", K_STR, OFF(operator_str), "auto", "auto|general", 0, 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},
   {"sph", "smoothing", K_STR, OFF(smoothing_str), "fixed", "fixed|volume|stretch", 0, 0, 0, 0},
   /* rate form: rows within referential_band h (reference distance) of the set keep the reference kernels; 0: none */
   {"sph", "referential_band", K_REAL, OFF(referential_band), "0", NULL, 0, 1000, 0, 0},
-  {"sph", "referential_band_set", K_STR, OFF(referential_band_set_str), "clamped", "clamped|corners", 0, 0, 0, 0},
+  {"sph", "referential_band_set", K_STR, OFF(referential_band_set_str), "corners", "corners|clamped", 0, 0, 0, 0},
   {"sph", "traction", K_STR, OFF(traction_str), "operator", "operator|trapezoid", 0, 0, 0, 0},
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0, OFF(n_meshes)},
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0, 0},

@@ -525,7 +525,12 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
       for (int b = 0; b < ds.n; b++)
         for (int d = 0; d < fs.n; d++) {
           const char *k = ks.v[a], *de = ds.v[b], *fo = fs.v[d];
-          char id[ARGLEN], vrow[ARGLEN], fix[3 * ARGLEN];
+          const size_t dl = strlen(de);
+          const int band = dl > 5 && !strcmp(de + dl - 5, "-band"); /* the referential band: adjoint force only */
+          if (band && strcmp(fo, "adjoint"))
+            continue;
+          char id[ARGLEN], vrow[ARGLEN], fix[3 * ARGLEN], form[ARGLEN];
+          str(form, sizeof form, "%.*s", (int)(dl - (band ? 5 : 0)), de);
           str(id, sizeof id, "%s_%d_%s_%s_%s", cs, n, k, de, fo);
           str(out, sizeof out, "%s/var-%d-%s-%s-%s.csv", dir, n, k, de, fo);
           str(vrow, sizeof vrow, "%s/var-%d-%s-%s-%s.row.csv", dir, n, k, de, fo);
@@ -538,9 +543,11 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
           arg(&cmd, "step [0-9]+, t = "), arg(&cmd, "--"), arg(&cmd, "%s", P->solver), arg(&cmd, "run");
           arg(&cmd, "%s", ini), arg(&cmd, "--particles"), arg(&cmd, "%d", n), arg(&cmd, "--kernel"), arg(&cmd, "%s", k);
           /* de = <form>-<smoothing>: the rate or updated form with that smoothing length */
-          const char *dash = strchr(de, '-'), *sm = dash ? dash + 1 : "fixed";
-          arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%.*s", dash ? (int)(dash - de) : (int)strlen(de), de);
+          const char *dash = strchr(form, '-'), *sm = dash ? dash + 1 : "fixed";
+          arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%.*s", dash ? (int)(dash - form) : (int)strlen(form), form);
           arg(&cmd, "--set"), arg(&cmd, "sph.smoothing=%s", sm);
+          if (band)
+            arg(&cmd, "--set"), arg(&cmd, "sph.referential_band=%.17g", c->variants_band);
           arg(&cmd, "--set"), arg(&cmd, "sph.force=%s", fo);
           str(name, sizeof name, "sphvar_%s", id);
           add_test(f, name, &cmd);

@@ -77,11 +77,13 @@ static int val_variant_check_meta(const sph_case *c, const val_variant_key *key,
         rc = val_variant_meta_is(gold, "case", c->name);
     if (!rc)
         rc = val_variant_meta_is(run, "kernel", key->kernel);
-    if (!rc) { /* the variant's word: the form, with -<smoothing> when h is not fixed (rate-volume) */
+    if (!rc) { /* the variant's word: the form, with -<smoothing> when h is not fixed (rate-volume), -band
+                * with a referential band (rate-volume-band) */
         const char *d = val_series_meta(run, "deformation"), *h = val_series_meta(run, "smoothing");
-        const int adaptive = h && strcmp(h, "fixed");
+        const char *b = val_series_meta(run, "referential_band");
+        const int adaptive = h && strcmp(h, "fixed"), band = b && strcmp(b, "0");
         char word[96];
-        snprintf(word, sizeof word, "%s%s%s", d ? d : "", adaptive ? "-" : "", adaptive ? h : "");
+        snprintf(word, sizeof word, "%s%s%s%s", d ? d : "", adaptive ? "-" : "", adaptive ? h : "", band ? "-band" : "");
         if (d && strcmp(word, key->deformation))
             rc = sph_error(SPH_EFORMAT, "%s: metadata says deformation %s%s%s, the variant expects %s",
                            val_series_path(run), d, adaptive ? ", smoothing " : "", adaptive ? h : "",
