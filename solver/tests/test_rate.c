@@ -37,6 +37,13 @@ static void test_expm(void **state)
   }
 }
 
+/* The four overrides key[i]=value[i] of a configuration */
+static void settings(char kv[4][64], const char *const key[4], const char *const value[4])
+{
+  for (int i = 0; i < 4; i++)
+    snprintf(kv[i], sizeof kv[i], "%s=%s", key[i], value[i]);
+}
+
 /* A free square moving as x = F(t) X, v = F'(t) X with a non-polynomial F: the rate form's L is
  * exact (linear fields), so the error in F is the time integrator's alone. */
 static void Fexact(double t, double F[4], double dF[4])
@@ -135,12 +142,10 @@ static void test_power_balance(void **state)
   const int ncfg = sizeof cfg / sizeof cfg[0];
   for (int k = 0; k < ncfg; k++) {
     sph_case c;
-    char ke[64], fo[64], sm[64], kf[64];
-    snprintf(ke, sizeof ke, "sph.kernel=%s", cfg[k][0]);
-    snprintf(fo, sizeof fo, "sph.force=%s", cfg[k][1]);
-    snprintf(sm, sizeof sm, "sph.smoothing=%s", cfg[k][2]);
-    snprintf(kf, sizeof kf, "sph.kernel_function=%s", cfg[k][3]);
-    const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121", ke, fo, sm, kf, NULL};
+    char kv[4][64];
+    settings(kv, (const char *[]){"sph.kernel", "sph.force", "sph.smoothing", "sph.kernel_function"}, cfg[k]);
+    const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121",
+                         kv[0], kv[1], kv[2], kv[3], NULL};
     assert_int_equal(test_load(&c, test_base_case, set), 0);
     sph_model *m = test_model_alloc(&c, 11, 11);
     const int nb = m->nb;
@@ -254,6 +259,22 @@ static void run(const char *const *set, sph_series *s)
 
 static double col(const sph_series *s, int r, int c) { return s->rows[(size_t)r * SPH_NCOL + c]; }
 
+/* The amplitudes of u and sigma in a and the largest differences of b from a */
+static void series_difference(const sph_series *a, const sph_series *b, double *au, double *as, double *du, double *ds)
+{
+  *au = *as = *du = *ds = 0.0;
+  for (int i = 0; i < a->nrows; i++) {
+    for (int j = SPH_UX; j <= SPH_UY; j++) {
+      *au = fmax(*au, fabs(col(a, i, j)));
+      *du = fmax(*du, fabs(col(a, i, j) - col(b, i, j)));
+    }
+    for (int j = SPH_SXX; j <= SPH_SZZ; j++) {
+      *as = fmax(*as, fabs(col(a, i, j)));
+      *ds = fmax(*ds, fabs(col(a, i, j) - col(b, i, j)));
+    }
+  }
+}
+
 static void test_swing_rate_vs_referential(void **state)
 {
   (void)state;
@@ -323,12 +344,11 @@ static void test_band_power_balance(void **state)
   const double width[] = {2, 2, 2.5, 1, 2}; /* the bands of cfg */
   for (size_t k = 0; k < sizeof cfg / sizeof cfg[0]; k++) {
     sph_case c;
-    char sm[64], se[64], bd[64], hg[64];
-    snprintf(sm, sizeof sm, "sph.smoothing=%s", cfg[k][0]);
-    snprintf(se, sizeof se, "sph.referential_band_set=%s", cfg[k][1]);
-    snprintf(bd, sizeof bd, "sph.referential_band=%s", cfg[k][2]);
-    snprintf(hg, sizeof hg, "sph.hourglass=%s", cfg[k][3]);
-    const char *set[] = {"geometry.clamped=bottom", "sph.deformation=rate", "sph.particles=121", sm, se, bd, hg, NULL};
+    char kv[4][64];
+    settings(kv, (const char *[]){"sph.smoothing", "sph.referential_band_set", "sph.referential_band", "sph.hourglass"},
+             cfg[k]);
+    const char *set[] = {"geometry.clamped=bottom", "sph.deformation=rate", "sph.particles=121", kv[0], kv[1], kv[2], kv[3],
+                         NULL};
     assert_int_equal(test_load(&c, test_base_case, set), 0);
     sph_model *m = test_model_alloc(&c, 11, 11);
     assert_non_null(m);
@@ -400,17 +420,8 @@ static void test_band_limits(void **state)
   run(empty, &d);
   assert_int_equal(a.nrows, b.nrows);
   assert_int_equal(c2.nrows, d.nrows);
-  double au = 0, as = 0, du = 0, ds = 0;
-  for (int i = 0; i < a.nrows; i++) {
-    for (int j = SPH_UX; j <= SPH_UY; j++) {
-      au = fmax(au, fabs(col(&a, i, j)));
-      du = fmax(du, fabs(col(&a, i, j) - col(&b, i, j)));
-    }
-    for (int j = SPH_SXX; j <= SPH_SZZ; j++) {
-      as = fmax(as, fabs(col(&a, i, j)));
-      ds = fmax(ds, fabs(col(&a, i, j) - col(&b, i, j)));
-    }
-  }
+  double au, as, du, ds;
+  series_difference(&a, &b, &au, &as, &du, &ds);
   print_message("full band vs referential: u %.3e of %.3f, sigma %.3e of %.3f\n", du, au, ds, as);
   assert_true(du <= 1e-13 * au && ds <= 1e-13 * as);
   for (int i = 0; i < c2.nrows; i++)
@@ -494,17 +505,8 @@ static void test_updated_without_moves(void **state)
   run(ref, &a);
   run(upd, &b);
   assert_int_equal(a.nrows, b.nrows);
-  double au = 0, as = 0, du = 0, ds = 0;
-  for (int i = 0; i < a.nrows; i++) {
-    for (int j = SPH_UX; j <= SPH_UY; j++) {
-      au = fmax(au, fabs(col(&a, i, j)));
-      du = fmax(du, fabs(col(&a, i, j) - col(&b, i, j)));
-    }
-    for (int j = SPH_SXX; j <= SPH_SZZ; j++) {
-      as = fmax(as, fabs(col(&a, i, j)));
-      ds = fmax(ds, fabs(col(&a, i, j) - col(&b, i, j)));
-    }
-  }
+  double au, as, du, ds;
+  series_difference(&a, &b, &au, &as, &du, &ds);
   print_message("updated form without moves: u %.3e of %.3f, sigma %.3e of %.3f, moves %ld\n", du, au, ds, as,
                 b.reference_updates);
   assert_int_equal(b.reference_updates, 0);
