@@ -68,18 +68,26 @@ static int rate_band_alloc(sph_model *m, rate_data *r)
   const double corner[4][2] = {{W, 0}, {W, H}, {0, H}, {0, 0}};
   r->band = calloc((size_t)nb, 1);
   r->Tref = calloc(4 * (size_t)nb, sizeof *r->Tref);
-  if (!r->band || !r->Tref)
+  int *clamped = malloc((size_t)nb * sizeof *clamped), nc = 0; /* the clamped body particles */
+  if (!r->band || !r->Tref || !clamped) {
+    free(clamped);
     return sph_error(SPH_ENOMEM, "out of memory for the referential band");
+  }
+  for (int b = 0; b < nb; b++)
+    if (m->lat->fixed[b])
+      clamped[nc++] = b;
   for (int a = 0; a < nb; a++) {
     double d2 = HUGE_VAL;
     for (int k = 0; m->p.referential_band_corners && k < 4; k++)
       if (cl[k] != cl[(k + 1) % 4])
         d2 = fmin(d2, pow(X[2 * a] - corner[k][0], 2) + pow(X[2 * a + 1] - corner[k][1], 2));
-    for (int b = 0; !m->p.referential_band_corners && b < nb; b++)
-      if (m->lat->fixed[b])
-        d2 = fmin(d2, pow(X[2 * a] - X[2 * b], 2) + pow(X[2 * a + 1] - X[2 * b + 1], 2));
+    for (int i = 0; !m->p.referential_band_corners && i < nc; i++) {
+      const int b = clamped[i];
+      d2 = fmin(d2, pow(X[2 * a] - X[2 * b], 2) + pow(X[2 * a + 1] - X[2 * b + 1], 2));
+    }
     r->band[a] = d2 <= R * R;
   }
+  free(clamped);
   sph_verlet_skip(r->verlet, r->band);
   return SPH_OK;
 }
