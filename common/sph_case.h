@@ -65,10 +65,14 @@ typedef struct {
   int operator_general;            /* 1: the general CSR operator everywhere */
   char smoothing_str[SPH_CASE_STR];
   int smoothing;          /* enum sph_smoothing */
+  double referential_band; /* rate form: rows within this many h of the band's set keep the reference kernels */
+  char referential_band_set_str[SPH_CASE_STR];
+  int referential_band_corners; /* 1: the set is the clamped-free corners, 0: the clamped particles */
   char traction_str[SPH_CASE_STR]; /* exact cases: how the traction becomes nodal forces */
   int traction_operator;           /* 1: operator (the gradient's own boundary flux), 0: trapezoid */
   /* the variants study (harness, label paper): lists of kernels, deformation and force forms */
   char variants_kernels[SPH_CASE_STR], variants_deformation[SPH_CASE_STR], variants_force[SPH_CASE_STR];
+  double variants_band; /* the referential band of the variants <form>-band */
   int rate_exp;           /* rate form: F <- exp(dt L) F in each Euler substep (first order in RK3) */
   /* [exact]: a manufactured solution u*(X, t) = sum_k s_k(t) phi_k(X), phi_k = (ux.k, uy.k) in X and Y,
    * s.k in t; an empty mode is unused. exact_modes = 0: no [exact] section. */
