@@ -37,32 +37,38 @@ static inline double force_finish(const sph_force_terms *t, int c, double f[2], 
   return v[2 * c] * h[0] + v[2 * c + 1] * h[1];
 }
 
+/* f += -sum_a T_a g_ac over the body entries of row c of op plus T_c S_c (eq. 5); with ganz also
+ * h += s_ca (x_a - x_c) by the pair scalars hg of op's entries (a compile-time constant at each call) */
+static inline void force_row(const sph_operator *op, const double *T, const double *hg, const double *x, int nb, int c,
+                             double f[2], double h[2], const int ganz)
+{
+  for (int e = op->start[c]; e < op->start[c + 1]; e++) {
+    const int a = op->idx[e];
+    if (a >= nb) /* a fixed layer: at rest, no stress */
+      continue;
+    sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
+    if (ganz) {
+      h[0] += hg[e] * (x[2 * a] - x[2 * c]);
+      h[1] += hg[e] * (x[2 * a + 1] - x[2 * c + 1]);
+    }
+  }
+  double s[2];
+  sph_pair_apply(T + 4 * c, op->S[2 * c], op->S[2 * c + 1], s);
+  f[0] += s[0];
+  f[1] += s[1];
+}
+
 /* ganz: with the hourglass force; fused: the operator's lists are the reference lists, so one pass
  * gathers both (compile-time constants at each call: the loop is specialised) */
 static inline double force_adjoint(const sph_force_terms *t, const double *v, double *dydt, const int ganz,
                                    const int fused)
 {
   const int nb = t->nb;
-  const sph_operator *op = t->op;
-  const double *T = t->T, *x = t->x;
   double whg = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++) {
     double f[2] = {0, 0}, h[2] = {0, 0};
-    for (int e = op->start[c]; e < op->start[c + 1]; e++) {
-      const int a = op->idx[e];
-      if (a >= nb) /* a fixed layer: at rest, no stress */
-        continue;
-      sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
-      if (ganz && fused) {
-        h[0] += t->hg_scalar[e] * (x[2 * a] - x[2 * c]);
-        h[1] += t->hg_scalar[e] * (x[2 * a + 1] - x[2 * c + 1]);
-      }
-    }
-    double s[2];
-    sph_pair_apply(T + 4 * c, op->S[2 * c], op->S[2 * c + 1], s);
-    f[0] += s[0];
-    f[1] += s[1];
+    force_row(t->op, t->T, t->hg_scalar, t->x, nb, c, f, h, ganz && fused);
     if (ganz && !fused)
       force_hourglass(t, c, h);
     whg -= force_finish(t, c, f, h, v, dydt); /* dW_hg/dt = -sum v . f_hg */
@@ -259,33 +265,15 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
 double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt)
 {
   const int nb = cur->nb, ganz = ref->hg_scalar != NULL;
-  const sph_operator *oc = cur->op, *o0 = ref->op;
-  const double *x = ref->x;
   double whg = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++) {
-    double f[2] = {0, 0}, h[2] = {0, 0}, s[2];
-    for (int e = oc->start[c]; e < oc->start[c + 1]; e++) {
-      const int a = oc->idx[e];
-      if (a < nb) /* a fixed layer: at rest, no stress */
-        sph_pair_force(cur->T + 4 * a, oc->g_transposed[2 * e], oc->g_transposed[2 * e + 1], f);
-    }
-    sph_pair_apply(cur->T + 4 * c, oc->S[2 * c], oc->S[2 * c + 1], s);
-    f[0] += s[0];
-    f[1] += s[1];
-    for (int e = o0->start[c]; e < o0->start[c + 1]; e++) {
-      const int a = o0->idx[e];
-      if (a >= nb)
-        continue;
-      sph_pair_force(ref->T + 4 * a, o0->g_transposed[2 * e], o0->g_transposed[2 * e + 1], f);
-      if (ganz) {
-        h[0] += ref->hg_scalar[e] * (x[2 * a] - x[2 * c]);
-        h[1] += ref->hg_scalar[e] * (x[2 * a + 1] - x[2 * c + 1]);
-      }
-    }
-    sph_pair_apply(ref->T + 4 * c, o0->S[2 * c], o0->S[2 * c + 1], s);
-    f[0] += s[0];
-    f[1] += s[1];
+    double f[2] = {0, 0}, h[2] = {0, 0};
+    force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0);
+    if (ganz)
+      force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1);
+    else
+      force_row(ref->op, ref->T, NULL, ref->x, nb, c, f, h, 0);
     whg -= force_finish(ref, c, f, h, v, dydt);
   }
   return whg;
