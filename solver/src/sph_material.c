@@ -1,11 +1,13 @@
 #include "sph_material.h"
 
+#include "sph_cbrt.h"
+
 #include <float.h>
 #include <math.h>
 #include <string.h>
 
-/* The stress loops run over blocks of this many gradients: J and its cube root for the block first,
- * then the rest in a loop without branches or calls (the compiler vectorises it). */
+/* The stress loops run over blocks of this many gradients: J and J^(-1/3) for the block first, then
+ * the rest in a loop without branches or calls (the compiler vectorises both). */
 #define MATERIAL_BLOCK 64
 
 /* the scale of a gradient without one */
@@ -15,10 +17,10 @@ static const double material_ones[MATERIAL_BLOCK] = {
 
 static inline int material_admissible(double J) { return (J > 0.0) & (J <= DBL_MAX); } /* J > 0, finite */
 
-/* J = det F of n <= MATERIAL_BLOCK gradients and c = cbrt(J) (libm); a gradient with J <= 0 or
+/* J = det F of n <= MATERIAL_BLOCK gradients and r = J^(-1/3) (sph_cbrt_inverse); a gradient with J <= 0 or
  * non-finite gets J = 1 (its stress is zeroed afterwards by material_reject). Returns the index + 1 of
  * the first such gradient, 0 if none. */
-static size_t material_jacobians(size_t n, const double *F, double *J, double *c)
+static size_t material_jacobians(size_t n, const double *F, double *J, double *r)
 {
   int ok = 1;
   for (size_t i = 0; i < n; i++) {
@@ -33,7 +35,7 @@ static size_t material_jacobians(size_t n, const double *F, double *J, double *c
         J[i] = 1.0;
       }
   for (size_t i = 0; i < n; i++)
-    c[i] = cbrt(J[i]);
+    r[i] = sph_cbrt_inverse(J[i]);
   return bad;
 }
 
@@ -49,15 +51,15 @@ static void material_reject(size_t n, const double *F, double *P, double *psi)
 }
 
 /* eq. (11): tau = mu dev(Bbar) + k/10 (J^5 - J^-5) 1, P = tau F^-T; eq. (12): psi = mu/2 (tr Bbar - 3) + k/50 (J^5 + J^-5 - 2);
- * one block, J and c = cbrt(J) given (with_psi: a compile-time constant at each call) */
+ * one block, J and r = J^(-1/3) given (with_psi: a compile-time constant at each call) */
 static inline void neohooke_block(const sph_material *m, size_t n, const double *restrict F, const double *restrict J,
-                                  const double *restrict c, const double *restrict scale, double *restrict P,
+                                  const double *restrict r, const double *restrict scale, double *restrict P,
                                   double *restrict psi, const int with_psi)
 {
   const double mu = m->mu, k10 = 0.1 * m->k;
   for (size_t i = 0; i < n; i++) {
     const double a = F[4 * i], b = F[4 * i + 1], cc = F[4 * i + 2], d = F[4 * i + 3], Ji = J[i];
-    const double r = 1.0 / c[i], j23 = r * r; /* J^(-2/3) */
+    const double j23 = r[i] * r[i]; /* J^(-2/3) */
     const double B11 = a * a + b * b, B22 = cc * cc + d * d, B12 = a * cc + b * d;
     const double tr3 = j23 * (B11 + B22 + 1.0) / 3.0;
     const double J2 = Ji * Ji, J5 = J2 * J2 * Ji, Jm5 = 1.0 / J5;
@@ -73,22 +75,22 @@ static inline void neohooke_block(const sph_material *m, size_t n, const double 
   }
 }
 
-/* one block of gradients, J and c = cbrt(J) given; state: nstate numbers a gradient */
+/* one block of gradients, J and r = J^(-1/3) given; state: nstate numbers a gradient */
 typedef void material_block_fn(const sph_material *m, size_t n, const double *F, const double *state, const double *J,
-                               const double *c, const double *scale, double *P, double *psi);
+                               const double *r, const double *scale, double *P, double *psi);
 
-/* the piola of a material by blocks of MATERIAL_BLOCK gradients: J and the cube roots, the block, then
+/* the piola of a material by blocks of MATERIAL_BLOCK gradients: J and J^(-1/3), the block, then
  * the rejected gradients zeroed; returns the index + 1 of the first rejected, 0 if none */
 static size_t material_piola_blocks(const sph_material *m, size_t n, const double *F, const double *state,
                                     const double *scale, double *P, double *psi, material_block_fn *block)
 {
   const size_t ns = (size_t)m->type->nstate;
   size_t bad = 0;
-  double J[MATERIAL_BLOCK], c[MATERIAL_BLOCK];
+  double J[MATERIAL_BLOCK], r[MATERIAL_BLOCK];
   for (size_t i0 = 0; i0 < n; i0 += MATERIAL_BLOCK) {
     const size_t nk = n - i0 < MATERIAL_BLOCK ? n - i0 : MATERIAL_BLOCK;
-    const size_t b = material_jacobians(nk, F + 4 * i0, J, c);
-    block(m, nk, F + 4 * i0, state ? state + ns * i0 : NULL, J, c, scale ? scale + i0 : material_ones, P + 4 * i0,
+    const size_t b = material_jacobians(nk, F + 4 * i0, J, r);
+    block(m, nk, F + 4 * i0, state ? state + ns * i0 : NULL, J, r, scale ? scale + i0 : material_ones, P + 4 * i0,
           psi ? psi + i0 : NULL);
     if (b) {
       material_reject(nk, F + 4 * i0, P + 4 * i0, psi ? psi + i0 : NULL);
@@ -100,13 +102,13 @@ static size_t material_piola_blocks(const sph_material *m, size_t n, const doubl
 }
 
 static void neohooke_blocks(const sph_material *m, size_t n, const double *F, const double *state, const double *J,
-                            const double *c, const double *scale, double *P, double *psi)
+                            const double *r, const double *scale, double *P, double *psi)
 {
   (void)state;
   if (psi)
-    neohooke_block(m, n, F, J, c, scale, P, psi, 1);
+    neohooke_block(m, n, F, J, r, scale, P, psi, 1);
   else
-    neohooke_block(m, n, F, J, c, scale, P, NULL, 0);
+    neohooke_block(m, n, F, J, r, scale, P, NULL, 0);
 }
 
 static size_t neohooke_piola(const sph_material *m, size_t n, const double *F, const double *state,
@@ -120,7 +122,7 @@ static double neohooke_energy(const sph_material *m, const double F[4], const do
 {
   (void)state;
   const double a = F[0], b = F[1], c = F[2], d = F[3];
-  const double J = a * d - b * c, r = 1.0 / cbrt(J), j23 = r * r;
+  const double J = a * d - b * c, r = sph_cbrt_inverse(J), j23 = r * r;
   const double B11 = a * a + b * b, B22 = c * c + d * d;
   const double tr3 = j23 * (B11 + B22 + 1.0) / 3.0;
   const double J2 = J * J, J5 = J2 * J2 * J, Jm5 = 1.0 / J5;
@@ -147,15 +149,15 @@ static double neohooke_cauchy(const sph_material *m, const double F[4], const do
 /* eqs. (13)-(14): P = F T~, T~ = mu C^-1 (Cbar Ci^-1)^D + k/10 (J^5 - J^-5) C^-1,
  * psi = mu/2 (tr(Cbar Ci^-1) - 3) + k/50 (J^5 + J^-5 - 2), with
  * C^-1 (Cbar Ci^-1)^D = J^(-2/3) [Ci^-1 - tr(C Ci^-1)/3 C^-1] on the in-plane block and the 33 entry;
- * one block, J and c = cbrt(J) given (with_psi: a compile-time constant at each call) */
+ * one block, J and r = J^(-1/3) given (with_psi: a compile-time constant at each call) */
 static inline void maxwell_block(const sph_material *m, size_t n, const double *restrict F, const double *restrict Ci,
-                                 const double *restrict J, const double *restrict c, const double *restrict scale,
+                                 const double *restrict J, const double *restrict r, const double *restrict scale,
                                  double *restrict P, double *restrict psi, const int with_psi)
 {
   const double mu = m->mu, k10 = 0.1 * m->k;
   for (size_t i = 0; i < n; i++) {
     const double a = F[4 * i], b = F[4 * i + 1], cc = F[4 * i + 2], d = F[4 * i + 3], Ji = J[i];
-    const double r = 1.0 / c[i], j23 = r * r;
+    const double j23 = r[i] * r[i];
     const double C11 = a * a + cc * cc, C12 = a * b + cc * d, C22 = b * b + d * d; /* C = F^T F */
     const double *q = Ci + 4 * i; /* {Ci11, Ci12, Ci22, Ci33} */
     const double dq = q[0] * q[2] - q[1] * q[1];
@@ -178,12 +180,12 @@ static inline void maxwell_block(const sph_material *m, size_t n, const double *
 }
 
 static void maxwell_blocks(const sph_material *m, size_t n, const double *F, const double *Ci, const double *J,
-                           const double *c, const double *scale, double *P, double *psi)
+                           const double *r, const double *scale, double *P, double *psi)
 {
   if (psi)
-    maxwell_block(m, n, F, Ci, J, c, scale, P, psi, 1);
+    maxwell_block(m, n, F, Ci, J, r, scale, P, psi, 1);
   else
-    maxwell_block(m, n, F, Ci, J, c, scale, P, NULL, 0);
+    maxwell_block(m, n, F, Ci, J, r, scale, P, NULL, 0);
 }
 
 static size_t maxwell_piola(const sph_material *m, size_t n, const double *F, const double *Ci,
@@ -196,7 +198,7 @@ static size_t maxwell_piola(const sph_material *m, size_t n, const double *F, co
 static double maxwell_energy(const sph_material *m, const double F[4], const double *q)
 {
   const double a = F[0], b = F[1], c = F[2], d = F[3];
-  const double J = a * d - b * c, r = 1.0 / cbrt(J), j23 = r * r;
+  const double J = a * d - b * c, r = sph_cbrt_inverse(J), j23 = r * r;
   const double C11 = a * a + c * c, C12 = a * b + c * d, C22 = b * b + d * d;
   const double dq = q[0] * q[2] - q[1] * q[1];
   const double i11 = q[2] / dq, i12 = -q[1] / dq, i22 = q[0] / dq, i33 = 1.0 / q[3];
@@ -228,7 +230,7 @@ static void maxwell_update(const sph_material *m, double dt, const double F[4], 
   const double a = F[0], b = F[1], c = F[2], d = F[3];
   const double J = a * d - b * c, w = dt * m->mu / m->eta * pow(J, -2.0 / 3.0);
   double A[4] = {Ci[0] + w * (a * a + c * c), Ci[1] + w * (a * b + c * d), Ci[2] + w * (b * b + d * d), Ci[3] + w};
-  const double f = 1.0 / cbrt((A[0] * A[2] - A[1] * A[1]) * A[3]);
+  const double f = sph_cbrt_inverse((A[0] * A[2] - A[1] * A[1]) * A[3]);
   for (int i = 0; i < 4; i++)
     Ci[i] = f * A[i];
 }

@@ -1,11 +1,13 @@
 /* Materials: P = dpsi/dF for every table entry (test_table_piola_is_energy_derivative), stress-free reference, objectivity, Cauchy = P F^T / J. */
 #include "test_util.h"
 
+#include <float.h>
 #include <math.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
+#include "sph_cbrt.h"
 #include "sph_material.h"
 
 static const sph_material mat = {&sph_material_neohooke, 1.25, 68.0, HUGE_VAL};
@@ -286,10 +288,44 @@ static void test_table_piola_is_energy_derivative(void **state)
   assert_null(sph_material_type_find("no such material"));
 }
 
+/* |y - x^(-1/3)| in units of the last place of x^(-1/3), the exact value from long double (64-bit
+ * significand: its own error is 2^-11 of a double's ulp) */
+static double cbrt_inverse_ulps(double x)
+{
+  const long double exact = 1.0L / cbrtl((long double)x);
+  int e;
+  frexpl(exact, &e);
+  return (double)(fabsl((long double)sph_cbrt_inverse(x) - exact) / ldexpl(1.0L, e - 53));
+}
+
+static void test_cbrt_inverse(void **state)
+{
+  (void)state;
+  /* 2 ulp: the last step's e = 1 - x y^3 carries about 1.5 ulp from its three products (a third of
+   * that in y), the step's own addition 0.5 ulp, the iteration's truncation 4e-19 */
+  double worst = 0.0;
+  for (int i = 0; i <= 400000; i++) { /* log-uniform over every positive double, subnormals included */
+    const double x = exp(log(DBL_TRUE_MIN) + (log(DBL_MAX) - log(DBL_TRUE_MIN)) * i / 400000.0);
+    worst = fmax(worst, cbrt_inverse_ulps(x));
+  }
+  for (int i = 0; i <= 1000000; i++) /* the Jacobians of a deforming body, densely */
+    worst = fmax(worst, cbrt_inverse_ulps(0.25 + 3.75 * i / 1000000.0));
+  const double edges[] = {DBL_TRUE_MIN, DBL_MIN, 0x1p-1000, nextafter(0x1p-1000, 0.0), 1.0, 8.0, 27.0, DBL_MAX};
+  for (size_t i = 0; i < sizeof edges / sizeof edges[0]; i++)
+    worst = fmax(worst, cbrt_inverse_ulps(edges[i]));
+  assert_true(worst <= 2.0);
+  assert_true(sph_cbrt_inverse(1.0) == 1.0 && sph_cbrt_inverse(8.0) == 0.5); /* exact cubes of powers of 2 */
+  /* outside the domain: NaN, never a finite number */
+  const double invalid[] = {0.0, -0.0, -1.0, -DBL_MIN, HUGE_VAL, -HUGE_VAL, NAN};
+  for (size_t i = 0; i < sizeof invalid / sizeof invalid[0]; i++)
+    assert_true(isnan(sph_cbrt_inverse(invalid[i])));
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_reference_state),
+      cmocka_unit_test(test_cbrt_inverse),
       cmocka_unit_test(test_objectivity),         cmocka_unit_test(test_cauchy_consistent),
       cmocka_unit_test(test_bad_jacobian),
       cmocka_unit_test(test_blocks_equal_single),
