@@ -122,94 +122,120 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
   }
 }
 
-/* the same by the stencil (stencil force rows): neighbours c + off[k], transposed entries gT[k], the
- * pair's scalar at its lower index (sph_stencil_pair), the neighbours' stress from t->T_planes. Blocks of SPH_STENCIL_BLOCK
- * consecutive particles, the entry k outer and the particle inner (vectorised); each particle's sums
- * still run over k in order, the same sums as the particle-outer loop bit for bit. */
-static inline void force_lattice_stencil(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
-                                         const double *v, double *dydt, const int ganz, double *whg)
+/* The sums of the n <= SPH_STENCIL_BLOCK particles c = c0 + i stride by the stencil st (the stencil force
+ * rows, a band line's): f = -sum_k T_{c + off[k]} gT[k] into f0, f1 and, with ganz, h = sum_k s
+ * (x_{c + off[k]} - x_c) into h0, h1 (eq. 5 and the Ganzenmueller force; s the pair's scalar at its lower
+ * index, sph_stencil_pair), the stress and x from t->T_planes, t->x_planes. The entry k outer and the
+ * particle inner (vectorised; stride 1 along a row, nx down a band column); each particle's sums still
+ * run over k in order, the same sums as the particle-outer loop bit for bit. */
+static inline void force_lattice_sums(const sph_force_terms *t, const sph_stencil *st, int c0, int n, const int stride,
+                                      double *restrict f0, double *restrict f1, double *restrict h0,
+                                      double *restrict h1, const int ganz)
 {
   const int K = st->K, nb = t->nb, *off = st->off;
-  const double *gT = st->gT, *T = t->T, *P = t->T_planes, *X = t->x_planes, *hs = t->hg_half;
-  const double S0 = st->S[0], S1 = st->S[1];
-  for (int b0 = c0; b0 < c1; b0 += SPH_STENCIL_BLOCK) {
-    const int n = c1 - b0 < SPH_STENCIL_BLOCK ? c1 - b0 : SPH_STENCIL_BLOCK;
-    double f0[SPH_STENCIL_BLOCK], f1[SPH_STENCIL_BLOCK], h0[SPH_STENCIL_BLOCK], h1[SPH_STENCIL_BLOCK];
-    for (int i = 0; i < n; i++)
-      f0[i] = f1[i] = h0[i] = h1[i] = 0.0;
-    const double *xc = X + b0;
-    int k = 0;
-    for (; k + 2 <= K; k += 2) { /* two entries a pass: half the accumulator traffic */
-      const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
-      const double *Pa = P + b0 + off[k], *Pb = P + b0 + off[k + 1];
-      for (int i = 0; i < n; i++) {
-        const double Ta[4] = {Pa[i], Pa[i + nb], Pa[i + 2 * nb], Pa[i + 3 * nb]};
-        const double Tb[4] = {Pb[i], Pb[i + nb], Pb[i + 2 * nb], Pb[i + 3 * nb]};
-        double f[2] = {f0[i], f1[i]};
-        sph_pair_force(Ta, g0, g1, f);
-        sph_pair_force(Tb, e0, e1, f);
-        f0[i] = f[0], f1[i] = f[1];
-      }
-      if (ganz) {
-        const double *xa = X + b0 + off[k], *ha = hs + sph_stencil_pair(st, nb, b0, k);
-        const double *xb = X + b0 + off[k + 1], *hb = hs + sph_stencil_pair(st, nb, b0, k + 1);
-        for (int i = 0; i < n; i++) {
-          const double sa = ha[i], sb = hb[i];
-          h0[i] = (h0[i] + sa * (xa[i] - xc[i])) + sb * (xb[i] - xc[i]);
-          h1[i] = (h1[i] + sa * (xa[i + nb] - xc[i + nb])) + sb * (xb[i + nb] - xc[i + nb]);
-        }
-      }
-    }
-    if (k < K) { /* the last entry of an odd K (a band row) */
-      const double g0 = gT[2 * k], g1 = gT[2 * k + 1];
-      const double *Pa = P + b0 + off[k];
-      for (int i = 0; i < n; i++) {
-        const double Ta[4] = {Pa[i], Pa[i + nb], Pa[i + 2 * nb], Pa[i + 3 * nb]};
-        double f[2] = {f0[i], f1[i]};
-        sph_pair_force(Ta, g0, g1, f);
-        f0[i] = f[0], f1[i] = f[1];
-      }
-      if (ganz) {
-        const double *xa = X + b0 + off[k], *ha = hs + sph_stencil_pair(st, nb, b0, k);
-        for (int i = 0; i < n; i++) {
-          h0[i] += ha[i] * (xa[i] - xc[i]);
-          h1[i] += ha[i] * (xa[i + nb] - xc[i + nb]);
-        }
-      }
-    }
+  const double *gT = st->gT, *P = t->T_planes, *X = t->x_planes, *hs = t->hg_half;
+  for (int i = 0; i < n; i++)
+    f0[i] = f1[i] = h0[i] = h1[i] = 0.0;
+  const double *xc = X + c0;
+  int k = 0;
+  for (; k + 2 <= K; k += 2) { /* two entries a pass: half the accumulator traffic */
+    const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
+    const double *Pa = P + c0 + off[k], *Pb = P + c0 + off[k + 1];
     for (int i = 0; i < n; i++) {
-      const int c = b0 + i;
-      double f[2] = {f0[i], f1[i]}, h[2] = {h0[i], h1[i]}, s[2];
-      sph_pair_apply(T + 4 * c, S0, S1, s);
-      f[0] += s[0];
-      f[1] += s[1];
-      *whg -= force_finish(t, c, f, h, v, dydt);
+      const int q = i * stride;
+      const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
+      const double Tb[4] = {Pb[q], Pb[q + nb], Pb[q + 2 * nb], Pb[q + 3 * nb]};
+      double f[2] = {f0[i], f1[i]};
+      sph_pair_force(Ta, g0, g1, f);
+      sph_pair_force(Tb, e0, e1, f);
+      f0[i] = f[0], f1[i] = f[1];
+    }
+    if (ganz) {
+      const double *xa = X + c0 + off[k], *ha = hs + sph_stencil_pair(st, nb, c0, k);
+      const double *xb = X + c0 + off[k + 1], *hb = hs + sph_stencil_pair(st, nb, c0, k + 1);
+      for (int i = 0; i < n; i++) {
+        const int q = i * stride;
+        const double sa = ha[q], sb = hb[q];
+        h0[i] = (h0[i] + sa * (xa[q] - xc[q])) + sb * (xb[q] - xc[q]);
+        h1[i] = (h1[i] + sa * (xa[q + nb] - xc[q + nb])) + sb * (xb[q + nb] - xc[q + nb]);
+      }
+    }
+  }
+  if (k < K) { /* the last entry of an odd K (a band line) */
+    const double g0 = gT[2 * k], g1 = gT[2 * k + 1];
+    const double *Pa = P + c0 + off[k];
+    for (int i = 0; i < n; i++) {
+      const int q = i * stride;
+      const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
+      double f[2] = {f0[i], f1[i]};
+      sph_pair_force(Ta, g0, g1, f);
+      f0[i] = f[0], f1[i] = f[1];
+    }
+    if (ganz) {
+      const double *xa = X + c0 + off[k], *ha = hs + sph_stencil_pair(st, nb, c0, k);
+      for (int i = 0; i < n; i++) {
+        const int q = i * stride;
+        h0[i] += ha[q] * (xa[q] - xc[q]);
+        h1[i] += ha[q] * (xa[q + nb] - xc[q + nb]);
+      }
     }
   }
 }
 
+/* particle c from its sums by the stencil st: f += T_c S_c (eq. 5), then force_finish; *whg -= v . f_hg */
+static inline void force_lattice_finish(const sph_force_terms *t, const sph_stencil *st, int c, double f0, double f1,
+                                        double h0, double h1, const double *v, double *dydt, double *whg)
+{
+  double f[2] = {f0, f1}, h[2] = {h0, h1}, s[2];
+  sph_pair_apply(t->T + 4 * c, st->S[0], st->S[1], s);
+  f[0] += s[0];
+  f[1] += s[1];
+  *whg -= force_finish(t, c, f, h, v, dydt);
+}
+
+/* particles c0 <= c < c1 of one lattice row by the stencil st, in blocks of SPH_STENCIL_BLOCK (compiled
+ * apart: inlined into force_lattice its loops took 0.2e9 more instructions at 6561 particles) */
+static SPH_NOINLINE void force_lattice_stencil(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
+                                               const double *v, double *dydt, const int ganz, double *whg)
+{
+  for (int b0 = c0; b0 < c1; b0 += SPH_STENCIL_BLOCK) {
+    const int n = c1 - b0 < SPH_STENCIL_BLOCK ? c1 - b0 : SPH_STENCIL_BLOCK;
+    double f0[SPH_STENCIL_BLOCK], f1[SPH_STENCIL_BLOCK], h0[SPH_STENCIL_BLOCK], h1[SPH_STENCIL_BLOCK];
+    force_lattice_sums(t, st, b0, n, 1, f0, f1, h0, h1, ganz);
+    for (int i = 0; i < n; i++)
+      force_lattice_finish(t, st, b0 + i, f0[i], f1[i], h0[i], h1[i], v, dydt, whg);
+  }
+}
+
+/* The rows of this thread (those of a schedule(static) loop, sph_stencil_rows: dW_hg/dt summed as in
+ * sph_force_adjoint), SPH_STENCIL_ROWS at a time: the band columns' sums down each column into cs, then
+ * each row by its spans, the band columns' particles finished from cs in the row's order. */
 static inline double force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
                                    double *dydt, const int ganz)
 {
-  double whg = 0.0;
-#pragma omp for schedule(static) nowait
-  for (int j = 0; j < ny; j++) {
-    const int row = j * nx;
-    if (j < st->d0[1] || j > st->d1[1]) {
-      const sph_stencil *b = st->band ? st->band[j] : NULL;
-      if (!b) {
-        force_lattice_rows(t, st, row, row + nx, v, dydt, ganz, &whg);
-        continue;
+  double whg = 0.0, cs[4][SPH_STENCIL_SIDES][SPH_STENCIL_ROWS];
+  int j0, j1;
+  sph_stencil_rows(ny, &j0, &j1);
+  for (int jb = j0; jb < j1; jb += SPH_STENCIL_ROWS) {
+    const int je = jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1;
+    int r0, r1, i;
+    const sph_stencil *by;
+    sph_stencil_column_rows(st, SPH_STENCIL_FORCE, jb, je, &r0, &r1);
+    for (int p = 0; r0 < r1 && sph_stencil_column(st, SPH_STENCIL_FORCE, p, &i, &by); p++)
+      if (by)
+        force_lattice_sums(t, by, r0 * nx + i, r1 - r0, nx, cs[0][p], cs[1][p], cs[2][p], cs[3][p], ganz);
+    for (int j = jb; j < je; j++) {
+      const sph_stencil_span *sp, *end;
+      for (sp = sph_stencil_spans(st, SPH_STENCIL_FORCE, j, &end); sp < end; sp++) {
+        const int c0 = j * nx + sp->i0, c1 = j * nx + sp->i1, p = sp->side, r = j - r0;
+        if (p >= 0)
+          force_lattice_finish(t, sp->by, c0, cs[0][p][r], cs[1][p][r], cs[2][p][r], cs[3][p][r], v, dydt, &whg);
+        else if (sp->by)
+          force_lattice_stencil(t, sp->by, c0, c1, v, dydt, ganz, &whg);
+        else
+          force_lattice_rows(t, st, c0, c1, v, dydt, ganz, &whg);
       }
-      /* a band row away from the corners: one row of the operator along it, swept like the stencil */
-      force_lattice_rows(t, st, row, row + st->d0[0], v, dydt, ganz, &whg);
-      force_lattice_stencil(t, b, row + st->d0[0], row + st->d1[0] + 1, v, dydt, ganz, &whg);
-      force_lattice_rows(t, st, row + st->d1[0] + 1, row + nx, v, dydt, ganz, &whg);
-      continue;
     }
-    force_lattice_rows(t, st, row, row + st->d0[0], v, dydt, ganz, &whg);
-    force_lattice_stencil(t, st, row + st->d0[0], row + st->d1[0] + 1, v, dydt, ganz, &whg);
-    force_lattice_rows(t, st, row + st->d1[0] + 1, row + nx, v, dydt, ganz, &whg);
   }
   return whg;
 }

@@ -109,12 +109,12 @@ static inline void referential_general(sph_model *m, const double *u, int a0, in
 /* Stencil entries a pass of the F sweep: its accumulators are loaded and stored once a pass. */
 #define REFERENTIAL_PASS 4
 
-/* entries k <= k + j < k + E of the stencil into the sums G of the block of n particles from c0 (E <=
- * REFERENTIAL_PASS, a compile-time constant at each call: the entry loop unrolls, the particle loop
- * vectorises); each particle's sums still take the entries in order */
-static inline void referential_stencil_pass(const sph_stencil *st, const double *u, int c0, int n, int k, const int E,
-                                            double *restrict G0, double *restrict G1, double *restrict G2,
-                                            double *restrict G3)
+/* entries k <= k + j < k + E of the stencil into the sums G of the n particles c0 + i stride (E <=
+ * REFERENTIAL_PASS and stride compile-time constants at each call: the entry loop unrolls, the particle
+ * loop vectorises); each particle's sums still take the entries in order */
+static inline void referential_stencil_pass(const sph_stencil *st, const double *u, int c0, int n, const int stride,
+                                            int k, const int E, double *restrict G0, double *restrict G1,
+                                            double *restrict G2, double *restrict G3)
 {
   const double *g = st->g + 2 * k, *ue[REFERENTIAL_PASS];
   for (int j = 0; j < E; j++)
@@ -122,63 +122,72 @@ static inline void referential_stencil_pass(const sph_stencil *st, const double 
   for (int i = 0; i < n; i++) {
     double G[4] = {G0[i], G1[i], G2[i], G3[i]};
     for (int j = 0; j < E; j++)
-      sph_pair_gradient(ue[j][2 * i], ue[j][2 * i + 1], g[2 * j], g[2 * j + 1], G);
+      sph_pair_gradient(ue[j][2 * i * stride], ue[j][2 * i * stride + 1], g[2 * j], g[2 * j + 1], G);
     G0[i] = G[0], G1[i] = G[1], G2[i] = G[2], G3[i] = G[3];
   }
 }
 
-/* the same by the stencil: neighbours a + off[k], entries g[k]. Blocks of SPH_STENCIL_BLOCK consecutive
- * particles, the entry k outer and the particle inner (a loop the compiler vectorises); each particle's
- * sum still runs over k in order, so the sums are those of the particle-outer loop bit for bit. F and x
- * go to the model's arrays and the planes P. */
-static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1,
-                                       double *restrict P)
+/* the same by the stencil: neighbours a + off[k], entries g[k], at the n <= SPH_STENCIL_BLOCK particles
+ * a = c0 + i stride, the entry k outer and the particle inner (a loop the compiler vectorises); each
+ * particle's sum still runs over k in order, so the sums are those of the particle-outer loop bit for
+ * bit. F and x go to the model's arrays and the planes P. */
+static inline void referential_stencil_block(sph_model *m, const sph_stencil *st, const double *u, int c0, int n,
+                                             const int stride, double *restrict P)
 {
   const int K = st->K;
   const size_t nb = (size_t)m->nb;
   const double S0 = st->S[0], S1 = st->S[1];
   const double *restrict X = m->lat->X;
   double *restrict x = m->x, *restrict F = m->F;
-  for (int c0 = a0; c0 < a1; c0 += SPH_STENCIL_BLOCK) {
-    const int n = a1 - c0 < SPH_STENCIL_BLOCK ? a1 - c0 : SPH_STENCIL_BLOCK;
-    double G0[SPH_STENCIL_BLOCK], G1[SPH_STENCIL_BLOCK], G2[SPH_STENCIL_BLOCK], G3[SPH_STENCIL_BLOCK];
-    for (int i = 0; i < n; i++)
-      G0[i] = G1[i] = G2[i] = G3[i] = 0.0;
-    int k = 0;
-    for (; k + REFERENTIAL_PASS <= K; k += REFERENTIAL_PASS)
-      referential_stencil_pass(st, u, c0, n, k, REFERENTIAL_PASS, G0, G1, G2, G3);
-    for (; k + 2 <= K; k += 2) /* the rest two a pass */
-      referential_stencil_pass(st, u, c0, n, k, 2, G0, G1, G2, G3);
-    if (k < K) /* the last of an odd K (a band row) */
-      referential_stencil_pass(st, u, c0, n, k, 1, G0, G1, G2, G3);
-    for (int i = 0; i < n; i++) { /* referential_finish over the block */
-      const int a = c0 + i;
-      const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
-      const double x0 = X[2 * a] + ua0, x1 = X[2 * a + 1] + ua1;
-      const double F0 = 1.0 + G0[i] - ua0 * S0, F1 = G1[i] - ua0 * S1, F2 = G2[i] - ua1 * S0,
-                   F3 = 1.0 + G3[i] - ua1 * S1;
-      x[2 * a] = x0, x[2 * a + 1] = x1;
-      F[4 * a] = F0, F[4 * a + 1] = F1, F[4 * a + 2] = F2, F[4 * a + 3] = F3;
-      P[a] = F0, P[nb + a] = F1, P[2 * nb + a] = F2, P[3 * nb + a] = F3, P[4 * nb + a] = x0, P[5 * nb + a] = x1;
-    }
+  double G0[SPH_STENCIL_BLOCK], G1[SPH_STENCIL_BLOCK], G2[SPH_STENCIL_BLOCK], G3[SPH_STENCIL_BLOCK];
+  for (int i = 0; i < n; i++)
+    G0[i] = G1[i] = G2[i] = G3[i] = 0.0;
+  int k = 0;
+  for (; k + REFERENTIAL_PASS <= K; k += REFERENTIAL_PASS)
+    referential_stencil_pass(st, u, c0, n, stride, k, REFERENTIAL_PASS, G0, G1, G2, G3);
+  for (; k + 2 <= K; k += 2) /* the rest two a pass */
+    referential_stencil_pass(st, u, c0, n, stride, k, 2, G0, G1, G2, G3);
+  if (k < K) /* the last of an odd K (a band line) */
+    referential_stencil_pass(st, u, c0, n, stride, k, 1, G0, G1, G2, G3);
+  for (int i = 0; i < n; i++) { /* referential_finish over the block */
+    const int a = c0 + i * stride;
+    const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
+    const double x0 = X[2 * a] + ua0, x1 = X[2 * a + 1] + ua1;
+    const double F0 = 1.0 + G0[i] - ua0 * S0, F1 = G1[i] - ua0 * S1, F2 = G2[i] - ua1 * S0, F3 = 1.0 + G3[i] - ua1 * S1;
+    x[2 * a] = x0, x[2 * a + 1] = x1;
+    F[4 * a] = F0, F[4 * a + 1] = F1, F[4 * a + 2] = F2, F[4 * a + 3] = F3;
+    P[a] = F0, P[nb + a] = F1, P[2 * nb + a] = F2, P[3 * nb + a] = F3, P[4 * nb + a] = x0, P[5 * nb + a] = x1;
   }
 }
 
-/* F and x of lattice row j: its stencil rows by the stencil, the rest by their rows */
-static void referential_row(sph_model *m, const sph_stencil *st, const double *u, int j, double *P)
+/* particles a0 <= a < a1 of one lattice row by the stencil st, in blocks of SPH_STENCIL_BLOCK */
+static inline void referential_stencil(sph_model *m, const sph_stencil *st, const double *u, int a0, int a1,
+                                       double *restrict P)
 {
-  const int nx = m->lat->nx, row = j * nx;
-  const sph_stencil *by = st; /* a band row away from the corners: one row of the operator along it */
-  if (j < st->f0[1] || j > st->f1[1]) {
-    by = st->fband ? st->fband[j] : NULL;
-    if (!by) {
-      referential_general(m, u, row, row + nx, P);
-      return;
-    }
+  for (int c0 = a0; c0 < a1; c0 += SPH_STENCIL_BLOCK)
+    referential_stencil_block(m, st, u, c0, a1 - c0 < SPH_STENCIL_BLOCK ? a1 - c0 : SPH_STENCIL_BLOCK, 1, P);
+}
+
+/* F and x of lattice rows j0 <= j < j1 (at most SPH_STENCIL_ROWS): the band columns' particles down each
+ * column, then each row by its spans: the stencil rows by the stencil, a band row's by its stencil, the
+ * rest by their rows (sph_stencil_spans); the band columns' particles were swept above */
+static void referential_rows(sph_model *m, const sph_stencil *st, const double *u, int j0, int j1, double *P)
+{
+  const int nx = m->lat->nx;
+  int r0, r1, i;
+  const sph_stencil *by;
+  sph_stencil_column_rows(st, SPH_STENCIL_F, j0, j1, &r0, &r1);
+  for (int p = 0; r0 < r1 && sph_stencil_column(st, SPH_STENCIL_F, p, &i, &by); p++)
+    if (by)
+      referential_stencil_block(m, by, u, r0 * nx + i, r1 - r0, nx, P);
+  for (int j = j0; j < j1; j++) {
+    const sph_stencil_span *sp, *end;
+    for (sp = sph_stencil_spans(st, SPH_STENCIL_F, j, &end); sp < end; sp++)
+      if (!sp->by)
+        referential_general(m, u, j * nx + sp->i0, j * nx + sp->i1, P);
+      else if (sp->side < 0)
+        referential_stencil(m, sp->by, u, j * nx + sp->i0, j * nx + sp->i1, P);
   }
-  referential_general(m, u, row, row + st->f0[0], P);
-  referential_stencil(m, by, u, row + st->f0[0], row + st->f1[0] + 1, P);
-  referential_general(m, u, row + st->f1[0] + 1, row + nx, P);
 }
 
 static void referential_deformation(sph_model *m, const double *u)
@@ -186,10 +195,13 @@ static void referential_deformation(sph_model *m, const double *u)
   const int nb = m->nb;
   const referential_lattice *d = m->form_data;
   if (d) {
-    const sph_stencil *st = d->st;
-#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-    for (int j = 0; j < m->lat->ny; j++)
-      referential_row(m, st, u, j, d->P);
+#pragma omp parallel if (nb >= SPH_OMP_MIN)
+    {
+      int j0, j1;
+      sph_stencil_rows(m->lat->ny, &j0, &j1);
+      for (int jb = j0; jb < j1; jb += SPH_STENCIL_ROWS)
+        referential_rows(m, d->st, u, jb, jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1, d->P);
+    }
     return;
   }
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
@@ -214,16 +226,20 @@ static int referential_rhs_team(sph_model *m, referential_lattice *d, const doub
   const int nb = m->nb, nx = m->lat->nx, ny = m->lat->ny, ns = m->nstate;
   const double *u = y, *v = y + 2 * nb;
   double t0 = sph_clock();
-  int bad = INT_MAX;
-#pragma omp for schedule(static) nowait
-  for (int j = 0; j < ny; j++) {
-    const int row = j * nx;
-    referential_row(m, st, u, j, d->P);
-    const size_t b = sph_material_piola(&m->p.mat, (size_t)nx, m->F + 4 * row, ns ? m->state + (size_t)ns * row : NULL,
-                                        m->lat->V + row, m->Pi + 4 * row, NULL);
-    if (b && row + (int)b - 1 < bad)
-      bad = row + (int)b - 1;
-    referential_stress_planes(d->P + 6 * (size_t)nb, (size_t)nb, m->Pi, row, row + nx);
+  int bad = INT_MAX, j0, j1;
+  sph_stencil_rows(ny, &j0, &j1);
+  for (int jb = j0; jb < j1; jb += SPH_STENCIL_ROWS) {
+    const int je = jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1;
+    referential_rows(m, st, u, jb, je, d->P);
+    for (int j = jb; j < je; j++) {
+      const int row = j * nx;
+      const size_t b = sph_material_piola(&m->p.mat, (size_t)nx, m->F + 4 * row,
+                                          ns ? m->state + (size_t)ns * row : NULL, m->lat->V + row, m->Pi + 4 * row,
+                                          NULL);
+      if (b && row + (int)b - 1 < bad)
+        bad = row + (int)b - 1;
+      referential_stress_planes(d->P + 6 * (size_t)nb, (size_t)nb, m->Pi, row, row + nx);
+    }
   }
   if (bad != INT_MAX) {
 #pragma omp critical(referential_bad)

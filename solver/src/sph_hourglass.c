@@ -85,14 +85,14 @@ static inline double hourglass_pair(const double *F, const double *x, int c, int
   return sph_pair_hourglass_scalar(k, d, x0, x1);
 }
 
-/* the scalars of the pairs (c, c + d), c0 <= c < c1, offset D, stiffness kk, into sq[c]; F and x from the
- * planes P (a loop the compiler vectorises) */
+/* the scalars of the pairs (c, c + d), c = c0 + i stride < c1, offset D, stiffness kk, into sq[c]; F and x
+ * from the planes P (a loop the compiler vectorises; stride a compile-time constant at each call) */
 static inline void hourglass_span_offset(double *restrict sq, size_t n, const double *restrict P, int d,
-                                         const double D[2], double kk, int c0, int c1)
+                                         const double D[2], double kk, int c0, int c1, const int stride)
 {
   const double *F0 = P, *F1 = P + n, *F2 = P + 2 * n, *F3 = P + 3 * n, *y0 = P + 4 * n, *y1 = P + 5 * n;
   const double *A0 = F0 + d, *A1 = F1 + d, *A2 = F2 + d, *A3 = F3 + d, *z0 = y0 + d, *z1 = y1 + d;
-  for (int c = c0; c < c1; c++) {
+  for (int c = c0; c < c1; c += stride) {
     const double Fc[4] = {F0[c], F1[c], F2[c], F3[c]}, Fa[4] = {A0[c], A1[c], A2[c], A3[c]};
     const double x0 = z0[c] - y0[c], x1 = z1[c] - y1[c];
     double e[2];
@@ -107,16 +107,17 @@ static inline void hourglass_span_stencil(double *restrict s, int nb, const sph_
 {
   for (int q = 0; q < st->Kh; q++) {
     const int k = st->up[q];
-    hourglass_span_offset(s + (size_t)q * nb, (size_t)nb, P, st->off[k], st->dX + 2 * k, st->k[k], c0, c1);
+    hourglass_span_offset(s + (size_t)q * nb, (size_t)nb, P, st->off[k], st->dX + 2 * k, st->k[k], c0, c1, 1);
   }
 }
 
-/* the same by a band row's pairs b (sph_stencil.hband): pair e of every particle into plane q[e] */
+/* the same by a band line's pairs b (sph_stencil.hband) at c = c0 + i stride < c1: pair e of every
+ * particle into plane q[e] */
 static inline void hourglass_span_band(double *restrict s, int nb, const sph_stencil *b, const double *restrict P,
-                                       int c0, int c1)
+                                       int c0, int c1, const int stride)
 {
   for (int e = 0; e < b->K; e++)
-    hourglass_span_offset(s + (size_t)b->q[e] * nb, (size_t)nb, P, b->off[e], b->dX + 2 * e, b->k[e], c0, c1);
+    hourglass_span_offset(s + (size_t)b->q[e] * nb, (size_t)nb, P, b->off[e], b->dX + 2 * e, b->k[e], c0, c1, stride);
 }
 
 /* the same by the reference rows; the offset X_a - X_c of the pair's half-stencil entry (the same
@@ -137,24 +138,31 @@ void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, con
   const int nx = l->nx, ny = l->ny, nb = ref->rows;
   double *s = hg->half_scalar;
   const double *k = hg->stiffness;
-#pragma omp for schedule(static)
-  for (int j = 0; j < ny; j++) {
-    const int row = j * nx;
-    if (j < st->f0[1] || j > st->f1[1]) {
-      const sph_stencil *b = st->hband ? st->hband[j] : NULL;
-      if (!b) {
-        hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + nx);
-        continue;
+  int j0, j1; /* this thread's rows, SPH_STENCIL_ROWS at a time: the band columns' pairs down each column,
+               * then each row by its spans (sph_stencil_spans) */
+  sph_stencil_rows(ny, &j0, &j1);
+  for (int jb = j0; jb < j1; jb += SPH_STENCIL_ROWS) {
+    const int je = jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1;
+    int r0, r1, i;
+    const sph_stencil *by;
+    sph_stencil_column_rows(st, SPH_STENCIL_PAIRS, jb, je, &r0, &r1);
+    for (int p = 0; r0 < r1 && sph_stencil_column(st, SPH_STENCIL_PAIRS, p, &i, &by); p++)
+      if (by)
+        hourglass_span_band(s, nb, by, P, r0 * nx + i, r1 * nx, nx);
+    for (int j = jb; j < je; j++) {
+      const sph_stencil_span *sp, *end;
+      for (sp = sph_stencil_spans(st, SPH_STENCIL_PAIRS, j, &end); sp < end; sp++) {
+        const int c0 = j * nx + sp->i0, c1 = j * nx + sp->i1;
+        if (sp->by == st)
+          hourglass_span_stencil(s, nb, st, P, c0, c1);
+        else if (sp->by && sp->side < 0)
+          hourglass_span_band(s, nb, sp->by, P, c0, c1, 1);
+        else if (!sp->by)
+          hourglass_span_rows(s, nb, st, ref, k, F, x, c0, c1);
       }
-      hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + st->f0[0]);
-      hourglass_span_band(s, nb, b, P, row + st->f0[0], row + st->f1[0] + 1);
-      hourglass_span_rows(s, nb, st, ref, k, F, x, row + st->f1[0] + 1, row + nx);
-      continue;
     }
-    hourglass_span_rows(s, nb, st, ref, k, F, x, row, row + st->f0[0]);
-    hourglass_span_stencil(s, nb, st, P, row + st->f0[0], row + st->f1[0] + 1);
-    hourglass_span_rows(s, nb, st, ref, k, F, x, row + st->f1[0] + 1, row + nx);
   }
+#pragma omp barrier
 }
 
 void sph_hourglass_penalty(sph_hourglass *hg, const sph_lattice *l, const sph_operator *ref, const double *F,

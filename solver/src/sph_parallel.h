@@ -27,4 +27,12 @@
 #define SPH_SIMD
 #endif
 
+/* A function the compiler is not to inline: a sweep whose loops vectorise better compiled on their own
+ * than inlined into a larger caller. */
+#if defined(__GNUC__)
+#define SPH_NOINLINE __attribute__((noinline))
+#else
+#define SPH_NOINLINE
+#endif
+
 #endif

@@ -20,14 +20,18 @@ void sph_stencil_free(sph_stencil *s)
   free(s->q);
   free(s->half);
   free(s->slot);
-  for (int j = 0; j < s->ny; j++) {
-    sph_stencil_free(s->band ? s->band[j] : NULL);
-    sph_stencil_free(s->fband ? s->fband[j] : NULL);
-    sph_stencil_free(s->hband ? s->hband[j] : NULL);
+  for (int d = 0; d < 2; d++) {
+    for (int L = 0; L < s->nline[d]; L++) {
+      sph_stencil_free(s->band[d] ? s->band[d][L] : NULL);
+      sph_stencil_free(s->fband[d] ? s->fband[d][L] : NULL);
+      sph_stencil_free(s->hband[d] ? s->hband[d][L] : NULL);
+    }
+    free(s->band[d]);
+    free(s->fband[d]);
+    free(s->hband[d]);
   }
-  free(s->band);
-  free(s->fband);
-  free(s->hband);
+  for (int kind = 0; kind < 3; kind++)
+    free(s->span[kind]), free(s->span_row[kind]);
   free(s);
 }
 
@@ -36,6 +40,96 @@ size_t sph_stencil_bytes(const sph_stencil *s)
   return s ? sizeof *s + (size_t)s->K * (3 * sizeof(int) + 7 * sizeof(double)) + (size_t)s->dmax * sizeof(int) +
                  s->nslot * sizeof(int)
            : 0;
+}
+
+/* the rows' box of a sweep (lo, hi) and its band lines by direction */
+static struct sph_stencil **const *stencil_kind(const sph_stencil *s, int kind, const int **lo, const int **hi)
+{
+  *lo = kind == SPH_STENCIL_FORCE ? s->d0 : s->f0;
+  *hi = kind == SPH_STENCIL_FORCE ? s->d1 : s->f1;
+  return kind == SPH_STENCIL_FORCE ? s->band : kind == SPH_STENCIL_F ? s->fband : s->hband;
+}
+
+/* lattice row j's span of kind from column i (sph_stencil_span): its end, *by, *side */
+static int stencil_span(const sph_stencil *s, int kind, int j, int i, const sph_stencil **by, int *side)
+{
+  const int *lo, *hi, nx = s->nx;
+  struct sph_stencil **const *band = stencil_kind(s, kind, &lo, &hi);
+  const int mid = j >= lo[1] && j <= hi[1];
+  const sph_stencil *row = mid ? s : band[0] ? band[0][j] : NULL;
+  *by = row;
+  *side = -1;
+  if (row && i >= lo[0] && i <= hi[0])
+    return hi[0] + 1;
+  *by = row && mid && band[1] ? band[1][i] : NULL; /* a band column's particle */
+  if (*by) {
+    *side = i < lo[0] ? i : lo[0] + i - hi[0] - 1;
+    return i + 1;
+  }
+  int e = i + 1; /* the rows, up to the next stencil or band column */
+  while (e < nx && !(row && (e == lo[0] || (mid && band[1] && band[1][e]))))
+    e++;
+  return e;
+}
+
+int sph_stencil_column(const sph_stencil *s, int kind, int p, int *i, const sph_stencil **by)
+{
+  const int *lo, *hi;
+  struct sph_stencil **const *band = stencil_kind(s, kind, &lo, &hi);
+  *i = p < lo[0] ? p : hi[0] + 1 + p - lo[0];
+  *by = *i < s->nx && band[1] ? band[1][*i] : NULL;
+  return *i < s->nx;
+}
+
+void sph_stencil_column_rows(const sph_stencil *s, int kind, int j0, int j1, int *r0, int *r1)
+{
+  const int *lo, *hi;
+  stencil_kind(s, kind, &lo, &hi);
+  *r0 = j0 > lo[1] ? j0 : lo[1];
+  *r1 = j1 < hi[1] + 1 ? j1 : hi[1] + 1;
+}
+
+/* the spans of every lattice row by kind (sph_stencil.span): SPH_OK or SPH_ENOMEM (the old ones kept) */
+static int stencil_spans(sph_stencil *s, int ny)
+{
+  for (int kind = 0; kind < 3; kind++) {
+    const sph_stencil *by;
+    int n = 0, side;
+    for (int j = 0; j < ny; j++)
+      for (int i = 0; i < s->nx; i = stencil_span(s, kind, j, i, &by, &side))
+        n++;
+    sph_stencil_span *span = malloc((size_t)n * sizeof *span);
+    int *row = malloc((size_t)(ny + 1) * sizeof *row);
+    if (!span || !row) {
+      free(span), free(row);
+      return sph_error(SPH_ENOMEM, "out of memory for the lattice stencil's spans");
+    }
+    n = 0;
+    for (int j = 0; j < ny; j++) {
+      row[j] = n;
+      for (int i = 0; i < s->nx; i = span[n++].i1) {
+        span[n].i0 = i;
+        span[n].i1 = stencil_span(s, kind, j, i, &span[n].by, &span[n].side);
+      }
+    }
+    row[ny] = n;
+    free(s->span[kind]), free(s->span_row[kind]);
+    s->span[kind] = span;
+    s->span_row[kind] = row;
+  }
+  return SPH_OK;
+}
+
+void sph_stencil_band_count(const sph_stencil *s, int d, int n[3])
+{
+  for (int kind = 0; kind < 3; kind++) {
+    const int *lo, *hi;
+    struct sph_stencil **const *band = stencil_kind(s, kind, &lo, &hi);
+    n[kind] = 0;
+    for (int L = 0; L < s->nline[d]; L++)
+      if (band[d] && band[d][L])
+        n[kind] += hi[d] - lo[d] + 1;
+  }
 }
 
 /* the entry of the stencil at offset d, -1 if none */
@@ -172,20 +266,24 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   }
   s->deviation = dev;
   *applies = 1;
+  if (stencil_spans(s, ny)) {
+    sph_stencil_free(s);
+    return NULL;
+  }
   return s;
 }
 
-/* the reference row of a = j nx + i0 as a stencil when every row of lattice row j at i0 <= i <= i1 has its
+/* the reference row of a0 as a stencil when every row a = a0 + t stride, 0 <= t < n (a band line) has its
  * offsets, entries (g_transposed with transposed, else g) and S bit for bit and no layer; NULL if not
  * (or out of memory: the rows serve either way) */
-static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *ref, int j, int i0, int i1,
+static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *ref, int a0, int stride, int n,
                                      int transposed)
 {
-  const int nb = ref->rows, a0 = j * s->nx + i0, e0 = ref->start[a0], K = ref->start[a0 + 1] - e0;
+  const int nb = ref->rows, e0 = ref->start[a0], K = ref->start[a0 + 1] - e0;
   const double *G = transposed ? ref->g_transposed : ref->g;
   if (K < 1)
     return NULL;
-  for (int a = a0; a <= j * s->nx + i1; a++) {
+  for (int a = a0; a < a0 + n * stride; a += stride) {
     const int e1 = ref->start[a];
     if (ref->start[a + 1] - e1 != K || memcmp(ref->S + 2 * a, ref->S + 2 * a0, 2 * sizeof *ref->S) ||
         memcmp(G + 2 * e1, G + 2 * e0, 2 * (size_t)K * sizeof *G))
@@ -223,17 +321,17 @@ static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *r
   return r;
 }
 
-/* the pairs from the lower index of the reference row of a = j nx + i0 (its entries b > a) as a stencil
- * when every row of lattice row j at i0 <= i <= i1 has their offsets and stiffness k bit for bit: K pairs,
+/* the pairs from the lower index of the reference row of a0 (its entries b > a0) as a stencil when every
+ * row of the band line a0 + t stride, 0 <= t < n, has their offsets and stiffness k bit for bit: K pairs,
  * off, q the pair's plane (half[off - 1]), dX the stencil's offset of that plane (the same lattice
  * offset), k; NULL if not */
-static sph_stencil *stencil_band_pairs(const sph_stencil *s, const sph_operator *ref, const double *k, int j, int i0,
-                                       int i1)
+static sph_stencil *stencil_band_pairs(const sph_stencil *s, const sph_operator *ref, const double *k, int a0,
+                                       int stride, int n)
 {
-  const int a0 = j * s->nx + i0, e0 = ref->upper[a0], K = ref->start[a0 + 1] - e0;
+  const int e0 = ref->upper[a0], K = ref->start[a0 + 1] - e0;
   if (K < 1 || !k)
     return NULL;
-  for (int a = a0; a <= j * s->nx + i1; a++) {
+  for (int a = a0; a < a0 + n * stride; a += stride) {
     const int e1 = ref->upper[a];
     if (ref->start[a + 1] - e1 != K || memcmp(k + e1, k + e0, (size_t)K * sizeof *k))
       return NULL;
@@ -268,20 +366,30 @@ static sph_stencil *stencil_band_pairs(const sph_stencil *s, const sph_operator 
 
 int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
 {
-  if (!s->band && s->nx > 0) { /* the band's lattice rows by one row each, where they are one */
-    s->ny = ref->rows / s->nx;
-    s->band = calloc((size_t)s->ny, sizeof *s->band);
-    s->fband = calloc((size_t)s->ny, sizeof *s->fband);
-    s->hband = calloc((size_t)s->ny, sizeof *s->hband);
-    for (int j = 0; j < s->ny; j++) {
-      if (s->hband && (j < s->f0[1] || j > s->f1[1]))
-        s->hband[j] = stencil_band_pairs(s, ref, stiffness ? *stiffness : NULL, j, s->f0[0], s->f1[0]);
-      if (s->band && (j < s->d0[1] || j > s->d1[1]))
-        s->band[j] = stencil_band_row(s, ref, j, s->d0[0], s->d1[0], 1);
-      if (s->fband && (j < s->f0[1] || j > s->f1[1]))
-        s->fband[j] = stencil_band_row(s, ref, j, s->f0[0], s->f1[0], 0);
+  if (!s->band[0] && s->nx > 0) { /* the band lines by one row each, where they are one */
+    s->nline[0] = ref->rows / s->nx;
+    s->nline[1] = s->nx;
+    for (int d = 0; d < 2; d++) { /* d = 0: lattice rows j, a = j nx + i; d = 1: columns i */
+      const int o = 1 - d, step = d ? 1 : s->nx, stride = d ? s->nx : 1;
+      s->band[d] = calloc((size_t)s->nline[d], sizeof *s->band[d]);
+      s->fband[d] = calloc((size_t)s->nline[d], sizeof *s->fband[d]);
+      s->hband[d] = calloc((size_t)s->nline[d], sizeof *s->hband[d]);
+      for (int L = 0; L < s->nline[d]; L++) {
+        const int a = L * step + s->f0[d] * stride, n = s->f1[d] - s->f0[d] + 1;
+        if (L < s->f0[o] || L > s->f1[o]) {
+          if (s->hband[d])
+            s->hband[d][L] = stencil_band_pairs(s, ref, stiffness ? *stiffness : NULL, a, stride, n);
+          if (s->fband[d])
+            s->fband[d][L] = stencil_band_row(s, ref, a, stride, n, 0);
+        }
+        if (s->band[d] && (L < s->d0[o] || L > s->d1[o]) && (!d || 2 * s->d0[0] <= SPH_STENCIL_SIDES))
+          s->band[d][L] = stencil_band_row(s, ref, L * step + s->d0[d] * stride, stride, s->d1[d] - s->d0[d] + 1, 1);
+      }
     }
   }
+
+  if (stencil_spans(s, ref->rows / s->nx))
+    return SPH_ENOMEM;
 
   const int nb = ref->rows, nx = s->nx;
   size_t kept = 0;

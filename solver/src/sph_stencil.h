@@ -3,8 +3,8 @@
  * the same corrected gradients to the same relative neighbours, so one stencil serves all of them.
  * Two boxes of lattice indices: the stencil rows (F by the stencil) and, inside them by the stencil's
  * reach, the rows whose neighbours are all stencil rows (the adjoint force by the stencil too). Every
- * other row keeps its row of the general operator; where a band lattice row's rows are one row along it
- * (the top and bottom bands away from the corners), it is swept by that row (band, fband, hband). */
+ * other row keeps its row of the general operator; where a band lattice row's or column's rows are one
+ * row along it (the four bands away from the corners), it is swept by that row (band, fband, hband). */
 #ifndef SPH_STENCIL_H
 #define SPH_STENCIL_H
 
@@ -19,6 +19,18 @@
 /* The stencil sweeps run over blocks of this many consecutive particles of a lattice row, the stencil
  * entry outer and the particle inner (accumulators on the stack, 4 per particle: 2 KiB). */
 #define SPH_STENCIL_BLOCK 64
+
+/* The three sweeps of the lattice path: the force (stencil force rows, band), F and the hourglass pairs
+ * (stencil rows; fband, hband). */
+enum { SPH_STENCIL_FORCE, SPH_STENCIL_F, SPH_STENCIL_PAIRS };
+
+/* A span of a lattice row's sweep: columns i0 <= i < i1 served by by, the stencil itself (the stencil
+ * rows), a band row's, NULL (the particles' rows; consecutive ones one span), or, with side >= 0, a band
+ * column's (one particle, side its place p of sph_stencil_column: swept down its column before). */
+typedef struct {
+  int i0, i1, side;
+  const struct sph_stencil *by;
+} sph_stencil_span;
 
 typedef struct sph_stencil {
   int K;       /* entries, neighbours b != a, in index order; even (the entries at off and -off) */
@@ -44,14 +56,20 @@ typedef struct sph_stencil {
    * array, the plane of half[|b - a| - 1] at min(a, b) (sph_stencil_pair's layout); NULL before. */
   int *slot;
   size_t nslot; /* entries of slot */
-  /* The lattice rows j outside [d0[1], d1[1]] whose reference rows at d0[0] <= i <= d1[0] are one row
-   * (offsets, g_transposed and S equal bit for bit, no layer): band[j] that row as a stencil (K, off, gT,
-   * S, q; K may be odd), NULL where not; fband[j] likewise for F: j outside [f0[1], f1[1]],
-   * f0[0] <= i <= f1[0], g instead of gT; hband[j] there the pairs from the lower index (K, off, q the
-   * pair's plane, dX, k; the stiffness equal bit for bit). Set by sph_stencil_release; ny entries each,
-   * NULL before. */
-  struct sph_stencil **band, **fband, **hband;
-  int ny;
+  /* The band lines, by direction d: d = 0 the lattice rows j (along i), d = 1 the lattice columns i (along
+   * j). A line outside the stencil rows' range across it, whose reference rows within that range along it
+   * are one row (offsets, g_transposed and S equal bit for bit, no layer), is band[d][line], that row as a
+   * stencil (K, off, gT, S, q; K may be odd): rows j outside [d0[1], d1[1]] at d0[0] <= i <= d1[0],
+   * columns i outside [d0[0], d1[0]] at d0[1] <= j <= d1[1]; NULL where not. fband[d] likewise for F,
+   * with f0, f1 for d0, d1 and g instead of gT; hband[d] there the pairs from the lower index (K, off, q
+   * the pair's plane, dX, k; the stiffness equal bit for bit). Only the corner blocks are left to the
+   * rows. Set by sph_stencil_release; nline[d] entries each (ny, nx), NULL before. */
+  struct sph_stencil **band[2], **fband[2], **hband[2];
+  int nline[2];
+  /* The sweeps' spans by kind: lattice row j's at span[kind] + span_row[kind][j] up to span_row[kind][j + 1]
+   * (sph_stencil_spans); set by sph_stencil_alloc (no bands) and again by sph_stencil_release. */
+  sph_stencil_span *span[3];
+  int *span_row[3];
 } sph_stencil;
 
 /* The stencil of the reference operator ref on lattice l (stiffness: per ref entry, NULL: none), with
@@ -85,6 +103,45 @@ static inline size_t sph_stencil_pair(const sph_stencil *s, int nb, int c, int k
  * is filled for the rows kept. For a run whose loads have read the operator already. SPH_OK, or
  * SPH_ENOMEM with ref unchanged. */
 int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness);
+
+/* Lattice row j's spans for kind, in order, covering the row: from the first to *end (exclusive). */
+static inline const sph_stencil_span *sph_stencil_spans(const sph_stencil *s, int kind, int j,
+                                                        const sph_stencil_span **end)
+{
+  *end = s->span[kind] + s->span_row[kind][j + 1];
+  return s->span[kind] + s->span_row[kind][j];
+}
+
+/* The band columns of kind are swept down each column, SPH_STENCIL_ROWS lattice rows at a time, before
+ * those rows (stride nx, the particle inner). The side columns, p = 0, 1, ...: 0 past the last, else 1
+ * with *i the column and *by its band stencil (NULL: none). */
+#define SPH_STENCIL_ROWS 16
+int sph_stencil_column(const sph_stencil *s, int kind, int p, int *i, const sph_stencil **by);
+/* The rows of j0 <= j < j1 that the band columns of kind serve: [*r0, *r1), empty if r0 >= r1. */
+void sph_stencil_column_rows(const sph_stencil *s, int kind, int j0, int j1, int *r0, int *r1);
+
+/* The force keeps a block's band column sums until its rows are swept (the order of dW_hg/dt): at most
+ * this many side columns take band columns (the rest keep their rows). */
+#define SPH_STENCIL_SIDES 24
+
+/* The lattice rows [*j0, *j1) this thread takes in an orphaned schedule(static) loop over ny rows (all
+ * of them outside a parallel region): OpenMP gives every static loop of the team of equal length the
+ * same split, so a sweep by these rows runs on each thread the rows of such a loop. */
+static inline void sph_stencil_rows(int ny, int *j0, int *j1)
+{
+  int lo = ny, hi = ny;
+#pragma omp for schedule(static) nowait
+  for (int j = 0; j < ny; j++) {
+    lo = j < lo ? j : lo;
+    hi = j + 1;
+  }
+  *j0 = lo;
+  *j1 = hi;
+}
+
+/* The particles the band lines of direction d serve (sph_stencil.band), n[kind] per kind; 0 before
+ * sph_stencil_release. */
+void sph_stencil_band_count(const sph_stencil *s, int d, int n[3]);
 
 /* The stencil's bytes. */
 size_t sph_stencil_bytes(const sph_stencil *s);
