@@ -198,6 +198,103 @@ static void test_general_only(void **state)
   unlink(path);
 }
 
+/* the model of the case file at path with the overrides set (NULL-terminated) and op, released as a run
+ * releases it (sph_stencil_release) */
+static sph_model *band_model(const char *path, const char *const *set, const char *op)
+{
+  const char *all[16];
+  int n = 0;
+  for (; set[n]; n++)
+    all[n] = set[n];
+  all[n++] = op;
+  all[n] = NULL;
+  sph_case c;
+  if (sph_case_load(&c, path, n, (char *const *)all))
+    fail_msg("%s: %s", path, sph_error_message());
+  int nx, ny;
+  assert_int_equal(sph_case_grid(&c, c.particles[0], &nx, &ny), 0);
+  sph_physics p;
+  assert_int_equal(sph_run_physics(&c, &p), 0);
+  sph_model *m = sph_model_alloc(&p, nx, ny);
+  assert_non_null(m);
+  assert_int_equal(p.form->release(m), SPH_OK);
+  return m;
+}
+
+/* The band columns (sph_stencil.band[1], fband[1], hband[1]) against the general path: they serve every
+ * particle of the side columns of their boxes, only the corner blocks left to the rows, and one right-hand
+ * side of the lattice path (F, the hourglass pairs and the force, the band columns' particles by their
+ * columns' stencils) at a displaced state equals the general CSR path's. */
+static void test_band_columns(void **state)
+{
+  (void)state;
+  const char *path = case_file(test_base_case);
+  /* the cubic spline (reach 2: 5 side columns of the force a side) and the quintic (reach 4: 9) */
+  const char *cubic[] = {NULL};
+  const char *quintic[] = {"sph.kernel_function=quintic", NULL};
+  const char *const *sets[2] = {cubic, quintic};
+  for (int t = 0; t < 2; t++) {
+    sph_model *fast = band_model(path, sets[t], "sph.operator=auto");
+    sph_model *general = band_model(path, sets[t], "sph.operator=general");
+    const sph_stencil *st = fast->ref->stencil;
+    assert_non_null(st);
+    assert_null(general->form_data);
+    const int nx = fast->lat->nx, ny = fast->lat->ny;
+    int rows[3], cols[3];
+    sph_stencil_band_count(st, 0, rows);
+    sph_stencil_band_count(st, 1, cols);
+    for (int kind = 0; kind < 3; kind++) {
+      const int *lo = kind == SPH_STENCIL_FORCE ? st->d0 : st->f0, *hi = kind == SPH_STENCIL_FORCE ? st->d1 : st->f1;
+      const int inner = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1);
+      int csr = 0; /* the particles the sweep leaves to their rows */
+      for (int j = 0; j < ny; j++) {
+        const sph_stencil_span *sp, *end;
+        for (sp = sph_stencil_spans(st, kind, j, &end); sp < end; sp++)
+          csr += sp->by ? 0 : sp->i1 - sp->i0;
+      }
+      print_message("%d x %d, %s, sweep %d: stencil %d, band rows %d, band columns %d, rows %d\n", nx, ny,
+                    t ? "quintic" : "cubic", kind, inner, rows[kind], cols[kind], csr);
+      /* every side column of the box is one row along it (the lattice's rows are functions of the
+       * lattice offsets), so the bands take all but the four corner blocks */
+      assert_int_equal(cols[kind], 2 * lo[0] * (hi[1] - lo[1] + 1));
+      assert_int_equal(rows[kind], 2 * lo[1] * (hi[0] - lo[0] + 1));
+      assert_int_equal(csr, 4 * lo[0] * lo[1]);
+      assert_int_equal(inner + rows[kind] + cols[kind] + csr, nx * ny);
+    }
+    /* a displaced, moving state: u of 1 % of dx, v of order 1 */
+    const int nb = fast->nb;
+    const size_t ns = sph_model_state_size(fast);
+    assert_int_equal(ns, sph_model_state_size(general));
+    double *y = malloc(ns * sizeof *y), *da = malloc(ns * sizeof *da), *db = malloc(ns * sizeof *db);
+    assert_true(y && da && db);
+    sph_model_init_state(fast, y);
+    for (int a = 0; a < nb; a++)
+      for (int d = 0; d < 2; d++) {
+        y[2 * a + d] = fast->lat->fixed[a] ? 0.0 : 0.01 * fast->lat->dx * sin(1.7 * a + 2.3 * d);
+        y[2 * nb + 2 * a + d] = fast->lat->fixed[a] ? 0.0 : cos(0.9 * a + 1.1 * d);
+      }
+    assert_int_equal(sph_model_rhs(0.0, y, da, fast), SPH_OK);
+    assert_int_equal(sph_model_rhs(0.0, y, db, general), SPH_OK);
+    assert_true(fast->timers.lattice_calls == 1 && general->timers.lattice_calls == 0);
+    double scale = 0.0, diff = 0.0;
+    for (size_t i = 2 * (size_t)nb; i < 4 * (size_t)nb; i++) /* the accelerations */
+      scale = fmax(scale, fabs(db[i])), diff = fmax(diff, fabs(da[i] - db[i]));
+    for (size_t i = 0; i < 2 * (size_t)nb; i++)
+      assert_true(da[i] == db[i]); /* du/dt = v */
+    print_message("  accelerations: max |lattice - general| %.3e of %.3e, dW_hg/dt %.17g, %.17g\n", diff, scale,
+                  da[fast->whg_index], db[general->whg_index]);
+    /* The same terms in the same order (sph_force.h, sph_hourglass.h), so equal bit for bit; 1e-13 of the
+     * largest acceleration would still admit a reordered sum of the ~20-44 terms (a few ulp), while one
+     * wrong entry, offset or S of a band column changes its particles' accelerations by O(1) of a term. */
+    assert_true(diff <= 1e-13 * scale);
+    assert_true(fabs(da[fast->whg_index] - db[general->whg_index]) <= 1e-13 * fabs(db[general->whg_index]));
+    free(y), free(da), free(db);
+    sph_model_free(fast);
+    sph_model_free(general);
+  }
+  unlink(path);
+}
+
 /* The stencil against the reference operator: every stencil row has the stencil's neighbours and
  * entries bit for bit (the operator is built from the lattice offsets), on a square and a rectangle. */
 static void test_stencil_rows(void **state)
@@ -269,7 +366,8 @@ static void test_stencil_rows(void **state)
 
 int main(void)
 {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_stencil_rows), cmocka_unit_test(test_swing),
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_stencil_rows), cmocka_unit_test(test_band_columns),
+                                     cmocka_unit_test(test_swing),
                                      cmocka_unit_test(test_mms), cmocka_unit_test(test_rectangle),
                                      cmocka_unit_test(test_general_only), cmocka_unit_test(test_threads)};
   return cmocka_run_group_tests(tests, NULL, NULL);
