@@ -216,14 +216,13 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
   double whg = 0.0, cs[4][SPH_STENCIL_SIDES][SPH_STENCIL_ROWS];
   int j0, j1;
   sph_stencil_rows(ny, &j0, &j1);
-  for (int jb = j0; jb < j1; jb += SPH_STENCIL_ROWS) {
-    const int je = jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1;
-    int r0, r1, i;
-    const sph_stencil *by;
-    sph_stencil_column_rows(st, SPH_STENCIL_FORCE, jb, je, &r0, &r1);
-    for (int p = 0; r0 < r1 && sph_stencil_column(st, SPH_STENCIL_FORCE, p, &i, &by); p++)
-      if (by)
-        force_lattice_sums(t, by, r0 * nx + i, r1 - r0, nx, cs[0][p], cs[1][p], cs[2][p], cs[3][p], ganz);
+  for (int jb = j0, je, r0, r1; jb < j1; jb = je) {
+    je = sph_stencil_block(st, SPH_STENCIL_FORCE, jb, j1, &r0, &r1);
+    for (int c = 0; r0 < r1 && c < st->ncolumn[SPH_STENCIL_FORCE]; c++) {
+      const sph_stencil_span *col = st->column[SPH_STENCIL_FORCE] + c;
+      const int p = col->side;
+      force_lattice_sums(t, col->by, r0 * nx + col->i0, r1 - r0, nx, cs[0][p], cs[1][p], cs[2][p], cs[3][p], ganz);
+    }
     for (int j = jb; j < je; j++) {
       const sph_stencil_span *sp, *end;
       for (sp = sph_stencil_spans(st, SPH_STENCIL_FORCE, j, &end); sp < end; sp++) {

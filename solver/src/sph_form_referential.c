@@ -168,19 +168,19 @@ static inline void referential_stencil(sph_model *m, const sph_stencil *st, cons
     referential_stencil_block(m, st, u, c0, a1 - c0 < SPH_STENCIL_BLOCK ? a1 - c0 : SPH_STENCIL_BLOCK, 1, P);
 }
 
-/* F and x of lattice rows j0 <= j < j1 (at most SPH_STENCIL_ROWS): the band columns' particles down each
- * column, then each row by its spans: the stencil rows by the stencil, a band row's by its stencil, the
- * rest by their rows (sph_stencil_spans); the band columns' particles were swept above */
-static void referential_rows(sph_model *m, const sph_stencil *st, const double *u, int j0, int j1, double *P)
+/* F and x of this thread's lattice rows from jb (a block, sph_stencil_block: returns its end): the band
+ * columns' particles down each column, then each row by its spans: the stencil rows by the stencil, a
+ * band row's by its stencil, the rest by their rows (sph_stencil_spans) */
+static int referential_rows(sph_model *m, const sph_stencil *st, const double *u, int jb, int j1, double *P)
 {
   const int nx = m->lat->nx;
-  int r0, r1, i;
-  const sph_stencil *by;
-  sph_stencil_column_rows(st, SPH_STENCIL_F, j0, j1, &r0, &r1);
-  for (int p = 0; r0 < r1 && sph_stencil_column(st, SPH_STENCIL_F, p, &i, &by); p++)
-    if (by)
-      referential_stencil_block(m, by, u, r0 * nx + i, r1 - r0, nx, P);
-  for (int j = j0; j < j1; j++) {
+  int r0, r1;
+  const int je = sph_stencil_block(st, SPH_STENCIL_F, jb, j1, &r0, &r1);
+  for (int c = 0; r0 < r1 && c < st->ncolumn[SPH_STENCIL_F]; c++) {
+    const sph_stencil_span *col = st->column[SPH_STENCIL_F] + c;
+    referential_stencil_block(m, col->by, u, r0 * nx + col->i0, r1 - r0, nx, P);
+  }
+  for (int j = jb; j < je; j++) {
     const sph_stencil_span *sp, *end;
     for (sp = sph_stencil_spans(st, SPH_STENCIL_F, j, &end); sp < end; sp++)
       if (!sp->by)
@@ -188,6 +188,7 @@ static void referential_rows(sph_model *m, const sph_stencil *st, const double *
       else if (sp->side < 0)
         referential_stencil(m, sp->by, u, j * nx + sp->i0, j * nx + sp->i1, P);
   }
+  return je;
 }
 
 static void referential_deformation(sph_model *m, const double *u)
@@ -199,8 +200,8 @@ static void referential_deformation(sph_model *m, const double *u)
     {
       int j0, j1;
       sph_stencil_rows(m->lat->ny, &j0, &j1);
-      for (int jb = j0; jb < j1; jb += SPH_STENCIL_ROWS)
-        referential_rows(m, d->st, u, jb, jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1, d->P);
+      for (int jb = j0; jb < j1;)
+        jb = referential_rows(m, d->st, u, jb, j1, d->P);
     }
     return;
   }
@@ -228,9 +229,8 @@ static int referential_rhs_team(sph_model *m, referential_lattice *d, const doub
   double t0 = sph_clock();
   int bad = INT_MAX, j0, j1;
   sph_stencil_rows(ny, &j0, &j1);
-  for (int jb = j0; jb < j1; jb += SPH_STENCIL_ROWS) {
-    const int je = jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1;
-    referential_rows(m, st, u, jb, je, d->P);
+  for (int jb = j0, je; jb < j1; jb = je) {
+    je = referential_rows(m, st, u, jb, j1, d->P);
     for (int j = jb; j < je; j++) {
       const int row = j * nx;
       const size_t b = sph_material_piola(&m->p.mat, (size_t)nx, m->F + 4 * row,

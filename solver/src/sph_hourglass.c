@@ -141,14 +141,12 @@ void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, con
   int j0, j1; /* this thread's rows, SPH_STENCIL_ROWS at a time: the band columns' pairs down each column,
                * then each row by its spans (sph_stencil_spans) */
   sph_stencil_rows(ny, &j0, &j1);
-  for (int jb = j0; jb < j1; jb += SPH_STENCIL_ROWS) {
-    const int je = jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1;
-    int r0, r1, i;
-    const sph_stencil *by;
-    sph_stencil_column_rows(st, SPH_STENCIL_PAIRS, jb, je, &r0, &r1);
-    for (int p = 0; r0 < r1 && sph_stencil_column(st, SPH_STENCIL_PAIRS, p, &i, &by); p++)
-      if (by)
-        hourglass_span_band(s, nb, by, P, r0 * nx + i, r1 * nx, nx);
+  for (int jb = j0, je, r0, r1; jb < j1; jb = je) {
+    je = sph_stencil_block(st, SPH_STENCIL_PAIRS, jb, j1, &r0, &r1);
+    for (int c = 0; r0 < r1 && c < st->ncolumn[SPH_STENCIL_PAIRS]; c++) {
+      const sph_stencil_span *col = st->column[SPH_STENCIL_PAIRS] + c;
+      hourglass_span_band(s, nb, col->by, P, r0 * nx + col->i0, r1 * nx, nx);
+    }
     for (int j = jb; j < je; j++) {
       const sph_stencil_span *sp, *end;
       for (sp = sph_stencil_spans(st, SPH_STENCIL_PAIRS, j, &end); sp < end; sp++) {

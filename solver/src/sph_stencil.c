@@ -31,7 +31,7 @@ void sph_stencil_free(sph_stencil *s)
     free(s->hband[d]);
   }
   for (int kind = 0; kind < 3; kind++)
-    free(s->span[kind]), free(s->span_row[kind]);
+    free(s->span[kind]), free(s->span_row[kind]), free(s->column[kind]);
   free(s);
 }
 
@@ -72,36 +72,22 @@ static int stencil_span(const sph_stencil *s, int kind, int j, int i, const sph_
   return e;
 }
 
-int sph_stencil_column(const sph_stencil *s, int kind, int p, int *i, const sph_stencil **by)
-{
-  const int *lo, *hi;
-  struct sph_stencil **const *band = stencil_kind(s, kind, &lo, &hi);
-  *i = p < lo[0] ? p : hi[0] + 1 + p - lo[0];
-  *by = *i < s->nx && band[1] ? band[1][*i] : NULL;
-  return *i < s->nx;
-}
-
-void sph_stencil_column_rows(const sph_stencil *s, int kind, int j0, int j1, int *r0, int *r1)
-{
-  const int *lo, *hi;
-  stencil_kind(s, kind, &lo, &hi);
-  *r0 = j0 > lo[1] ? j0 : lo[1];
-  *r1 = j1 < hi[1] + 1 ? j1 : hi[1] + 1;
-}
-
-/* the spans of every lattice row by kind (sph_stencil.span): SPH_OK or SPH_ENOMEM (the old ones kept) */
+/* the spans of every lattice row by kind (sph_stencil.span) and the band columns among them
+ * (sph_stencil.column): SPH_OK, or SPH_ENOMEM with the old ones kept */
 static int stencil_spans(sph_stencil *s, int ny)
 {
   for (int kind = 0; kind < 3; kind++) {
     const sph_stencil *by;
+    const int *lo, *hi;
     int n = 0, side;
+    stencil_kind(s, kind, &lo, &hi);
     for (int j = 0; j < ny; j++)
       for (int i = 0; i < s->nx; i = stencil_span(s, kind, j, i, &by, &side))
         n++;
-    sph_stencil_span *span = malloc((size_t)n * sizeof *span);
+    sph_stencil_span *span = malloc((size_t)n * sizeof *span), *column = malloc((size_t)s->nx * sizeof *column);
     int *row = malloc((size_t)(ny + 1) * sizeof *row);
-    if (!span || !row) {
-      free(span), free(row);
+    if (!span || !column || !row) {
+      free(span), free(column), free(row);
       return sph_error(SPH_ENOMEM, "out of memory for the lattice stencil's spans");
     }
     n = 0;
@@ -113,9 +99,14 @@ static int stencil_spans(sph_stencil *s, int ny)
       }
     }
     row[ny] = n;
-    free(s->span[kind]), free(s->span_row[kind]);
+    s->ncolumn[kind] = 0; /* those of a row inside the stencil rows */
+    for (int k = row[lo[1]]; k < row[lo[1] + 1]; k++)
+      if (span[k].side >= 0)
+        column[s->ncolumn[kind]++] = span[k];
+    free(s->span[kind]), free(s->span_row[kind]), free(s->column[kind]);
     s->span[kind] = span;
     s->span_row[kind] = row;
+    s->column[kind] = column;
   }
   return SPH_OK;
 }

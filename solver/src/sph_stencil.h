@@ -26,7 +26,8 @@ enum { SPH_STENCIL_FORCE, SPH_STENCIL_F, SPH_STENCIL_PAIRS };
 
 /* A span of a lattice row's sweep: columns i0 <= i < i1 served by by, the stencil itself (the stencil
  * rows), a band row's, NULL (the particles' rows; consecutive ones one span), or, with side >= 0, a band
- * column's (one particle, side its place p of sph_stencil_column: swept down its column before). */
+ * column's (one particle, side its place among the row's side columns: swept down its column before,
+ * sph_stencil_block). */
 typedef struct {
   int i0, i1, side;
   const struct sph_stencil *by;
@@ -70,6 +71,10 @@ typedef struct sph_stencil {
    * (sph_stencil_spans); set by sph_stencil_alloc (no bands) and again by sph_stencil_release. */
   sph_stencil_span *span[3];
   int *span_row[3];
+  /* The band columns by kind, in column order: column[kind][c] column i0 (= i1 - 1), its stencil by and
+   * its place side among the side columns; ncolumn[kind] of them. */
+  sph_stencil_span *column[3];
+  int ncolumn[3];
 } sph_stencil;
 
 /* The stencil of the reference operator ref on lattice l (stiffness: per ref entry, NULL: none), with
@@ -112,13 +117,19 @@ static inline const sph_stencil_span *sph_stencil_spans(const sph_stencil *s, in
   return s->span[kind] + s->span_row[kind][j];
 }
 
-/* The band columns of kind are swept down each column, SPH_STENCIL_ROWS lattice rows at a time, before
- * those rows (stride nx, the particle inner). The side columns, p = 0, 1, ...: 0 past the last, else 1
- * with *i the column and *by its band stencil (NULL: none). */
+/* The band columns are swept down each column, SPH_STENCIL_ROWS lattice rows at a time, before those
+ * rows (stride nx, the particle inner). The block of a thread's rows j1 > jb from jb: returns its end,
+ * and in [*r0, *r1) its rows that the band columns of kind serve (none: r0 >= r1), their columns at
+ * column[kind], ncolumn[kind] of them. */
 #define SPH_STENCIL_ROWS 16
-int sph_stencil_column(const sph_stencil *s, int kind, int p, int *i, const sph_stencil **by);
-/* The rows of j0 <= j < j1 that the band columns of kind serve: [*r0, *r1), empty if r0 >= r1. */
-void sph_stencil_column_rows(const sph_stencil *s, int kind, int j0, int j1, int *r0, int *r1);
+static inline int sph_stencil_block(const sph_stencil *s, int kind, int jb, int j1, int *r0, int *r1)
+{
+  const int *lo = kind == SPH_STENCIL_FORCE ? s->d0 : s->f0, *hi = kind == SPH_STENCIL_FORCE ? s->d1 : s->f1;
+  const int je = jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1;
+  *r0 = jb > lo[1] ? jb : lo[1];
+  *r1 = je < hi[1] + 1 ? je : hi[1] + 1;
+  return je;
+}
 
 /* The force keeps a block's band column sums until its rows are swept (the order of dW_hg/dt): at most
  * this many side columns take band columns (the rest keep their rows). */

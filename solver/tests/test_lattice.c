@@ -13,8 +13,9 @@
 
 static double col(const sph_series *s, int row, int c) { return s->rows[(size_t)row * SPH_NCOL + c]; }
 
-/* the case file path, its overrides and the operator */
-static void run(const char *path, const char *const *set, const char *op, int expect_stencil, sph_series *s)
+/* the model of the case file at path with the overrides set (NULL-terminated) and the operator op, its
+ * case in *c and its lattice in *nx, *ny */
+static sph_model *model(const char *path, const char *const *set, const char *op, sph_case *c, int *nx, int *ny)
 {
   const char *all[16];
   int n = 0;
@@ -22,16 +23,23 @@ static void run(const char *path, const char *const *set, const char *op, int ex
     all[n] = set[n];
   all[n++] = op;
   all[n] = NULL;
-  sph_case c;
-  if (sph_case_load(&c, path, n, (char *const *)all))
+  if (sph_case_load(c, path, n, (char *const *)all))
     fail_msg("%s: %s", path, sph_error_message());
-  int nx, ny;
-  assert_int_equal(sph_case_grid(&c, c.particles[0], &nx, &ny), 0);
-  /* the path taken: the model's form data is the stencil exactly when the lattice path runs */
+  assert_int_equal(sph_case_grid(c, c->particles[0], nx, ny), 0);
   sph_physics p;
-  assert_int_equal(sph_run_physics(&c, &p), 0);
-  sph_model *m = sph_model_alloc(&p, nx, ny);
+  assert_int_equal(sph_run_physics(c, &p), 0);
+  sph_model *m = sph_model_alloc(&p, *nx, *ny);
   assert_non_null(m);
+  return m;
+}
+
+/* the case file path, its overrides and the operator */
+static void run(const char *path, const char *const *set, const char *op, int expect_stencil, sph_series *s)
+{
+  sph_case c;
+  int nx, ny;
+  sph_model *m = model(path, set, op, &c, &nx, &ny);
+  /* the path taken: the model's form data is the stencil exactly when the lattice path runs */
   assert_int_equal(m->form_data != NULL, expect_stencil);
   sph_model_free(m);
   const sph_run_opts o = {0};
@@ -198,26 +206,13 @@ static void test_general_only(void **state)
   unlink(path);
 }
 
-/* the model of the case file at path with the overrides set (NULL-terminated) and op, released as a run
- * releases it (sph_stencil_release) */
+/* model(), released as a run releases it (sph_stencil_release) */
 static sph_model *band_model(const char *path, const char *const *set, const char *op)
 {
-  const char *all[16];
-  int n = 0;
-  for (; set[n]; n++)
-    all[n] = set[n];
-  all[n++] = op;
-  all[n] = NULL;
   sph_case c;
-  if (sph_case_load(&c, path, n, (char *const *)all))
-    fail_msg("%s: %s", path, sph_error_message());
   int nx, ny;
-  assert_int_equal(sph_case_grid(&c, c.particles[0], &nx, &ny), 0);
-  sph_physics p;
-  assert_int_equal(sph_run_physics(&c, &p), 0);
-  sph_model *m = sph_model_alloc(&p, nx, ny);
-  assert_non_null(m);
-  assert_int_equal(p.form->release(m), SPH_OK);
+  sph_model *m = model(path, set, op, &c, &nx, &ny);
+  assert_int_equal(m->p.form->release(m), SPH_OK);
   return m;
 }
 
