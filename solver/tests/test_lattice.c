@@ -224,11 +224,14 @@ static void test_band_columns(void **state)
 {
   (void)state;
   const char *path = case_file(test_base_case);
-  /* the cubic spline (reach 2: 5 side columns of the force a side) and the quintic (reach 4: 9) */
+  /* the cubic spline (reach 2: 5 side columns of the force a side) and the quintic (reach 4: 9); 81 x 81,
+   * the force's band columns 71 rows long, more than one block of SPH_STENCIL_ROWS */
   const char *cubic[] = {NULL};
   const char *quintic[] = {"sph.kernel_function=quintic", NULL};
-  const char *const *sets[2] = {cubic, quintic};
-  for (int t = 0; t < 2; t++) {
+  const char *large[] = {"sph.particles=6561", NULL};
+  const char *const *sets[3] = {cubic, quintic, large};
+  const char *names[3] = {"cubic", "quintic", "cubic"};
+  for (int t = 0; t < 3; t++) {
     sph_model *fast = band_model(path, sets[t], "sph.operator=auto");
     sph_model *general = band_model(path, sets[t], "sph.operator=general");
     const sph_stencil *st = fast->ref->stencil;
@@ -248,7 +251,7 @@ static void test_band_columns(void **state)
           csr += sp->by ? 0 : sp->i1 - sp->i0;
       }
       print_message("%d x %d, %s, sweep %d: stencil %d, band rows %d, band columns %d, rows %d\n", nx, ny,
-                    t ? "quintic" : "cubic", kind, inner, rows[kind], cols[kind], csr);
+                    names[t], kind, inner, rows[kind], cols[kind], csr);
       /* every side column of the box is one row along it (the lattice's rows are functions of the
        * lattice offsets), so the bands take all but the four corner blocks */
       assert_int_equal(cols[kind], 2 * lo[0] * (hi[1] - lo[1] + 1));
