@@ -128,14 +128,9 @@ static void rate_deformation(sph_model *m, const double *y)
   for (int a = 0; r->band && a < nb; a++) {
     if (!r->band[a])
       continue;
-    double G[4] = {0, 0, 0, 0};
-    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
-      const int b = op->idx[e];
-      sph_pair_gradient(y[2 * b], y[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
-    }
-    const double u0 = y[2 * a], u1 = y[2 * a + 1], s0 = op->S[2 * a], s1 = op->S[2 * a + 1];
-    double *F = m->F + 4 * a;
-    F[0] = 1.0 + G[0] - u0 * s0, F[1] = G[1] - u0 * s1, F[2] = G[2] - u1 * s0, F[3] = 1.0 + G[3] - u1 * s1;
+    double G[4];
+    sph_operator_row_gradient(op, y, a, G);
+    sph_pair_deformation(G, y[2 * a], y[2 * a + 1], op->S[2 * a], op->S[2 * a + 1], m->F + 4 * a);
   }
 }
 

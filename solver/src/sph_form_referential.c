@@ -79,7 +79,9 @@ static inline void referential_finish(sph_model *m, int a, const double *u, cons
 {
   const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
   const double x0 = m->lat->X[2 * a] + ua0, x1 = m->lat->X[2 * a + 1] + ua1;
-  const double F0 = 1.0 + G[0] - ua0 * s0, F1 = G[1] - ua0 * s1, F2 = G[2] - ua1 * s0, F3 = 1.0 + G[3] - ua1 * s1;
+  double F[4];
+  sph_pair_deformation(G, ua0, ua1, s0, s1, F);
+  const double F0 = F[0], F1 = F[1], F2 = F[2], F3 = F[3];
   m->x[2 * a] = x0;
   m->x[2 * a + 1] = x1;
   m->F[4 * a] = F0;
@@ -97,11 +99,8 @@ static inline void referential_general(sph_model *m, const double *u, int a0, in
 {
   const sph_operator *op = m->ref;
   for (int a = a0; a < a1; a++) {
-    double G[4] = {0, 0, 0, 0};
-    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
-      const int b = op->idx[e];
-      sph_pair_gradient(u[2 * b], u[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
-    }
+    double G[4];
+    sph_operator_row_gradient(op, u, a, G);
     referential_finish(m, a, u, G, op->S[2 * a], op->S[2 * a + 1], P);
   }
 }

@@ -9,6 +9,7 @@
 
 #include "sph_correct.h"
 #include "sph_lattice.h"
+#include "sph_pair.h"
 
 struct sph_stencil;
 
@@ -47,5 +48,15 @@ typedef struct {
 } sph_operator_buffers;
 int sph_operator_buffers_reserve(sph_operator_buffers *b, size_t cap);
 void sph_operator_buffers_free(sph_operator_buffers *b);
+
+/* G = sum_b w_b (x) g_ab over row a of op, in the row's order (w: 2 numbers a particle) */
+static inline void sph_operator_row_gradient(const sph_operator *op, const double *w, int a, double G[4])
+{
+  G[0] = G[1] = G[2] = G[3] = 0.0;
+  for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+    const int b = op->idx[e];
+    sph_pair_gradient(w[2 * b], w[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
+  }
+}
 
 #endif

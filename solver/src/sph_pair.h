@@ -21,6 +21,16 @@ static inline void sph_pair_gradient(double w0, double w1, double g0, double g1,
   G[3] += w1 * g1;
 }
 
+/* F = 1 + G - u_a (x) S_a (eq. 8): the deformation gradient of row a from its sum G = sum_b u_b (x) g_ab
+ * and S_a = sum_b g_ab */
+static inline void sph_pair_deformation(const double G[4], double ua0, double ua1, double s0, double s1, double F[4])
+{
+  F[0] = 1.0 + G[0] - ua0 * s0;
+  F[1] = G[1] - ua0 * s1;
+  F[2] = G[2] - ua1 * s0;
+  F[3] = 1.0 + G[3] - ua1 * s1;
+}
+
 /* f -= T_a g_ac: one term of the adjoint force of eq. (5), f_c = -sum_a T_a g_ac + T_c S_c, with
  * T_a the stress times the volume and g_ac the transposed operator's entry */
 static inline void sph_pair_force(const double Ta[4], double g0, double g1, double f[2])
