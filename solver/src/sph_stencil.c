@@ -35,13 +35,6 @@ void sph_stencil_free(sph_stencil *s)
   free(s);
 }
 
-size_t sph_stencil_bytes(const sph_stencil *s)
-{
-  return s ? sizeof *s + (size_t)s->K * (3 * sizeof(int) + 7 * sizeof(double)) + (size_t)s->dmax * sizeof(int) +
-                 s->nslot * sizeof(int)
-           : 0;
-}
-
 /* the rows' box of a sweep (lo, hi) and its band lines by direction */
 static struct sph_stencil **const *stencil_kind(const sph_stencil *s, int kind, const int **lo, const int **hi)
 {

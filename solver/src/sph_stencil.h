@@ -156,7 +156,4 @@ static inline void sph_stencil_rows(int ny, int *j0, int *j1)
  * sph_stencil_release. */
 void sph_stencil_band_count(const sph_stencil *s, int d, int n[3]);
 
-/* The stencil's bytes. */
-size_t sph_stencil_bytes(const sph_stencil *s);
-
 #endif
