@@ -86,6 +86,8 @@ static const case_key keys[] = {
   /* rate form: rows within referential_band h (reference distance) of the set keep the reference kernels; 0: none */
   {"sph", "referential_band", K_REAL, OFF(referential_band), "0", NULL, 0, 1000, 0, 0},
   {"sph", "referential_band_set", K_STR, OFF(referential_band_set_str), "corners", "corners|clamped", 0, 0, 0, 0},
+  /* the unit of referential_band: h (the band shrinks with the lattice) or length (a reference distance) */
+  {"sph", "referential_band_unit", K_STR, OFF(referential_band_unit_str), "h", "h|length", 0, 0, 0, 0},
   {"sph", "traction", K_STR, OFF(traction_str), "operator", "operator|trapezoid", 0, 0, 0, 0},
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0, OFF(n_meshes)},
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0, 0},
@@ -597,6 +599,7 @@ static int check_case(parse_ctx *ctx)
                  : !strcmp(c->smoothing_str, "stretch") ? SPH_SMOOTHING_STRETCH
                                                         : SPH_SMOOTHING_FIXED;
   c->referential_band_corners = !strcmp(c->referential_band_set_str, "corners");
+  c->referential_band_length = !strcmp(c->referential_band_unit_str, "length");
   c->traction_operator = !strcmp(c->traction_str, "operator");
   for (const char *p = c->fem_gold_levels; *p;) { /* m:N m:N ...: whole numbers >= 1 */
     char *end;
@@ -734,7 +737,8 @@ void sph_case_print(const sph_case *c, void *file)
           c->skin, c->rate_update_str);
   fprintf(f, "# operator: %s\n", c->operator_str);
   fprintf(f, "# smoothing: %s\n# update_stretch: %.17g\n", c->smoothing_str, c->update_stretch);
-  fprintf(f, "# referential_band: %.17g\n# referential_band_set: %s\n", c->referential_band, c->referential_band_set_str);
+  fprintf(f, "# referential_band: %.17g\n# referential_band_set: %s\n# referential_band_unit: %s\n", c->referential_band,
+          c->referential_band_set_str, c->referential_band_unit_str);
   if (c->fields_nx) { /* [fields], when the case has a field grid */
     fprintf(f, "# fields_grid: %d x %d\n# fields_every: %d\n# fields_maps:", c->fields_nx, c->fields_ny,
             c->fields_every);

@@ -68,6 +68,8 @@ typedef struct {
   double referential_band; /* rate form: rows within this many h of the band's set keep the reference kernels */
   char referential_band_set_str[SPH_CASE_STR];
   int referential_band_corners; /* 1: the set is the clamped-free corners, 0: the clamped particles */
+  char referential_band_unit_str[SPH_CASE_STR];
+  int referential_band_length; /* 1: referential_band is a reference length, 0: in units of h */
   char traction_str[SPH_CASE_STR]; /* exact cases: how the traction becomes nodal forces */
   int traction_operator;           /* 1: operator (the gradient's own boundary flux), 0: trapezoid */
   /* the variants study (harness, label paper): lists of kernels, deformation and force forms */

@@ -35,6 +35,7 @@ typedef struct {
   int smoothing;    /* rate and updated forms: enum sph_smoothing (sph_case.h) */
   double referential_band; /* rate form: rows within this many h of the clamped set (or corners) keep the reference kernels */
   int referential_band_corners; /* 1: the set is the clamped-free corners, 0: the clamped particles */
+  int referential_band_length;  /* 1: referential_band is a reference length, 0: in units of h */
 } sph_physics;
 
 typedef struct {

@@ -206,6 +206,7 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   p->smoothing = c->smoothing;
   p->referential_band = c->referential_band;
   p->referential_band_corners = c->referential_band_corners;
+  p->referential_band_length = c->referential_band_length;
   if (!p->mat.type)
     return sph_error(SPH_EINVAL, "%s: [material] model = %s is not a material of the solver", c->path, c->model_str);
   if (!p->kernel_function)

@@ -433,6 +433,40 @@ static void test_band_limits(void **state)
   sph_series_free(&d);
 }
 
+static void test_band_unit(void **state)
+{
+  (void)state;
+  /* referential_band_unit = length: the band d is a reference distance, so d = k h in length and k in
+   * units of h select the same rows and give the same right-hand side bit for bit (441: h = 0.065) */
+  const char *pairs[][2] = {{"0.13", "2"}, {"0.2", "3.0769230769230771"}};
+  for (size_t k = 0; k < sizeof pairs / sizeof pairs[0]; k++) {
+    double *dy[2] = {NULL, NULL};
+    size_t n = 0;
+    for (int unit = 0; unit < 2; unit++) {
+      char band[64];
+      snprintf(band, sizeof band, "sph.referential_band=%s", pairs[k][unit]);
+      const char *set[] = {"sph.deformation=rate", "sph.smoothing=volume", band,
+                           unit ? "sph.referential_band_unit=h" : "sph.referential_band_unit=length", NULL};
+      sph_case c;
+      assert_int_equal(test_load(&c, test_base_case, set), 0);
+      sph_model *m = test_model_alloc(&c, 21, 21);
+      assert_non_null(m);
+      n = sph_model_state_size(m);
+      double *y = calloc(n, sizeof *y);
+      dy[unit] = calloc(n, sizeof *dy[unit]);
+      assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
+      for (int a = 0; a < m->nb; a++) /* a deformed state, so that the band's rows differ from the others */
+        y[2 * a] = m->lat->fixed[a] ? 0.0 : 0.05 * m->lat->X[2 * a + 1] * m->lat->X[2 * a + 1];
+      assert_int_equal(sph_model_rhs(0, y, dy[unit], m), 0);
+      free(y);
+      sph_model_free(m);
+    }
+    assert_memory_equal(dy[0], dy[1], n * sizeof *dy[0]);
+    free(dy[0]);
+    free(dy[1]);
+  }
+}
+
 static void test_rebuilds(void **state)
 {
   (void)state;
@@ -593,7 +627,7 @@ int main(void)
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
       cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_band_power_balance),
-      cmocka_unit_test(test_band_limits),
+      cmocka_unit_test(test_band_limits),    cmocka_unit_test(test_band_unit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
