@@ -117,12 +117,13 @@ static inline const sph_stencil_span *sph_stencil_spans(const sph_stencil *s, in
   return s->span[kind] + s->span_row[kind][j];
 }
 
-/* The band columns are swept down each column, SPH_STENCIL_ROWS lattice rows at a time (one sweep block
- * down a column: longer blocks took fewer instructions, 16 rows 4.461e9 and 64 rows 4.409e9 at 6561
- * particles), before those rows (stride nx, the particle inner). The block of a thread's rows j1 > jb
- * from jb: returns its end, and in [*r0, *r1) its rows that the band columns of kind serve (none:
+/* The band columns are swept down each column, SPH_STENCIL_ROWS lattice rows at a time, before those
+ * rows (stride nx, the particle inner), so that the rows are still in cache when they are swept: at 6561
+ * particles on two threads 16 rows ran 1.16e7 particle-steps/s and 64 rows 1.00e7 (64 took 1 % fewer
+ * instructions, 4.409e9 against 4.461e9, and one thread ran 1-2 % faster). The block of a thread's rows
+ * j1 > jb from jb: returns its end, and in [*r0, *r1) its rows that the band columns of kind serve (none:
  * r0 >= r1), their columns at column[kind], ncolumn[kind] of them. */
-#define SPH_STENCIL_ROWS SPH_STENCIL_BLOCK
+#define SPH_STENCIL_ROWS 16
 static inline int sph_stencil_block(const sph_stencil *s, int kind, int jb, int j1, int *r0, int *r1)
 {
   const int *lo = kind == SPH_STENCIL_FORCE ? s->d0 : s->f0, *hi = kind == SPH_STENCIL_FORCE ? s->d1 : s->f1;
@@ -133,7 +134,7 @@ static inline int sph_stencil_block(const sph_stencil *s, int kind, int jb, int 
 }
 
 /* The force keeps a block's band column sums until its rows are swept (the order of dW_hg/dt; on the
- * stack, 4 per particle: 48 KiB): at most this many side columns take band columns (else the side
+ * stack, 4 per particle: 12 KiB): at most this many side columns take band columns (else the side
  * columns keep their rows). */
 #define SPH_STENCIL_SIDES 24
 
