@@ -3,9 +3,11 @@
 #define SPH_PARALLEL_H
 
 /* Particle loops run in parallel only above this many particles: below it the threads' start-up and
- * barriers cost more than the loop, and far more on a loaded machine. */
+ * barriers cost more than the loop, and far more on a loaded machine. Measured on 2 idle cores (swing,
+ * built with -DSPH_OMP_MIN=256, two threads against one): the lattice path 0.88x at 441, 0.95x at 625,
+ * 1.01x at 729, 1.07x at 961, 1.27x at 1681; the general path 1.49x and the rate form 1.45x at 1089. */
 #ifndef SPH_OMP_MIN /* -DSPH_OMP_MIN=N: another threshold, for measuring it */
-#define SPH_OMP_MIN 2048
+#define SPH_OMP_MIN 1024
 #endif
 
 /* The integrator's vector updates (element-wise: any split gives the same numbers) run in parallel above
