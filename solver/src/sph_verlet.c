@@ -441,13 +441,17 @@ int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const d
   /* the list of a holds every point within S h_a^build + skin at the build (at least); two points
    * have come closer by at most 2 moved since, so it holds every point within S h_a now while
    * 2 moved + S (h_a - h_a^build) <= skin */
-  double moved = 0, grown = 0;
+  double moved2 = 0, grown = 0; /* the largest squared displacement: one square root, a loop that vectorises */
   for (int a = 0; a < nb && v->builds > 0; a++) {
-    moved = fmax(moved, hypot(pos[2 * a] - v->x_build[2 * a], pos[2 * a + 1] - v->x_build[2 * a + 1]));
-    if (h)
-      grown = fmax(grown, h[a] - v->h_build[a]);
+    const double d0 = pos[2 * a] - v->x_build[2 * a], d1 = pos[2 * a + 1] - v->x_build[2 * a + 1];
+    const double d2 = d0 * d0 + d1 * d1;
+    moved2 = d2 > moved2 ? d2 : moved2;
+    if (h) {
+      const double g = h[a] - v->h_build[a];
+      grown = g > grown ? g : grown;
+    }
   }
-  const int stale = v->builds == 0 || 2.0 * moved + v->kf->support * grown > v->skin;
+  const int stale = v->builds == 0 || 2.0 * sqrt(moved2) + v->kf->support * grown > v->skin;
   int rc = stale ? verlet_build(v, pos, h) : SPH_OK;
 #ifdef _OPENMP
   if (!rc && omp_get_max_threads() > v->threads) { /* more threads than at the build: more buffer sets */
