@@ -6,10 +6,11 @@
 #include <stdint.h>
 #include <string.h>
 
-/* Within 2 ulp of x^(-1/3) for 0 < x <= DBL_MAX, subnormal x included (test_cbrt); NaN for x <= 0,
- * x = inf or NaN. Start: the exponent divided by 3 on the high word, y0 = x^(-1/3) (1 + d), |d| <= 0.035;
- * then twice y <- y (1 + e/3 + 2e^2/9 + 14e^3/81), e = 1 - x y^3: the series of (1 - e)^(-1/3) to
- * e^3, so d <- about 12 d^4 (4e-19 after two steps); the last e carries the rounding of x y^3. */
+/* Within 2 ulp of x^(-1/3) for 0 < x <= DBL_MAX, subnormal x included (test_cbrt_inverse in
+ * test_material.c); NaN for x <= 0, x = inf or NaN. Start: the exponent divided by 3 on the high
+ * word, y0 = x^(-1/3) (1 + d), |d| <= 0.035; then twice y <- y (1 + e/3 + 2e^2/9 + 14e^3/81),
+ * e = 1 - x y^3: the series of (1 - e)^(-1/3) to e^3, so d <- about 12 d^4 (4e-19 after two steps);
+ * the last e carries the rounding of x y^3. */
 static inline double sph_cbrt_inverse(double x)
 {
   int64_t xb;
@@ -28,7 +29,7 @@ static inline double sph_cbrt_inverse(double x)
   uint64_t b;
   memcpy(&b, &xs, sizeof b);
   /* bits(y0) = K - bits(xs) / 3 on the high 32 bits, the division as (hi * ceil(2^33 / 3)) >> 33 (exact
-   * for hi < 2^32); K = 0x553ef0ff minimises max |d| over a period of the exponent */
+   * for hi < 2^32); K = 0x553ef0ff, found by a search: max |d| = 0.0342 over a period of the exponent */
   const uint64_t third = ((b >> 32) * UINT64_C(0xAAAAAAAB)) >> 33;
   const uint64_t yb = (UINT64_C(0x553ef0ff) - third) << 32;
   double y;
