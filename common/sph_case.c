@@ -83,7 +83,8 @@ static const case_key keys[] = {
   {"sph", "operator", K_STR, OFF(operator_str), "auto", "auto|general", 0, 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},
   {"sph", "smoothing", K_STR, OFF(smoothing_str), "fixed", "fixed|volume|stretch", 0, 0, 0, 0},
-  /* rate form: rows within referential_band h (reference distance) of the set keep the reference kernels; 0: none */
+  /* rate form: rows within referential_band (h or length, below; reference distance) of the set keep the
+   * reference kernels; 0: none */
   {"sph", "referential_band", K_REAL, OFF(referential_band), "0", NULL, 0, 1000, 0, 0},
   {"sph", "referential_band_set", K_STR, OFF(referential_band_set_str), "corners", "corners|clamped", 0, 0, 0, 0},
   /* the unit of referential_band: h (the band shrinks with the lattice) or length (a reference distance) */
@@ -737,8 +738,8 @@ void sph_case_print(const sph_case *c, void *file)
           c->skin, c->rate_update_str);
   fprintf(f, "# operator: %s\n", c->operator_str);
   fprintf(f, "# smoothing: %s\n# update_stretch: %.17g\n", c->smoothing_str, c->update_stretch);
-  fprintf(f, "# referential_band: %.17g\n# referential_band_set: %s\n# referential_band_unit: %s\n", c->referential_band,
-          c->referential_band_set_str, c->referential_band_unit_str);
+  fprintf(f, "# referential_band: %.17g\n# referential_band_set: %s\n# referential_band_unit: %s\n",
+          c->referential_band, c->referential_band_set_str, c->referential_band_unit_str);
   if (c->fields_nx) { /* [fields], when the case has a field grid */
     fprintf(f, "# fields_grid: %d x %d\n# fields_every: %d\n# fields_maps:", c->fields_nx, c->fields_ny,
             c->fields_every);

@@ -65,7 +65,7 @@ typedef struct {
   int operator_general;            /* 1: the general CSR operator everywhere */
   char smoothing_str[SPH_CASE_STR];
   int smoothing;          /* enum sph_smoothing */
-  double referential_band; /* rate form: rows within this many h of the band's set keep the reference kernels */
+  double referential_band; /* rate form: rows this near the set (h or length) keep the reference kernels */
   char referential_band_set_str[SPH_CASE_STR];
   int referential_band_corners; /* 1: the set is the clamped-free corners, 0: the clamped particles */
   char referential_band_unit_str[SPH_CASE_STR];

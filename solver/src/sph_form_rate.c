@@ -7,10 +7,11 @@
  * The updated form (a third entry) shares the operator, its smoothing lengths and the force: F = F_r F_0
  * with F_r by the operator of a reference moved to the current configuration after a step whose
  * stretch since the last move exceeds [sph] update_stretch; state y = [u, v, W_hg, W_ext].
- * The referential band ([sph] referential_band = d > 0): the rows a within d h (or d) of the clamped particles
- * (or of the clamped-free corners) in the reference keep the reference kernels, F_a by eq. 8 from u
- * (the state's F of such a row stays 1) and T_a = V0_a P_a through the reference operator's adjoint;
- * every row is the adjoint pair of its own gradient, so K + U + W_hg is still conserved. */
+ * The referential band ([sph] referential_band = d > 0): the rows a within d h (or the distance d, with
+ * referential_band_unit = length) of the clamped particles (or of the clamped-free corners) in the
+ * reference keep the reference kernels, F_a by eq. 8 from u (the state's F of such a row stays 1) and
+ * T_a = V0_a P_a through the reference operator's adjoint; every row is the adjoint pair of its own
+ * gradient, so K + U + W_hg is still conserved. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,8 +59,9 @@ static void rate_free(void *data)
 }
 
 /* The band: body rows within d h, or d with referential_band_unit = length (reference distance, 1e-9 dx
- * of slack for the lattice's rounding), of the clamped body particles, or of the clamped-free corners (the
- * ends of a clamped edge whose other edge there is free). Sets r->band, r->Tref and the rows the current operator skips. */
+ * of slack for the lattice's rounding), of the clamped body particles, or of the clamped-free corners
+ * (the ends of a clamped edge whose other edge there is free). Sets r->band, r->Tref and the rows the
+ * current operator skips. */
 static int rate_band_alloc(sph_model *m, rate_data *r)
 {
   const int nb = m->nb;

@@ -79,18 +79,13 @@ static inline void referential_finish(sph_model *m, int a, const double *u, cons
 {
   const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
   const double x0 = m->lat->X[2 * a] + ua0, x1 = m->lat->X[2 * a + 1] + ua1;
-  double F[4];
+  double *F = m->F + 4 * a;
   sph_pair_deformation(G, ua0, ua1, s0, s1, F);
-  const double F0 = F[0], F1 = F[1], F2 = F[2], F3 = F[3];
   m->x[2 * a] = x0;
   m->x[2 * a + 1] = x1;
-  m->F[4 * a] = F0;
-  m->F[4 * a + 1] = F1;
-  m->F[4 * a + 2] = F2;
-  m->F[4 * a + 3] = F3;
   if (P) {
     const size_t n = (size_t)m->nb;
-    P[a] = F0, P[n + a] = F1, P[2 * n + a] = F2, P[3 * n + a] = F3, P[4 * n + a] = x0, P[5 * n + a] = x1;
+    P[a] = F[0], P[n + a] = F[1], P[2 * n + a] = F[2], P[3 * n + a] = F[3], P[4 * n + a] = x0, P[5 * n + a] = x1;
   }
 }
 
@@ -151,11 +146,13 @@ static inline void referential_stencil_block(sph_model *m, const sph_stencil *st
   for (int i = 0; i < n; i++) { /* referential_finish over the block */
     const int a = c0 + i * stride;
     const double ua0 = u[2 * a], ua1 = u[2 * a + 1];
-    const double x0 = X[2 * a] + ua0, x1 = X[2 * a + 1] + ua1;
-    const double F0 = 1.0 + G0[i] - ua0 * S0, F1 = G1[i] - ua0 * S1, F2 = G2[i] - ua1 * S0, F3 = 1.0 + G3[i] - ua1 * S1;
+    const double x0 = X[2 * a] + ua0, x1 = X[2 * a + 1] + ua1, G[4] = {G0[i], G1[i], G2[i], G3[i]};
+    double Fa[4];
+    sph_pair_deformation(G, ua0, ua1, S0, S1, Fa);
     x[2 * a] = x0, x[2 * a + 1] = x1;
-    F[4 * a] = F0, F[4 * a + 1] = F1, F[4 * a + 2] = F2, F[4 * a + 3] = F3;
-    P[a] = F0, P[nb + a] = F1, P[2 * nb + a] = F2, P[3 * nb + a] = F3, P[4 * nb + a] = x0, P[5 * nb + a] = x1;
+    F[4 * a] = Fa[0], F[4 * a + 1] = Fa[1], F[4 * a + 2] = Fa[2], F[4 * a + 3] = Fa[3];
+    P[a] = Fa[0], P[nb + a] = Fa[1], P[2 * nb + a] = Fa[2], P[3 * nb + a] = Fa[3], P[4 * nb + a] = x0,
+    P[5 * nb + a] = x1;
   }
 }
 

@@ -33,7 +33,7 @@ typedef struct {
   double update_stretch; /* updated form: the stretch since the reference that moves it */
   int operator_general; /* referential form: 1 forces the general CSR path (no lattice stencil) */
   int smoothing;    /* rate and updated forms: enum sph_smoothing (sph_case.h) */
-  double referential_band; /* rate form: rows within this many h of the clamped set (or corners) keep the reference kernels */
+  double referential_band; /* rate form: rows this near the set (h or length) keep the reference kernels */
   int referential_band_corners; /* 1: the set is the clamped-free corners, 0: the clamped particles */
   int referential_band_length;  /* 1: referential_band is a reference length, 0: in units of h */
 } sph_physics;

@@ -38,8 +38,7 @@ void sph_stencil_free(sph_stencil *s)
 /* the rows' box of a sweep (lo, hi) and its band lines by direction */
 static struct sph_stencil **const *stencil_kind(const sph_stencil *s, int kind, const int **lo, const int **hi)
 {
-  *lo = kind == SPH_STENCIL_FORCE ? s->d0 : s->f0;
-  *hi = kind == SPH_STENCIL_FORCE ? s->d1 : s->f1;
+  sph_stencil_box(s, kind, lo, hi);
   return kind == SPH_STENCIL_FORCE ? s->band : kind == SPH_STENCIL_F ? s->fband : s->hband;
 }
 

@@ -109,6 +109,14 @@ static inline size_t sph_stencil_pair(const sph_stencil *s, int nb, int c, int k
  * SPH_ENOMEM with ref unchanged. */
 int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness);
 
+/* The box of lattice indices a sweep of kind serves by the stencil: lo[d] <= index d <= hi[d] (the stencil
+ * force rows d0, d1 for the force, the stencil rows f0, f1 for F and the hourglass pairs). */
+static inline void sph_stencil_box(const sph_stencil *s, int kind, const int **lo, const int **hi)
+{
+  *lo = kind == SPH_STENCIL_FORCE ? s->d0 : s->f0;
+  *hi = kind == SPH_STENCIL_FORCE ? s->d1 : s->f1;
+}
+
 /* Lattice row j's spans for kind, in order, covering the row: from the first to *end (exclusive). */
 static inline const sph_stencil_span *sph_stencil_spans(const sph_stencil *s, int kind, int j,
                                                         const sph_stencil_span **end)
@@ -119,14 +127,16 @@ static inline const sph_stencil_span *sph_stencil_spans(const sph_stencil *s, in
 
 /* The band columns are swept down each column, SPH_STENCIL_ROWS lattice rows at a time, before those
  * rows (stride nx, the particle inner), so that the rows are still in cache when they are swept: at 6561
- * particles on two threads 16 rows ran 1.16e7 particle-steps/s and 64 rows 1.00e7 (64 took 1 % fewer
- * instructions, 4.409e9 against 4.461e9, and one thread ran 1-2 % faster). The block of a thread's rows
+ * particles on two threads 16 rows ran 1.16e7 particle-steps/s and 64 rows 1.00e7 (64 took 1.4 % fewer
+ * instructions, 3.657e9 against 3.709e9 for swing's sph_bench --budget 2e6, and one thread ran 1-2 %
+ * faster). The block of a thread's rows
  * j1 > jb from jb: returns its end, and in [*r0, *r1) its rows that the band columns of kind serve (none:
  * r0 >= r1), their columns at column[kind], ncolumn[kind] of them. */
 #define SPH_STENCIL_ROWS 16
 static inline int sph_stencil_block(const sph_stencil *s, int kind, int jb, int j1, int *r0, int *r1)
 {
-  const int *lo = kind == SPH_STENCIL_FORCE ? s->d0 : s->f0, *hi = kind == SPH_STENCIL_FORCE ? s->d1 : s->f1;
+  const int *lo, *hi;
+  sph_stencil_box(s, kind, &lo, &hi);
   const int je = jb + SPH_STENCIL_ROWS < j1 ? jb + SPH_STENCIL_ROWS : j1;
   *r0 = jb > lo[1] ? jb : lo[1];
   *r1 = je < hi[1] + 1 ? je : hi[1] + 1;

@@ -242,7 +242,8 @@ static void test_band_columns(void **state)
     sph_stencil_band_count(st, 0, rows);
     sph_stencil_band_count(st, 1, cols);
     for (int kind = 0; kind < 3; kind++) {
-      const int *lo = kind == SPH_STENCIL_FORCE ? st->d0 : st->f0, *hi = kind == SPH_STENCIL_FORCE ? st->d1 : st->f1;
+      const int *lo, *hi;
+      sph_stencil_box(st, kind, &lo, &hi);
       const int inner = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1);
       int csr = 0; /* the particles the sweep leaves to their rows */
       for (int j = 0; j < ny; j++) {
