@@ -22,6 +22,8 @@ struct sph_verlet {
   double h, fd_dh, skin; /* h: the fixed smoothing length; skin: absolute distance */
   double *x_build;       /* body positions at the last build, 2 nb */
   double *h_build;       /* each row's smoothing length at the last build, nb */
+  double *w_all;         /* the w of sph_verlet_update at every lattice point, 2 n, the layers' 0 */
+  int *cursor;           /* verlet_build's workspace, nb */
   long builds;
   const unsigned char *skip; /* rows kept at zero (sph_verlet_skip), NULL: none */
   int threads;              /* buffer sets in work */
@@ -35,6 +37,8 @@ void sph_verlet_free(sph_verlet *v)
   sph_operator_free(v->op);
   free(v->x_build);
   free(v->h_build);
+  free(v->w_all);
+  free(v->cursor);
   for (int t = 0; v->work && t < v->threads; t++)
     sph_operator_buffers_free(&v->work[t]);
   free(v->work);
@@ -64,13 +68,15 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
   }
   v->x_build = malloc(2 * nb * sizeof *v->x_build);
   v->h_build = malloc(nb * sizeof *v->h_build);
+  v->w_all = calloc(2 * (size_t)l->n, sizeof *v->w_all);
+  v->cursor = malloc(nb * sizeof *v->cursor);
 #ifdef _OPENMP
   v->threads = omp_get_max_threads();
 #else
   v->threads = 1;
 #endif
   v->work = calloc((size_t)v->threads, sizeof *v->work);
-  if (!v->op || !v->op->start || !v->op->S || !v->x_build || !v->h_build || !v->work) {
+  if (!v->op || !v->op->start || !v->op->S || !v->x_build || !v->h_build || !v->w_all || !v->cursor || !v->work) {
     sph_error(SPH_ENOMEM, "out of memory for the rate form");
     sph_verlet_free(v);
     return NULL;
@@ -137,12 +143,19 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   /* each list in index order, so that the sums over pairs within S h do not depend on the skin */
   for (int a = 0; a < nb; a++)
     sph_operator_sort_row(op->idx + op->start[a], (size_t)(op->start[a + 1] - op->start[a]));
+  /* the reverse entries: the rows are sorted and a runs upwards, so the entry of a in row b is at or
+   * after the cursor of b, which moves past the entries below a (one pass over the list) */
+  int *cursor = v->cursor;
+  memcpy(cursor, op->start, (size_t)nb * sizeof *cursor);
   for (int a = 0; a < nb; a++)
     for (int e = op->start[a]; e < op->start[a + 1]; e++) {
       const int b = op->idx[e];
       int f = -1;
-      for (int i = b < nb ? op->start[b] : 0; b < nb && i < op->start[b + 1] && f < 0; i++)
-        f = op->idx[i] == a ? i : -1;
+      if (b < nb) {
+        while (cursor[b] < op->start[b + 1] && op->idx[cursor[b]] < a)
+          cursor[b]++;
+        f = cursor[b] < op->start[b + 1] && op->idx[cursor[b]] == a ? cursor[b] : -1;
+      }
       op->reverse[e] = f;
       if (f < 0) /* b a layer: no transposed entry (verlet_rows writes the others) */
         op->g_transposed[2 * e] = op->g_transposed[2 * e + 1] = 0.0;
@@ -219,7 +232,8 @@ SPH_SIMD
  * (1)-(3) of all lanes at once (sph_correct_given_lanes; corrected: 0 leaves the kernel function's),
  * then g, S and the transposed entries g_ba. The same numbers as the pairs compacted one row at a time bit for bit: the kernel's
  * formula per pair is the same and the pairs beyond S h_a and the padding add exact zeros to the sums,
- * which run over each row's entries in order. Returns the first singular row, or -1. */
+ * which run over each row's entries in order. w (NULL: no G): 2 per lattice point, the layers' 0. Returns the
+ * first singular row, or -1. */
 static int verlet_rows(sph_operator *op, const double *pos, const double *V, const double *h, double h0,
                        double hinv0, double R20, double S, const sph_kernel_type *kf, int corrected, int a0, int rows, const double *w,
                        double *G, sph_operator_buffers *b)
@@ -228,7 +242,6 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
   const size_t C = b->cap / 2; /* entries of the lanes: the buffers hold twice that */
   double *r0 = b->xb, *r1 = b->xb + C, *w0 = b->xb + 2 * C, *w1 = b->xb + 3 * C, *Vb = b->Vb, *Wt = b->Wt;
   double *g0 = b->gW, *g1 = b->gW + C;
-  const int nb = op->rows;
   double hinv[L], R2[L];
   int self[L] = {0}; /* the entry of the particle itself in each list */
   size_t K = 0;
@@ -244,15 +257,21 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
     const int a = a0 + l;
     const size_t n = l < rows ? (size_t)(op->start[a + 1] - op->start[a]) : 0;
     const int *idx = l < rows ? op->idx + op->start[a] : NULL;
+    const double xa0 = pos[2 * a], xa1 = pos[2 * a + 1];
+    int self_l = 0;
     for (size_t i = 0; i < n; i++) {
       const int j = idx[i];
-      self[l] = j == a ? (int)i : self[l];
-      r0[L * i + l] = pos[2 * a] - pos[2 * j];
-      r1[L * i + l] = pos[2 * a + 1] - pos[2 * j + 1];
+      self_l = j == a ? (int)i : self_l;
+      r0[L * i + l] = xa0 - pos[2 * j];
+      r1[L * i + l] = xa1 - pos[2 * j + 1];
       Vb[L * i + l] = V[j];
-      if (w) /* a layer at rest: w = 0 */
-        w0[L * i + l] = j < nb ? w[2 * j] : 0.0, w1[L * i + l] = j < nb ? w[2 * j + 1] : 0.0;
     }
+    for (size_t i = 0; w && i < n; i++) { /* w: 2 per lattice point, the layers' 0 */
+      const int j = idx[i];
+      w0[L * i + l] = w[2 * j];
+      w1[L * i + l] = w[2 * j + 1];
+    }
+    self[l] = self_l;
     for (size_t i = n; i < K; i++)
       r0[L * i + l] = r1[L * i + l] = Vb[L * i + l] = w0[L * i + l] = w1[L * i + l] = 0.0;
   }
@@ -294,14 +313,15 @@ SPH_SIMD
     for (int l = 0; l < rows; l++)
       G[4 * (a0 + l)] = G0[l], G[4 * (a0 + l) + 1] = G1[l], G[4 * (a0 + l) + 2] = G2[l], G[4 * (a0 + l) + 3] = G3[l];
   }
-  double *gT = op->g_transposed;
+  double *gT = op->g_transposed, *g = op->g;
+  const int *reverse = op->reverse;
   for (int l = 0; l < rows; l++) { /* the row's entries, and each as the transposed entry of its reverse */
-    const int a = a0 + l;
-    for (int e = op->start[a], i = 0; e < op->start[a + 1]; e++, i++) {
+    const int a = a0 + l, e0 = op->start[a], n = op->start[a + 1] - e0;
+    for (int i = 0; i < n; i++) {
       const size_t m = L * (size_t)i + (size_t)l;
-      const int f = op->reverse[e];
-      op->g[2 * e] = g0[m];
-      op->g[2 * e + 1] = g1[m];
+      const int e = e0 + i, f = reverse[e];
+      g[2 * e] = g0[m];
+      g[2 * e + 1] = g1[m];
       if (f >= 0)
         gT[2 * f] = g0[m], gT[2 * f + 1] = g1[m];
     }
@@ -468,5 +488,11 @@ int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const d
       return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
   }
 #endif
-  return rc ? rc : verlet_gradients(v, pos, V, h, w, G);
+  if (rc)
+    return rc;
+  if (w && v->lat->n > nb) { /* the layers at rest: w = 0 there, so that the lanes gather without a test */
+    memcpy(v->w_all, w, 2 * (size_t)nb * sizeof *w);
+    w = v->w_all;
+  }
+  return verlet_gradients(v, pos, V, h, w, G);
 }
