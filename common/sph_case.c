@@ -78,7 +78,10 @@ static const case_key keys[] = {
    "referential, rate, rate-volume, rate-band, rate-volume-band, updated-volume",
    "referential|rate|rate-volume|rate-stretch|rate-band|rate-volume-band|rate-stretch-band|updated|updated-volume|"
    "updated-stretch", 0, 0, 0, 0},
-  {"sph", "variants_band", K_REAL, OFF(variants_band), "8", NULL, 0, 1000, 1, 0},
+  /* the band of the <form>-band variants and its unit (as referential_band_unit): 0.13 of the length holds
+   * at 441-25921 on swing (README "Rate form") */
+  {"sph", "variants_band", K_REAL, OFF(variants_band), "0.13", NULL, 0, 1000, 1, 0},
+  {"sph", "variants_band_unit", K_STR, OFF(variants_band_unit_str), "length", "h|length", 0, 0, 0, 0},
   {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0, 0},
   {"sph", "operator", K_STR, OFF(operator_str), "auto", "auto|general", 0, 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},

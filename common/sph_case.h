@@ -75,6 +75,7 @@ typedef struct {
   /* the variants study (harness, label paper): lists of kernels, deformation and force forms */
   char variants_kernels[SPH_CASE_STR], variants_deformation[SPH_CASE_STR], variants_force[SPH_CASE_STR];
   double variants_band; /* the referential band of the variants <form>-band */
+  char variants_band_unit_str[SPH_CASE_STR]; /* its unit: h or length */
   int rate_exp;           /* rate form: F <- exp(dt L) F in each Euler substep (first order in RK3) */
   /* [exact]: a manufactured solution u*(X, t) = sum_k s_k(t) phi_k(X), phi_k = (ux.k, uy.k) in X and Y,
    * s.k in t; an empty mode is unused. exact_modes = 0: no [exact] section. */

@@ -547,7 +547,8 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
           arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%.*s", dash ? (int)(dash - form) : (int)strlen(form), form);
           arg(&cmd, "--set"), arg(&cmd, "sph.smoothing=%s", sm);
           if (band)
-            arg(&cmd, "--set"), arg(&cmd, "sph.referential_band=%.17g", c->variants_band);
+            arg(&cmd, "--set"), arg(&cmd, "sph.referential_band=%.17g", c->variants_band), arg(&cmd, "--set"),
+                arg(&cmd, "sph.referential_band_unit=%s", c->variants_band_unit_str);
           arg(&cmd, "--set"), arg(&cmd, "sph.force=%s", fo);
           str(name, sizeof name, "sphvar_%s", id);
           add_test(f, name, &cmd);
