@@ -10,6 +10,7 @@
 #include "sph_clock.h"
 #include "sph_error.h"
 #include "sph_kernel.h"
+#include "sph_parallel.h"
 #include "sph_rk3.h"
 #include "sph_system.h"
 
@@ -112,29 +113,47 @@ static void record(const sph_model *m, const sph_load *load, const probe *pu, co
     sph_load_errors(load, m, y, t, row + SPH_EU_L2);
 }
 
-/* max |v| over the body (at particle *fastest) and a finiteness check of the whole state */
-static int state_scan(const sph_model *m, const double *y, double *vmax, int *fastest, int *bad)
+/* max |v| over the body (at the first particle *fastest that has it) and a finiteness check of u and v (the
+ * first particle *bad that fails it), in units of the integrator's split sp (units of per_unit particles)
+ * on the threads that wrote them (schedule(static), as the right-hand side's loops): the same result as
+ * one pass in particle order */
+static int state_scan(const sph_model *m, const sph_rk3_split *sp, const double *y, double *vmax, int *fastest,
+                      int *bad)
 {
   const int nb = m->nb;
-  double v2 = 0.0;
-  int b = -1;
-  *fastest = 0;
-  for (int a = 0; a < nb; a++) {
-    const double *ua = y + 2 * a, *va = y + 2 * nb + 2 * a;
-    const double s = ua[0] + ua[1] + va[0] + va[1];
-    if (!isfinite(s)) {
-      b = a;
-      break;
+  double v2 = -1.0;
+  int first_fast = 0, first_bad = nb;
+#pragma omp parallel if (nb >= SPH_OMP_MIN)
+  {
+    double v2_t = -1.0;
+    int fast_t = 0, bad_t = nb;
+#pragma omp for schedule(static) nowait
+    for (long unit = 0; unit < sp->units; unit++) {
+      const long a0 = unit * sp->per_unit, a1 = a0 + sp->per_unit < nb ? a0 + sp->per_unit : nb;
+      for (long a = a0; a < a1 && bad_t == nb; a++) {
+        const double *ua = y + 2 * a, *va = y + 2 * (size_t)nb + 2 * a;
+        if (!isfinite(ua[0] + ua[1] + va[0] + va[1])) {
+          bad_t = (int)a;
+          break;
+        }
+        const double w2 = va[0] * va[0] + va[1] * va[1];
+        if (w2 > v2_t) {
+          v2_t = w2;
+          fast_t = (int)a;
+        }
+      }
     }
-    const double w2 = va[0] * va[0] + va[1] * va[1];
-    if (w2 > v2) {
-      v2 = w2;
-      *fastest = a;
+#pragma omp critical(sph_run_state_scan)
+    {
+      if (v2_t > v2 || (v2_t == v2 && fast_t < first_fast))
+        v2 = v2_t, first_fast = fast_t;
+      first_bad = bad_t < first_bad ? bad_t : first_bad;
     }
   }
-  *vmax = sqrt(v2);
-  *bad = b;
-  return b >= 0 ? SPH_ENAN : SPH_OK;
+  *fastest = first_fast;
+  *vmax = sqrt(v2 > 0.0 ? v2 : 0.0);
+  *bad = first_bad < nb ? first_bad : -1;
+  return first_bad < nb ? SPH_ENAN : SPH_OK;
 }
 
 /* kernel neighbours within radius r dx of a lattice point: the lattice points of a disc, pi r^2 and
@@ -289,10 +308,11 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
   const int nout = (int)lround(c->t_end / c->dt_out) + 1;
   s->rows = malloc((size_t)nout * SPH_NCOL * sizeof *s->rows);
   probe pu = {0}, ps = {0};
+  sph_rk3_split split = {0};
   int rc = (!y || !w || !s->rows) ? sph_error(SPH_ENOMEM, "out of memory") : SPH_OK;
   if (!rc) {
-    const sph_rk3_split sp = sph_system_split(&sys);
-    rc = sph_rk3_split_set(w, &sp);
+    split = sph_system_split(&sys);
+    rc = sph_rk3_split_set(w, &split);
   }
   if (!rc)
     rc = sph_run_initial_state(c, m, load, y);
@@ -311,7 +331,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
     while (t < t_out && !rc) {
       double vmax;
       int bad, fastest;
-      rc = state_scan(m, y, &vmax, &fastest, &bad);
+      rc = state_scan(m, &split, y, &vmax, &fastest, &bad);
       if (rc) {
         rc = sph_error(SPH_ENAN, "NaN/Inf in the solution at particle %d (%g, %g), step %ld, t = %g", bad,
                        m->lat->X[2 * bad], m->lat->X[2 * bad + 1], s->steps, t);
