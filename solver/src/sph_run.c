@@ -113,12 +113,7 @@ static void record(const sph_model *m, const sph_load *load, const probe *pu, co
     sph_load_errors(load, m, y, t, row + SPH_EU_L2);
 }
 
-/* max |v| over the body (at the first particle *fastest that has it) and a finiteness check of u and v (the
- * first particle *bad that fails it), in units of the integrator's split sp (units of per_unit particles)
- * on the threads that wrote them (schedule(static), as the right-hand side's loops): the same result as
- * one pass in particle order */
-static int state_scan(const sph_model *m, const sph_rk3_split *sp, const double *y, double *vmax, int *fastest,
-                      int *bad)
+int sph_run_scan(const sph_model *m, const sph_rk3_split *sp, const double *y, double *vmax, int *fastest, int *bad)
 {
   const int nb = m->nb;
   double v2 = -1.0;
@@ -331,7 +326,7 @@ int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series
     while (t < t_out && !rc) {
       double vmax;
       int bad, fastest;
-      rc = state_scan(m, &split, y, &vmax, &fastest, &bad);
+      rc = sph_run_scan(m, &split, y, &vmax, &fastest, &bad);
       if (rc) {
         rc = sph_error(SPH_ENAN, "NaN/Inf in the solution at particle %d (%g, %g), step %ld, t = %g", bad,
                        m->lat->X[2 * bad], m->lat->X[2 * bad + 1], s->steps, t);

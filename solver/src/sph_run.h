@@ -7,6 +7,7 @@
 #include "sph_case.h"
 #include "sph_load.h"
 #include "sph_model.h"
+#include "sph_rk3.h"
 
 /* Columns of a time series; an exact case adds the field errors from SPH_EU_L2 on (sph_load_errors). */
 enum sph_col {
@@ -54,6 +55,11 @@ int sph_run_initial_state(const sph_case *c, const sph_model *m, const sph_load 
 #define SPH_RUN_DT_FLOOR 1e-6
 double sph_run_bytes(const sph_case *c, int nx, int ny);
 int sph_run_check(const sph_case *c, int nx, int ny);
+/* max |v| over the body of state y (*fastest: the first particle that has it) and a finiteness check of u
+ * and v (*bad: the first particle that fails it, -1: none; then SPH_ENAN), by units of per_unit particles
+ * of the integrator's split sp on the threads that wrote them (schedule(static), as the right-hand side's
+ * loops, above SPH_OMP_MIN particles): the same result as one pass in particle order. */
+int sph_run_scan(const sph_model *m, const sph_rk3_split *sp, const double *y, double *vmax, int *fastest, int *bad);
 /* Runs c on an nx x ny grid into s (free with sph_series_free). */
 int sph_run(const sph_case *c, int nx, int ny, const sph_run_opts *o, sph_series *s);
 void sph_series_free(sph_series *s);

@@ -2,6 +2,10 @@
 #include "test_util.h"
 
 #include <math.h>
+#include <stdlib.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "sph_kernel.h"
 #include "sph_model.h"
@@ -160,6 +164,55 @@ static void test_failure_reported(void **state)
   sph_series_free(&s);
 }
 
+/* The state scan on one and two threads, by lattice rows and by particles, at 41 x 41 (above SPH_OMP_MIN):
+ * |v| = 5 at particles 200 and 1500 (the first is named), NaN in v at 1100 and in u at 1600 (the first is
+ * named); at rest, particle 0 and |v| = 0. The answers of one pass in particle order, exactly. */
+static void test_state_scan(void **state)
+{
+  (void)state;
+  sph_case c;
+  assert_int_equal(test_load(&c, test_base_case, NULL), 0);
+  sph_model *m = test_model_alloc(&c, 41, 41);
+  assert_non_null(m);
+  const int nb = m->nb;
+  assert_int_equal(nb, 1681);
+  double *y = calloc(sph_model_state_size(m), sizeof *y);
+  assert_non_null(y);
+  const sph_rk3_split splits[2] = {{.units = 41, .per_unit = 41, .nseg = 2, .width = {2, 2}},
+                                   {.units = nb, .per_unit = 1, .nseg = 2, .width = {2, 2}}};
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+#endif
+  for (int nt = 1; nt <= 2; nt++) {
+#ifdef _OPENMP
+    omp_set_num_threads(nt);
+#endif
+    for (int k = 0; k < 2; k++) {
+      double vmax = -1.0;
+      int fastest = -1, bad = 0;
+      for (size_t i = 0; i < sph_model_state_size(m); i++)
+        y[i] = 0.0;
+      assert_int_equal(sph_run_scan(m, &splits[k], y, &vmax, &fastest, &bad), SPH_OK);
+      assert_true(vmax == 0.0 && fastest == 0 && bad == -1);
+      double *v = y + 2 * nb;
+      v[2 * 200 + 1] = 5.0;
+      v[2 * 1500] = 3.0, v[2 * 1500 + 1] = 4.0;
+      v[2 * 900] = 4.0;
+      assert_int_equal(sph_run_scan(m, &splits[k], y, &vmax, &fastest, &bad), SPH_OK);
+      assert_true(vmax == 5.0 && fastest == 200 && bad == -1);
+      y[2 * 1600] = NAN;
+      v[2 * 1100 + 1] = INFINITY;
+      assert_int_equal(sph_run_scan(m, &splits[k], y, &vmax, &fastest, &bad), SPH_ENAN);
+      assert_int_equal(bad, 1100);
+    }
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+  free(y);
+  sph_model_free(m);
+}
+
 static void test_maxwell_run(void **state)
 {
   (void)state;
@@ -215,6 +268,7 @@ int main(void)
       cmocka_unit_test(test_rk3_order),
       cmocka_unit_test(test_hourglass_control),
       cmocka_unit_test(test_failure_reported),
+      cmocka_unit_test(test_state_scan),
       cmocka_unit_test(test_maxwell_run),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
