@@ -226,6 +226,30 @@ SPH_SIMD
   }
 }
 
+/* The n entries idx of the list of row a into lane l (entry i at L i + l): r = x_a - x_b, V_b and, with_w
+ * (a compile-time constant at each call), w_b (w: 2 per lattice point, the layers' 0). Returns the entry
+ * of a itself. */
+static inline int verlet_gather(const int *idx, size_t n, int a, int l, const double *pos, const double *V,
+                                const double *w, double *r0, double *r1, double *Vb, double *w0, double *w1,
+                                const int with_w)
+{
+  enum { L = SPH_CORRECT_LANES };
+  const double xa0 = n ? pos[2 * a] : 0.0, xa1 = n ? pos[2 * a + 1] : 0.0; /* n = 0: a padding lane, a past the lattice */
+  int self = 0;
+  for (size_t i = 0; i < n; i++) {
+    const int j = idx[i];
+    self = j == a ? (int)i : self;
+    r0[L * i + l] = xa0 - pos[2 * j];
+    r1[L * i + l] = xa1 - pos[2 * j + 1];
+    Vb[L * i + l] = V[j];
+    if (with_w) {
+      w0[L * i + l] = w[2 * j];
+      w1[L * i + l] = w[2 * j + 1];
+    }
+  }
+  return self;
+}
+
 /* Rows a0 <= a < a0 + rows (rows <= SPH_CORRECT_LANES) side by side, entry i of lane l at L i + l (the
  * shorter lists padded with V = 0): r = x_a - x_b, V_b, the kernel function's W and grad W within S h_a
  * (pairs beyond: 0, V_b = 0) in one vectorised pass over every entry of the lists, then the correction of eqs.
@@ -257,21 +281,8 @@ static int verlet_rows(sph_operator *op, const double *pos, const double *V, con
     const int a = a0 + l;
     const size_t n = l < rows ? (size_t)(op->start[a + 1] - op->start[a]) : 0;
     const int *idx = l < rows ? op->idx + op->start[a] : NULL;
-    const double xa0 = pos[2 * a], xa1 = pos[2 * a + 1];
-    int self_l = 0;
-    for (size_t i = 0; i < n; i++) {
-      const int j = idx[i];
-      self_l = j == a ? (int)i : self_l;
-      r0[L * i + l] = xa0 - pos[2 * j];
-      r1[L * i + l] = xa1 - pos[2 * j + 1];
-      Vb[L * i + l] = V[j];
-    }
-    for (size_t i = 0; w && i < n; i++) { /* w: 2 per lattice point, the layers' 0 */
-      const int j = idx[i];
-      w0[L * i + l] = w[2 * j];
-      w1[L * i + l] = w[2 * j + 1];
-    }
-    self[l] = self_l;
+    self[l] = w ? verlet_gather(idx, n, a, l, pos, V, w, r0, r1, Vb, w0, w1, 1)
+                : verlet_gather(idx, n, a, l, pos, V, w, r0, r1, Vb, w0, w1, 0);
     for (size_t i = n; i < K; i++)
       r0[L * i + l] = r1[L * i + l] = Vb[L * i + l] = w0[L * i + l] = w1[L * i + l] = 0.0;
   }
