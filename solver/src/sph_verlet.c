@@ -331,10 +331,11 @@ SPH_SIMD
     for (int i = 0; i < n; i++) {
       const size_t m = L * (size_t)i + (size_t)l;
       const int e = e0 + i, f = reverse[e];
-      g[2 * e] = g0[m];
-      g[2 * e + 1] = g1[m];
+      const double ga0 = g0[m], ga1 = g1[m]; /* loaded once: the stores below may alias them for the compiler */
+      g[2 * e] = ga0;
+      g[2 * e + 1] = ga1;
       if (f >= 0)
-        gT[2 * f] = g0[m], gT[2 * f + 1] = g1[m];
+        gT[2 * f] = ga0, gT[2 * f + 1] = ga1;
     }
     op->S[2 * a] = s0[l];
     op->S[2 * a + 1] = s1[l];
