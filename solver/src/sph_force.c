@@ -7,12 +7,14 @@
 static inline void force_hourglass(const sph_force_terms *t, int c, double h[2])
 {
   const sph_operator *ref = t->ref;
-  const double *x = t->x;
+  const double *x = t->x, *hg = t->hg_scalar, xc0 = x[2 * c], xc1 = x[2 * c + 1];
+  double h0 = h[0], h1 = h[1]; /* in registers: h may alias x for the compiler */
   for (int e = ref->start[c]; e < ref->start[c + 1]; e++) {
     const int a = ref->idx[e];
-    h[0] += t->hg_scalar[e] * (x[2 * a] - x[2 * c]);
-    h[1] += t->hg_scalar[e] * (x[2 * a + 1] - x[2 * c + 1]);
+    h0 += hg[e] * (x[2 * a] - xc0);
+    h1 += hg[e] * (x[2 * a + 1] - xc1);
   }
+  h[0] = h0, h[1] = h1;
 }
 
 /* f += the penalty's direct force; then du/dt = v, dv/dt = (f + f_hg) / m at particle c, or 0 for a
@@ -42,20 +44,23 @@ static inline double force_finish(const sph_force_terms *t, int c, double f[2], 
 static inline void force_row(const sph_operator *op, const double *T, const double *hg, const double *x, int nb, int c,
                              double f[2], double h[2], const int ganz)
 {
+  double fl[2] = {f[0], f[1]}, h0 = h[0], h1 = h[1]; /* in registers: f and h may alias T and x for the compiler */
+  const double *gT = op->g_transposed, xc0 = ganz ? x[2 * c] : 0.0, xc1 = ganz ? x[2 * c + 1] : 0.0;
   for (int e = op->start[c]; e < op->start[c + 1]; e++) {
     const int a = op->idx[e];
     if (a >= nb) /* a fixed layer: at rest, no stress */
       continue;
-    sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
+    sph_pair_force(T + 4 * a, gT[2 * e], gT[2 * e + 1], fl);
     if (ganz) {
-      h[0] += hg[e] * (x[2 * a] - x[2 * c]);
-      h[1] += hg[e] * (x[2 * a + 1] - x[2 * c + 1]);
+      h0 += hg[e] * (x[2 * a] - xc0);
+      h1 += hg[e] * (x[2 * a + 1] - xc1);
     }
   }
   double s[2];
   sph_pair_apply(T + 4 * c, op->S[2 * c], op->S[2 * c + 1], s);
-  f[0] += s[0];
-  f[1] += s[1];
+  f[0] = fl[0] + s[0];
+  f[1] = fl[1] + s[1];
+  h[0] = h0, h[1] = h1;
 }
 
 /* ganz: with the hourglass force; fused: the operator's lists are the reference lists, so one pass
