@@ -55,15 +55,19 @@ void sph_hourglass_scalars(sph_hourglass *hg, const sph_lattice *l, const sph_op
 {
   const int nb = ref->rows;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (int c = 0; c < nb; c++)
+  for (int c = 0; c < nb; c++) {
+    /* c's x and F in locals: the stores to the scalars may alias them for the compiler */
+    const double xc0 = x[2 * c], xc1 = x[2 * c + 1], Fc[4] = {F[4 * c], F[4 * c + 1], F[4 * c + 2], F[4 * c + 3]};
+    double *scalar = hg->scalar;
     for (int e = ref->upper[c]; e < ref->start[c + 1]; e++) {
       const int a = ref->idx[e];
       double d[2], D[2];
-      const double x0 = x[2 * a] - x[2 * c], x1 = x[2 * a + 1] - x[2 * c + 1];
+      const double x0 = x[2 * a] - xc0, x1 = x[2 * a + 1] - xc1;
       sph_lattice_offset(l, c, a, D);
-      sph_pair_mismatch(F + 4 * c, F + 4 * a, D[0], D[1], x0, x1, d);
-      hg->scalar[e] = hg->scalar[ref->reverse[e]] = sph_pair_hourglass_scalar(hg->stiffness[e], d, x0, x1);
+      sph_pair_mismatch(Fc, F + 4 * a, D[0], D[1], x0, x1, d);
+      scalar[e] = scalar[ref->reverse[e]] = sph_pair_hourglass_scalar(hg->stiffness[e], d, x0, x1);
     }
+  }
 }
 
 int sph_hourglass_use_lattice(sph_hourglass *hg, int Kh)
