@@ -124,7 +124,8 @@ int sph_run_scan(const sph_model *m, const sph_rk3_split *sp, const double *y, d
     int fast_t = 0, bad_t = nb;
 #pragma omp for schedule(static) nowait
     for (long unit = 0; unit < sp->units; unit++) {
-      const long a0 = unit * sp->per_unit, a1 = a0 + sp->per_unit < nb ? a0 + sp->per_unit : nb;
+      const long a0 = unit * sp->per_unit; /* the last unit to nb: every particle, whatever the split */
+      const long a1 = unit == sp->units - 1 || a0 + sp->per_unit > nb ? nb : a0 + sp->per_unit;
       for (long a = a0; a < a1 && bad_t == nb; a++) {
         const double *ua = y + 2 * a, *va = y + 2 * (size_t)nb + 2 * a;
         if (!isfinite(ua[0] + ua[1] + va[0] + va[1])) {

@@ -164,7 +164,8 @@ static void test_failure_reported(void **state)
   sph_series_free(&s);
 }
 
-/* The state scan on one and two threads, by lattice rows and by particles, at 41 x 41 (above SPH_OMP_MIN):
+/* The state scan on one and two threads, by lattice rows, by particles and by 8 units of 100 (the last one
+ * to the end), at 41 x 41 (above SPH_OMP_MIN):
  * |v| = 5 at particles 200 and 1500 (the first is named), NaN in v at 1100 and in u at 1600 (the first is
  * named); at rest, particle 0 and |v| = 0. The answers of one pass in particle order, exactly. */
 static void test_state_scan(void **state)
@@ -178,8 +179,10 @@ static void test_state_scan(void **state)
   assert_int_equal(nb, 1681);
   double *y = calloc(sph_model_state_size(m), sizeof *y);
   assert_non_null(y);
-  const sph_rk3_split splits[2] = {{.units = 41, .per_unit = 41, .nseg = 2, .width = {2, 2}},
-                                   {.units = nb, .per_unit = 1, .nseg = 2, .width = {2, 2}}};
+  /* by lattice rows, by particles, and a split that covers fewer particles (the last unit takes the rest) */
+  const sph_rk3_split splits[3] = {{.units = 41, .per_unit = 41, .nseg = 2, .width = {2, 2}},
+                                   {.units = nb, .per_unit = 1, .nseg = 2, .width = {2, 2}},
+                                   {.units = 8, .per_unit = 100, .nseg = 2, .width = {2, 2}}};
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
 #endif
@@ -187,7 +190,7 @@ static void test_state_scan(void **state)
 #ifdef _OPENMP
     omp_set_num_threads(nt);
 #endif
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < 3; k++) {
       double vmax = -1.0;
       int fastest = -1, bad = 0;
       for (size_t i = 0; i < sph_model_state_size(m); i++)
