@@ -54,18 +54,21 @@ int sph_operator_reserve(sph_operator *op, size_t total)
   return SPH_OK;
 }
 
-/* reverse of every entry; SPH_EINVAL if a body pair is listed one way only */
-static int operator_transpose(sph_operator *op, int nb)
+int sph_operator_reverse(sph_operator *op, int nb, int *cursor)
 {
+  /* the rows are sorted and a runs upwards, so the entry of a in row b is at or after the cursor of b,
+   * which moves past the entries below a: one pass over the operator */
+  memcpy(cursor, op->start, (size_t)nb * sizeof *cursor);
   for (int a = 0; a < nb; a++)
     for (int e = op->start[a]; e < op->start[a + 1]; e++) {
       const int b = op->idx[e];
       int f = -1;
       if (b < nb) {
-        for (f = op->start[b]; f < op->start[b + 1] && op->idx[f] != a; f++)
-          ;
-        if (f == op->start[b + 1])
+        while (cursor[b] < op->start[b + 1] && op->idx[cursor[b]] < a)
+          cursor[b]++;
+        if (cursor[b] == op->start[b + 1] || op->idx[cursor[b]] != a)
           return sph_error(SPH_EINVAL, "asymmetric neighbour lists at particles %d and %d", a, b);
+        f = cursor[b];
       }
       op->reverse[e] = f;
     }
@@ -190,8 +193,12 @@ sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel
       e++;
     }
   }
+  int *cursor = rc ? NULL : malloc((size_t)nb * sizeof *cursor);
+  if (!rc && !cursor)
+    rc = SPH_ENOMEM;
   if (!rc)
-    rc = operator_transpose(op, nb);
+    rc = sph_operator_reverse(op, nb, cursor);
+  free(cursor);
   for (int a = 0; a < nb && !rc; a++) {
     op->upper[a] = op->start[a];
     while (op->upper[a] < op->start[a + 1] && op->idx[op->upper[a]] < a)

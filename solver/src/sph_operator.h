@@ -39,6 +39,9 @@ void sph_operator_sort_row(int *row, size_t len);
 int sph_operator_reserve(sph_operator *op, size_t entries);
 /* g_transposed from g and reverse. */
 void sph_operator_fill_transposed(sph_operator *op);
+/* reverse[e] of every entry e = a->b of rows sorted in index order: the entry b->a, -1 if b is a layer
+ * (b >= nb); cursor: a workspace of nb ints. SPH_EINVAL if a body pair is listed one way only. */
+int sph_operator_reverse(sph_operator *op, int nb, int *cursor);
 
 /* The neighbour buffers of one kernel evaluation: positions, volumes, W~, grad W~, indices. */
 typedef struct {

@@ -143,23 +143,12 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   /* each list in index order, so that the sums over pairs within S h do not depend on the skin */
   for (int a = 0; a < nb; a++)
     sph_operator_sort_row(op->idx + op->start[a], (size_t)(op->start[a + 1] - op->start[a]));
-  /* the reverse entries: the rows are sorted and a runs upwards, so the entry of a in row b is at or
-   * after the cursor of b, which moves past the entries below a (one pass over the list) */
-  int *cursor = v->cursor;
-  memcpy(cursor, op->start, (size_t)nb * sizeof *cursor);
-  for (int a = 0; a < nb; a++)
-    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
-      const int b = op->idx[e];
-      int f = -1;
-      if (b < nb) {
-        while (cursor[b] < op->start[b + 1] && op->idx[cursor[b]] < a)
-          cursor[b]++;
-        f = cursor[b] < op->start[b + 1] && op->idx[cursor[b]] == a ? cursor[b] : -1;
-      }
-      op->reverse[e] = f;
-      if (f < 0) /* b a layer: no transposed entry (verlet_rows writes the others) */
-        op->g_transposed[2 * e] = op->g_transposed[2 * e + 1] = 0.0;
-    }
+  rc = sph_operator_reverse(op, nb, v->cursor);
+  if (rc)
+    return rc;
+  for (int e = 0; e < op->start[nb]; e++) /* b a layer: no transposed entry (verlet_rows writes the others) */
+    if (op->reverse[e] < 0)
+      op->g_transposed[2 * e] = op->g_transposed[2 * e + 1] = 0.0;
   memcpy(v->x_build, pos, 2 * (size_t)nb * sizeof *pos);
   v->builds++;
   return SPH_OK;
