@@ -23,6 +23,8 @@ add_test(NAME fem_labels_graded
 add_test(NAME fem_energy_newmark COMMAND ${FEM_TESTS}/test-energy newmark)
 add_test(NAME fem_energy_euler COMMAND ${FEM_TESTS}/test-energy euler)
 add_test(NAME fem_energy_midpoint COMMAND ${FEM_TESTS}/test-energy midpoint)
+# the tangent's spectrum (reference/spectrum.edp): eigenpairs equal to the FD derivative of R, positive near rest
+add_test(NAME fem_spectrum COMMAND ${FEM_TESTS}/test-spectrum)
 # Maxwell (Simo-Miehe): P = dpsi/dF and tangent = dP/dF at fixed Ci by central differences at
 # 6 (F, Ci) with det Ci = 1 (1e-6 relative, as fem_material: truncation h^2 |d3psi| ~ 1e-7,
 # measured 3e-9; a wrong G term is off by 0.1..1); G = 1 is neo-Hooke (1e-12); sigma
@@ -67,7 +69,7 @@ set_tests_properties(fem_estimate PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 
 set(fem_unit_tests fem_material fem_tangent fem_labels_uniform fem_labels_graded
-    fem_energy_newmark fem_energy_euler fem_energy_midpoint fem_runfem_errors fem_code_version fem_script_errors fem_gold_file
+    fem_energy_newmark fem_energy_euler fem_energy_midpoint fem_spectrum fem_runfem_errors fem_code_version fem_script_errors fem_gold_file
     fem_maxwell_material fem_maxwell_update fem_maxwell_swing fem_maxwell_elastic)
 # exact (manufactured) cases, the include from sphsolid export-freefem (README "Exact cases"):
 # u* in P2 with a* = 0 is reproduced at every node to 1e-9 (Newmark m = 3, Euler on a graded
