@@ -13,6 +13,9 @@ add_test(NAME fem_material COMMAND ${FREEFEM_EXE} -nw -ns ${FEM_TESTS}/test-mate
 # assembled tangent = derivative of the residual; residual = gradient of the stored energy
 add_test(NAME fem_tangent
          COMMAND ${FEM_TESTS}/ff-test test-tangent.edp m=4 grade=2 diag=2 corners=3)
+# J at the triangles' P2 nodes: equal to det(1 + grad u) there; a fold the 3-point rule does not see
+add_test(NAME fem_nodal_j
+         COMMAND ${FEM_TESTS}/ff-test test-nodal-j.edp m=4 grade=2 diag=2 corners=3)
 # gmshload labels 1..4 on the right edges, counts, area (uniform and graded, two patterns)
 add_test(NAME fem_labels_uniform
          COMMAND ${FEM_TESTS}/ff-test test-labels.edp m=7 -- -m 7)
@@ -68,7 +71,7 @@ set_tests_properties(fem_estimate PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 # the committed gold file is complete (101 rows, error estimate keys)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 
-set(fem_unit_tests fem_material fem_tangent fem_labels_uniform fem_labels_graded
+set(fem_unit_tests fem_material fem_tangent fem_nodal_j fem_labels_uniform fem_labels_graded
     fem_energy_newmark fem_energy_euler fem_energy_midpoint fem_spectrum fem_runfem_errors fem_code_version fem_script_errors fem_gold_file
     fem_maxwell_material fem_maxwell_update fem_maxwell_swing fem_maxwell_elastic)
 # exact (manufactured) cases, the include from sphsolid export-freefem (README "Exact cases"):
