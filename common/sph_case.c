@@ -96,7 +96,7 @@ static const case_key keys[] = {
   {"fem", "meshes", K_INTLIST, OFF(meshes), "10, 20", NULL, 1, INF, 0, OFF(n_meshes)},
   {"fem", "paper_mesh", K_INT, OFF(paper_mesh), "7", NULL, 1, INF, 0, 0},
   {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0, 0},
-  {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark", 0, 0, 0, 0},
+  {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark|midpoint", 0, 0, 0, 0},
   /* how make reference makes the gold (reference/CMakeLists.txt): two-level: reference/gold-two-level;
    * study: reference/study, on the levels m:N of gold_levels with the quadrature gold_quad when given */
   {"fem", "gold", K_STR, OFF(fem_gold), "study", "study|two-level", 0, 0, 0, 0},
