@@ -98,10 +98,14 @@ static const case_key keys[] = {
   {"fem", "paper_steps", K_INT, OFF(paper_steps), "400", NULL, 1, INF, 0, 0},
   {"fem", "scheme", K_STR, OFF(scheme), "euler", "euler|newmark|midpoint", 0, 0, 0, 0},
   /* how make reference makes the gold (reference/CMakeLists.txt): two-level: reference/gold-two-level;
-   * study: reference/study, on the levels m:N of gold_levels with the quadrature gold_quad when given */
+   * study: reference/study, on the levels m:N of gold_levels with the quadrature gold_quad when given, and
+   * with gold_graded_levels a graded ladder too (gold_grading towards the corners gold_graded_corners) */
   {"fem", "gold", K_STR, OFF(fem_gold), "study", "study|two-level", 0, 0, 0, 0},
   {"fem", "gold_levels", K_STR, OFF(fem_gold_levels), "", NULL, 0, 0, 0, 0},
   {"fem", "gold_quad", K_STR, OFF(fem_gold_quad), "2", "2|5", 0, 0, 0, 0},
+  {"fem", "gold_graded_levels", K_STR, OFF(fem_gold_graded_levels), "", NULL, 0, 0, 0, 0},
+  {"fem", "gold_grading", K_REAL, OFF(fem_gold_grading), "3", NULL, 1, 1000, 0, 0},
+  {"fem", "gold_graded_corners", K_INT, OFF(fem_gold_graded_corners), "15", NULL, 1, 15, 0, 0},
   {"fem", "steps", K_INT, OFF(steps), "400", NULL, 1, INF, 0, 0},
   /* Newton's linear solver and when its tangent is assembled (reference/hyper.edp) */
   {"fem", "linear_solver", K_STR, OFF(fem_linear_solver), "cg", "cg|umfpack", 0, 0, 0, 0},
@@ -578,10 +582,26 @@ static int check_fields(parse_ctx *ctx)
   return SPH_OK;
 }
 
+/* [fem] key = "m:N m:N ...": whole numbers, mesh 1 .. 1e5, steps 1 .. 1e8, separated by spaces; "" none */
+static int levels_check(parse_ctx *ctx, const char *key, const char *levels)
+{
+  for (const char *p = levels; *p;) {
+    char *end;
+    errno = 0;
+    const long m = strtol(p, &end, 10), n = *end == ':' ? strtol(end + 1, &end, 10) : 0;
+    if (errno || m < 1 || m > 100000 || n < 1 || n > 100000000 || (*end && *end != ' '))
+      return sph_error(SPH_EINVAL, "%s: [fem] %s = '%s': expected levels m:N (mesh m >= 1, steps N >= 1) "
+                       "separated by spaces", key_where(ctx, "fem", key), key, levels);
+    p = end + strspn(end, " ");
+  }
+  return SPH_OK;
+}
+
 /* Cross-key checks: geometry, probes and grids (SPEC section 2). */
 static int check_case(parse_ctx *ctx)
 {
   sph_case *c = ctx->c;
+  int rc;
   for (int e = 0; e < 4; e++)
     c->clamped[e] = 0;
   static const char *const edge[] = {"bottom", "right", "top", "left"};
@@ -605,17 +625,14 @@ static int check_case(parse_ctx *ctx)
   c->referential_band_corners = !strcmp(c->referential_band_set_str, "corners");
   c->referential_band_length = !strcmp(c->referential_band_unit_str, "length");
   c->traction_operator = !strcmp(c->traction_str, "operator");
-  for (const char *p = c->fem_gold_levels; *p;) { /* m:N m:N ...: whole numbers >= 1 */
-    char *end;
-    errno = 0;
-    const long m = strtol(p, &end, 10), n = *end == ':' ? strtol(end + 1, &end, 10) : 0;
-    if (errno || m < 1 || m > 100000 || n < 1 || n > 100000000 || (*end && *end != ' '))
-      return sph_error(SPH_EINVAL, "%s: [fem] gold_levels = '%s': expected levels m:N (mesh m >= 1, steps N >= 1) "
-                       "separated by spaces", key_where(ctx, "fem", "gold_levels"), c->fem_gold_levels);
-    p = end + strspn(end, " ");
-  }
+  if ((rc = levels_check(ctx, "gold_levels", c->fem_gold_levels)) ||
+      (rc = levels_check(ctx, "gold_graded_levels", c->fem_gold_graded_levels)))
+    return rc;
   if (c->fem_gold_levels[0] && strcmp(c->fem_gold, "study"))
     return sph_error(SPH_EINVAL, "%s: [fem] gold_levels needs gold = study", key_where(ctx, "fem", "gold_levels"));
+  if (c->fem_gold_graded_levels[0] && !c->fem_gold_levels[0])
+    return sph_error(SPH_EINVAL, "%s: [fem] gold_graded_levels needs gold_levels (the uniform ladder)",
+                     key_where(ctx, "fem", "gold_graded_levels"));
   if (strpbrk(c->name, ", \t/"))
     return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word (no spaces, commas or slashes)",
                      key_where(ctx, "case", "name"), c->name);
@@ -640,7 +657,7 @@ static int check_case(parse_ctx *ctx)
   if (fabs(r - nearbyint(r)) > 1e-9 * r)
     return sph_error(SPH_EINVAL, "%s: [time] end = %g is not a whole number of output intervals (%g)",
                      key_where(ctx, "time", "end"), c->t_end, c->dt_out);
-  const int rc = check_fields(ctx);
+  rc = check_fields(ctx);
   return rc ? rc : check_exact(ctx);
 }
 

@@ -99,7 +99,8 @@ set_tests_properties(fem_gold_check PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 # of golds.txt: `make reference` runs those commands two at a time, the costliest first (by the cpu
 # time the committed gold records), each level run after run on one core. The recipe, from the case:
 #  [fem] gold_levels (with gold_quad and [thresholds] window): the study's gold ladder on those levels
-#    (reference/study; the error from the level differences);
+#    (reference/study; the error from the level differences); with gold_graded_levels (gold_grading,
+#    gold_graded_corners) also a graded ladder, from which the study may take u and sigma;
 #  [material] model = maxwell without gold_levels: the same on m:N = 12:800 24:1600 48:3200;
 #  [fem] gold = two-level: gold-two-level on m = 12 / 800 and m = 24 / 1600 steps (their difference);
 #  [period] component = ux|uy: gold-two-level on 3 and 5 square cells across the thickness with 1000
@@ -117,6 +118,9 @@ foreach(ini IN LISTS FEM_CASE_FILES)
   file(STRINGS ${ini} two_level_line REGEX "^[ \t]*gold[ \t]*=[ \t]*two-level")
   file(STRINGS ${ini} levels_line REGEX "^[ \t]*gold_levels[ \t]*=[ \t]*[0-9]")
   file(STRINGS ${ini} quad_line REGEX "^[ \t]*gold_quad[ \t]*=[ \t]*[25]")
+  file(STRINGS ${ini} glevels_line REGEX "^[ \t]*gold_graded_levels[ \t]*=[ \t]*[0-9]")
+  file(STRINGS ${ini} grading_line REGEX "^[ \t]*gold_grading[ \t]*=[ \t]*[0-9]")
+  file(STRINGS ${ini} gcorners_line REGEX "^[ \t]*gold_graded_corners[ \t]*=[ \t]*[0-9]")
   file(STRINGS ${ini} window_line REGEX "^[ \t]*window[ \t]*=[ \t]*[0-9]")
   file(STRINGS ${ini} period_line REGEX "^[ \t]*component[ \t]*=[ \t]*u[xy]")
   get_filename_component(stem ${ini} NAME_WE)
@@ -135,7 +139,20 @@ foreach(ini IN LISTS FEM_CASE_FILES)
       string(REGEX REPLACE "^[ \t]*window[ \t]*=[ \t]*([0-9.eE+-]+).*" "\\1" window "${window_line}")
       set(window_sh "--window ${window}")
     endif()
-    set(gold_cmd "${FEM_DIR}/study ${ini} --work @WORK@ --gold @GOLD@ --levels '${levels}' --quad ${quad} ${window_sh} --gold-only --jobs @JOBS@")
+    set(graded_sh "")
+    if(glevels_line)
+      string(REGEX REPLACE "^[ \t]*gold_graded_levels[ \t]*=[ \t]*([0-9: ]*[0-9]).*" "\\1" glevels "${glevels_line}")
+      set(graded_sh "--graded-levels '${glevels}'")
+      if(grading_line)
+        string(REGEX REPLACE "^[ \t]*gold_grading[ \t]*=[ \t]*([0-9.eE+]+).*" "\\1" grading "${grading_line}")
+        string(APPEND graded_sh " --grading ${grading}")
+      endif()
+      if(gcorners_line)
+        string(REGEX REPLACE "^[ \t]*gold_graded_corners[ \t]*=[ \t]*([0-9]+).*" "\\1" gcorners "${gcorners_line}")
+        string(APPEND graded_sh " --graded-corners ${gcorners}")
+      endif()
+    endif()
+    set(gold_cmd "${FEM_DIR}/study ${ini} --work @WORK@ --gold @GOLD@ --levels '${levels}' ${graded_sh} --quad ${quad} ${window_sh} --gold-only --jobs @JOBS@")
   elseif(two_level_line)
     set(gold_cmd "${FEM_DIR}/gold-two-level ${ini} --coarse 12:800 --fine 24:1600 --work @WORK@ -o @GOLD@")
   elseif(period_line)
