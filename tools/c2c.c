@@ -45,5 +45,6 @@ int main(int argc, char **argv)
   }
   printf("%d lines: read after the other core wrote them %.1f ns/line, after this core wrote them %.1f ns/line (%g)\n", NL,
          1e9 * t_remote / R / NL, 1e9 * t_local / R / NL, sink > 0 ? 1.0 : 0.0);
+  free(buf);
   return 0;
 }
