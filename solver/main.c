@@ -99,7 +99,11 @@ static void cli_line(int argc, char **argv, char *buf, size_t len)
 /* check, export-freefem, exact or run of a loaded case */
 static int cli_command(const sph_cli_args *a, const sph_case *c, const char *cmdline)
 {
-  if (!strcmp(a->cmd, "check")) {
+  if (!strcmp(a->cmd, "check")) { /* what run refuses at any resolution: the keys' combinations too */
+    sph_physics p;
+    const int rc = sph_run_physics(c, &p);
+    if (rc)
+      return rc;
     sph_case_print(c, stdout);
     return SPH_OK;
   }

@@ -526,8 +526,9 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
         for (int d = 0; d < fs.n; d++) {
           const char *k = ks.v[a], *de = ds.v[b], *fo = fs.v[d];
           const size_t dl = strlen(de);
-          const int band = dl > 5 && !strcmp(de + dl - 5, "-band"); /* the referential band: adjoint force only */
-          if (band && strcmp(fo, "adjoint"))
+          const int band = dl > 5 && !strcmp(de + dl - 5, "-band");
+          /* the referential band and the updated form take the adjoint force only (sphsolid refuses the others) */
+          if ((band || !strncmp(de, "updated", 7)) && strcmp(fo, "adjoint"))
             continue;
           char id[ARGLEN], vrow[ARGLEN], fix[3 * ARGLEN], form[ARGLEN];
           str(form, sizeof form, "%.*s", (int)(dl - (band ? 5 : 0)), de);

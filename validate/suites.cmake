@@ -48,6 +48,10 @@ add_custom_command(OUTPUT ${SPH_SUITES_TESTS} ${SPH_MANIFEST}
   COMMENT "Generating the validation suites from the case files"
   VERBATIM)
 add_custom_target(sph_suites_tests ALL DEPENDS ${SPH_SUITES_TESTS})
+# every run of the variants study is a combination of keys the solver accepts (sphsolid check)
+add_test(NAME validate_unit_variants_accepted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test-variants-accepted.sh
+         ${SPH_SUITES_TESTS} ${SPH_SOLVER})
+set_tests_properties(validate_unit_variants_accepted PROPERTIES LABELS unit TIMEOUT 120)
 
 # CTest reads the generated list; before the build it reports that the suites are not generated yet.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/suites-include.cmake
