@@ -160,16 +160,35 @@ SPH_SIMD
       const size_t m = L * i + (size_t)l;
       correct_pair_moments(r0[m], r1[m], Vb[m] * Wt[m], Vb[m] * g0[m], Vb[m] * g1[m], a + l, L);
     }
-  double c[6][L] = {{0}}; /* beta, d beta/dx_0, d beta/dx_1 per lane */
+  double c[6][L]; /* beta, d beta/dx_0, d beta/dx_1 per lane: correct_coefficients' operations, lanes side by side */
+  int singular[L];
+SPH_SIMD
+  for (int l = 0; l < L; l++) {
+    const double M0 = a[l], M1 = a[L + l], M2 = a[2 * L + l], m0 = a[3 * L + l], m1 = a[4 * L + l];
+    const double det = M0 * M2 - M1 * M1;
+    singular[l] = !(fabs(det) > 1e-14 * (M0 * M2 + M1 * M1)) | (det == 0.0);
+    const double b0 = (M2 * m0 - M1 * m1) / det, b1 = (M0 * m1 - M1 * m0) / det;
+    c[0][l] = b0, c[1][l] = b1;
+    for (int k = 0; k < 2; k++) {
+      const double dM0 = a[(5 + 5 * k) * L + l], dM1 = a[(6 + 5 * k) * L + l], dM2 = a[(7 + 5 * k) * L + l];
+      const double q0 = a[(8 + 5 * k) * L + l] - (dM0 * b0 + dM1 * b1);
+      const double q1 = a[(9 + 5 * k) * L + l] - (dM1 * b0 + dM2 * b1);
+      c[2 + 2 * k][l] = (M2 * q0 - M1 * q1) / det;
+      c[3 + 2 * k][l] = (M0 * q1 - M1 * q0) / det;
+    }
+  }
   int nbad = 0;
-  for (int l = 0; l < L && l < rows; l++) {
-    double t[CORRECT_SUMS], beta[2], dbeta[2][2];
-    for (int q = 0; q < CORRECT_SUMS; q++)
-      t[q] = a[L * q + l];
-    bad[l] = correct_coefficients(x + 2 * l, t, beta, dbeta) != SPH_OK;
+  for (int l = 0; l < L; l++) {
+    bad[l] = l < rows && singular[l];
     nbad += bad[l];
-    c[0][l] = beta[0], c[1][l] = beta[1], c[2][l] = dbeta[0][0], c[3][l] = dbeta[0][1], c[4][l] = dbeta[1][0],
-    c[5][l] = dbeta[1][1];
+    if (bad[l]) { /* the message of correct_solve */
+      double t[CORRECT_SUMS], beta[2], dbeta[2][2];
+      for (int q = 0; q < CORRECT_SUMS; q++)
+        t[q] = a[L * q + l];
+      correct_coefficients(x + 2 * l, t, beta, dbeta);
+    }
+    for (int q = 0; l >= rows && q < 6; q++) /* a padding lane */
+      c[q][l] = 0.0;
   }
   if (nbad)
     return SPH_ESING;
