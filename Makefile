@@ -36,6 +36,8 @@ bench: build
 	@echo "# one million particles, the lattice path, one thread: the memory figure"
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 1002001 --budget 2e7 --operator auto --threads 1
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate
+	@echo "# the rate form with the current kernels of each step's first right-hand side serving its others"
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --set sph.rate_kernels=step
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=updated
 	@cd $(BUILD) && t0=$$(date +%s.%N) && ctest -L quick -j $(JOBS) >suite-bench.log 2>&1; rc=$$?; \
 	  t1=$$(date +%s.%N); echo "default suite (ctest -L quick, FEM cache as it is): $$(awk -v a=$$t0 -v b=$$t1 "BEGIN{printf \"%.1f\", b - a}") s wall, exit $$rc"

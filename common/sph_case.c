@@ -85,6 +85,8 @@ static const case_key keys[] = {
   {"sph", "variants_force", K_LIST, OFF(variants_force), "adjoint, collocation", "adjoint|collocation", 0, 0, 0, 0},
   {"sph", "operator", K_STR, OFF(operator_str), "auto", "auto|general", 0, 0, 0, 0},
   {"sph", "rate_update", K_STR, OFF(rate_update_str), "linear", "linear|exp", 0, 0, 0, 0},
+  /* rate form: the current kernels rebuilt at every right-hand side (rhs) or at the first of each step (step) */
+  {"sph", "rate_kernels", K_STR, OFF(rate_kernels_str), "rhs", "rhs|step", 0, 0, 0, 0},
   {"sph", "smoothing", K_STR, OFF(smoothing_str), "fixed", "fixed|volume|stretch", 0, 0, 0, 0},
   /* rate form: rows within referential_band (h or length, below; reference distance) of the set keep the
    * reference kernels; 0: none */
@@ -618,6 +620,7 @@ static int check_case(parse_ctx *ctx)
                                                             : SPH_DEFORMATION_REFERENTIAL;
   c->force = !strcmp(c->force_str, "collocation") ? SPH_FORCE_COLLOCATION : SPH_FORCE_ADJOINT;
   c->rate_exp = !strcmp(c->rate_update_str, "exp");
+  c->rate_kernels_step = !strcmp(c->rate_kernels_str, "step");
   c->operator_general = !strcmp(c->operator_str, "general");
   c->smoothing = !strcmp(c->smoothing_str, "volume")    ? SPH_SMOOTHING_VOLUME
                  : !strcmp(c->smoothing_str, "stretch") ? SPH_SMOOTHING_STRETCH
@@ -754,8 +757,8 @@ void sph_case_print(const sph_case *c, void *file)
   fprintf(f, "# kernel: %s\n# kh: %.17g\n# fd_dh: %.17g\n# hourglass: %s\n# hg_coeff: %.17g\n# clamp_layers: %d\n",
           c->kernel_str, c->kh, c->fd_dh, c->hourglass_str, c->hg_coeff, c->clamp_layers);
   fprintf(f, "# kernel_function: %s\n", c->kernel_function);
-  fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n", c->deformation_str, c->force_str,
-          c->skin, c->rate_update_str);
+  fprintf(f, "# deformation: %s\n# force: %s\n# skin: %.17g\n# rate_update: %s\n# rate_kernels: %s\n", c->deformation_str,
+          c->force_str, c->skin, c->rate_update_str, c->rate_kernels_str);
   fprintf(f, "# operator: %s\n", c->operator_str);
   fprintf(f, "# smoothing: %s\n# update_stretch: %.17g\n", c->smoothing_str, c->update_stretch);
   fprintf(f, "# referential_band: %.17g\n# referential_band_set: %s\n# referential_band_unit: %s\n",

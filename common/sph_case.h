@@ -61,6 +61,8 @@ typedef struct {
   double skin;            /* rate and updated forms: Verlet skin as a fraction of h */
   double update_stretch;  /* updated form: the stretch since the reference that moves it */
   char rate_update_str[SPH_CASE_STR];
+  char rate_kernels_str[SPH_CASE_STR];
+  int rate_kernels_step;  /* rate form: 1 the current kernels of a step's first right-hand side serve its others */
   char operator_str[SPH_CASE_STR]; /* referential form: auto (the lattice stencil where it applies) | general (CSR rows) */
   int operator_general;            /* 1: the general CSR operator everywhere */
   char smoothing_str[SPH_CASE_STR];

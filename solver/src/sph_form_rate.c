@@ -36,6 +36,7 @@ typedef struct {
   double *u_F;        /* updated form: the displacements m->x and m->F were last computed from, 2 per body particle */
   int F_current;      /* updated form: u_F holds them (the step's check leaves F for the next right-hand side) */
   long updates;       /* updated form: moves of the reference */
+  int kernels_built;  /* rate_kernels = step: this step's first right-hand side has built the current kernels */
   unsigned char *band; /* rows of the referential band, nb; NULL: no band */
   double *Tref;       /* the band rows' V0_a P_a, 0 elsewhere, 4 per body particle */
 } rate_data;
@@ -222,17 +223,23 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   const double *v = y + 2 * nb, *Fs = m->F; /* F of the state; the band's rows: eq. 8 */
   const double t0 = sph_clock();
   rate_deformation(m, y);
-  memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
-  for (int a = 0; a < nb; a++)
-    r->V[a] = m->lat->V[a] * (Fs[4 * a] * Fs[4 * a + 3] - Fs[4 * a + 1] * Fs[4 * a + 2]); /* V = J V0 */
-  for (int a = 0; r->h && a < nb; a++)
-    r->h[a] = rate_smoothing(m->p.smoothing, m->h, Fs + 4 * a);
   /* L_a = sum_b V_b (v_b - v_a) (x) grad W~_b(x_a)  (eq. 6, layers at rest) = G_a - v_a (x) S_a, G_a of the
-   * operator's build; dF/dt = L F (eq. 9); a band row: L_a = 0 (its row is skipped), dF/dt = 0 */
-  int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h, v, r->L);
-  m->timers.rebuilds = sph_verlet_builds(r->verlet);
-  if (rc)
-    return rc;
+   * operator's build; dF/dt = L F (eq. 9); a band row: L_a = 0 (its row is skipped), dF/dt = 0. With
+   * rate_kernels = step the kernels of the step's first right-hand side serve the others: L and the force
+   * stay each other's adjoint, so the power balance holds as with kernels rebuilt at every one */
+  if (!(m->p.rate_kernels_step && r->kernels_built)) {
+    memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
+    for (int a = 0; a < nb; a++)
+      r->V[a] = m->lat->V[a] * (Fs[4 * a] * Fs[4 * a + 3] - Fs[4 * a + 1] * Fs[4 * a + 2]); /* V = J V0 */
+    for (int a = 0; r->h && a < nb; a++)
+      r->h[a] = rate_smoothing(m->p.smoothing, m->h, Fs + 4 * a);
+    int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h, v, r->L);
+    m->timers.rebuilds = sph_verlet_builds(r->verlet);
+    if (rc)
+      return rc;
+    r->kernels_built = 1;
+  } else
+    sph_verlet_gradient(r->verlet, v, r->L);
   const sph_operator *op = sph_verlet_operator(r->verlet);
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
@@ -247,6 +254,14 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   const double t1 = sph_clock();
   m->timers.F += t1 - t0;
   return rate_force(m, r, op, m->F, y, dydt, t1);
+}
+
+/* After a step: the next right-hand side, the next step's first, builds the current kernels */
+static int rate_step(sph_model *m, const double *y)
+{
+  (void)y;
+  ((rate_data *)m->form_data)->kernels_built = 0;
+  return SPH_OK;
 }
 
 /* u, v, W_hg, W_ext forward, F <- exp(dt L) F with L of the last right-hand side (eq. 9) */
@@ -276,7 +291,8 @@ const sph_form_type sph_form_rate = {.name = "rate",
                                      .free = rate_free,
                                      .deformation = rate_deformation,
                                      .rhs = rate_rhs,
-                                     .euler = NULL};
+                                     .euler = NULL,
+                                     .step = rate_step};
 
 const sph_form_type sph_form_rate_exp = {.name = "rate-exp",
                                          .nF = 4,
@@ -284,7 +300,8 @@ const sph_form_type sph_form_rate_exp = {.name = "rate-exp",
                                          .free = rate_free,
                                          .deformation = rate_deformation,
                                          .rhs = rate_rhs,
-                                         .euler = rate_euler_exp};
+                                         .euler = rate_euler_exp,
+                                         .step = rate_step};
 
 /* The updated form. The reference: positions Xr (r->pos), volumes Vr = J V0 (r->V), smoothing lengths
  * (r->h) and F_0 (r->F0) at the last move; F_r,a = 1 + sum_b V_b w_b (x) grad W~_b(Xr_a) - w_a (x) S_a

@@ -31,6 +31,7 @@ typedef struct {
   int force;        /* enum sph_force_form */
   double skin;      /* rate and updated forms: Verlet skin as a fraction of h */
   double update_stretch; /* updated form: the stretch since the reference that moves it */
+  int rate_kernels_step; /* rate form: 1 the current kernels of a step's first right-hand side serve its others */
   int operator_general; /* referential form: 1 forces the general CSR path (no lattice stencil) */
   int smoothing;    /* rate and updated forms: enum sph_smoothing (sph_case.h) */
   double referential_band; /* rate form: rows this near the set (h or length) keep the reference kernels */

@@ -217,6 +217,7 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   p->force = c->force;
   p->skin = c->skin;
   p->update_stretch = c->update_stretch;
+  p->rate_kernels_step = c->rate_kernels_step;
   p->operator_general = c->operator_general;
   p->smoothing = c->smoothing;
   p->referential_band = c->referential_band;

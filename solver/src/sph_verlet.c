@@ -456,6 +456,19 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
   return SPH_OK;
 }
 
+void sph_verlet_gradient(sph_verlet *v, const double *w, double *G)
+{
+  const sph_operator *op = v->op;
+  const int nb = op->rows;
+  if (v->lat->n > nb) { /* the layers' w = 0, as in sph_verlet_update */
+    memcpy(v->w_all, w, 2 * (size_t)nb * sizeof *w);
+    w = v->w_all;
+  }
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++)
+    sph_operator_row_gradient(op, w, a, G + 4 * a);
+}
+
 int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w, double *G)
 {
   const int nb = v->op->rows;

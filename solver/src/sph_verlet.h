@@ -23,6 +23,9 @@ void sph_verlet_free(sph_verlet *v);
 /* With w (2 per body particle), also G_a = sum_b w_b (x) g_ab over the body neighbours (4 per body
  * particle, as sph_pair_gradient; layers at rest), computed while each row is in cache. */
 int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w, double *G);
+/* G_a = sum_b w_b (x) g_ab by the gradients of the last update (w: 2 per body particle, layers at rest), in
+ * each row's order: the G of that update had it been given this w. */
+void sph_verlet_gradient(sph_verlet *v, const double *w, double *G);
 /* Rows a with skip[a] != 0 (nb flags, kept by the caller; NULL: none) are not evaluated by the next updates:
  * their g, S and G and their transposed entries are 0. */
 void sph_verlet_skip(sph_verlet *v, const unsigned char *skip);

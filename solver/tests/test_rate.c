@@ -182,6 +182,75 @@ static void test_power_balance(void **state)
   }
 }
 
+/* The state of test_power_balance, its displacement, velocity and F shifted by d (d = 0: that state) */
+static void shifted_state(const sph_model *m, double d, double *y)
+{
+  const int nb = m->nb;
+  for (int a = 0; a < nb; a++) {
+    const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
+    y[2 * a] = 0.05 * sin(3 * X + Y) + d * X * Y;
+    y[2 * a + 1] = 0.04 * cos(2 * X - Y) - d * X;
+    y[2 * nb + 2 * a] = 0.3 * sin(2 * Y + X) + d * cos(5 * Y);
+    y[2 * nb + 2 * a + 1] = 0.2 * cos(X * X) - d;
+    double *F = y + 4 * nb + 4 * a;
+    F[0] = 1.05 + 0.2 * sin(a) + d, F[1] = 0.1, F[2] = -0.03 + d * sin(a), F[3] = 0.97 + 0.1 * cos(a);
+  }
+}
+
+static void test_kernels_per_step(void **state)
+{
+  (void)state;
+  /* rate_kernels = step: a right-hand side after the step's first reuses that one's kernels, built at another
+   * state; L and the force stay each other's adjoint, so the power balance holds to rounding (1e-12 relative, as
+   * test_power_balance) there too, while the result differs from kernels rebuilt at that state (the reuse is
+   * real: the two differ by more than 1e-6 of the largest); after the step hook the next right-hand side
+   * rebuilds and equals rate_kernels = rhs to the last bit. h fixed and following J. */
+  const char *sm[] = {"sph.smoothing=fixed", "sph.smoothing=volume"};
+  for (int k = 0; k < 2; k++) {
+    sph_model *ms = NULL, *mr = NULL;
+    for (int mode = 0; mode < 2; mode++) {
+      sph_case c;
+      const char *set[] = {"geometry.clamped=none", "sph.deformation=rate", "sph.hourglass=off", "sph.particles=121",
+                           sm[k], mode ? "sph.rate_kernels=step" : "sph.rate_kernels=rhs", NULL};
+      assert_int_equal(test_load(&c, test_base_case, set), 0);
+      *(mode ? &ms : &mr) = test_model_alloc(&c, 11, 11);
+    }
+    const int nb = ms->nb;
+    const size_t n = sph_model_state_size(ms);
+    double *y0 = calloc(n, sizeof *y0), *y1 = calloc(n, sizeof *y1), *ds = calloc(n, sizeof *ds),
+           *dr = calloc(n, sizeof *dr);
+    shifted_state(ms, 0.0, y0);
+    shifted_state(ms, 0.02, y1);
+    assert_int_equal(sph_model_rhs(0, y0, ds, ms), 0);
+    assert_int_equal(sph_model_rhs(0, y1, ds, ms), 0);
+    assert_int_equal(sph_model_rhs(0, y1, dr, mr), 0);
+    double pf = 0, du = 0, sc = 0, P[4], diff = 0, big = 0;
+    for (int a = 0; a < nb; a++) {
+      const double fx = ms->mass[a] * ds[2 * nb + 2 * a], fy = ms->mass[a] * ds[2 * nb + 2 * a + 1];
+      pf += fx * y1[2 * nb + 2 * a] + fy * y1[2 * nb + 2 * a + 1];
+      sc += fabs(fx * y1[2 * nb + 2 * a]) + fabs(fy * y1[2 * nb + 2 * a + 1]);
+      sph_material_piola(&ms->p.mat, 1, y1 + 4 * nb + 4 * a, NULL, NULL, P, NULL);
+      const double *dF = ds + 4 * nb + 4 * a;
+      du += ms->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
+    }
+    for (size_t i = 2 * (size_t)nb; i < 8 * (size_t)nb; i++)
+      diff = fmax(diff, fabs(ds[i] - dr[i])), big = fmax(big, fabs(dr[i]));
+    print_message("kernels per step (%s): power %.6e, dU/dt %.6e; reused against rebuilt %.3e of %.3e\n", sm[k], pf, du,
+                  diff, big);
+    assert_true(fabs(pf + du) < 1e-12 * sc);
+    assert_true(diff > 1e-6 * big);
+    assert_int_equal(ms->p.form->step(ms, y1), 0);
+    assert_int_equal(sph_model_rhs(0, y1, ds, ms), 0);
+    assert_memory_equal(ds, dr, n * sizeof *ds);
+    free(y0);
+    free(y1);
+    free(ds);
+    free(dr);
+    sph_model_free(ms);
+    sph_model_free(mr);
+  }
+}
+
 /* U of the state y (sph_model_diagnose) */
 static double stored_energy(sph_model *m, const double *y)
 {
@@ -623,7 +692,8 @@ int main(void)
 {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_expm),         cmocka_unit_test(test_affine_history),
-      cmocka_unit_test(test_power_balance), cmocka_unit_test(test_swing_rate_vs_referential),
+      cmocka_unit_test(test_power_balance), cmocka_unit_test(test_kernels_per_step),
+      cmocka_unit_test(test_swing_rate_vs_referential),
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
       cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_band_power_balance),
