@@ -127,6 +127,38 @@ static void test_affine_history(void **state)
   assert_true(l2 < 1e-5);
 }
 
+/* A state of the rate form with F varying between particles, its displacement, velocity and F shifted by d */
+static void shifted_state(const sph_model *m, double d, double *y)
+{
+  const int nb = m->nb;
+  for (int a = 0; a < nb; a++) {
+    const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
+    y[2 * a] = 0.05 * sin(3 * X + Y) + d * X * Y;
+    y[2 * a + 1] = 0.04 * cos(2 * X - Y) - d * X;
+    y[2 * nb + 2 * a] = 0.3 * sin(2 * Y + X) + d * cos(5 * Y);
+    y[2 * nb + 2 * a + 1] = 0.2 * cos(X * X) - d;
+    double *F = y + 4 * nb + 4 * a;
+    F[0] = 1.05 + 0.2 * sin(a) + d, F[1] = 0.1, F[2] = -0.03 + d * sin(a), F[3] = 0.97 + 0.1 * cos(a);
+  }
+}
+
+/* The power of the internal force, pf = sum_a f_a . v_a, dU/dt = sum_a V0_a P_a : dF_a/dt and the scale
+ * sum |f_a v_a| of the state y and its right-hand side dy */
+static void rate_power(const sph_model *m, const double *y, const double *dy, double *pf, double *du, double *sc)
+{
+  const int nb = m->nb;
+  double P[4];
+  *pf = *du = *sc = 0;
+  for (int a = 0; a < nb; a++) {
+    const double fx = m->mass[a] * dy[2 * nb + 2 * a], fy = m->mass[a] * dy[2 * nb + 2 * a + 1];
+    *pf += fx * y[2 * nb + 2 * a] + fy * y[2 * nb + 2 * a + 1];
+    *sc += fabs(fx * y[2 * nb + 2 * a]) + fabs(fy * y[2 * nb + 2 * a + 1]);
+    sph_material_piola(&m->p.mat, 1, y + 4 * nb + 4 * a, NULL, NULL, P, NULL);
+    const double *dF = dy + 4 * nb + 4 * a;
+    *du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
+  }
+}
+
 static void test_power_balance(void **state)
 {
   (void)state;
@@ -148,29 +180,13 @@ static void test_power_balance(void **state)
                          kv[0], kv[1], kv[2], kv[3], NULL};
     assert_int_equal(test_load(&c, test_base_case, set), 0);
     sph_model *m = test_model_alloc(&c, 11, 11);
-    const int nb = m->nb;
     const size_t n = sph_model_state_size(m);
     double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
     assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
-    for (int a = 0; a < nb; a++) {
-      const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
-      y[2 * a] = 0.05 * sin(3 * X + Y);
-      y[2 * a + 1] = 0.04 * cos(2 * X - Y);
-      y[2 * nb + 2 * a] = 0.3 * sin(2 * Y + X);
-      y[2 * nb + 2 * a + 1] = 0.2 * cos(X * X);
-      double *F = y + 4 * nb + 4 * a;
-      F[0] = 1.05 + 0.2 * sin(a), F[1] = 0.1, F[2] = -0.03, F[3] = 0.97 + 0.1 * cos(a);
-    }
+    shifted_state(m, 0.0, y);
     assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
-    double pf = 0, du = 0, sc = 0, P[4];
-    for (int a = 0; a < nb; a++) {
-      const double fx = m->mass[a] * dy[2 * nb + 2 * a], fy = m->mass[a] * dy[2 * nb + 2 * a + 1];
-      pf += fx * y[2 * nb + 2 * a] + fy * y[2 * nb + 2 * a + 1];
-      sc += fabs(fx * y[2 * nb + 2 * a]) + fabs(fy * y[2 * nb + 2 * a + 1]);
-      sph_material_piola(&m->p.mat, 1, y + 4 * nb + 4 * a, NULL, NULL, P, NULL);
-      const double *dF = dy + 4 * nb + 4 * a;
-      du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
-    }
+    double pf, du, sc;
+    rate_power(m, y, dy, &pf, &du, &sc);
     print_message("rate form %s/%s/%s/%s: power %.6e, dU/dt %.6e\n", cfg[k][0], cfg[k][1], cfg[k][2], cfg[k][3], pf, du);
     if (k < ncfg - 1)
       assert_true(fabs(pf + du) < 1e-12 * sc);
@@ -179,21 +195,6 @@ static void test_power_balance(void **state)
     free(y);
     free(dy);
     sph_model_free(m);
-  }
-}
-
-/* The state of test_power_balance, its displacement, velocity and F shifted by d (d = 0: that state) */
-static void shifted_state(const sph_model *m, double d, double *y)
-{
-  const int nb = m->nb;
-  for (int a = 0; a < nb; a++) {
-    const double X = m->lat->X[2 * a], Y = m->lat->X[2 * a + 1];
-    y[2 * a] = 0.05 * sin(3 * X + Y) + d * X * Y;
-    y[2 * a + 1] = 0.04 * cos(2 * X - Y) - d * X;
-    y[2 * nb + 2 * a] = 0.3 * sin(2 * Y + X) + d * cos(5 * Y);
-    y[2 * nb + 2 * a + 1] = 0.2 * cos(X * X) - d;
-    double *F = y + 4 * nb + 4 * a;
-    F[0] = 1.05 + 0.2 * sin(a) + d, F[1] = 0.1, F[2] = -0.03 + d * sin(a), F[3] = 0.97 + 0.1 * cos(a);
   }
 }
 
@@ -224,15 +225,8 @@ static void test_kernels_per_step(void **state)
     assert_int_equal(sph_model_rhs(0, y0, ds, ms), 0);
     assert_int_equal(sph_model_rhs(0, y1, ds, ms), 0);
     assert_int_equal(sph_model_rhs(0, y1, dr, mr), 0);
-    double pf = 0, du = 0, sc = 0, P[4], diff = 0, big = 0;
-    for (int a = 0; a < nb; a++) {
-      const double fx = ms->mass[a] * ds[2 * nb + 2 * a], fy = ms->mass[a] * ds[2 * nb + 2 * a + 1];
-      pf += fx * y1[2 * nb + 2 * a] + fy * y1[2 * nb + 2 * a + 1];
-      sc += fabs(fx * y1[2 * nb + 2 * a]) + fabs(fy * y1[2 * nb + 2 * a + 1]);
-      sph_material_piola(&ms->p.mat, 1, y1 + 4 * nb + 4 * a, NULL, NULL, P, NULL);
-      const double *dF = ds + 4 * nb + 4 * a;
-      du += ms->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
-    }
+    double pf, du, sc, diff = 0, big = 0;
+    rate_power(ms, y1, ds, &pf, &du, &sc);
     for (size_t i = 2 * (size_t)nb; i < 8 * (size_t)nb; i++)
       diff = fmax(diff, fabs(ds[i] - dr[i])), big = fmax(big, fabs(dr[i]));
     print_message("kernels per step (%s): power %.6e, dU/dt %.6e; reused against rebuilt %.3e of %.3e\n", sm[k], pf, du,
