@@ -107,9 +107,13 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   if (!cells)
     return sph_error(SPH_ENOMEM, "out of memory building the Verlet list");
   size_t total = 0, longest = 0;
+  int stored = 1; /* the candidates fitted in the entries allocated: one pass */
   for (int a = 0; a < nb; a++) { /* the candidates within R */
     op->start[a] = (int)total;
-    total += sph_cells_query(cells, pos + 2 * a, 0, NULL);
+    const size_t room = stored ? op->cap - total : 0;
+    const size_t k = sph_cells_query(cells, pos + 2 * a, room, stored ? op->idx + total : NULL);
+    stored = stored && k <= room;
+    total += k;
   }
   op->start[nb] = (int)total;
   int rc = SPH_OK;
@@ -119,7 +123,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
     sph_cells_free(cells);
     return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
   }
-  for (int a = 0; a < nb; a++)
+  for (int a = 0; !stored && a < nb; a++)
     sph_cells_query(cells, pos + 2 * a, (size_t)(op->start[a + 1] - op->start[a]), op->idx + op->start[a]);
   sph_cells_free(cells);
   size_t kept = 0; /* each list filtered to its pairs, in place (rows only move towards the front) */
