@@ -194,7 +194,10 @@ int main(int argc, char **argv)
         const sph_timers *tm = &s.timers;
         const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
         const double rate = (double)res[r] * (double)s.steps / tm->step;
-        const char *path = tm->lattice_calls == tm->rhs_calls && tm->rhs_calls ? "lattice" : "general";
+        const int all = tm->rhs_calls > 0;
+        const char *path = all && tm->lattice_calls == tm->rhs_calls       ? "lattice"
+                           : all && tm->hg_stencil_calls == tm->rhs_calls ? "hg-lat"
+                                                                          : "general";
         printf("%9d %-8s %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f %8.0f\n", res[r], path, t, s.steps,
                tm->step, rate, rate / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step,
                100 * tm->force / tm->step, 100 * tm->hourglass / tm->step, 100 * upd / tm->step,
@@ -217,10 +220,12 @@ int main(int argc, char **argv)
            ru.ru_maxrss / 1024.0, ru.ru_maxrss * 1024.0 / res[nres - 1]);
   printf("# p-steps/s = particles x RK3 steps / wall seconds in the integrator (3 right-hand sides a step);\n"
          "# path: lattice = the referential form's stencil path (sph.operator = auto where it applies),\n"
-         "# general = the CSR rows everywhere; the two give the same numbers.\n"
+         "# hg-lat = the rate and updated forms with the hourglass force by the same stencil,\n"
+         "# general = the CSR rows everywhere; they give the same numbers.\n"
          "# F%%: deformation gradient (rate form: current kernels, L; lattice path: F and the stress fused\n"
-         "# per lattice row, sigma%% then 0); force%%: internal force and the hourglass force's gather;\n"
-         "# hg%%: the hourglass pair pass (Ganzenmueller scalars or penalty);\n"
+         "# per lattice row, sigma%% then 0); force%%: internal force and the hourglass force's gather\n"
+         "# (hg-lat: the internal force only); hg%%: the hourglass pair pass (Ganzenmueller scalars or\n"
+         "# penalty; hg-lat: the scalars and the force by the stencil);\n"
          "# upd%%: the integrator's vector updates; B/p_est: the run's memory estimate per particle, the\n"
          "# figure sphsolid checks against the machine's memory before allocating.\n"
          "# threads Nx1 (--processes N): N one-thread runs in N processes started together, p-steps/s their sum.\n");

@@ -64,15 +64,16 @@ static inline void force_row(const sph_operator *op, const double *T, const doub
 }
 
 /* ganz: with the hourglass force; fused: the operator's lists are the reference lists, so one pass
- * gathers both (compile-time constants at each call: the loop is specialised) */
+ * gathers both; given: the hourglass force from t->hg_force (compile-time constants at each call: the
+ * loop is specialised) */
 static inline double force_adjoint(const sph_force_terms *t, const double *v, double *dydt, const int ganz,
-                                   const int fused)
+                                   const int fused, const int given)
 {
   const int nb = t->nb;
   double whg = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++) {
-    double f[2] = {0, 0}, h[2] = {0, 0};
+    double f[2] = {0, 0}, h[2] = {given ? t->hg_force[2 * c] : 0, given ? t->hg_force[2 * c + 1] : 0};
     force_row(t->op, t->T, t->hg_scalar, t->x, nb, c, f, h, ganz && fused);
     if (ganz && !fused)
       force_hourglass(t, c, h);
@@ -84,22 +85,25 @@ static inline double force_adjoint(const sph_force_terms *t, const double *v, do
 double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt)
 {
   const int fused = t->op == t->ref;
+  if (t->hg_force)
+    return force_adjoint(t, v, dydt, 0, 0, 1);
   if (!t->hg_scalar)
-    return force_adjoint(t, v, dydt, 0, 0);
-  return fused ? force_adjoint(t, v, dydt, 1, 1) : force_adjoint(t, v, dydt, 1, 0);
+    return force_adjoint(t, v, dydt, 0, 0, 0);
+  return fused ? force_adjoint(t, v, dydt, 1, 1, 0) : force_adjoint(t, v, dydt, 1, 0, 0);
 }
 
-/* f += -sum_a T_a g_ac over the general row of c, h += s_ca x_ca (the pair's scalar stored at its lower
- * index; slot: found by st->slot, a compile-time constant at each call, so the other way is not computed
- * beside it) */
+/* f += -sum_a T_a g_ac over the general row of c (stress: else the reference row, h only), h += s_ca x_ca
+ * (the pair's scalar stored at its lower index; slot: found by st->slot; slot and stress compile-time
+ * constants at each call, so the other way is not computed beside it) */
 static inline void force_lattice_general(const sph_force_terms *t, const sph_stencil *st, int c, double f[2],
-                                         double h[2], const int ganz, const int slot)
+                                         double h[2], const int ganz, const int slot, const int stress)
 {
-  const sph_operator *op = t->op;
+  const sph_operator *op = stress ? t->op : t->ref;
   const double *x = t->x, *T = t->T;
   for (int e = op->start[c]; e < op->start[c + 1]; e++) {
     const int a = op->idx[e];
-    sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
+    if (stress)
+      sph_pair_force(T + 4 * a, op->g_transposed[2 * e], op->g_transposed[2 * e + 1], f);
     if (ganz) {
       const int lo = a < c ? a : c, d = a < c ? c - a : a - c;
       const double sc = t->hg_half[slot ? (size_t)st->slot[e] : (size_t)st->half[d - 1] * t->nb + lo];
@@ -109,17 +113,28 @@ static inline void force_lattice_general(const sph_force_terms *t, const sph_ste
   }
 }
 
+/* f_hg at particle c into hg_force (the sweep without the stress) */
+static inline void force_lattice_store(int c, double h0, double h1, double *hg_force)
+{
+  hg_force[2 * c] = h0;
+  hg_force[2 * c + 1] = h1;
+}
+
 /* particles c0 <= c < c1 of one lattice row by their rows; *whg -= v . f_hg particle by particle (the
- * order of sph_force_adjoint) */
+ * order of sph_force_adjoint); without the stress, f_hg into hg_force */
 static inline void force_lattice_rows(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
-                                      const double *v, double *dydt, const int ganz, double *whg)
+                                      const double *v, double *dydt, const int ganz, double *whg, const int stress)
 {
   for (int c = c0; c < c1; c++) {
     double f[2] = {0, 0}, h[2] = {0, 0}, s[2];
     if (ganz && st->slot)
-      force_lattice_general(t, st, c, f, h, 1, 1);
+      force_lattice_general(t, st, c, f, h, 1, 1, stress);
     else
-      force_lattice_general(t, st, c, f, h, ganz, 0);
+      force_lattice_general(t, st, c, f, h, ganz, 0, stress);
+    if (!stress) {
+      force_lattice_store(c, h[0], h[1], dydt);
+      continue;
+    }
     sph_pair_apply(t->T + 4 * c, t->op->S[2 * c], t->op->S[2 * c + 1], s);
     f[0] += s[0];
     f[1] += s[1];
@@ -132,10 +147,11 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
  * (x_{c + off[k]} - x_c) into h0, h1 (eq. 5 and the Ganzenmueller force; s the pair's scalar at its lower
  * index, sph_stencil_pair), the stress and x from t->T_planes, t->x_planes. The entry k outer and the
  * particle inner (vectorised; stride 1 along a row, nx down a band column); each particle's sums still
- * run over k in order, the same sums as the particle-outer loop bit for bit. */
+ * run over k in order, the same sums as the particle-outer loop bit for bit. Without stress (a compile-time
+ * constant) h only. */
 static inline void force_lattice_sums(const sph_force_terms *t, const sph_stencil *st, int c0, int n, const int stride,
                                       double *restrict f0, double *restrict f1, double *restrict h0,
-                                      double *restrict h1, const int ganz)
+                                      double *restrict h1, const int ganz, const int stress)
 {
   const int K = st->K, nb = t->nb, *off = st->off;
   const double *gT = st->gT, *P = t->T_planes, *X = t->x_planes, *hs = t->hg_half;
@@ -146,7 +162,7 @@ static inline void force_lattice_sums(const sph_force_terms *t, const sph_stenci
   for (; k + 2 <= K; k += 2) { /* two entries a pass: half the accumulator traffic */
     const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
     const double *Pa = P + c0 + off[k], *Pb = P + c0 + off[k + 1];
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; stress && i < n; i++) {
       const int q = i * stride;
       const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
       const double Tb[4] = {Pb[q], Pb[q + nb], Pb[q + 2 * nb], Pb[q + 3 * nb]};
@@ -169,7 +185,7 @@ static inline void force_lattice_sums(const sph_force_terms *t, const sph_stenci
   if (k < K) { /* the last entry of an odd K (a band line) */
     const double g0 = gT[2 * k], g1 = gT[2 * k + 1];
     const double *Pa = P + c0 + off[k];
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; stress && i < n; i++) {
       const int q = i * stride;
       const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
       double f[2] = {f0[i], f1[i]};
@@ -201,14 +217,18 @@ static inline void force_lattice_finish(const sph_force_terms *t, const sph_sten
 /* particles c0 <= c < c1 of one lattice row by the stencil st, in blocks of SPH_STENCIL_BLOCK (compiled
  * apart: inlined into force_lattice its loops took 0.2e9 more instructions at 6561 particles) */
 static SPH_NOINLINE void force_lattice_stencil(const sph_force_terms *t, const sph_stencil *st, int c0, int c1,
-                                               const double *v, double *dydt, const int ganz, double *whg)
+                                               const double *v, double *dydt, const int ganz, double *whg,
+                                               const int stress)
 {
   for (int b0 = c0; b0 < c1; b0 += SPH_STENCIL_BLOCK) {
     const int n = c1 - b0 < SPH_STENCIL_BLOCK ? c1 - b0 : SPH_STENCIL_BLOCK;
     double f0[SPH_STENCIL_BLOCK], f1[SPH_STENCIL_BLOCK], h0[SPH_STENCIL_BLOCK], h1[SPH_STENCIL_BLOCK];
-    force_lattice_sums(t, st, b0, n, 1, f0, f1, h0, h1, ganz);
+    force_lattice_sums(t, st, b0, n, 1, f0, f1, h0, h1, ganz, stress);
     for (int i = 0; i < n; i++)
-      force_lattice_finish(t, st, b0 + i, f0[i], f1[i], h0[i], h1[i], v, dydt, whg);
+      if (stress)
+        force_lattice_finish(t, st, b0 + i, f0[i], f1[i], h0[i], h1[i], v, dydt, whg);
+      else
+        force_lattice_store(b0 + i, h0[i], h1[i], dydt);
   }
 }
 
@@ -216,7 +236,7 @@ static SPH_NOINLINE void force_lattice_stencil(const sph_force_terms *t, const s
  * sph_force_adjoint), SPH_STENCIL_ROWS at a time: the band columns' sums down each column into cs, then
  * each row by its spans, the band columns' particles finished from cs in the row's order. */
 static inline double force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
-                                   double *dydt, const int ganz)
+                                   double *dydt, const int ganz, const int stress)
 {
   double whg = 0.0, cs[4][SPH_STENCIL_SIDES][SPH_STENCIL_ROWS];
   int j0, j1;
@@ -226,18 +246,21 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
     for (int c = 0; r0 < r1 && c < st->ncolumn[SPH_STENCIL_FORCE]; c++) {
       const sph_stencil_span *col = st->column[SPH_STENCIL_FORCE] + c;
       const int p = col->side;
-      force_lattice_sums(t, col->by, r0 * nx + col->i0, r1 - r0, nx, cs[0][p], cs[1][p], cs[2][p], cs[3][p], ganz);
+      force_lattice_sums(t, col->by, r0 * nx + col->i0, r1 - r0, nx, cs[0][p], cs[1][p], cs[2][p], cs[3][p], ganz,
+                         stress);
     }
     for (int j = jb; j < je; j++) {
       const sph_stencil_span *sp, *end;
       for (sp = sph_stencil_spans(st, SPH_STENCIL_FORCE, j, &end); sp < end; sp++) {
         const int c0 = j * nx + sp->i0, c1 = j * nx + sp->i1, p = sp->side, r = j - r0;
-        if (p >= 0)
+        if (p >= 0 && !stress)
+          force_lattice_store(c0, cs[2][p][r], cs[3][p][r], dydt);
+        else if (p >= 0)
           force_lattice_finish(t, sp->by, c0, cs[0][p][r], cs[1][p][r], cs[2][p][r], cs[3][p][r], v, dydt, &whg);
         else if (sp->by)
-          force_lattice_stencil(t, sp->by, c0, c1, v, dydt, ganz, &whg);
+          force_lattice_stencil(t, sp->by, c0, c1, v, dydt, ganz, &whg, stress);
         else
-          force_lattice_rows(t, st, c0, c1, v, dydt, ganz, &whg);
+          force_lattice_rows(t, st, c0, c1, v, dydt, ganz, &whg, stress);
       }
     }
   }
@@ -247,7 +270,12 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
 double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
                          double *dydt)
 {
-  return t->hg_half ? force_lattice(t, st, nx, ny, v, dydt, 1) : force_lattice(t, st, nx, ny, v, dydt, 0);
+  return t->hg_half ? force_lattice(t, st, nx, ny, v, dydt, 1, 1) : force_lattice(t, st, nx, ny, v, dydt, 0, 1);
+}
+
+void sph_force_hourglass_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, double *hg_force)
+{
+  force_lattice(t, st, nx, ny, NULL, hg_force, 1, 0);
 }
 
 double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const double *v, double *dydt)
@@ -285,7 +313,9 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
     sph_pair_apply(T + 4 * c, sg[0], sg[1], s);
     f[0] -= s[0];
     f[1] -= s[1];
-    if (t->hg_scalar)
+    if (t->hg_force)
+      h[0] = t->hg_force[2 * c], h[1] = t->hg_force[2 * c + 1];
+    else if (t->hg_scalar)
       force_hourglass(t, c, h);
     whg -= force_finish(t, c, f, h, v, dydt);
   }
@@ -295,10 +325,11 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
 double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt)
 {
   const int nb = cur->nb, ganz = ref->hg_scalar != NULL;
+  const double *given = ref->hg_force;
   double whg = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++) {
-    double f[2] = {0, 0}, h[2] = {0, 0};
+    double f[2] = {0, 0}, h[2] = {given ? given[2 * c] : 0, given ? given[2 * c + 1] : 0};
     force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0);
     if (ganz)
       force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1);

@@ -15,6 +15,8 @@ typedef struct {
   const double *V;            /* collocation: per lattice point the volume T is a density of */
   const sph_operator *ref;    /* the reference lists of the hourglass scalars */
   const double *hg_scalar;    /* per reference entry: the Ganzenmueller scalar; NULL: no such force */
+  const double *hg_force;     /* per particle: the Ganzenmueller force, 2 each, summed before
+                               * (sph_force_hourglass_lattice); NULL: from hg_scalar */
   const double *penalty;      /* per particle: the penalty's direct force, 2 each; NULL: none */
   const double *x;            /* current positions, 2 per particle */
   const double *mass;
@@ -39,10 +41,15 @@ double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt
 double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
                          double *dydt);
 
+/* The Ganzenmueller force alone, h_c = sum_a s_ca (x_a - x_c) over the reference lists t->ref (t->op is
+ * not read), into hg_force (2 per particle): the stencil force rows' sums by the stencil st (x from
+ * t->x_planes), the others by their rows, the scalars from t->hg_half. The same sums in the same order as
+ * the hourglass force of sph_force_adjoint, so equal to it bit for bit; threads as sph_force_lattice. */
+void sph_force_hourglass_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, double *hg_force);
 /* The adjoint force of an operator whose row a is row a of cur->op or of the reference operator ref->op
  * (= ref->ref), the stress of each row in the T of its own operator and 0 in the other's:
  * f_c = -sum_a cur.T_a g_ac + cur.T_c S_c - sum_a ref.T_a g0_ac + ref.T_c S0_c (eq. 5 of each) plus ref's
- * hourglass force; outputs as sph_force_adjoint. ref.T = 0: sph_force_adjoint on cur (hourglass on ref's
+ * hourglass force (from ref.hg_scalar, or ref.hg_force); outputs as sph_force_adjoint. ref.T = 0: sph_force_adjoint on cur (hourglass on ref's
  * lists) bit for bit up to the sign of zeros; cur.T = 0: sph_force_adjoint on ref likewise. */
 double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt);
 

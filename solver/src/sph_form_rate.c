@@ -23,6 +23,7 @@
 #include "sph_model.h"
 #include "sph_pair.h"
 #include "sph_parallel.h"
+#include "sph_stencil.h"
 #include "sph_verlet.h"
 
 typedef struct {
@@ -39,6 +40,10 @@ typedef struct {
   int kernels_built;  /* rate_kernels = step: this step's first right-hand side has built the current kernels */
   unsigned char *band; /* rows of the referential band, nb; NULL: no band */
   double *Tref;       /* the band rows' V0_a P_a, 0 elsewhere, 4 per body particle */
+  /* The hourglass force on the reference lattice's stencil (sph_stencil.h), NULL: on the reference lists */
+  sph_stencil *st;
+  double *planes;     /* 6 planes of nb: F (4), x (2), component q of particle a at q nb + a */
+  double *hg_force;   /* the Ganzenmueller force, 2 per body particle */
 } rate_data;
 
 static void rate_free(void *data)
@@ -56,6 +61,9 @@ static void rate_free(void *data)
   free(r->u_F);
   free(r->band);
   free(r->Tref);
+  sph_stencil_free(r->st);
+  free(r->planes);
+  free(r->hg_force);
   free(r);
 }
 
@@ -96,6 +104,30 @@ static int rate_band_alloc(sph_model *m, rate_data *r)
   return SPH_OK;
 }
 
+/* The hourglass force by the reference lattice's stencil where it applies (sph.operator = auto) */
+static int rate_lattice_alloc(sph_model *m, rate_data *r)
+{
+  if (m->p.hourglass != SPH_HG_FORCE || m->p.operator_general)
+    return SPH_OK;
+  int applies;
+  r->st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, m->p.kernel_function->support * m->h, &applies);
+  if (!r->st)
+    return applies ? SPH_ENOMEM : SPH_OK;
+  r->planes = malloc(6 * (size_t)m->nb * sizeof *r->planes);
+  r->hg_force = malloc(2 * (size_t)m->nb * sizeof *r->hg_force);
+  if (!r->planes || !r->hg_force)
+    return sph_error(SPH_ENOMEM, "out of memory for the hourglass force of %d particles", m->nb);
+  return sph_hourglass_use_lattice(m->hourglass, r->st->Kh);
+}
+
+/* with the stencil and no band: the reference rows the hourglass force reads by it go
+ * (sph_stencil_release); the band's F and stress read the reference rows */
+static int rate_release(sph_model *m)
+{
+  const rate_data *r = m->form_data;
+  return r->st && !r->band ? sph_stencil_release(r->st, m->ref, &m->hourglass->stiffness) : SPH_OK;
+}
+
 static int rate_alloc(sph_model *m)
 {
   const size_t nb = (size_t)m->nb, n = (size_t)m->lat->n;
@@ -116,7 +148,8 @@ static int rate_alloc(sph_model *m)
     return sph_error(SPH_ENOMEM, "out of memory for the rate form");
   memcpy(r->V, m->lat->V, n * sizeof *r->V);
   memcpy(r->pos + 2 * nb, m->lat->X + 2 * nb, 2 * (n - nb) * sizeof *r->pos);
-  return m->p.referential_band > 0 ? rate_band_alloc(m, r) : SPH_OK;
+  const int rc = rate_lattice_alloc(m, r);
+  return rc || m->p.referential_band <= 0 ? rc : rate_band_alloc(m, r);
 }
 
 /* F from the state, x = X + u; the band rows' F_a = 1 + sum_b V0_b u_b (x) grad0 W~_b(X_a) - u_a (x) S0_a
@@ -158,6 +191,28 @@ static double rate_smoothing(int mode, double h, const double F[4])
   return h * sqrt(0.5 * (c11 + c22 + hypot(c11 - c22, 2.0 * c12)));
 }
 
+/* The Ganzenmueller scalars and force by the stencil r->st, from F and x in planes (the same numbers as
+ * on the reference lists, sph_force_hourglass_lattice) */
+static void rate_hourglass_lattice(sph_model *m, rate_data *r)
+{
+  const int nb = m->nb, nx = m->lat->nx, ny = m->lat->ny;
+  double *P = r->planes;
+  const sph_force_terms terms = {.nb = nb, .ref = m->ref, .x = m->x, .hg_half = m->hourglass->half_scalar,
+                                 .x_planes = P + 4 * (size_t)nb};
+#pragma omp parallel if (nb >= SPH_OMP_MIN)
+  {
+#pragma omp for schedule(static)
+    for (int a = 0; a < nb; a++) {
+      const double *F = m->F + 4 * a, *x = m->x + 2 * a;
+      P[a] = F[0], P[nb + a] = F[1], P[2 * nb + a] = F[2], P[3 * nb + a] = F[3], P[4 * nb + a] = x[0],
+      P[5 * nb + a] = x[1];
+    }
+    sph_hourglass_scalars_lattice(m->hourglass, r->st, m->lat, m->ref, m->F, m->x, P);
+    sph_force_hourglass_lattice(&terms, r->st, nx, ny, r->hg_force);
+  }
+  m->timers.hg_stencil_calls++;
+}
+
 /* The stress, T_a = V0_a P_a Fs_a^T, the hourglass scalars and the adjoint (or collocation) force through
  * op, after F and x are set (t1: when that part began, for the timers) */
 static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const double *Fs, const double *y,
@@ -187,7 +242,9 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
   const double t2 = sph_clock();
   m->timers.stress += t2 - t1;
   const int ganz = m->p.hourglass == SPH_HG_FORCE;
-  if (ganz)
+  if (ganz && r->st)
+    rate_hourglass_lattice(m, r);
+  else if (ganz)
     sph_hourglass_scalars(m->hourglass, m->lat, m->ref, m->F, m->x);
   const double t3 = sph_clock();
   m->timers.hourglass += t3 - t2;
@@ -196,7 +253,8 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
                                  .T = r->Vsigma,
                                  .V = r->V,
                                  .ref = m->ref,
-                                 .hg_scalar = ganz ? m->hourglass->scalar : NULL,
+                                 .hg_scalar = ganz && !r->st ? m->hourglass->scalar : NULL,
+                                 .hg_force = ganz && r->st ? r->hg_force : NULL,
                                  .penalty = NULL,
                                  .x = m->x,
                                  .mass = m->mass,
@@ -205,6 +263,7 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
   if (r->band) { /* each row's stress through its own operator, the hourglass force on the reference lists */
     sph_force_terms cur = terms, band = terms;
     cur.hg_scalar = NULL;
+    cur.hg_force = NULL;
     band.op = m->ref;
     band.T = r->Tref;
     dydt[m->whg_index] = sph_force_adjoint_mixed(&cur, &band, vv, dydt);
@@ -292,6 +351,7 @@ const sph_form_type sph_form_rate = {.name = "rate",
                                      .deformation = rate_deformation,
                                      .rhs = rate_rhs,
                                      .euler = NULL,
+                                     .release = rate_release,
                                      .step = rate_step};
 
 const sph_form_type sph_form_rate_exp = {.name = "rate-exp",
@@ -301,6 +361,7 @@ const sph_form_type sph_form_rate_exp = {.name = "rate-exp",
                                          .deformation = rate_deformation,
                                          .rhs = rate_rhs,
                                          .euler = rate_euler_exp,
+                                         .release = rate_release,
                                          .step = rate_step};
 
 /* The updated form. The reference: positions Xr (r->pos), volumes Vr = J V0 (r->V), smoothing lengths
@@ -418,4 +479,5 @@ const sph_form_type sph_form_updated = {.name = "updated",
                                         .deformation = updated_deformation,
                                         .rhs = updated_rhs,
                                         .euler = NULL,
+                                        .release = rate_release,
                                         .step = updated_step};

@@ -46,6 +46,7 @@ typedef struct {
   long rebuilds;               /* neighbour-list builds (rate and updated forms) */
   long reference_updates;      /* updated form: moves of the reference configuration */
   long lattice_calls;          /* right-hand sides by the lattice path (referential form, sph_stencil.h) */
+  long hg_stencil_calls;       /* rate and updated forms: right-hand sides with the hourglass force by the stencil */
 } sph_timers;
 
 typedef struct sph_model {

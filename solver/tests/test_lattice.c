@@ -1,5 +1,6 @@
-/* The lattice path of the referential form (sph_stencil.h) against the general CSR path: the same
- * series on every output column, the stencil equal to the operator's interior rows. */
+/* The lattice path of the referential form (sph_stencil.h), and the rate and updated forms' hourglass
+ * force by the stencil, against the general CSR path: the same series on every output column, the
+ * stencil equal to the operator's interior rows. */
 #include "test_util.h"
 
 #include <math.h>
@@ -33,14 +34,16 @@ static sph_model *model(const char *path, const char *const *set, const char *op
   return m;
 }
 
-/* the case file path, its overrides and the operator */
+/* the case file path, its overrides and the operator (expect_stencil < 0: a form whose data is not the
+ * referential form's) */
 static void run(const char *path, const char *const *set, const char *op, int expect_stencil, sph_series *s)
 {
   sph_case c;
   int nx, ny;
   sph_model *m = model(path, set, op, &c, &nx, &ny);
   /* the path taken: the model's form data is the stencil exactly when the lattice path runs */
-  assert_int_equal(m->form_data != NULL, expect_stencil);
+  if (expect_stencil >= 0)
+    assert_int_equal(m->form_data != NULL, expect_stencil);
   sph_model_free(m);
   const sph_run_opts o = {0};
   if (sph_run(&c, nx, ny, &o, s))
@@ -67,11 +70,18 @@ static double series_difference(const sph_series *a, const sph_series *b, int *w
   return d;
 }
 
-static void compare(const char *what, const char *path, const char *const *set)
+/* sph.operator = auto against general; current: the rate or updated form, whose hourglass force alone
+ * takes the stencil (sph_force_hourglass_lattice: the same sums in the same order) */
+static void compare_paths(const char *what, const char *path, const char *const *set, int current)
 {
   sph_series fast, general;
-  run(path, set, "sph.operator=auto", 1, &fast);
-  run(path, set, "sph.operator=general", 0, &general);
+  run(path, set, "sph.operator=auto", current ? -1 : 1, &fast);
+  run(path, set, "sph.operator=general", current ? -1 : 0, &general);
+  if (current) { /* every right-hand side by the stencil, none on the general path */
+    assert_true(fast.timers.rhs_calls > 0);
+    assert_true(fast.timers.hg_stencil_calls == fast.timers.rhs_calls);
+    assert_true(general.timers.hg_stencil_calls == 0);
+  }
   int worst;
   const double d = series_difference(&fast, &general, &worst);
   print_message("%-46s %d rows: max relative difference %.3e%s%s\n", what, fast.nrows, d, d > 0 ? ", column " : "",
@@ -83,6 +93,11 @@ static void compare(const char *what, const char *path, const char *const *set)
   assert_true(d <= 1e-12);
   sph_series_free(&fast);
   sph_series_free(&general);
+}
+
+static void compare(const char *what, const char *path, const char *const *set)
+{
+  compare_paths(what, path, set, 0);
 }
 
 static const char *case_file(const char *text)
@@ -190,6 +205,39 @@ static void test_threads(void **state)
 #else
   skip();
 #endif
+}
+
+/* The rate and updated forms: the hourglass scalars and force by the stencil, the rest on the current
+ * lists, against the hourglass on the reference lists; the band keeps the reference rows (not released),
+ * the others release them (sph_stencil_release). Two threads above SPH_OMP_MIN split the sweeps by lattice
+ * rows (sph_stencil_rows) and the force by particles: each side's series on two threads too. */
+static void test_current_forms(void **state)
+{
+  (void)state;
+  const char *path = case_file(test_base_case);
+  const char *rate[] = {"time.end=0.5", "sph.deformation=rate", NULL};
+  const char *rate_exp[] = {"time.end=0.3", "sph.deformation=rate", "sph.rate_update=exp", NULL};
+  const char *step[] = {"time.end=0.5", "sph.deformation=rate", "sph.rate_kernels=step", "sph.smoothing=volume", NULL};
+  const char *band[] = {"time.end=0.5", "sph.deformation=rate", "sph.smoothing=volume", "sph.referential_band=2", NULL};
+  const char *colloc[] = {"time.end=0.3", "sph.deformation=rate", "sph.force=collocation", NULL};
+  const char *maxwell[] = {"time.end=0.3", "sph.deformation=rate", "material.model=maxwell", "material.eta=0.2", NULL};
+  const char *updated[] = {"time.end=0.5", "sph.deformation=updated", "sph.update_stretch=0.01", NULL};
+  const char *large[] = {"time.end=0.05", "sph.particles=2304", "sph.deformation=rate", NULL};
+  compare_paths("rate 441, hourglass force", path, rate, 1);
+  compare_paths("rate-exp 441", path, rate_exp, 1);
+  compare_paths("rate 441, kernels once a step, volume", path, step, 1);
+  compare_paths("rate 441, volume, referential band 2h", path, band, 1);
+  compare_paths("rate 441, collocation force", path, colloc, 1);
+  compare_paths("rate 441, Maxwell eta = 0.2", path, maxwell, 1);
+  compare_paths("updated 441, update_stretch 0.01", path, updated, 1);
+  compare_paths("rate 2304", path, large, 1);
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  compare_paths("rate 2304, two threads", path, large, 1);
+  omp_set_num_threads(threads);
+#endif
+  unlink(path);
 }
 
 static void test_general_only(void **state)
@@ -368,6 +416,7 @@ int main(void)
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_stencil_rows), cmocka_unit_test(test_band_columns),
                                      cmocka_unit_test(test_swing),
                                      cmocka_unit_test(test_mms), cmocka_unit_test(test_rectangle),
-                                     cmocka_unit_test(test_general_only), cmocka_unit_test(test_threads)};
+                                     cmocka_unit_test(test_general_only), cmocka_unit_test(test_threads),
+                                     cmocka_unit_test(test_current_forms)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
