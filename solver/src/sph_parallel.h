@@ -37,4 +37,12 @@
 #define SPH_NOINLINE
 #endif
 
+/* A function to inline at every call: the inner sums of a sweep, whose loops are specialised on its
+ * compile-time flags at each call (gcc 12 keeps a function called from four places out of line). */
+#if defined(__GNUC__)
+#define SPH_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define SPH_ALWAYS_INLINE inline
+#endif
+
 #endif
