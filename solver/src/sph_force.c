@@ -40,20 +40,28 @@ static inline double force_finish(const sph_force_terms *t, int c, double f[2], 
 }
 
 /* f += -sum_a T_a g_ac over the body entries of row c of op plus T_c S_c (eq. 5); with ganz also
- * h += s_ca (x_a - x_c) by the pair scalars hg of op's entries (a compile-time constant at each call) */
+ * h += s_ca (x_a - x_c) by the pair scalars hg of op's entries; with grad G = sum_a w_a (x) g_ca over the
+ * same entries (sph_pair_gradient in row order); ganz and grad compile-time constants at each call */
 static inline void force_row(const sph_operator *op, const double *T, const double *hg, const double *x, int nb, int c,
-                             double f[2], double h[2], const int ganz)
+                             double f[2], double h[2], const int ganz, const double *w, double *G, const int grad)
 {
   double fl[2] = {f[0], f[1]}, h0 = h[0], h1 = h[1]; /* in registers: f and h may alias T and x for the compiler */
-  const double *gT = op->g_transposed, xc0 = ganz ? x[2 * c] : 0.0, xc1 = ganz ? x[2 * c + 1] : 0.0;
-  for (int e = op->start[c]; e < op->start[c + 1]; e++) {
-    const int a = op->idx[e];
+  double Gl[4] = {0, 0, 0, 0};
+  const double xc0 = ganz ? x[2 * c] : 0.0, xc1 = ganz ? x[2 * c + 1] : 0.0;
+  /* the entries by pointers that step with them (no index arithmetic per entry) */
+  const size_t e0 = (size_t)op->start[c];
+  const int *idx = op->idx + e0, *end = op->idx + op->start[c + 1];
+  const double *gT = op->g_transposed + 2 * e0, *g = op->g + 2 * e0, *hs = ganz ? hg + e0 : NULL;
+  for (; idx < end; idx++, gT += 2, g += 2, hs += ganz) {
+    const int a = *idx;
     if (a >= nb) /* a fixed layer: at rest, no stress */
       continue;
-    sph_pair_force(T + 4 * a, gT[2 * e], gT[2 * e + 1], fl);
+    sph_pair_force(T + 4 * (size_t)a, gT[0], gT[1], fl);
+    if (grad)
+      sph_pair_gradient(w[2 * (size_t)a], w[2 * (size_t)a + 1], g[0], g[1], Gl);
     if (ganz) {
-      h0 += hg[e] * (x[2 * a] - xc0);
-      h1 += hg[e] * (x[2 * a + 1] - xc1);
+      h0 += *hs * (x[2 * (size_t)a] - xc0);
+      h1 += *hs * (x[2 * (size_t)a + 1] - xc1);
     }
   }
   double s[2];
@@ -61,35 +69,62 @@ static inline void force_row(const sph_operator *op, const double *T, const doub
   f[0] = fl[0] + s[0];
   f[1] = fl[1] + s[1];
   h[0] = h0, h[1] = h1;
+  if (grad)
+    G[0] = Gl[0], G[1] = Gl[1], G[2] = Gl[2], G[3] = Gl[3];
 }
 
-/* ganz: with the hourglass force; fused: the operator's lists are the reference lists, so one pass
- * gathers both; given: the hourglass force from t->hg_force (compile-time constants at each call: the
- * loop is specialised) */
-static inline double force_adjoint(const sph_force_terms *t, const double *v, double *dydt, const int ganz,
-                                   const int fused, const int given)
+/* Row c of the adjoint force: ganz: with the hourglass force; fused: the operator's lists are the
+ * reference lists, so one pass gathers both; given: the hourglass force from t->hg_force; grad: also G.
+ * Returns v . f_hg. */
+static inline double force_adjoint_row(const sph_force_terms *t, int c, const double *v, double *dydt, double *G,
+                                       const int ganz, const int fused, const int given, const int grad)
 {
-  const int nb = t->nb;
-  double whg = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
-  for (int c = 0; c < nb; c++) {
-    double f[2] = {0, 0}, h[2] = {given ? t->hg_force[2 * c] : 0, given ? t->hg_force[2 * c + 1] : 0};
-    force_row(t->op, t->T, t->hg_scalar, t->x, nb, c, f, h, ganz && fused);
-    if (ganz && !fused)
-      force_hourglass(t, c, h);
-    whg -= force_finish(t, c, f, h, v, dydt); /* dW_hg/dt = -sum v . f_hg */
-  }
-  return whg;
+  double f[2] = {0, 0}, h[2] = {given ? t->hg_force[2 * c] : 0, given ? t->hg_force[2 * c + 1] : 0};
+  force_row(t->op, t->T, t->hg_scalar, t->x, t->nb, c, f, h, ganz && fused, v, grad ? G + 4 * c : NULL, grad);
+  if (ganz && !fused)
+    force_hourglass(t, c, h);
+  return force_finish(t, c, f, h, v, dydt);
 }
+
+/* The rows' loop, a function per combination of force_adjoint_row's flags, each a constant in the loop's
+ * body: OpenMP outlines a parallel loop before an inline function's constant arguments reach it, so a
+ * loop in a function taking the flags would test them at every entry. dW_hg/dt = -sum v . f_hg. */
+#define FORCE_ADJOINT_LOOP(name, ganz, fused, given, grad)                                                     \
+  static double name(const sph_force_terms *t, const double *v, double *dydt, double *G)                      \
+  {                                                                                                           \
+    const int nb = t->nb;                                                                                     \
+    double whg = 0.0;                                                                                         \
+    _Pragma("omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)")                    \
+    for (int c = 0; c < nb; c++)                                                                              \
+      whg -= force_adjoint_row(t, c, v, dydt, G, ganz, fused, given, grad);                                   \
+    return whg;                                                                                               \
+  }
+FORCE_ADJOINT_LOOP(force_adjoint_plain, 0, 0, 0, 0)
+FORCE_ADJOINT_LOOP(force_adjoint_fused, 1, 1, 0, 0)
+FORCE_ADJOINT_LOOP(force_adjoint_reference, 1, 0, 0, 0)
+FORCE_ADJOINT_LOOP(force_adjoint_given, 0, 0, 1, 0)
+FORCE_ADJOINT_LOOP(force_adjoint_plain_gradient, 0, 0, 0, 1)
+FORCE_ADJOINT_LOOP(force_adjoint_fused_gradient, 1, 1, 0, 1)
+FORCE_ADJOINT_LOOP(force_adjoint_reference_gradient, 1, 0, 0, 1)
+FORCE_ADJOINT_LOOP(force_adjoint_given_gradient, 0, 0, 1, 1)
 
 double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt)
 {
-  const int fused = t->op == t->ref;
   if (t->hg_force)
-    return force_adjoint(t, v, dydt, 0, 0, 1);
+    return force_adjoint_given(t, v, dydt, NULL);
   if (!t->hg_scalar)
-    return force_adjoint(t, v, dydt, 0, 0, 0);
-  return fused ? force_adjoint(t, v, dydt, 1, 1, 0) : force_adjoint(t, v, dydt, 1, 0, 0);
+    return force_adjoint_plain(t, v, dydt, NULL);
+  return t->op == t->ref ? force_adjoint_fused(t, v, dydt, NULL) : force_adjoint_reference(t, v, dydt, NULL);
+}
+
+double sph_force_adjoint_gradient(const sph_force_terms *t, const double *v, double *dydt, double *G)
+{
+  if (t->hg_force)
+    return force_adjoint_given_gradient(t, v, dydt, G);
+  if (!t->hg_scalar)
+    return force_adjoint_plain_gradient(t, v, dydt, G);
+  return t->op == t->ref ? force_adjoint_fused_gradient(t, v, dydt, G)
+                         : force_adjoint_reference_gradient(t, v, dydt, G);
 }
 
 /* f += -sum_a T_a g_ac over the general row of c (stress: else the reference row, h only), h += s_ca x_ca
@@ -330,11 +365,11 @@ double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms
 #pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++) {
     double f[2] = {0, 0}, h[2] = {given ? given[2 * c] : 0, given ? given[2 * c + 1] : 0};
-    force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0);
+    force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, NULL, NULL, 0);
     if (ganz)
-      force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1);
+      force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1, NULL, NULL, 0);
     else
-      force_row(ref->op, ref->T, NULL, ref->x, nb, c, f, h, 0);
+      force_row(ref->op, ref->T, NULL, ref->x, nb, c, f, h, 0, NULL, NULL, 0);
     whg -= force_finish(ref, c, f, h, v, dydt);
   }
   return whg;

@@ -30,6 +30,10 @@ typedef struct {
 /* f_c = -sum_a T_a g_ac + T_c S_c (eq. 5) plus the hourglass forces; writes du/dt = v and
  * dv/dt = f / m into dydt (state [u, v, ...]) and returns dW_hg/dt = -sum v . f_hg. */
 double sph_force_adjoint(const sph_force_terms *t, const double *v, double *dydt);
+/* sph_force_adjoint, and in the same pass over each row c of t->op G_c = sum_a v_a (x) g_ca over its body
+ * entries (4 per particle, sph_pair_gradient in row order): the rate form's velocity-gradient sum on a
+ * step whose kernels are built (sph_verlet_gradient's G, whose layer entries add exact zeros). */
+double sph_force_adjoint_gradient(const sph_force_terms *t, const double *v, double *dydt, double *G);
 
 /* sph_force_adjoint on the lattice with the referential operator (t->op = t->ref): the stencil force
  * rows' sums by the stencil st (the stress and x from t->T_planes, t->x_planes), the others by their rows,

@@ -214,9 +214,10 @@ static void rate_hourglass_lattice(sph_model *m, rate_data *r)
 }
 
 /* The stress, T_a = V0_a P_a Fs_a^T, the hourglass scalars and the adjoint (or collocation) force through
- * op, after F and x are set (t1: when that part began, for the timers) */
+ * op, after F and x are set (t1: when that part began, for the timers); with G (the adjoint force without
+ * a band only) G_a = sum_b v_b (x) g_ab in the force's pass */
 static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const double *Fs, const double *y,
-                      double *dydt, double t1)
+                      double *dydt, double t1, double *G)
 {
   const int nb = m->nb;
   const double *st = m->nstate ? m->state : NULL;
@@ -267,12 +268,30 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
     band.op = m->ref;
     band.T = r->Tref;
     dydt[m->whg_index] = sph_force_adjoint_mixed(&cur, &band, vv, dydt);
-  } else
+  } else if (G)
+    dydt[m->whg_index] = sph_force_adjoint_gradient(&terms, vv, dydt, G);
+  else
     dydt[m->whg_index] = m->p.force == SPH_FORCE_COLLOCATION ? sph_force_collocation(&terms, 0, vv, dydt)
                                                               : sph_force_adjoint(&terms, vv, dydt);
   m->timers.force += sph_clock() - t3;
   m->timers.rhs_calls++;
   return SPH_OK;
+}
+
+/* L_a = G_a - v_a (x) S_a from G_a in r->L, and dF/dt = L F (eq. 9) into dydt */
+static void rate_velocity_gradient(sph_model *m, rate_data *r, const sph_operator *op, const double *v, double *dydt)
+{
+  const int nb = m->nb;
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++) {
+    const double s0 = op->S[2 * a], s1 = op->S[2 * a + 1], *Fa = m->F + 4 * a;
+    double *L = r->L + 4 * a, *dF = dydt + 4 * nb + 4 * a;
+    L[0] -= v[2 * a] * s0;
+    L[1] -= v[2 * a] * s1;
+    L[2] -= v[2 * a + 1] * s0;
+    L[3] -= v[2 * a + 1] * s1;
+    rate_product(L, Fa, dF);
+  }
 }
 
 static int rate_rhs(sph_model *m, const double *y, double *dydt)
@@ -285,8 +304,11 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   /* L_a = sum_b V_b (v_b - v_a) (x) grad W~_b(x_a)  (eq. 6, layers at rest) = G_a - v_a (x) S_a, G_a of the
    * operator's build; dF/dt = L F (eq. 9); a band row: L_a = 0 (its row is skipped), dF/dt = 0. With
    * rate_kernels = step the kernels of the step's first right-hand side serve the others: L and the force
-   * stay each other's adjoint, so the power balance holds as with kernels rebuilt at every one */
-  if (!(m->p.rate_kernels_step && r->kernels_built)) {
+   * stay each other's adjoint, so the power balance holds as with kernels rebuilt at every one; there
+   * G_a is summed in the adjoint force's pass over the same rows (the stress depends on F, not on L) */
+  const int reuse = m->p.rate_kernels_step && r->kernels_built;
+  const int fuse = reuse && !r->band && m->p.force == SPH_FORCE_ADJOINT;
+  if (!reuse) {
     memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
     for (int a = 0; a < nb; a++)
       r->V[a] = m->lat->V[a] * (Fs[4 * a] * Fs[4 * a + 3] - Fs[4 * a + 1] * Fs[4 * a + 2]); /* V = J V0 */
@@ -297,22 +319,17 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
     if (rc)
       return rc;
     r->kernels_built = 1;
-  } else
+  } else if (!fuse)
     sph_verlet_gradient(r->verlet, v, r->L);
   const sph_operator *op = sph_verlet_operator(r->verlet);
-#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (int a = 0; a < nb; a++) {
-    const double s0 = op->S[2 * a], s1 = op->S[2 * a + 1], *Fa = m->F + 4 * a;
-    double *L = r->L + 4 * a, *dF = dydt + 4 * nb + 4 * a;
-    L[0] -= v[2 * a] * s0;
-    L[1] -= v[2 * a] * s1;
-    L[2] -= v[2 * a + 1] * s0;
-    L[3] -= v[2 * a + 1] * s1;
-    rate_product(L, Fa, dF);
-  }
+  if (!fuse)
+    rate_velocity_gradient(m, r, op, v, dydt);
   const double t1 = sph_clock();
   m->timers.F += t1 - t0;
-  return rate_force(m, r, op, m->F, y, dydt, t1);
+  const int rc = rate_force(m, r, op, m->F, y, dydt, t1, fuse ? r->L : NULL);
+  if (!rc && fuse)
+    rate_velocity_gradient(m, r, op, v, dydt);
+  return rc;
 }
 
 /* After a step: the next right-hand side, the next step's first, builds the current kernels */
@@ -430,7 +447,7 @@ static int updated_rhs(sph_model *m, const double *y, double *dydt)
   r->F_current = 0;
   const double t1 = sph_clock();
   m->timers.F += t1 - t0;
-  return rate_force(m, r, sph_verlet_operator(r->verlet), r->F0, y, dydt, t1);
+  return rate_force(m, r, sph_verlet_operator(r->verlet), r->F0, y, dydt, t1, NULL);
 }
 
 /* The largest principal stretch deviation |lambda - 1| of F_r over the moving body particles */

@@ -52,14 +52,18 @@ typedef struct {
 int sph_operator_buffers_reserve(sph_operator_buffers *b, size_t cap);
 void sph_operator_buffers_free(sph_operator_buffers *b);
 
-/* G = sum_b w_b (x) g_ab over row a of op, in the row's order (w: 2 numbers a particle) */
+/* G = sum_b w_b (x) g_ab over row a of op, in the row's order (w: 2 numbers a particle); the entries by
+ * pointers that step with them, the sums in registers (G may alias w for the compiler) */
 static inline void sph_operator_row_gradient(const sph_operator *op, const double *w, int a, double G[4])
 {
-  G[0] = G[1] = G[2] = G[3] = 0.0;
-  for (int e = op->start[a]; e < op->start[a + 1]; e++) {
-    const int b = op->idx[e];
-    sph_pair_gradient(w[2 * b], w[2 * b + 1], op->g[2 * e], op->g[2 * e + 1], G);
+  double Gl[4] = {0.0, 0.0, 0.0, 0.0};
+  const size_t e0 = (size_t)op->start[a];
+  const double *g = op->g + 2 * e0;
+  for (const int *idx = op->idx + e0, *end = op->idx + op->start[a + 1]; idx < end; idx++, g += 2) {
+    const size_t b = (size_t)*idx;
+    sph_pair_gradient(w[2 * b], w[2 * b + 1], g[0], g[1], Gl);
   }
+  G[0] = Gl[0], G[1] = Gl[1], G[2] = Gl[2], G[3] = Gl[3];
 }
 
 #endif

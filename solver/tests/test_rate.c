@@ -205,7 +205,8 @@ static void test_kernels_per_step(void **state)
    * state; L and the force stay each other's adjoint, so the power balance holds to rounding (1e-12 relative, as
    * test_power_balance) there too, while the result differs from kernels rebuilt at that state (the reuse is
    * real: the two differ by more than 1e-6 of the largest); after the step hook the next right-hand side
-   * rebuilds and equals rate_kernels = rhs to the last bit. h fixed and following J. */
+   * rebuilds and equals rate_kernels = rhs to the last bit. h fixed and following J. The reused right-hand
+   * sides sum G in the force's pass (sph_force_adjoint_gradient): G from the transposed entries fails here. */
   const char *sm[] = {"sph.smoothing=fixed", "sph.smoothing=volume"};
   for (int k = 0; k < 2; k++) {
     sph_model *ms = NULL, *mr = NULL;
