@@ -357,18 +357,23 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
   return whg;
 }
 
-double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt)
+double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,
+                               double *G)
 {
   const int nb = cur->nb, ganz = ref->hg_scalar != NULL;
   const double *given = ref->hg_force;
+  const unsigned char *rows = ref->rows;
   double whg = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
   for (int c = 0; c < nb; c++) {
     double f[2] = {0, 0}, h[2] = {given ? given[2 * c] : 0, given ? given[2 * c + 1] : 0};
-    force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, NULL, NULL, 0);
+    if (G)
+      force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, v, G + 4 * c, 1);
+    else
+      force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, NULL, NULL, 0);
     if (ganz)
       force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1, NULL, NULL, 0);
-    else
+    else if (!rows || rows[c]) /* elsewhere ref.T is 0 at the row and its entries: exact zeros */
       force_row(ref->op, ref->T, NULL, ref->x, nb, c, f, h, 0, NULL, NULL, 0);
     whg -= force_finish(ref, c, f, h, v, dydt);
   }

@@ -17,6 +17,8 @@ typedef struct {
   const double *hg_scalar;    /* per reference entry: the Ganzenmueller scalar; NULL: no such force */
   const double *hg_force;     /* per particle: the Ganzenmueller force, 2 each, summed before
                                * (sph_force_hourglass_lattice); NULL: from hg_scalar */
+  const unsigned char *rows;  /* sph_force_adjoint_mixed's ref: per particle, 0 where T is 0 at the particle
+                               * and at every entry of its row; NULL: every row */
   const double *penalty;      /* per particle: the penalty's direct force, 2 each; NULL: none */
   const double *x;            /* current positions, 2 per particle */
   const double *mass;
@@ -54,8 +56,11 @@ void sph_force_hourglass_lattice(const sph_force_terms *t, const sph_stencil *st
  * (= ref->ref), the stress of each row in the T of its own operator and 0 in the other's:
  * f_c = -sum_a cur.T_a g_ac + cur.T_c S_c - sum_a ref.T_a g0_ac + ref.T_c S0_c (eq. 5 of each) plus ref's
  * hourglass force (from ref.hg_scalar, or ref.hg_force); outputs as sph_force_adjoint. ref.T = 0: sph_force_adjoint on cur (hourglass on ref's
- * lists) bit for bit up to the sign of zeros; cur.T = 0: sph_force_adjoint on ref likewise. */
-double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt);
+ * lists) bit for bit up to the sign of zeros; cur.T = 0: sph_force_adjoint on ref likewise. Without ref's
+ * scalars, ref's rows flagged 0 by ref.rows are not summed (their sums are exact zeros). With G, also
+ * G_c = sum_a v_a (x) g_ca over the body entries of row c of cur.op, as sph_force_adjoint_gradient. */
+double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,
+                               double *G);
 
 /* f_c = V_c sum_a (T_a / V_a - T_c / V_c) g_ca over body neighbours (V_c Div at x_c), plus the
  * hourglass forces; same outputs. ratio_in_sum: the referential form's association,

@@ -39,6 +39,7 @@ typedef struct {
   long updates;       /* updated form: moves of the reference */
   int kernels_built;  /* rate_kernels = step: this step's first right-hand side has built the current kernels */
   unsigned char *band; /* rows of the referential band, nb; NULL: no band */
+  unsigned char *band_near; /* rows whose reference row holds a band row or is one (the band's stress reaches them) */
   double *Tref;       /* the band rows' V0_a P_a, 0 elsewhere, 4 per body particle */
   /* The hourglass force on the reference lattice's stencil (sph_stencil.h), NULL: on the reference lists */
   sph_stencil *st;
@@ -60,6 +61,7 @@ static void rate_free(void *data)
   free(r->F0);
   free(r->u_F);
   free(r->band);
+  free(r->band_near);
   free(r->Tref);
   sph_stencil_free(r->st);
   free(r->planes);
@@ -79,9 +81,10 @@ static int rate_band_alloc(sph_model *m, rate_data *r)
   const int *cl = m->p.clamped; /* bottom, right, top, left; corner k between edge k and edge k + 1 */
   const double corner[4][2] = {{W, 0}, {W, H}, {0, H}, {0, 0}};
   r->band = calloc((size_t)nb, 1);
+  r->band_near = calloc((size_t)nb, 1);
   r->Tref = calloc(4 * (size_t)nb, sizeof *r->Tref);
   int *clamped = malloc((size_t)nb * sizeof *clamped), nc = 0; /* the clamped body particles */
-  if (!r->band || !r->Tref || !clamped) {
+  if (!r->band || !r->band_near || !r->Tref || !clamped) {
     free(clamped);
     return sph_error(SPH_ENOMEM, "out of memory for the referential band");
   }
@@ -100,6 +103,12 @@ static int rate_band_alloc(sph_model *m, rate_data *r)
     r->band[a] = d2 <= R * R;
   }
   free(clamped);
+  const sph_operator *ref = m->ref;
+  for (int c = 0; c < nb; c++) {
+    r->band_near[c] = r->band[c];
+    for (int e = ref->start[c]; e < ref->start[c + 1] && !r->band_near[c]; e++)
+      r->band_near[c] = ref->idx[e] < nb && r->band[ref->idx[e]];
+  }
   sph_verlet_skip(r->verlet, r->band);
   return SPH_OK;
 }
@@ -214,8 +223,8 @@ static void rate_hourglass_lattice(sph_model *m, rate_data *r)
 }
 
 /* The stress, T_a = V0_a P_a Fs_a^T, the hourglass scalars and the adjoint (or collocation) force through
- * op, after F and x are set (t1: when that part began, for the timers); with G (the adjoint force without
- * a band only) G_a = sum_b v_b (x) g_ab in the force's pass */
+ * op, after F and x are set (t1: when that part began, for the timers); with G (the adjoint force only)
+ * G_a = sum_b v_b (x) g_ab in the force's pass */
 static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const double *Fs, const double *y,
                       double *dydt, double t1, double *G)
 {
@@ -267,7 +276,8 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
     cur.hg_force = NULL;
     band.op = m->ref;
     band.T = r->Tref;
-    dydt[m->whg_index] = sph_force_adjoint_mixed(&cur, &band, vv, dydt);
+    band.rows = r->band_near;
+    dydt[m->whg_index] = sph_force_adjoint_mixed(&cur, &band, vv, dydt, G);
   } else if (G)
     dydt[m->whg_index] = sph_force_adjoint_gradient(&terms, vv, dydt, G);
   else
@@ -307,7 +317,7 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
    * stay each other's adjoint, so the power balance holds as with kernels rebuilt at every one; there
    * G_a is summed in the adjoint force's pass over the same rows (the stress depends on F, not on L) */
   const int reuse = m->p.rate_kernels_step && r->kernels_built;
-  const int fuse = reuse && !r->band && m->p.force == SPH_FORCE_ADJOINT;
+  const int fuse = reuse && m->p.force == SPH_FORCE_ADJOINT;
   if (!reuse) {
     memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
     for (int a = 0; a < nb; a++)
