@@ -51,7 +51,8 @@ static inline void force_row(const sph_operator *op, const double *T, const doub
   /* the entries by pointers that step with them (no index arithmetic per entry) */
   const size_t e0 = (size_t)op->start[c];
   const int *idx = op->idx + e0, *end = op->idx + op->start[c + 1];
-  const double *gT = op->g_transposed + 2 * e0, *g = op->g + 2 * e0, *hs = ganz ? hg + e0 : NULL;
+  const double *gT = op->g_transposed + 2 * e0, *g = op->g + 2 * e0;
+  const double *hs = ganz ? hg + e0 : gT; /* without ganz a valid pointer that is never read */
   for (; idx < end; idx++, gT += 2, g += 2, hs += ganz) {
     const int a = *idx;
     if (a >= nb) /* a fixed layer: at rest, no stress */

@@ -270,7 +270,7 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
                                  .mass = m->mass,
                                  .fixed = m->lat->fixed};
   const double *vv = y + 2 * nb;
-  if (r->band) { /* each row's stress through its own operator, the hourglass force on the reference lists */
+  if (r->band) { /* each row's stress through its own operator, the hourglass force of the reference lists */
     sph_force_terms cur = terms, band = terms;
     cur.hg_scalar = NULL;
     cur.hg_force = NULL;
@@ -337,8 +337,11 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   const double t1 = sph_clock();
   m->timers.F += t1 - t0;
   const int rc = rate_force(m, r, op, m->F, y, dydt, t1, fuse ? r->L : NULL);
-  if (!rc && fuse)
+  if (!rc && fuse) {
+    const double t2 = sph_clock();
     rate_velocity_gradient(m, r, op, v, dydt);
+    m->timers.F += sph_clock() - t2;
+  }
   return rc;
 }
 
