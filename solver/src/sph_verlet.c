@@ -107,7 +107,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   if (!cells)
     return sph_error(SPH_ENOMEM, "out of memory building the Verlet list");
   size_t total = 0, longest = 0;
-  int stored = 1; /* the candidates fitted in the entries allocated: one pass */
+  int stored = op->idx != NULL; /* the candidates fitted in the entries allocated: one pass (none yet: two) */
   for (int a = 0; a < nb; a++) { /* the candidates within R */
     op->start[a] = (int)total;
     const size_t room = stored ? op->cap - total : 0;
