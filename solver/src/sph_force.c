@@ -197,7 +197,7 @@ static SPH_ALWAYS_INLINE void force_lattice_sums(const sph_force_terms *t, const
   int k = 0;
   for (; k + 2 <= K; k += 2) { /* two entries a pass: half the accumulator traffic */
     const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
-    const double *Pa = P + c0 + off[k], *Pb = P + c0 + off[k + 1];
+    const double *Pa = stress ? P + c0 + off[k] : NULL, *Pb = stress ? P + c0 + off[k + 1] : NULL;
     for (int i = 0; stress && i < n; i++) {
       const int q = i * stride;
       const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
@@ -220,7 +220,7 @@ static SPH_ALWAYS_INLINE void force_lattice_sums(const sph_force_terms *t, const
   }
   if (k < K) { /* the last entry of an odd K (a band line) */
     const double g0 = gT[2 * k], g1 = gT[2 * k + 1];
-    const double *Pa = P + c0 + off[k];
+    const double *Pa = stress ? P + c0 + off[k] : NULL;
     for (int i = 0; stress && i < n; i++) {
       const int q = i * stride;
       const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
