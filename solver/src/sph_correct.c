@@ -17,16 +17,23 @@ static inline void correct_moments_add(double vw, double r0, double r1, double *
   a[4 * st] -= vw * r1;
 }
 
-/* beta = M^-1 m (eq. 2) and det M; SPH_ESING if M is singular */
-static int correct_solve(const double M[3], const double m[2], const double x[2], double beta[2], double *det_out)
+/* beta = M^-1 m (eq. 2) from the sums M at a[0], a[st], a[2 st] and m at a[3 st], a[4 st]
+ * (correct_moments_add) into beta[0], beta[bs], det M into *det; returns 1 if M is singular (beta then
+ * meaningless) */
+static inline int correct_beta_of(const double *a, size_t st, double *beta, size_t bs, double *det)
 {
-  const double det = M[0] * M[2] - M[1] * M[1];
-  if (!(fabs(det) > 1e-14 * (M[0] * M[2] + M[1] * M[1]) && det != 0.0))
-    return sph_error(SPH_ESING, "singular kernel moment matrix at (%g, %g): too few neighbours", x[0], x[1]);
-  beta[0] = (M[2] * m[0] - M[1] * m[1]) / det;
-  beta[1] = (M[0] * m[1] - M[1] * m[0]) / det;
-  *det_out = det;
-  return SPH_OK;
+  const double M0 = a[0], M1 = a[st], M2 = a[2 * st], m0 = a[3 * st], m1 = a[4 * st];
+  const double d = M0 * M2 - M1 * M1;
+  *det = d;
+  beta[0] = (M2 * m0 - M1 * m1) / d;
+  beta[bs] = (M0 * m1 - M1 * m0) / d;
+  return !(fabs(d) > 1e-14 * (M0 * M2 + M1 * M1)) | (d == 0.0);
+}
+
+/* the message of a singular moment matrix at x */
+static int correct_singular(const double x[2])
+{
+  return sph_error(SPH_ESING, "singular kernel moment matrix at (%g, %g): too few neighbours", x[0], x[1]);
 }
 
 /* Moment sums at x: M = sum V r(x)r W, m = -sum V r W with r = x - x_b (eq. 2); beta = M^-1 m. */
@@ -37,7 +44,7 @@ static int correct_beta(const sph_kernel_type *kf, double h, const double x[2], 
     const double r0 = x[0] - xb[2 * b], r1 = x[1] - xb[2 * b + 1];
     correct_moments_add(Vb[b] * sph_kernel_w(kf, h, hypot(r0, r1)), r0, r1, a, 1);
   }
-  return correct_solve(a, a + 3, x, beta, &det);
+  return correct_beta_of(a, 1, beta, 1, &det) ? correct_singular(x) : SPH_OK;
 }
 
 /* alpha(x) = 1 / sum V [1 + beta.(x - x_b)] W (eq. 3); W~_b = alpha W_b [1 + beta.r] (eq. 1) */
@@ -84,22 +91,22 @@ static inline void correct_pair_moments(double r0, double r1, double vw, double 
   a[14 * st] -= vw + r1 * vg1;
 }
 
-/* beta = M^-1 m (eq. 2) and d beta / dx_k = M^-1 (dm - dM beta) from the sums a; SPH_ESING as correct_solve */
-static int correct_coefficients(const double x[2], const double a[CORRECT_SUMS], double beta[2], double dbeta[2][2])
+/* c = (beta, d beta / dx_0, d beta / dx_1), coefficient q at c[q cs]: beta = M^-1 m (eq. 2) and
+ * d beta / dx_k = M^-1 (dm - dM beta) from the sums q at a[q st] (CORRECT_SUMS of them); returns 1 if M
+ * is singular (strides: the lanes of sph_correct_given_lanes side by side, or 1) */
+static inline int correct_coefficients_of(const double *a, size_t st, double *c, size_t cs)
 {
-  double det = 0; /* set by correct_solve */
-  const double *M = a;
-  const int rc = correct_solve(M, a + 3, x, beta, &det);
-  if (rc)
-    return rc;
-  for (int k = 0; k < 2; k++) {
-    const double *dM = a + 5 + 5 * k, *dm = a + 8 + 5 * k;
-    const double q0 = dm[0] - (dM[0] * beta[0] + dM[1] * beta[1]);
-    const double q1 = dm[1] - (dM[1] * beta[0] + dM[2] * beta[1]);
-    dbeta[k][0] = (M[2] * q0 - M[1] * q1) / det;
-    dbeta[k][1] = (M[0] * q1 - M[1] * q0) / det;
+  double det;
+  const int singular = correct_beta_of(a, st, c, cs, &det);
+  const double M0 = a[0], M1 = a[st], M2 = a[2 * st], b0 = c[0], b1 = c[cs];
+  for (size_t k = 0; k < 2; k++) {
+    const double dM0 = a[(5 + 5 * k) * st], dM1 = a[(6 + 5 * k) * st], dM2 = a[(7 + 5 * k) * st];
+    const double q0 = a[(8 + 5 * k) * st] - (dM0 * b0 + dM1 * b1);
+    const double q1 = a[(9 + 5 * k) * st] - (dM1 * b0 + dM2 * b1);
+    c[(2 + 2 * k) * cs] = (M2 * q0 - M1 * q1) / det;
+    c[(3 + 2 * k) * cs] = (M0 * q1 - M1 * q0) / det;
   }
-  return SPH_OK;
+  return singular;
 }
 
 /* One neighbour of eq. (1) before alpha: c = 1 + beta.r, *w <- c W_b, g <- d(c W_b)/dx = dc W_b + c grad W_b;
@@ -135,14 +142,13 @@ static int correct_analytic_given(const double x[2], size_t nb, const double *xb
   for (size_t b = 0; b < nb; b++)
     correct_pair_moments(x[0] - xb[2 * b], x[1] - xb[2 * b + 1], Vb[b] * Wt[b], Vb[b] * gWt[2 * b],
                          Vb[b] * gWt[2 * b + 1], a, 1);
-  double beta[2], dbeta[2][2];
-  const int rc = correct_coefficients(x, a, beta, dbeta);
-  if (rc)
-    return rc;
+  double c[6];
+  if (correct_coefficients_of(a, 1, c, 1))
+    return correct_singular(x);
   double s = 0, ds0 = 0, ds1 = 0;
   for (size_t b = 0; b < nb; b++)
-    correct_pair_linear(x[0] - xb[2 * b], x[1] - xb[2 * b + 1], Vb[b], beta[0], beta[1], dbeta[0][0], dbeta[0][1],
-                        dbeta[1][0], dbeta[1][1], &Wt[b], &gWt[2 * b], &gWt[2 * b + 1], &s, &ds0, &ds1);
+    correct_pair_linear(x[0] - xb[2 * b], x[1] - xb[2 * b + 1], Vb[b], c[0], c[1], c[2], c[3], c[4], c[5], &Wt[b],
+                        &gWt[2 * b], &gWt[2 * b + 1], &s, &ds0, &ds1);
   const double alpha = 1.0 / s;
   for (size_t b = 0; b < nb; b++)
     correct_pair_alpha(alpha, ds0, ds1, &Wt[b], &gWt[2 * b], &gWt[2 * b + 1]);
@@ -160,33 +166,17 @@ SPH_SIMD
       const size_t m = L * i + (size_t)l;
       correct_pair_moments(r0[m], r1[m], Vb[m] * Wt[m], Vb[m] * g0[m], Vb[m] * g1[m], a + l, L);
     }
-  double c[6][L]; /* beta, d beta/dx_0, d beta/dx_1 per lane: correct_coefficients' operations, lanes side by side */
+  double c[6][L]; /* beta, d beta/dx_0, d beta/dx_1 per lane */
   int singular[L];
 SPH_SIMD
-  for (int l = 0; l < L; l++) {
-    const double M0 = a[l], M1 = a[L + l], M2 = a[2 * L + l], m0 = a[3 * L + l], m1 = a[4 * L + l];
-    const double det = M0 * M2 - M1 * M1;
-    singular[l] = !(fabs(det) > 1e-14 * (M0 * M2 + M1 * M1)) | (det == 0.0);
-    const double b0 = (M2 * m0 - M1 * m1) / det, b1 = (M0 * m1 - M1 * m0) / det;
-    c[0][l] = b0, c[1][l] = b1;
-    for (int k = 0; k < 2; k++) {
-      const double dM0 = a[(5 + 5 * k) * L + l], dM1 = a[(6 + 5 * k) * L + l], dM2 = a[(7 + 5 * k) * L + l];
-      const double q0 = a[(8 + 5 * k) * L + l] - (dM0 * b0 + dM1 * b1);
-      const double q1 = a[(9 + 5 * k) * L + l] - (dM1 * b0 + dM2 * b1);
-      c[2 + 2 * k][l] = (M2 * q0 - M1 * q1) / det;
-      c[3 + 2 * k][l] = (M0 * q1 - M1 * q0) / det;
-    }
-  }
+  for (int l = 0; l < L; l++)
+    singular[l] = correct_coefficients_of(a + l, L, &c[0][l], L);
   int nbad = 0;
   for (int l = 0; l < L; l++) {
     bad[l] = l < rows && singular[l];
     nbad += bad[l];
-    if (bad[l]) { /* the message of correct_solve */
-      double t[CORRECT_SUMS], beta[2], dbeta[2][2];
-      for (int q = 0; q < CORRECT_SUMS; q++)
-        t[q] = a[L * q + l];
-      correct_coefficients(x + 2 * l, t, beta, dbeta);
-    }
+    if (bad[l])
+      correct_singular(x + 2 * l);
     for (int q = 0; l >= rows && q < 6; q++) /* a padding lane */
       c[q][l] = 0.0;
   }
