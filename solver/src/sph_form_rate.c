@@ -118,15 +118,14 @@ static int rate_lattice_alloc(sph_model *m, rate_data *r)
 {
   if (m->p.hourglass != SPH_HG_FORCE || m->p.operator_general)
     return SPH_OK;
-  int applies;
-  r->st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, m->p.kernel_function->support * m->h, &applies);
-  if (!r->st)
-    return applies ? SPH_ENOMEM : SPH_OK;
+  int rc;
+  if (!(r->st = sph_model_stencil_alloc(m, &rc)))
+    return rc;
   r->planes = malloc(6 * (size_t)m->nb * sizeof *r->planes);
   r->hg_force = malloc(2 * (size_t)m->nb * sizeof *r->hg_force);
   if (!r->planes || !r->hg_force)
     return sph_error(SPH_ENOMEM, "out of memory for the hourglass force of %d particles", m->nb);
-  return sph_hourglass_use_lattice(m->hourglass, r->st->Kh);
+  return SPH_OK;
 }
 
 /* with the stencil and no band: the reference rows the hourglass force reads by it go
@@ -134,7 +133,7 @@ static int rate_lattice_alloc(sph_model *m, rate_data *r)
 static int rate_release(sph_model *m)
 {
   const rate_data *r = m->form_data;
-  return r->st && !r->band ? sph_stencil_release(r->st, m->ref, &m->hourglass->stiffness) : SPH_OK;
+  return r->st && !r->band ? sph_model_stencil_release(m, r->st) : SPH_OK;
 }
 
 static int rate_alloc(sph_model *m)

@@ -44,10 +44,10 @@ static int referential_alloc(sph_model *m)
   m->form_data = NULL;
   if (m->p.operator_general || m->p.force != SPH_FORCE_ADJOINT || m->p.hourglass == SPH_HG_PENALTY)
     return SPH_OK;
-  int applies;
-  sph_stencil *st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, m->p.kernel_function->support * m->h, &applies);
+  int rc;
+  sph_stencil *st = sph_model_stencil_alloc(m, &rc);
   if (!st)
-    return applies ? SPH_ENOMEM : SPH_OK;
+    return rc;
   referential_lattice *d = calloc(1, sizeof *d);
   if (d) {
     d->st = st;
@@ -62,14 +62,14 @@ static int referential_alloc(sph_model *m)
     return sph_error(SPH_ENOMEM, "out of memory for the lattice path of %d particles", m->nb);
   }
   m->form_data = d;
-  return m->p.hourglass == SPH_HG_FORCE ? sph_hourglass_use_lattice(m->hourglass, st->Kh) : SPH_OK;
+  return SPH_OK;
 }
 
 /* the lattice path: the stencil force rows of the reference operator go (sph_stencil_release) */
 static int referential_release(sph_model *m)
 {
   const referential_lattice *d = m->form_data;
-  return d ? sph_stencil_release(d->st, m->ref, &m->hourglass->stiffness) : SPH_OK;
+  return d ? sph_model_stencil_release(m, d->st) : SPH_OK;
 }
 
 /* F_a = 1 + G - u_a (x) S_a with G = sum_b V_b u_b (x) grad W~_b(X_a) (eq. 8), and x_a = X_a + u_a; with

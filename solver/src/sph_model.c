@@ -143,6 +143,23 @@ double sph_model_hg_residual(const sph_model *m, const double *u, int a)
   return sph_hourglass_residual(m->lat, m->ref, m->p.kernel_function, m->h, m->F, u, a);
 }
 
+sph_stencil *sph_model_stencil_alloc(sph_model *m, int *rc)
+{
+  int applies;
+  sph_stencil *st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, m->p.kernel_function->support * m->h, &applies);
+  *rc = !st && applies ? SPH_ENOMEM : SPH_OK;
+  if (st && m->p.hourglass == SPH_HG_FORCE && (*rc = sph_hourglass_use_lattice(m->hourglass, st->Kh))) {
+    sph_stencil_free(st);
+    return NULL;
+  }
+  return st;
+}
+
+int sph_model_stencil_release(sph_model *m, sph_stencil *st)
+{
+  return sph_stencil_release(st, m->ref, &m->hourglass->stiffness);
+}
+
 int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)
 {
   const int nb = m->nb;

@@ -107,5 +107,12 @@ static inline void sph_model_cauchy(const sph_model *m, int a, double s[4])
 }
 /* The hourglass indicator at particle a (sph_hourglass_residual), m->F being that of u. */
 double sph_model_hg_residual(const sph_model *m, const double *u, int a);
+/* The lattice stencil of the reference operator (sph_stencil_alloc) for a form's lattice sweeps; with the
+ * hourglass force, its scalars move to the stencil's per-pair planes (sph_hourglass_use_lattice). NULL with
+ * *rc = SPH_OK where no stencil applies; NULL with *rc = SPH_ENOMEM (the message set) when out of memory. */
+sph_stencil *sph_model_stencil_alloc(sph_model *m, int *rc);
+/* The stencil force rows of the reference operator and their hourglass stiffness released
+ * (sph_stencil_release), for a form whose right-hand side reads them by st only. */
+int sph_model_stencil_release(sph_model *m, sph_stencil *st);
 
 #endif
