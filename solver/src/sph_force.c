@@ -105,7 +105,6 @@ FORCE_ADJOINT_LOOP(force_adjoint_fused, 1, 1, 0, 0)
 FORCE_ADJOINT_LOOP(force_adjoint_reference, 1, 0, 0, 0)
 FORCE_ADJOINT_LOOP(force_adjoint_given, 0, 0, 1, 0)
 FORCE_ADJOINT_LOOP(force_adjoint_plain_gradient, 0, 0, 0, 1)
-FORCE_ADJOINT_LOOP(force_adjoint_fused_gradient, 1, 1, 0, 1)
 FORCE_ADJOINT_LOOP(force_adjoint_reference_gradient, 1, 0, 0, 1)
 FORCE_ADJOINT_LOOP(force_adjoint_given_gradient, 0, 0, 1, 1)
 
@@ -122,10 +121,9 @@ double sph_force_adjoint_gradient(const sph_force_terms *t, const double *v, dou
 {
   if (t->hg_force)
     return force_adjoint_given_gradient(t, v, dydt, G);
-  if (!t->hg_scalar)
-    return force_adjoint_plain_gradient(t, v, dydt, G);
-  return t->op == t->ref ? force_adjoint_fused_gradient(t, v, dydt, G)
-                         : force_adjoint_reference_gradient(t, v, dydt, G);
+  /* no fused variant: the rate form's current operator is not the reference one (with op = ref the hourglass
+   * pass apart gives the same sums) */
+  return t->hg_scalar ? force_adjoint_reference_gradient(t, v, dydt, G) : force_adjoint_plain_gradient(t, v, dydt, G);
 }
 
 /* f += -sum_a T_a g_ac over the general row of c (stress: else the reference row, h only), h += s_ca x_ca
