@@ -45,8 +45,9 @@ static inline double force_finish(const sph_force_terms *t, int c, double f[2], 
 static inline void force_row(const sph_operator *op, const double *T, const double *hg, const double *x, int nb, int c,
                              double f[2], double h[2], const int ganz, const double *w, double *G, const int grad)
 {
-  double fl[2] = {f[0], f[1]}, h0 = h[0], h1 = h[1]; /* in registers: f and h may alias T and x for the compiler */
-  double Gl[4] = {0, 0, 0, 0};
+  /* in registers: f and h may alias T and x for the compiler */
+  sph_pair_lanes fl = sph_pair_lanes_set(f[0], f[0], f[1], f[1]), Gl = sph_pair_lanes_set(0, 0, 0, 0);
+  double h0 = h[0], h1 = h[1];
   const double xc0 = ganz ? x[2 * c] : 0.0, xc1 = ganz ? x[2 * c + 1] : 0.0;
   /* the entries by pointers that step with them (no index arithmetic per entry) */
   const size_t e0 = (size_t)op->start[c];
@@ -57,9 +58,9 @@ static inline void force_row(const sph_operator *op, const double *T, const doub
     const int a = *idx;
     if (a >= nb) /* a fixed layer: at rest, no stress */
       continue;
-    sph_pair_force(T + 4 * (size_t)a, gT[0], gT[1], fl);
+    fl = sph_pair_lanes_force(fl, T + 4 * (size_t)a, gT);
     if (grad)
-      sph_pair_gradient(w[2 * (size_t)a], w[2 * (size_t)a + 1], g[0], g[1], Gl);
+      Gl = sph_pair_lanes_gradient(Gl, w + 2 * (size_t)a, g);
     if (ganz) {
       h0 += *hs * (x[2 * (size_t)a] - xc0);
       h1 += *hs * (x[2 * (size_t)a + 1] - xc1);
@@ -67,11 +68,12 @@ static inline void force_row(const sph_operator *op, const double *T, const doub
   }
   double s[2];
   sph_pair_apply(T + 4 * c, op->S[2 * c], op->S[2 * c + 1], s);
-  f[0] = fl[0] + s[0];
-  f[1] = fl[1] + s[1];
+  f[0] = sph_pair_lanes_get(fl, 0) + s[0];
+  f[1] = sph_pair_lanes_get(fl, 2) + s[1];
   h[0] = h0, h[1] = h1;
   if (grad)
-    G[0] = Gl[0], G[1] = Gl[1], G[2] = Gl[2], G[3] = Gl[3];
+    for (int k = 0; k < 4; k++)
+      G[k] = sph_pair_lanes_get(Gl, k);
 }
 
 /* Row c of the adjoint force: ganz: with the hourglass force; fused: the operator's lists are the

@@ -56,14 +56,13 @@ void sph_operator_buffers_free(sph_operator_buffers *b);
  * pointers that step with them, the sums in registers (G may alias w for the compiler) */
 static inline void sph_operator_row_gradient(const sph_operator *op, const double *w, int a, double G[4])
 {
-  double Gl[4] = {0.0, 0.0, 0.0, 0.0};
+  sph_pair_lanes Gl = sph_pair_lanes_set(0.0, 0.0, 0.0, 0.0);
   const size_t e0 = (size_t)op->start[a];
   const double *g = op->g + 2 * e0;
-  for (const int *idx = op->idx + e0, *end = op->idx + op->start[a + 1]; idx < end; idx++, g += 2) {
-    const size_t b = (size_t)*idx;
-    sph_pair_gradient(w[2 * b], w[2 * b + 1], g[0], g[1], Gl);
-  }
-  G[0] = Gl[0], G[1] = Gl[1], G[2] = Gl[2], G[3] = Gl[3];
+  for (const int *idx = op->idx + e0, *end = op->idx + op->start[a + 1]; idx < end; idx++, g += 2)
+    Gl = sph_pair_lanes_gradient(Gl, w + 2 * (size_t)*idx, g);
+  for (int k = 0; k < 4; k++)
+    G[k] = sph_pair_lanes_get(Gl, k);
 }
 
 #endif

@@ -41,6 +41,68 @@ static inline void sph_pair_force(const double Ta[4], double g0, double g1, doub
   f[1] -= r[1];
 }
 
+/* Four-lane accumulators of the row sums, for AVX: f as {f0, f0, f1, f1} and G as {G0, G1, G2, G3}, each
+ * lane the same operations in the same order as sph_pair_force and sph_pair_gradient (one multiply, then
+ * one add or subtract), so the same numbers bit for bit with or without AVX. */
+#if defined(__AVX__)
+#include <immintrin.h>
+typedef __m256d sph_pair_lanes;
+
+static inline sph_pair_lanes sph_pair_lanes_set(double a, double b, double c, double d)
+{
+  return _mm256_setr_pd(a, b, c, d);
+}
+
+static inline double sph_pair_lanes_get(sph_pair_lanes s, int k)
+{
+  double out[4];
+  _mm256_storeu_pd(out, s);
+  return out[k];
+}
+
+/* f -= T_a g_ac on {f0, f0, f1, f1} (sph_pair_force): {T0 g0, T1 g1, T2 g0, T3 g1}, then pairwise sums */
+static inline sph_pair_lanes sph_pair_lanes_force(sph_pair_lanes f, const double Ta[4], const double g[2])
+{
+  const __m256d p = _mm256_mul_pd(_mm256_loadu_pd(Ta), _mm256_broadcast_pd((const __m128d *)g));
+  return _mm256_sub_pd(f, _mm256_hadd_pd(p, p));
+}
+
+/* G += w_b (x) g_ab (sph_pair_gradient): {w0, w0, w1, w1} times {g0, g1, g0, g1} */
+static inline sph_pair_lanes sph_pair_lanes_gradient(sph_pair_lanes G, const double w[2], const double g[2])
+{
+  const __m256d ww = _mm256_permute_pd(_mm256_broadcast_pd((const __m128d *)w), 0xC);
+  return _mm256_add_pd(G, _mm256_mul_pd(ww, _mm256_broadcast_pd((const __m128d *)g)));
+}
+#else
+typedef struct {
+  double v[4];
+} sph_pair_lanes;
+
+static inline sph_pair_lanes sph_pair_lanes_set(double a, double b, double c, double d)
+{
+  const sph_pair_lanes s = {{a, b, c, d}};
+  return s;
+}
+
+static inline double sph_pair_lanes_get(sph_pair_lanes s, int k)
+{
+  return s.v[k];
+}
+
+static inline sph_pair_lanes sph_pair_lanes_force(sph_pair_lanes f, const double Ta[4], const double g[2])
+{
+  double r[2] = {f.v[0], f.v[2]};
+  sph_pair_force(Ta, g[0], g[1], r);
+  return sph_pair_lanes_set(r[0], r[0], r[1], r[1]);
+}
+
+static inline sph_pair_lanes sph_pair_lanes_gradient(sph_pair_lanes G, const double w[2], const double g[2])
+{
+  sph_pair_gradient(w[0], w[1], g[0], g[1], G.v);
+  return G;
+}
+#endif
+
 /* The hourglass mismatch e_ab = 1/2 (F_a + F_b) X_ab - x_ab of a pair (X_ab = X_b - X_a,
  * x_ab = x_b - x_a): zero for affine motion, symmetric up to sign (e_ba = -e_ab) */
 static inline void sph_pair_mismatch(const double Fa[4], const double Fb[4], double X0, double X1, double x0, double x1,

@@ -103,6 +103,32 @@ static void test_gradient_and_force(void **state)
   assert_true(f[0] == 10 - 17 && f[1] == 20 - 39);
 }
 
+/* the four-lane accumulators give sph_pair_force's and sph_pair_gradient's numbers bit for bit: a sum of
+ * 200 terms of mixed signs and magnitudes (every rounding differs with the order, so a reordering shows) */
+static void test_lanes_bitwise(void **state)
+{
+  (void)state;
+  double f[2] = {0.1, -0.3}, G[4] = {0, 0, 0, 0};
+  sph_pair_lanes fl = sph_pair_lanes_set(f[0], f[0], f[1], f[1]), Gl = sph_pair_lanes_set(0, 0, 0, 0);
+  unsigned long seed = 12345;
+  for (int k = 0; k < 200; k++) {
+    double x[8];
+    for (int i = 0; i < 8; i++) { /* an LCG's numbers in (-1, 1) scaled over 1e-3 .. 1e3 */
+      seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+      x[i] = ((double)(seed >> 11) / 9007199254740992.0 * 2.0 - 1.0) * pow(10.0, (double)((k + i) % 7 - 3));
+    }
+    const double T[4] = {x[0], x[1], x[2], x[3]}, g[2] = {x[4], x[5]}, w[2] = {x[6], x[7]};
+    sph_pair_force(T, g[0], g[1], f);
+    sph_pair_gradient(w[0], w[1], g[0], g[1], G);
+    fl = sph_pair_lanes_force(fl, T, g);
+    Gl = sph_pair_lanes_gradient(Gl, w, g);
+  }
+  assert_true(sph_pair_lanes_get(fl, 0) == f[0] && sph_pair_lanes_get(fl, 1) == f[0]);
+  assert_true(sph_pair_lanes_get(fl, 2) == f[1] && sph_pair_lanes_get(fl, 3) == f[1]);
+  for (int k = 0; k < 4; k++)
+    assert_true(sph_pair_lanes_get(Gl, k) == G[k]);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -110,6 +136,7 @@ int main(void)
       cmocka_unit_test(test_scalar_symmetric),
       cmocka_unit_test(test_penalty_derivatives),
       cmocka_unit_test(test_gradient_and_force),
+      cmocka_unit_test(test_lanes_bitwise),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
