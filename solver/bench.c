@@ -1,6 +1,7 @@
 /* sph_bench: particle-steps per second of the SPH right-hand side on a case, per resolution, operator
  * path (the lattice path and the general CSR path side by side) and thread count, with the time split
- * by phase. Prints figures; never fails on speed. */
+ * by phase; with --repeat N each configuration N times, interleaved, the best and the median. Prints
+ * figures; never fails on speed. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -9,6 +10,9 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 
 #include "sph_case.h"
 #include "sph_error.h"
@@ -32,6 +36,42 @@ static int bench_number(const char *what, const char *text, double lo, double hi
   }
   *out = x;
   return 0;
+}
+
+/* an integer of the command line, read in full, within [lo, hi] */
+static int bench_integer(const char *what, const char *text, double lo, double hi, int *out)
+{
+  double x;
+  if (bench_number(what, text, lo, hi, &x))
+    return 1;
+  if (x != floor(x)) {
+    fprintf(stderr, "sph_bench: %s '%s': expected an integer\n", what, text);
+    return 1;
+  }
+  *out = (int)x;
+  return 0;
+}
+
+enum { BENCH_REPEAT_MAX = 20 };
+
+/* One configuration of a resolution (operator path, thread count) over its repetitions: each one's
+ * particle-steps/s, the best one's timers and path, and the best sum of the --processes runs. */
+typedef struct {
+  int op, threads, runs;
+  long steps;
+  double rate[BENCH_REPEAT_MAX];
+  sph_timers best; /* the timers of the fastest repetition */
+  double best_rate;
+  const char *path;
+  int procs_runs;
+  double procs_sum, procs_lo, procs_hi; /* the repetition with the largest sum */
+} bench_config;
+
+/* the median of the n rates (sorted in place) */
+static double bench_median(double *rate, int n)
+{
+  gsl_sort(rate, 1, (size_t)n);
+  return gsl_stats_median_from_sorted_data(rate, 1, (size_t)n);
 }
 
 /* np copies of the run cc at once, one thread each, in child processes started together: the sum of their
@@ -94,19 +134,19 @@ int main(int argc, char **argv)
 {
   if (argc < 2 || argv[1][0] == '-') {
     fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--budget PS] [--operator auto|general|both]\n"
-                    "                 [--threads 1|all|both] [--processes N] [--set section.key=value ...]\n"
+                    "                 [--threads 1|all|both] [--processes N] [--repeat N] [--set section.key=value ...]\n"
                     "Runs each resolution for about PS particle-steps (default 2e7, at least 20 steps) with\n"
                     "each operator path (default both: sph.operator = auto, then general) and thread count\n"
                     "(default both: one, then all), and prints particle-steps/s and the phase split; with\n"
-                    "--processes N (2-64) also N one-thread runs in N processes at once, their sum.\n");
+                    "--processes N (2-64) also N one-thread runs in N processes at once, their sum; with\n"
+                    "--repeat N (1-20) each configuration N times, interleaved: the best run and the median.\n");
     return 1;
   }
   int res[16], nres = 0;
   double budget = 2e7;
   char *set[32];
-  int nset = 0, op_lo = 0, op_hi = 1, thr_one = 1, thr_all = 1, procs = 1;
+  int nset = 0, op_lo = 0, op_hi = 1, thr_one = 1, thr_all = 1, procs = 1, repeat = 1;
   for (int i = 2; i < argc; i++) {
-    double x;
     if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 30)
       set[nset++] = argv[++i];
     else if (!strcmp(argv[i], "--budget") && i + 1 < argc) {
@@ -129,13 +169,15 @@ int main(int argc, char **argv)
       thr_one = strcmp(o, "all") != 0;
       thr_all = strcmp(o, "1") != 0;
     } else if (!strcmp(argv[i], "--processes") && i + 1 < argc) {
-      if (bench_number("--processes", argv[++i], 2, 64, &x) || x != floor(x))
+      if (bench_integer("--processes", argv[++i], 2, 64, &procs))
         return 1;
-      procs = (int)x;
+    } else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) {
+      if (bench_integer("--repeat", argv[++i], 1, BENCH_REPEAT_MAX, &repeat))
+        return 1;
     } else if (nres < 16 && argv[i][0] != '-') {
-      if (bench_number("particle count", argv[i], 4, 1e9, &x) || x != floor(x))
+      if (bench_integer("particle count", argv[i], 4, 1e9, &res[nres]))
         return 1;
-      res[nres++] = (int)x;
+      nres++;
     } else {
       fprintf(stderr, "sph_bench: unexpected argument '%s'\n", argv[i]);
       return 1;
@@ -157,8 +199,8 @@ int main(int argc, char **argv)
 #endif
   printf("# sph_bench %s, case %s, kernel %s, kernel_function %s, hourglass %s, deformation %s\n", SPH_CODE_VERSION, c.name,
          c.kernel_str, c.kernel_function, c.hourglass_str, c.deformation_str);
-  printf("%9s %-8s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s %8s\n", "particles", "path", "threads", "steps", "wall_s",
-         "p-steps/s", "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%", "B/p_est");
+  printf("%9s %-8s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s %8s %4s %12s\n", "particles", "path", "threads", "steps",
+         "wall_s", "p-steps/s", "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%", "B/p_est", "runs", "median");
   for (int r = 0; r < nres; r++) {
     int nx, ny;
     if (sph_case_grid(&c, res[r], &nx, &ny) || sph_run_check(&c, nx, ny)) {
@@ -166,17 +208,23 @@ int main(int argc, char **argv)
       return 1;
     }
     const int threads[2] = {thr_one ? 1 : maxt, thr_all ? maxt : 1};
+    bench_config cfg[4];
+    int ncfg = 0;
     for (int op = op_lo; op <= op_hi; op++)
-      for (int ti = 0; ti < 2; ti++) {
-        const int t = threads[ti];
-        if (ti == 1 && threads[1] == threads[0])
-          break;
+      for (int ti = 0; ti < 2; ti++)
+        if (ti == 0 || threads[1] != threads[0])
+          cfg[ncfg++] = (bench_config){.op = op, .threads = threads[ti]};
+    /* the repetitions interleaved (every configuration once, then again), so that a disturbance of the
+     * machine falls on all of them alike */
+    for (int rep = 0; rep < repeat; rep++)
+      for (int k = 0; k < ncfg; k++) {
+        bench_config *g = &cfg[k];
 #ifdef _OPENMP
-        omp_set_num_threads(t);
+        omp_set_num_threads(g->threads);
 #endif
         /* a short run of about budget particle-steps from the case's initial state */
         sph_case cc = c;
-        cc.operator_general = op;
+        cc.operator_general = g->op;
         /* the CFL step at rest, dt = CFL h / c (SPEC section 4), only to size the run */
         const sph_material mat = {&sph_material_neohooke, c.mu, c.k, c.eta};
         const double dt = c.cfl * c.kh * c.W / (nx - 1) / sph_material_wave_speed(&mat, c.rho0);
@@ -192,27 +240,43 @@ int main(int argc, char **argv)
           return 2;
         }
         const sph_timers *tm = &s.timers;
-        const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
         const double rate = (double)res[r] * (double)s.steps / tm->step;
         const int all = tm->rhs_calls > 0;
-        const char *path = all && tm->lattice_calls == tm->rhs_calls       ? "lattice"
-                           : all && tm->hg_stencil_calls == tm->rhs_calls ? "hg-lat"
-                                                                          : "general";
-        printf("%9d %-8s %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f %8.0f\n", res[r], path, t, s.steps,
-               tm->step, rate, rate / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step,
-               100 * tm->force / tm->step, 100 * tm->hourglass / tm->step, 100 * upd / tm->step,
-               sph_run_bytes(&cc, nx, ny) / res[r]);
-        fflush(stdout);
+        g->path = all && tm->lattice_calls == tm->rhs_calls       ? "lattice"
+                  : all && tm->hg_stencil_calls == tm->rhs_calls ? "hg-lat"
+                                                                 : "general";
+        g->steps = s.steps;
+        g->rate[g->runs++] = rate;
+        if (rate > g->best_rate)
+          g->best_rate = rate, g->best = *tm;
         sph_series_free(&s);
-        if (procs > 1 && ti == 0 && t == 1) { /* the same run in procs processes at once */
+        if (procs > 1 && g->threads == 1) { /* the same run in procs processes at once */
           double sum, lo, hi;
           if (bench_processes(procs, &cc, nx, ny, res[r], &sum, &lo, &hi))
             return 2;
-          printf("%9d %-8s %5dx1 %7ld %9s %12.4g %14.4g  (each %.4g-%.4g; one alone above: %.4g)\n", res[r], path, procs,
-                 s.steps, "-", sum, sum / procs, lo, hi, rate);
-          fflush(stdout);
+          g->procs_runs++;
+          if (sum > g->procs_sum)
+            g->procs_sum = sum, g->procs_lo = lo, g->procs_hi = hi;
         }
       }
+    for (int k = 0; k < ncfg; k++) {
+      bench_config *g = &cfg[k];
+      const sph_timers *tm = &g->best;
+      const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
+      const double best = g->best_rate, median = bench_median(g->rate, g->runs);
+      const int t = g->threads;
+      sph_case cc = c;
+      cc.operator_general = g->op;
+      printf("%9d %-8s %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f %8.0f %4d %12.4g\n", res[r], g->path, t,
+             g->steps, tm->step, best, best / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step,
+             100 * tm->force / tm->step, 100 * tm->hourglass / tm->step, 100 * upd / tm->step,
+             sph_run_bytes(&cc, nx, ny) / res[r], g->runs, median);
+      if (g->procs_runs)
+        printf("%9d %-8s %5dx1 %7ld %9s %12.4g %14.4g  (each %.4g-%.4g; one alone above: %.4g; best of %d)\n", res[r],
+               g->path, procs, g->steps, "-", g->procs_sum, g->procs_sum / procs, g->procs_lo, g->procs_hi, best,
+               g->procs_runs);
+      fflush(stdout);
+    }
   }
   struct rusage ru;
   if (!getrusage(RUSAGE_SELF, &ru))
@@ -228,6 +292,8 @@ int main(int argc, char **argv)
          "# penalty; hg-lat: the scalars and the force by the stencil);\n"
          "# upd%%: the integrator's vector updates; B/p_est: the run's memory estimate per particle, the\n"
          "# figure sphsolid checks against the machine's memory before allocating.\n"
-         "# threads Nx1 (--processes N): N one-thread runs in N processes started together, p-steps/s their sum.\n");
+         "# threads Nx1 (--processes N): N one-thread runs in N processes started together, p-steps/s their sum.\n"
+         "# runs (--repeat N): each configuration's repetitions, interleaved with the others'; p-steps/s, wall_s\n"
+         "# and the phases are the fastest run's (on a shared machine the least disturbed), median the median.\n");
   return 0;
 }
