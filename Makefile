@@ -2,6 +2,8 @@
 BUILD ?= build
 JOBS  ?= 2
 BENCH_CASE ?= cases/swing.ini
+# each bench configuration this many times, interleaved: the fastest run and the median (sph_bench --repeat)
+BENCH_REPEAT ?= 3
 CMAKE_ARGS ?= -DCMAKE_BUILD_TYPE=Release
 # make validate RUNS="CASE.ini:RUN.csv[:NAME] ...": runs of other codes graded in the report (README)
 RUNS ?=
@@ -30,15 +32,15 @@ validate: build
 	@cd $(BUILD) && ctest -L quick -j $(JOBS) --output-on-failure
 
 bench: build
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 25921
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 25921 --repeat $(BENCH_REPEAT)
 	@echo "# what two cores give to independent work: two one-thread runs at once against one alone"
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 1681 6561 25921 --operator auto --threads 1 --processes 2
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 1681 6561 25921 --operator auto --threads 1 --processes 2 --repeat $(BENCH_REPEAT)
 	@echo "# one million particles, the lattice path, one thread: the memory figure"
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 1002001 --budget 2e7 --operator auto --threads 1
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --repeat $(BENCH_REPEAT)
 	@echo "# the rate form with the current kernels of each step's first right-hand side serving its others"
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --set sph.rate_kernels=step
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=updated
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --set sph.rate_kernels=step --repeat $(BENCH_REPEAT)
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=updated --repeat $(BENCH_REPEAT)
 	@cd $(BUILD) && t0=$$(date +%s.%N) && ctest -L quick -j $(JOBS) >suite-bench.log 2>&1; rc=$$?; \
 	  t1=$$(date +%s.%N); echo "default suite (ctest -L quick, FEM cache as it is): $$(awk -v a=$$t0 -v b=$$t1 "BEGIN{printf \"%.1f\", b - a}") s wall, exit $$rc"
 
