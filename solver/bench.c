@@ -61,7 +61,7 @@ typedef struct {
   long steps;
   double rate[BENCH_REPEAT_MAX];
   sph_timers best; /* the timers of the fastest repetition */
-  double best_rate;
+  double best_rate, bytes; /* bytes: the run's memory estimate (sph_run_bytes) */
   const char *path;
   int procs_runs;
   double procs_sum, procs_lo, procs_hi; /* the repetition with the largest sum */
@@ -246,6 +246,7 @@ int main(int argc, char **argv)
                   : all && tm->hg_stencil_calls == tm->rhs_calls ? "hg-lat"
                                                                  : "general";
         g->steps = s.steps;
+        g->bytes = sph_run_bytes(&cc, nx, ny);
         g->rate[g->runs++] = rate;
         if (rate > g->best_rate)
           g->best_rate = rate, g->best = *tm;
@@ -265,12 +266,10 @@ int main(int argc, char **argv)
       const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
       const double best = g->best_rate, median = bench_median(g->rate, g->runs);
       const int t = g->threads;
-      sph_case cc = c;
-      cc.operator_general = g->op;
       printf("%9d %-8s %7d %7ld %9.3f %12.4g %14.4g %6.1f %6.1f %6.1f %6.1f %6.1f %8.0f %4d %12.4g\n", res[r], g->path, t,
              g->steps, tm->step, best, best / t, 100 * tm->F / tm->step, 100 * tm->stress / tm->step,
              100 * tm->force / tm->step, 100 * tm->hourglass / tm->step, 100 * upd / tm->step,
-             sph_run_bytes(&cc, nx, ny) / res[r], g->runs, median);
+             g->bytes / res[r], g->runs, median);
       if (g->procs_runs)
         printf("%9d %-8s %5dx1 %7ld %9s %12.4g %14.4g  (each %.4g-%.4g; one alone above: %.4g; best of %d)\n", res[r],
                g->path, procs, g->steps, "-", g->procs_sum, g->procs_sum / procs, g->procs_lo, g->procs_hi, best,
