@@ -15,6 +15,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "sph_clock.h"
 #include "sph_error.h"
@@ -166,16 +169,20 @@ static void rate_deformation(sph_model *m, const double *y)
 {
   const rate_data *r = m->form_data;
   const int nb = m->nb;
-  memcpy(m->F, y + 4 * nb, 4 * (size_t)nb * sizeof *m->F);
-  for (int a = 0; a < 2 * nb; a++)
-    m->x[a] = m->lat->X[a] + y[a];
+  const double *X = m->lat->X, *Fy = y + 4 * nb;
   const sph_operator *op = m->ref;
-  for (int a = 0; r->band && a < nb; a++) {
-    if (!r->band[a])
-      continue;
-    double G[4];
-    sph_operator_row_gradient(op, y, a, G);
-    sph_pair_deformation(G, y[2 * a], y[2 * a + 1], op->S[2 * a], op->S[2 * a + 1], m->F + 4 * a);
+  double *F = m->F, *x = m->x;
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++) {
+    for (int q = 0; q < 4; q++)
+      F[4 * a + q] = Fy[4 * a + q];
+    x[2 * a] = X[2 * a] + y[2 * a];
+    x[2 * a + 1] = X[2 * a + 1] + y[2 * a + 1];
+    if (r->band && r->band[a]) {
+      double G[4];
+      sph_operator_row_gradient(op, y, a, G);
+      sph_pair_deformation(G, y[2 * a], y[2 * a + 1], op->S[2 * a], op->S[2 * a + 1], F + 4 * a);
+    }
   }
 }
 
@@ -228,26 +235,38 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
                       double *dydt, double t1, double *G)
 {
   const int nb = m->nb;
-  const double *st = m->nstate ? m->state : NULL;
-  const size_t bad = sph_material_piola(&m->p.mat, (size_t)nb, m->F, st, m->lat->V, m->Pi, NULL);
-  if (bad) {
-    const int a = (int)bad - 1;
-    return sph_error(SPH_EJAC, "J <= 0 at particle %d, reference position (%g, %g)", a, m->lat->X[2 * a],
-                     m->lat->X[2 * a + 1]);
+  int first = nb; /* the first particle with J <= 0 */
+#pragma omp parallel reduction(min : first) if (nb >= SPH_OMP_MIN)
+  {
+#ifdef _OPENMP
+    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+#else
+    const int nt = 1, id = 0;
+#endif
+    const int lo = (int)((long)nb * id / nt), hi = (int)((long)nb * (id + 1) / nt);
+    const double *st = m->nstate ? m->state + (size_t)m->nstate * lo : NULL;
+    const size_t bad = sph_material_piola(&m->p.mat, (size_t)(hi - lo), m->F + 4 * lo, st, m->lat->V + lo,
+                                          m->Pi + 4 * lo, NULL);
+    if (bad)
+      first = lo + (int)bad - 1;
   }
-  for (int a = 0; a < nb; a++) { /* rate: V sigma = V0 P F^T (the Kirchhoff stress times V0) */
+  if (first < nb)
+    return sph_error(SPH_EJAC, "J <= 0 at particle %d, reference position (%g, %g)", first, m->lat->X[2 * first],
+                     m->lat->X[2 * first + 1]);
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+  for (int a = 0; a < nb; a++) {
+    /* rate: V sigma = V0 P F^T (the Kirchhoff stress times V0); a band row: T_a = V0_a P_a through the
+     * reference operator */
     const double *P = m->Pi + 4 * a, *F = Fs + 4 * a;
     double *S = r->Vsigma + 4 * a;
-    S[0] = P[0] * F[0] + P[1] * F[1];
-    S[1] = P[0] * F[2] + P[1] * F[3];
-    S[2] = P[2] * F[0] + P[3] * F[1];
-    S[3] = P[2] * F[2] + P[3] * F[3];
+    const int band = r->band && r->band[a];
+    S[0] = band ? 0.0 : P[0] * F[0] + P[1] * F[1];
+    S[1] = band ? 0.0 : P[0] * F[2] + P[1] * F[3];
+    S[2] = band ? 0.0 : P[2] * F[0] + P[3] * F[1];
+    S[3] = band ? 0.0 : P[2] * F[2] + P[3] * F[3];
+    for (int q = 0; r->band && q < 4; q++)
+      r->Tref[4 * a + q] = band ? P[q] : 0.0;
   }
-  for (int a = 0; r->band && a < nb; a++) /* a band row: T_a = V0_a P_a through the reference operator */
-    for (int q = 0; q < 4; q++) {
-      r->Tref[4 * a + q] = r->band[a] ? m->Pi[4 * a + q] : 0.0;
-      r->Vsigma[4 * a + q] = r->band[a] ? 0.0 : r->Vsigma[4 * a + q];
-    }
   const double t2 = sph_clock();
   m->timers.stress += t2 - t1;
   const int ganz = m->p.hourglass == SPH_HG_FORCE;
@@ -318,11 +337,13 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   const int reuse = m->p.rate_kernels_step && r->kernels_built;
   const int fuse = reuse && m->p.force == SPH_FORCE_ADJOINT;
   if (!reuse) {
-    memcpy(r->pos, m->x, 2 * (size_t)nb * sizeof *r->pos);
-    for (int a = 0; a < nb; a++)
+#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
+    for (int a = 0; a < nb; a++) {
+      r->pos[2 * a] = m->x[2 * a], r->pos[2 * a + 1] = m->x[2 * a + 1];
       r->V[a] = m->lat->V[a] * (Fs[4 * a] * Fs[4 * a + 3] - Fs[4 * a + 1] * Fs[4 * a + 2]); /* V = J V0 */
-    for (int a = 0; r->h && a < nb; a++)
-      r->h[a] = rate_smoothing(m->p.smoothing, m->h, Fs + 4 * a);
+      if (r->h)
+        r->h[a] = rate_smoothing(m->p.smoothing, m->h, Fs + 4 * a);
+    }
     int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h, v, r->L);
     m->timers.rebuilds = sph_verlet_builds(r->verlet);
     if (rc)

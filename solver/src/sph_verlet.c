@@ -480,7 +480,9 @@ int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const d
    * have come closer by at most 2 moved since, so it holds every point within S h_a now while
    * 2 moved + S (h_a - h_a^build) <= skin */
   double moved2 = 0, grown = 0; /* the largest squared displacement, then one square root */
-  for (int a = 0; a < nb && v->builds > 0; a++) {
+  const int built = v->builds > 0;
+#pragma omp parallel for schedule(static) reduction(max : moved2, grown) if (built && nb >= SPH_OMP_MIN)
+  for (int a = 0; a < (built ? nb : 0); a++) {
     const double d0 = pos[2 * a] - v->x_build[2 * a], d1 = pos[2 * a + 1] - v->x_build[2 * a + 1];
     const double d2 = d0 * d0 + d1 * d1;
     moved2 = d2 > moved2 ? d2 : moved2;
