@@ -6,6 +6,12 @@
 #include <gsl/gsl_matrix.h>
 #include <math.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#include <stdio.h>
+#include <string.h>
+
 #include "sph_expm.h"
 #include "sph_model.h"
 #include "sph_pair.h"
@@ -157,6 +163,51 @@ static void rate_power(const sph_model *m, const double *y, const double *dy, do
     const double *dF = dy + 4 * nb + 4 * a;
     *du += m->lat->V[a] * (P[0] * dF[0] + P[1] * dF[1] + P[2] * dF[2] + P[3] * dF[3]);
   }
+}
+
+/* The stress pass of the rate form names the first particle with J <= 0 on one thread and on two (41 x 41,
+ * above SPH_OMP_MIN: the pass runs by thread ranges): F inverted at particles 1500 and 300, then at 1500
+ * alone (the second thread's range on two) */
+static void test_first_inverted(void **state)
+{
+  (void)state;
+  sph_case c;
+  const char *set[] = {"sph.deformation=rate", NULL};
+  assert_int_equal(test_load(&c, test_base_case, set), 0);
+  sph_model *m = test_model_alloc(&c, 41, 41);
+  assert_non_null(m);
+  const int nb = m->nb;
+  assert_true(nb >= 1024);
+  const size_t n = sph_model_state_size(m);
+  double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
+  assert_non_null(y);
+  assert_non_null(dy);
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+#endif
+  for (int nt = 1; nt <= 2; nt++) {
+#ifdef _OPENMP
+    omp_set_num_threads(nt);
+#endif
+    for (int k = 0; k < 2; k++) {
+      assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
+      const int inverted[2] = {1500, 300};
+      for (int i = 0; i < 2 - k; i++) { /* F = diag(-1, 1): J = -1 */
+        double *F = y + 4 * nb + 4 * inverted[i];
+        F[0] = -1.0;
+      }
+      assert_int_equal(sph_model_rhs(0, y, dy, m), SPH_EJAC);
+      char want[64];
+      snprintf(want, sizeof want, "at particle %d,", k ? 1500 : 300);
+      assert_non_null(strstr(sph_error_message(), want));
+    }
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+  free(y);
+  free(dy);
+  sph_model_free(m);
 }
 
 static void test_power_balance(void **state)
@@ -688,6 +739,7 @@ int main(void)
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_expm),         cmocka_unit_test(test_affine_history),
       cmocka_unit_test(test_power_balance), cmocka_unit_test(test_kernels_per_step),
+      cmocka_unit_test(test_first_inverted),
       cmocka_unit_test(test_swing_rate_vs_referential),
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
