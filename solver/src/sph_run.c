@@ -162,11 +162,11 @@ double sph_run_bytes(const sph_case *c, int nx, int ny)
   const double n = (double)nx * ny, support = (kf ? kf->support : 0.0) * c->kh;
   const int rate = c->deformation == SPH_DEFORMATION_RATE || c->deformation == SPH_DEFORMATION_UPDATED;
   /* reference operator: index, g, g^T, stiffness, reverse index, pair scalar per entry (~64 bytes);
-   * the rate and updated forms' Verlet list adds index, reverse index, g and g^T (40 bytes) per entry
-   * within the support + skin */
+   * the rate and updated forms' Verlet list adds index, reverse index, g and g^T and the build's copy of
+   * the index (44 bytes) per entry within the support + skin */
   double per = 64.0 * lattice_disc(support);
   if (rate)
-    per += 40.0 * lattice_disc(support + c->skin * c->kh) + 48.0 * 8;
+    per += 44.0 * lattice_disc(support + c->skin * c->kh) + 48.0 * 8;
   per += (4 + 2 + 8 + 4 + 8) * 8.0 + 3 * 8.0 * (rate ? 8 : 4) + 256; /* particle arrays, RK3 stages, cells */
   const double rows = (c->t_end / c->dt_out + 1) * SPH_NCOL * 8.0;
   return n * per + rows;

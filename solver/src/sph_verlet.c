@@ -14,6 +14,12 @@
 #include <omp.h>
 #endif
 
+/* The lists of one thread's rows at a build, before they take their places in the operator */
+typedef struct {
+  int *idx;
+  size_t cap, used;
+} verlet_lists;
+
 struct sph_verlet {
   sph_operator *op;
   const sph_lattice *lat;
@@ -28,6 +34,8 @@ struct sph_verlet {
   const unsigned char *skip; /* rows kept at zero (sph_verlet_skip), NULL: none */
   int threads;              /* buffer sets in work */
   sph_operator_buffers *work; /* one set per thread, sized to the longest list */
+  int nlists;               /* entries of lists */
+  verlet_lists *lists;      /* verlet_build's: one per thread of its parallel region */
 };
 
 void sph_verlet_free(sph_verlet *v)
@@ -42,6 +50,9 @@ void sph_verlet_free(sph_verlet *v)
   for (int t = 0; v->work && t < v->threads; t++)
     sph_operator_buffers_free(&v->work[t]);
   free(v->work);
+  for (int t = 0; t < v->nlists; t++)
+    free(v->lists[t].idx);
+  free(v->lists);
   free(v);
 }
 
@@ -88,11 +99,49 @@ void sph_verlet_skip(sph_verlet *v, const unsigned char *skip) { v->skip = skip;
 const sph_operator *sph_verlet_operator(const sph_verlet *v) { return v->op; }
 long sph_verlet_builds(const sph_verlet *v) { return v->builds; }
 
+/* The lists of rows lo <= a < hi into l, one after the other: the candidates within R of the cell list kept
+ * where |x_b - x_a| < S max(h_a, h_b) + skin (h_b = h_a for a layer point), in index order; count[a] the
+ * length of row a. SPH_ENOMEM if l cannot grow. */
+static int verlet_lists_fill(const sph_verlet *v, const sph_cells *cells, const double *pos, int lo, int hi,
+                             verlet_lists *l, int *count)
+{
+  const int nb = v->lat->n_body;
+  l->used = 0;
+  for (int a = lo; a < hi; a++) {
+    size_t k;
+    while ((k = sph_cells_query(cells, pos + 2 * a, l->cap - l->used, l->idx + l->used)) > l->cap - l->used) {
+      const size_t cap = 2 * l->cap > l->used + k ? 2 * l->cap : l->used + k;
+      int *idx = realloc(l->idx, cap * sizeof *idx);
+      if (!idx) {
+        for (int b = a; b < hi; b++) /* the rows not listed: empty, so that the others' places stay in range */
+          count[b] = 0;
+        return SPH_ENOMEM;
+      }
+      l->idx = idx, l->cap = cap;
+    }
+    int *row = l->idx + l->used;
+    size_t kept = 0; /* filtered in place */
+    for (size_t e = 0; e < k; e++) {
+      const int j = row[e];
+      const double d0 = pos[2 * j] - pos[2 * a], d1 = pos[2 * j + 1] - pos[2 * a + 1];
+      const double r = v->kf->support * (j < nb ? fmax(v->h_build[a], v->h_build[j]) : v->h_build[a]) + v->skin;
+      if (d0 * d0 + d1 * d1 < r * r)
+        row[kept++] = j;
+    }
+    /* each list in index order, so that the sums over pairs within S h do not depend on the skin */
+    sph_operator_sort_row(row, kept);
+    count[a] = (int)kept;
+    l->used += kept;
+  }
+  return SPH_OK;
+}
+
 /* Verlet list: every lattice point b within S max(h_a, h_b) + skin of body particle a at the
  * current positions (h_b = h_a for a fixed layer point; the particle itself included: it enters the
  * kernel sums), so that b is in the list of a exactly when a is in the list of b and the force can
  * gather the transposed entries; the reverse entries, and the evaluation buffers sized to the
- * longest list. h: each row's smoothing length, NULL: the fixed h. */
+ * longest list. h: each row's smoothing length, NULL: the fixed h. The rows' lists by the threads, each
+ * its range of rows into its own verlet_lists, then copied to their places. */
 static int verlet_build(sph_verlet *v, const double *pos, const double *h)
 {
   const int nb = v->lat->n_body, n = v->lat->n;
@@ -102,51 +151,59 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
     v->h_build[a] = h ? h[a] : v->h;
     hmax = fmax(hmax, v->h_build[a]);
   }
+#ifdef _OPENMP
+  const int nt_max = nb >= SPH_OMP_MIN ? omp_get_max_threads() : 1;
+#else
+  const int nt_max = 1;
+#endif
+  if (nt_max > v->nlists) {
+    verlet_lists *l = realloc(v->lists, (size_t)nt_max * sizeof *l);
+    if (!l)
+      return sph_error(SPH_ENOMEM, "out of memory building the Verlet list");
+    memset(l + v->nlists, 0, (size_t)(nt_max - v->nlists) * sizeof *l);
+    v->lists = l, v->nlists = nt_max;
+  }
   const double R = v->kf->support * hmax + v->skin;
   sph_cells *cells = sph_cells_alloc((size_t)n, pos, R);
   if (!cells)
     return sph_error(SPH_ENOMEM, "out of memory building the Verlet list");
-  size_t total = 0, longest = 0;
-  int stored = op->idx != NULL; /* the candidates fitted in the entries allocated: one pass (none yet: two) */
-  for (int a = 0; a < nb; a++) { /* the candidates within R */
-    op->start[a] = (int)total;
-    const size_t room = stored ? op->cap - total : 0;
-    const size_t k = sph_cells_query(cells, pos + 2 * a, room, stored ? op->idx + total : NULL);
-    stored = stored && k <= room;
-    total += k;
-  }
-  op->start[nb] = (int)total;
   int rc = SPH_OK;
-  if (total > op->cap) /* a quarter more: fewer reallocations as the body deforms */
-    rc = sph_operator_reserve(op, total + total / 4);
-  if (rc) {
-    sph_cells_free(cells);
-    return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
+  size_t longest = 0;
+#pragma omp parallel num_threads(nt_max) reduction(max : rc, longest)
+  {
+#ifdef _OPENMP
+    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+#else
+    const int nt = 1, id = 0;
+#endif
+    const int lo = (int)((long)nb * id / nt), hi = (int)((long)nb * (id + 1) / nt);
+    verlet_lists *l = &v->lists[id];
+    int r = verlet_lists_fill(v, cells, pos, lo, hi, l, op->start + 1);
+    for (int a = lo; a < hi; a++)
+      longest = (size_t)op->start[a + 1] > longest ? (size_t)op->start[a + 1] : longest;
+#pragma omp barrier
+#pragma omp single
+    { /* the rows' places (row a's length in start[a + 1] until now) and room for them */
+      op->start[0] = 0;
+      for (int a = 0; a < nb; a++)
+        op->start[a + 1] += op->start[a];
+      const size_t total = (size_t)op->start[nb];
+      if (total > op->cap && sph_operator_reserve(op, total + total / 4)) /* a quarter more: fewer reallocations */
+        r = SPH_ENOMEM;
+    } /* its barrier: the places and the room are there for every thread */
+    if (!r && l->used && op->cap >= (size_t)op->start[nb])
+      memcpy(op->idx + op->start[lo], l->idx, l->used * sizeof *l->idx);
+    rc = r;
   }
-  for (int a = 0; !stored && a < nb; a++)
-    sph_cells_query(cells, pos + 2 * a, (size_t)(op->start[a + 1] - op->start[a]), op->idx + op->start[a]);
   sph_cells_free(cells);
-  size_t kept = 0; /* each list filtered to its pairs, in place (rows only move towards the front) */
-  for (int a = 0; a < nb; a++) {
-    const int e0 = op->start[a], e1 = op->start[a + 1];
-    op->start[a] = (int)kept;
-    for (int e = e0; e < e1; e++) {
-      const int j = op->idx[e];
-      const double d0 = pos[2 * j] - pos[2 * a], d1 = pos[2 * j + 1] - pos[2 * a + 1];
-      const double r = v->kf->support * (j < nb ? fmax(v->h_build[a], v->h_build[j]) : v->h_build[a]) + v->skin;
-      if (d0 * d0 + d1 * d1 < r * r)
-        op->idx[kept++] = j;
-    }
-    longest = kept - (size_t)op->start[a] > longest ? kept - (size_t)op->start[a] : longest;
-  }
-  op->start[nb] = (int)kept;
+  if (!rc && op->cap < (size_t)op->start[nb])
+    rc = SPH_ENOMEM;
+  if (rc)
+    return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
   for (int t = 0; t < v->threads && !rc; t++)
     rc = sph_operator_buffers_reserve(&v->work[t], 2 * SPH_CORRECT_LANES * longest); /* verlet_rows' lanes */
   if (rc)
     return sph_error(SPH_ENOMEM, "out of memory for the Verlet list");
-  /* each list in index order, so that the sums over pairs within S h do not depend on the skin */
-  for (int a = 0; a < nb; a++)
-    sph_operator_sort_row(op->idx + op->start[a], (size_t)(op->start[a + 1] - op->start[a]));
   rc = sph_operator_reverse(op, nb, v->cursor);
   if (rc)
     return rc;

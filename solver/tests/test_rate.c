@@ -664,6 +664,69 @@ static void test_updated_without_moves(void **state)
   sph_series_free(&b);
 }
 
+/* The Verlet list of a moved 41 x 41 lattice (above SPH_OMP_MIN) with h per row, built on one thread and on
+ * two (each thread its rows' lists): row a holds exactly the points within S max(h_a, h_b) + skin (by all
+ * pairs), in index order, and the two builds agree entry for entry, with the same reverse entries and g */
+static void test_verlet_threads(void **state)
+{
+  (void)state;
+  const int clamp[4] = {0, 0, 0, 1};
+  sph_lattice *l = sph_lattice_alloc(1, 1, 41, 41, clamp, 2);
+  const int nb = l->n_body, n = l->n;
+  assert_true(nb >= 1024);
+  const double h0 = 1.3 * l->dx, S = sph_kernel_cubic.support, skin = 0.3 * h0;
+  double *pos = malloc(2 * (size_t)n * sizeof *pos), *V = malloc((size_t)n * sizeof *V);
+  double *hs = malloc((size_t)nb * sizeof *hs);
+  for (int a = 0; a < n; a++) {
+    const double X = l->X[2 * a], Y = l->X[2 * a + 1], q = a < nb ? 1.0 : 0.0;
+    pos[2 * a] = X + q * 0.05 * Y * Y, pos[2 * a + 1] = Y + q * 0.02 * sin(3 * X);
+    V[a] = l->V[a];
+  }
+  for (int a = 0; a < nb; a++)
+    hs[a] = h0 * (1.0 + 0.1 * l->X[2 * a]);
+  sph_verlet *v[2];
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+#endif
+  for (int t = 0; t < 2; t++) {
+#ifdef _OPENMP
+    omp_set_num_threads(t + 1);
+#endif
+    v[t] = sph_verlet_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h0, 0, skin);
+    assert_int_equal(sph_verlet_update(v[t], pos, V, hs, NULL, NULL), 0);
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+  const sph_operator *o1 = sph_verlet_operator(v[0]), *o2 = sph_verlet_operator(v[1]);
+  for (int a = 0; a < nb; a++) {
+    int e = o1->start[a];
+    for (int j = 0; j < n; j++) { /* every point within the pair's radius, in index order, and no other */
+      const double d0 = pos[2 * j] - pos[2 * a], d1 = pos[2 * j + 1] - pos[2 * a + 1];
+      const double r = S * (j < nb ? fmax(hs[a], hs[j]) : hs[a]) + skin;
+      if (d0 * d0 + d1 * d1 < r * r) {
+        assert_true(e < o1->start[a + 1]);
+        assert_int_equal(o1->idx[e++], j);
+      }
+    }
+    assert_int_equal(e, o1->start[a + 1]);
+  }
+  assert_int_equal(o2->start[nb], o1->start[nb]);
+  for (int a = 0; a <= nb; a++)
+    assert_int_equal(o2->start[a], o1->start[a]);
+  for (int e = 0; e < o1->start[nb]; e++) {
+    assert_int_equal(o2->idx[e], o1->idx[e]);
+    assert_int_equal(o2->reverse[e], o1->reverse[e]);
+    assert_true(o2->g[2 * e] == o1->g[2 * e] && o2->g[2 * e + 1] == o1->g[2 * e + 1]);
+  }
+  sph_verlet_free(v[0]);
+  sph_verlet_free(v[1]);
+  free(pos);
+  free(V);
+  free(hs);
+  sph_lattice_free(l);
+}
+
 static void test_verlet_rows(void **state)
 {
   (void)state;
@@ -743,7 +806,7 @@ int main(void)
       cmocka_unit_test(test_swing_rate_vs_referential),
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
-      cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_band_power_balance),
+      cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_verlet_threads),  cmocka_unit_test(test_band_power_balance),
       cmocka_unit_test(test_band_limits),    cmocka_unit_test(test_band_unit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
