@@ -107,10 +107,19 @@ static int verlet_lists_fill(const sph_verlet *v, const sph_cells *cells, const 
 {
   const int nb = v->lat->n_body;
   l->used = 0;
+  if (!l->idx) { /* a first guess of the room: the lists grow as they need */
+    l->cap = 32 * (size_t)(hi - lo) + 64;
+    if (!(l->idx = malloc(l->cap * sizeof *l->idx))) {
+      l->cap = 0;
+      for (int b = lo; b < hi; b++)
+        count[b] = 0;
+      return SPH_ENOMEM;
+    }
+  }
   for (int a = lo; a < hi; a++) {
     size_t k;
     while ((k = sph_cells_query(cells, pos + 2 * a, l->cap - l->used, l->idx + l->used)) > l->cap - l->used) {
-      const size_t cap = 2 * l->cap > l->used + k ? 2 * l->cap : l->used + k;
+      const size_t more = l->cap + l->cap / 4, cap = more > l->used + k ? more : l->used + k; /* a quarter more */
       int *idx = realloc(l->idx, cap * sizeof *idx);
       if (!idx) {
         for (int b = a; b < hi; b++) /* the rows not listed: empty, so that the others' places stay in range */
