@@ -15,9 +15,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "sph_clock.h"
 #include "sph_error.h"
@@ -238,12 +235,8 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
   int first = nb; /* the first particle with J <= 0 */
 #pragma omp parallel reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
-#ifdef _OPENMP
-    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
-#else
-    const int nt = 1, id = 0;
-#endif
-    const int lo = (int)((long)nb * id / nt), hi = (int)((long)nb * (id + 1) / nt);
+    int lo, hi;
+    sph_parallel_range(nb, &lo, &hi);
     const double *st = m->nstate ? m->state + (size_t)m->nstate * lo : NULL;
     const size_t bad = sph_material_piola(&m->p.mat, (size_t)(hi - lo), m->F + 4 * lo, st, m->lat->V + lo,
                                           m->Pi + 4 * lo, NULL);

@@ -8,10 +8,6 @@
 #include "sph_error.h"
 #include "sph_parallel.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 void sph_model_free(sph_model *m)
 {
   if (!m)
@@ -115,12 +111,8 @@ int sph_model_stress(sph_model *m, double *psi, int *bad_particle)
   int bad = 0;
 #pragma omp parallel reduction(max : bad) if (nb >= SPH_OMP_MIN)
   {
-#ifdef _OPENMP
-    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
-#else
-    const int nt = 1, id = 0;
-#endif
-    const int lo = (int)((long)nb * id / nt), hi = (int)((long)nb * (id + 1) / nt);
+    int lo, hi;
+    sph_parallel_range(nb, &lo, &hi);
     const double *st = m->nstate ? m->state + (size_t)m->nstate * lo : NULL;
     const size_t b = sph_material_piola(&m->p.mat, (size_t)(hi - lo), m->F + 4 * lo, st, m->lat->V + lo,
                                         m->Pi + 4 * lo, psi ? psi + lo : NULL);

@@ -2,6 +2,10 @@
 #ifndef SPH_PARALLEL_H
 #define SPH_PARALLEL_H
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 /* Particle loops run in parallel only above this many particles: below it the threads' start-up and
  * barriers cost more than the loop, and far more on a loaded machine. Measured on 2 idle cores (swing,
  * built with -DSPH_OMP_MIN=256, two threads against one): the lattice path 0.88x at 441, 0.95x at 625,
@@ -28,6 +32,19 @@
 #else
 #define SPH_SIMD
 #endif
+
+/* The calling thread's share lo <= i < hi of n items in a parallel region (contiguous, in thread order;
+ * all of them outside one); returns the thread's number. */
+static inline int sph_parallel_range(int n, int *lo, int *hi)
+{
+#ifdef _OPENMP
+  const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+#else
+  const int nt = 1, id = 0;
+#endif
+  *lo = (int)((long)n * id / nt), *hi = (int)((long)n * (id + 1) / nt);
+  return id;
+}
 
 /* A function the compiler is not to inline: a sweep whose loops vectorise better compiled on their own
  * than inlined into a larger caller. */

@@ -180,13 +180,8 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   size_t longest = 0;
 #pragma omp parallel num_threads(nt_max) reduction(max : rc, longest)
   {
-#ifdef _OPENMP
-    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
-#else
-    const int nt = 1, id = 0;
-#endif
-    const int lo = (int)((long)nb * id / nt), hi = (int)((long)nb * (id + 1) / nt);
-    verlet_lists *l = &v->lists[id];
+    int lo, hi;
+    verlet_lists *l = &v->lists[sph_parallel_range(nb, &lo, &hi)];
     int r = verlet_lists_fill(v, cells, pos, lo, hi, l, op->start + 1);
     for (int a = lo; a < hi; a++)
       longest = (size_t)op->start[a + 1] > longest ? (size_t)op->start[a + 1] : longest;

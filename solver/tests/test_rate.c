@@ -5,10 +5,6 @@
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_matrix.h>
 #include <math.h>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 #include <stdio.h>
 #include <string.h>
 
@@ -182,13 +178,9 @@ static void test_first_inverted(void **state)
   double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
   assert_non_null(y);
   assert_non_null(dy);
-#ifdef _OPENMP
-  const int threads = omp_get_max_threads();
-#endif
+  const int threads = test_set_threads(1);
   for (int nt = 1; nt <= 2; nt++) {
-#ifdef _OPENMP
-    omp_set_num_threads(nt);
-#endif
+    test_set_threads(nt);
     for (int k = 0; k < 2; k++) {
       assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
       const int inverted[2] = {1500, 300};
@@ -202,9 +194,7 @@ static void test_first_inverted(void **state)
       assert_non_null(strstr(sph_error_message(), want));
     }
   }
-#ifdef _OPENMP
-  omp_set_num_threads(threads);
-#endif
+  test_set_threads(threads);
   free(y);
   free(dy);
   sph_model_free(m);
@@ -685,19 +675,13 @@ static void test_verlet_threads(void **state)
   for (int a = 0; a < nb; a++)
     hs[a] = h0 * (1.0 + 0.1 * l->X[2 * a]);
   sph_verlet *v[2];
-#ifdef _OPENMP
-  const int threads = omp_get_max_threads();
-#endif
+  const int threads = test_set_threads(1);
   for (int t = 0; t < 2; t++) {
-#ifdef _OPENMP
-    omp_set_num_threads(t + 1);
-#endif
+    test_set_threads(t + 1);
     v[t] = sph_verlet_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h0, 0, skin);
     assert_int_equal(sph_verlet_update(v[t], pos, V, hs, NULL, NULL), 0);
   }
-#ifdef _OPENMP
-  omp_set_num_threads(threads);
-#endif
+  test_set_threads(threads);
   const sph_operator *o1 = sph_verlet_operator(v[0]), *o2 = sph_verlet_operator(v[1]);
   for (int a = 0; a < nb; a++) {
     int e = o1->start[a];

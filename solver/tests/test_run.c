@@ -3,9 +3,6 @@
 
 #include <math.h>
 #include <stdlib.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "sph_kernel.h"
 #include "sph_model.h"
@@ -183,13 +180,9 @@ static void test_state_scan(void **state)
   const sph_rk3_split splits[3] = {{.units = 41, .per_unit = 41, .nseg = 2, .width = {2, 2}},
                                    {.units = nb, .per_unit = 1, .nseg = 2, .width = {2, 2}},
                                    {.units = 8, .per_unit = 100, .nseg = 2, .width = {2, 2}}};
-#ifdef _OPENMP
-  const int threads = omp_get_max_threads();
-#endif
+  const int threads = test_set_threads(1);
   for (int nt = 1; nt <= 2; nt++) {
-#ifdef _OPENMP
-    omp_set_num_threads(nt);
-#endif
+    test_set_threads(nt);
     for (int k = 0; k < 3; k++) {
       double vmax = -1.0;
       int fastest = -1, bad = 0;
@@ -209,9 +202,7 @@ static void test_state_scan(void **state)
       assert_int_equal(bad, 1100);
     }
   }
-#ifdef _OPENMP
-  omp_set_num_threads(threads);
-#endif
+  test_set_threads(threads);
   free(y);
   sph_model_free(m);
 }

@@ -17,6 +17,24 @@
 #include "sph_model.h"
 #include "sph_run.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* The number of threads of the next parallel regions; returns the number before (1 without OpenMP,
+ * where it does nothing). */
+static inline int test_set_threads(int n)
+{
+#ifdef _OPENMP
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(n);
+  return before;
+#else
+  (void)n;
+  return 1;
+#endif
+}
+
 /* A valid base case: the swing configuration, edited by the tests through --set overrides. */
 static const char test_base_case[] =
     "[case]\nname = test\n[geometry]\nW = 1\nH = 1\nclamped = bottom\n"
