@@ -289,10 +289,21 @@ static int referential_rhs_team(sph_model *m, referential_lattice *d, const doub
  * in a parallel region of its own above SPH_OMP_MIN particles. */
 static int referential_rhs_lattice(sph_model *m, referential_lattice *d, const double *y, double *dydt)
 {
+  /* a model whose stencil rows were not released (sph_model_alloc alone, not sph_run) sweeps the full rows:
+   * their transposed entries are stored at its first right-hand side (sph_run's team never sees that) */
+  const int unreleased = !m->ref->stencil && !m->ref->g_transposed;
 #ifdef _OPENMP
-  if (omp_in_parallel())
+  if (omp_in_parallel()) {
+    if (unreleased) {
+#pragma omp master
+      sph_error(SPH_EINVAL, "the lattice path in a team before its stencil rows were released");
+      return SPH_EINVAL;
+    }
     return referential_rhs_team(m, d, y, dydt);
+  }
 #endif
+  if (unreleased && sph_operator_transpose(m->ref))
+    return SPH_ENOMEM;
   int rc = SPH_OK;
 #pragma omp parallel if (m->nb >= SPH_OMP_MIN)
   {

@@ -37,8 +37,8 @@ static void traction_operator(sph_load *l, const sph_case *c, const sph_model *m
       continue;
     double B0 = lat->V[a] * m->ref->S[2 * a], B1 = lat->V[a] * m->ref->S[2 * a + 1];
     for (int e = m->ref->start[a]; e < m->ref->start[a + 1]; e++) {
-      B0 -= lat->V[m->ref->idx[e]] * m->ref->g_transposed[2 * e];
-      B1 -= lat->V[m->ref->idx[e]] * m->ref->g_transposed[2 * e + 1];
+      B0 -= lat->V[m->ref->idx[e]] * sph_operator_transposed(m->ref, e, 0);
+      B1 -= lat->V[m->ref->idx[e]] * sph_operator_transposed(m->ref, e, 1);
     }
     l->edge_p[l->n_edge] = a;
     l->edge_nl[2 * l->n_edge] = -B0;

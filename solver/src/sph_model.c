@@ -66,10 +66,13 @@ sph_model *sph_model_alloc(const sph_physics *p, int nx, int ny)
     m->mass[a] = p->rho0 * m->lat->V[a];
   for (size_t a = 0; a < nb && m->nstate; a++)
     memcpy(m->state + (size_t)m->nstate * a, p->mat.type->state0, (size_t)m->nstate * sizeof *m->state);
-  m->ref = sph_operator_reference_alloc(m->lat, p->kernel, p->kernel_function, m->h, p->fd_dh);
+  /* the referential form's lattice path keeps the transposed entries of a few rows only (sph_stencil_release):
+   * the full g_transposed is stored only if the form takes the general rows */
+  const int lattice = p->form == &sph_form_referential && !p->operator_general;
+  m->ref = sph_operator_reference_alloc(m->lat, p->kernel, p->kernel_function, m->h, p->fd_dh, !lattice);
   if (m->ref)
     m->hourglass = sph_hourglass_alloc(m->lat, m->ref, p->kernel_function, m->h, p->hg_coeff * sph_material_young(&p->mat));
-  if (!m->ref || !m->hourglass || p->form->alloc(m)) {
+  if (!m->ref || !m->hourglass || p->form->alloc(m) || (!m->form_data && sph_operator_transpose(m->ref))) {
     sph_model_free(m);
     return NULL;
   }

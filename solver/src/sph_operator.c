@@ -81,10 +81,20 @@ void sph_operator_fill_transposed(sph_operator *op)
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++)
     for (int e = op->start[a]; e < op->start[a + 1]; e++) {
-      const int f = op->reverse[e];
-      op->g_transposed[2 * e] = f >= 0 ? op->g[2 * f] : 0.0;
-      op->g_transposed[2 * e + 1] = f >= 0 ? op->g[2 * f + 1] : 0.0;
+      op->g_transposed[2 * e] = sph_operator_transposed(op, e, 0);
+      op->g_transposed[2 * e + 1] = sph_operator_transposed(op, e, 1);
     }
+}
+
+int sph_operator_transpose(sph_operator *op)
+{
+  if (op->g_transposed)
+    return SPH_OK;
+  op->g_transposed = malloc(2 * (op->cap ? op->cap : 1) * sizeof *op->g_transposed);
+  if (!op->g_transposed)
+    return sph_error(SPH_ENOMEM, "out of memory for the transposed gradient operator");
+  sph_operator_fill_transposed(op);
+  return SPH_OK;
 }
 
 int sph_operator_buffers_reserve(sph_operator_buffers *b, size_t cap)
@@ -137,7 +147,7 @@ static long operator_neighbours(const sph_lattice *l, const sph_cells *cells, in
  * at X_a from the neighbours' lattice offsets; entries kept for body neighbours b != a, the rest
  * enters S_a only. */
 sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, const sph_kernel_type *kf,
-                                           double h, double fd_dh)
+                                           double h, double fd_dh, int transposed)
 {
   const int nb = l->n_body;
   sph_operator *op = calloc(1, sizeof *op);
@@ -163,6 +173,10 @@ sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel
   if (!rc) {
     op->start[nb] = (int)total;
     rc = sph_operator_reserve(op, total);
+  }
+  if (!rc && !transposed) { /* never written: no memory of the process */
+    free(op->g_transposed);
+    op->g_transposed = NULL;
   }
   size_t e = 0;
   for (int a = 0; a < nb && !rc; a++) {
@@ -204,7 +218,7 @@ sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel
     while (op->upper[a] < op->start[a + 1] && op->idx[op->upper[a]] < a)
       op->upper[a]++;
   }
-  if (!rc)
+  if (!rc && transposed)
     sph_operator_fill_transposed(op);
   sph_operator_buffers_free(&buf);
   sph_cells_free(cells);

@@ -27,9 +27,14 @@ typedef struct {
 } sph_operator;
 
 /* The kernel's gradients (mode kernel, kernel function kf) at the reference positions: body
- * neighbours b != a within the support kf->support h; the layers and body share S_a. NULL with sph_error_message() set. */
+ * neighbours b != a within the support kf->support h; the layers and body share S_a; transposed: 0 leaves
+ * g_transposed NULL (sph_operator_transpose stores it; sph_operator_transposed reads it from g and
+ * reverse meanwhile), which a path that needs it for a few rows only spares. NULL with
+ * sph_error_message() set. */
 sph_operator *sph_operator_reference_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, const sph_kernel_type *kf,
-                                           double h, double fd_dh);
+                                           double h, double fd_dh, int transposed);
+/* g_transposed stored if it is not (reverse needed). SPH_ENOMEM with the message set. */
+int sph_operator_transpose(sph_operator *op);
 void sph_operator_free(sph_operator *op);
 
 /* Helpers of the operators' builders (sph_verlet too). */
@@ -51,6 +56,14 @@ typedef struct {
 } sph_operator_buffers;
 int sph_operator_buffers_reserve(sph_operator_buffers *b, size_t cap);
 void sph_operator_buffers_free(sph_operator_buffers *b);
+
+/* Component k of entry e's transposed gradient, g of the entry b->a (0 if b is a layer), from g and reverse:
+ * the number g_transposed holds */
+static inline double sph_operator_transposed(const sph_operator *op, int e, int k)
+{
+  const int f = op->reverse[e];
+  return f >= 0 ? op->g[2 * f + k] : 0.0;
+}
 
 /* G = sum_b w_b (x) g_ab over row a of op, in the row's order (w: 2 numbers a particle); the entries by
  * pointers that step with them, the sums in registers (G may alias w for the compiler) */

@@ -256,6 +256,12 @@ sph_stencil *sph_stencil_alloc(const sph_lattice *l, const sph_operator *ref, co
   return s;
 }
 
+/* component c of entry e: g, or with transposed the transposed entry (by g and reverse: sph_operator_transposed) */
+static inline double stencil_band_entry(const sph_operator *ref, int e, int c, int transposed)
+{
+  return transposed ? sph_operator_transposed(ref, e, c) : ref->g[2 * e + c];
+}
+
 /* the reference row of a0 as a stencil when every row a = a0 + t stride, 0 <= t < n (a band line) has its
  * offsets, entries (g_transposed with transposed, else g) and S bit for bit and no layer; NULL if not
  * (or out of memory: the rows serve either way) */
@@ -263,18 +269,21 @@ static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *r
                                      int transposed)
 {
   const int nb = ref->rows, e0 = ref->start[a0], K = ref->start[a0 + 1] - e0;
-  const double *G = transposed ? ref->g_transposed : ref->g;
   if (K < 1)
     return NULL;
   for (int a = a0; a < a0 + n * stride; a += stride) {
     const int e1 = ref->start[a];
-    if (ref->start[a + 1] - e1 != K || memcmp(ref->S + 2 * a, ref->S + 2 * a0, 2 * sizeof *ref->S) ||
-        memcmp(G + 2 * e1, G + 2 * e0, 2 * (size_t)K * sizeof *G))
+    if (ref->start[a + 1] - e1 != K || memcmp(ref->S + 2 * a, ref->S + 2 * a0, 2 * sizeof *ref->S))
       return NULL;
     for (int e = 0; e < K; e++) {
       const int b = ref->idx[e1 + e], d = abs(b - a);
       if (b >= nb || b - a != ref->idx[e0 + e] - a0 || d < 1 || d > s->dmax || s->half[d - 1] < 0)
         return NULL;
+      for (int c = 0; c < 2; c++) { /* bit for bit */
+        const double x = stencil_band_entry(ref, e1 + e, c, transposed), y = stencil_band_entry(ref, e0 + e, c, transposed);
+        if (memcmp(&x, &y, sizeof x))
+          return NULL;
+      }
     }
   }
   sph_stencil *r = calloc(1, sizeof *r);
@@ -296,8 +305,8 @@ static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *r
   for (int e = 0; e < K; e++) {
     r->off[e] = ref->idx[e0 + e] - a0;
     r->q[e] = s->half[abs(r->off[e]) - 1];
-    rg[2 * e] = G[2 * (e0 + e)];
-    rg[2 * e + 1] = G[2 * (e0 + e) + 1];
+    rg[2 * e] = stencil_band_entry(ref, e0 + e, 0, transposed);
+    rg[2 * e + 1] = stencil_band_entry(ref, e0 + e, 1, transposed);
   }
   r->S[0] = ref->S[2 * a0];
   r->S[1] = ref->S[2 * a0 + 1];
@@ -401,8 +410,8 @@ int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
       idx[n] = ref->idx[e];
       g[2 * n] = ref->g[2 * e];
       g[2 * n + 1] = ref->g[2 * e + 1];
-      gT[2 * n] = ref->g_transposed[2 * e];
-      gT[2 * n + 1] = ref->g_transposed[2 * e + 1];
+      gT[2 * n] = sph_operator_transposed(ref, e, 0);
+      gT[2 * n + 1] = sph_operator_transposed(ref, e, 1);
       if (k)
         k[n] = (*stiffness)[e];
       if (slot) {

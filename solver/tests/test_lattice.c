@@ -354,7 +354,7 @@ static void test_stencil_rows(void **state)
     sph_lattice *l = sph_lattice_alloc(t ? 2.5 : 1.0, 1.0, nx, ny, t ? left : no_clamp, t);
     assert_non_null(l);
     const double h = 1.3 * l->dx;
-    sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h, 0.0);
+    sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h, 0.0, 1);
     assert_non_null(op);
     int applies;
     sph_stencil *st = sph_stencil_alloc(l, op, NULL, sph_kernel_cubic.support * h, &applies);
@@ -403,11 +403,48 @@ static void test_stencil_rows(void **state)
     sph_lattice_free(l);
   }
   sph_lattice *l = sph_lattice_alloc(1.0, 1.0, 9, 9, no_clamp, 0);
-  sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, 1.3 * l->dx, 0.0);
+  sph_operator *op = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, 1.3 * l->dx, 0.0, 1);
   int applies = -1;
   assert_null(sph_stencil_alloc(l, op, NULL, sph_kernel_cubic.support * 1.3 * l->dx, &applies));
   assert_int_equal(applies, 0);
   sph_operator_free(op);
+  sph_lattice_free(l);
+}
+
+/* The reference operator without its stored transposed entries (the lattice path's, until it releases
+ * its stencil rows): every entry read from g and reverse, and every stored one of the operator built with
+ * them, is the g of the entry b->a found by a search of row b, bit for bit; sph_operator_transpose stores
+ * the same array (a clamped 2 x 1 rectangle) */
+static void test_deferred_transpose(void **state)
+{
+  (void)state;
+  const int clamp[4] = {0, 0, 0, 1};
+  sph_lattice *l = sph_lattice_alloc(2.0, 1.0, 21, 11, clamp, 2);
+  const double h = 1.3 * l->dx;
+  sph_operator *full = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h, 0.0, 1);
+  sph_operator *late = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h, 0.0, 0);
+  assert_non_null(full);
+  assert_non_null(late);
+  assert_null(late->g_transposed);
+  const int ne = full->start[full->rows];
+  assert_int_equal(late->start[late->rows], ne);
+  for (int a = 0; a < full->rows; a++)
+    for (int e = full->start[a]; e < full->start[a + 1]; e++) {
+      const int b = full->idx[e];
+      int f = -1; /* the entry b->a, by a search of row b */
+      for (int q = full->start[b]; q < full->start[b + 1]; q++)
+        f = full->idx[q] == a ? q : f;
+      assert_true(f >= 0);
+      for (int k = 0; k < 2; k++) {
+        const double x = sph_operator_transposed(late, e, k);
+        assert_memory_equal(&x, &full->g[2 * f + k], sizeof x);
+        assert_memory_equal(&full->g_transposed[2 * e + k], &full->g[2 * f + k], sizeof x);
+      }
+    }
+  assert_int_equal(sph_operator_transpose(late), 0);
+  assert_memory_equal(late->g_transposed, full->g_transposed, 2 * (size_t)ne * sizeof *full->g_transposed);
+  sph_operator_free(full);
+  sph_operator_free(late);
   sph_lattice_free(l);
 }
 
@@ -417,6 +454,6 @@ int main(void)
                                      cmocka_unit_test(test_swing),
                                      cmocka_unit_test(test_mms), cmocka_unit_test(test_rectangle),
                                      cmocka_unit_test(test_general_only), cmocka_unit_test(test_threads),
-                                     cmocka_unit_test(test_current_forms)};
+                                     cmocka_unit_test(test_current_forms), cmocka_unit_test(test_deferred_transpose)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
