@@ -232,20 +232,9 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
                       double *dydt, double t1, double *G)
 {
   const int nb = m->nb;
-  int first = nb; /* the first particle with J <= 0 */
-#pragma omp parallel reduction(min : first) if (nb >= SPH_OMP_MIN)
-  {
-    int lo, hi;
-    sph_parallel_range(nb, &lo, &hi);
-    const double *st = m->nstate ? m->state + (size_t)m->nstate * lo : NULL;
-    const size_t bad = sph_material_piola(&m->p.mat, (size_t)(hi - lo), m->F + 4 * lo, st, m->lat->V + lo,
-                                          m->Pi + 4 * lo, NULL);
-    if (bad)
-      first = lo + (int)bad - 1;
-  }
-  if (first < nb)
-    return sph_error(SPH_EJAC, "J <= 0 at particle %d, reference position (%g, %g)", first, m->lat->X[2 * first],
-                     m->lat->X[2 * first + 1]);
+  const int rc = sph_model_stress(m, NULL, NULL);
+  if (rc)
+    return rc;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
     /* rate: V sigma = V0 P F^T (the Kirchhoff stress times V0); a band row: T_a = V0_a P_a through the

@@ -111,8 +111,8 @@ void sph_model_deformation(sph_model *m, const double *y) { m->p.form->deformati
 int sph_model_stress(sph_model *m, double *psi, int *bad_particle)
 {
   const int nb = m->nb;
-  int bad = 0;
-#pragma omp parallel reduction(max : bad) if (nb >= SPH_OMP_MIN)
+  int first = nb; /* the first particle with J <= 0 (each thread's first, the least of them) */
+#pragma omp parallel reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
     int lo, hi;
     sph_parallel_range(nb, &lo, &hi);
@@ -120,10 +120,10 @@ int sph_model_stress(sph_model *m, double *psi, int *bad_particle)
     const size_t b = sph_material_piola(&m->p.mat, (size_t)(hi - lo), m->F + 4 * lo, st, m->lat->V + lo,
                                         m->Pi + 4 * lo, psi ? psi + lo : NULL);
     if (b)
-      bad = lo + (int)b;
+      first = lo + (int)b - 1;
   }
-  if (bad) {
-    const int a = bad - 1;
+  if (first < nb) {
+    const int a = first;
     const double *F = m->F + 4 * a;
     if (bad_particle)
       *bad_particle = a;
