@@ -99,34 +99,34 @@ void sph_verlet_skip(sph_verlet *v, const unsigned char *skip) { v->skip = skip;
 const sph_operator *sph_verlet_operator(const sph_verlet *v) { return v->op; }
 long sph_verlet_builds(const sph_verlet *v) { return v->builds; }
 
+/* room for at least need entries in l, a quarter more than it had (fewer reallocations as the body deforms) */
+static int verlet_lists_grow(verlet_lists *l, size_t need)
+{
+  const size_t more = l->cap + l->cap / 4, cap = more > need ? more : need;
+  int *idx = realloc(l->idx, cap * sizeof *idx);
+  if (!idx)
+    return SPH_ENOMEM;
+  l->idx = idx, l->cap = cap;
+  return SPH_OK;
+}
+
 /* The lists of rows lo <= a < hi into l, one after the other: the candidates within R of the cell list kept
  * where |x_b - x_a| < S max(h_a, h_b) + skin (h_b = h_a for a layer point), in index order; count[a] the
- * length of row a. SPH_ENOMEM if l cannot grow. */
+ * length of row a. SPH_ENOMEM if l cannot grow (the rows not listed then count 0, so that the others'
+ * places stay in range). */
 static int verlet_lists_fill(const sph_verlet *v, const sph_cells *cells, const double *pos, int lo, int hi,
                              verlet_lists *l, int *count)
 {
   const int nb = v->lat->n_body;
   l->used = 0;
-  if (!l->idx) { /* a first guess of the room: the lists grow as they need */
-    l->cap = 32 * (size_t)(hi - lo) + 64;
-    if (!(l->idx = malloc(l->cap * sizeof *l->idx))) {
-      l->cap = 0;
-      for (int b = lo; b < hi; b++)
-        count[b] = 0;
-      return SPH_ENOMEM;
-    }
-  }
+  int rc = l->idx ? SPH_OK : verlet_lists_grow(l, 32 * (size_t)(hi - lo) + 64); /* a first guess of the room */
   for (int a = lo; a < hi; a++) {
-    size_t k;
-    while ((k = sph_cells_query(cells, pos + 2 * a, l->cap - l->used, l->idx + l->used)) > l->cap - l->used) {
-      const size_t more = l->cap + l->cap / 4, cap = more > l->used + k ? more : l->used + k; /* a quarter more */
-      int *idx = realloc(l->idx, cap * sizeof *idx);
-      if (!idx) {
-        for (int b = a; b < hi; b++) /* the rows not listed: empty, so that the others' places stay in range */
-          count[b] = 0;
-        return SPH_ENOMEM;
-      }
-      l->idx = idx, l->cap = cap;
+    size_t k = 0;
+    while (!rc && (k = sph_cells_query(cells, pos + 2 * a, l->cap - l->used, l->idx + l->used)) > l->cap - l->used)
+      rc = verlet_lists_grow(l, l->used + k);
+    if (rc) {
+      count[a] = 0;
+      continue;
     }
     int *row = l->idx + l->used;
     size_t kept = 0; /* filtered in place */
@@ -142,7 +142,7 @@ static int verlet_lists_fill(const sph_verlet *v, const sph_cells *cells, const 
     count[a] = (int)kept;
     l->used += kept;
   }
-  return SPH_OK;
+  return rc;
 }
 
 /* Verlet list: every lattice point b within S max(h_a, h_b) + skin of body particle a at the

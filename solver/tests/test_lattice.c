@@ -179,12 +179,11 @@ static void test_threads(void **state)
   const char *path = case_file(test_base_case);
   const char *set[] = {"time.end=0.05", "time.output=0.01", "sph.particles=2304", NULL};
   sph_series one, two;
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
+  const int threads = test_set_threads(1);
   run(path, set, "sph.operator=auto", 1, &one);
-  omp_set_num_threads(2);
+  test_set_threads(2);
   run(path, set, "sph.operator=auto", 1, &two);
-  omp_set_num_threads(threads);
+  test_set_threads(threads);
   assert_int_equal(one.nrows, two.nrows);
   assert_true(one.nrows > 1);
   for (int j = 0; j < one.ncol; j++) {
@@ -232,10 +231,9 @@ static void test_current_forms(void **state)
   compare_paths("updated 441, update_stretch 0.01", path, updated, 1);
   compare_paths("rate 2304", path, large, 1);
 #ifdef _OPENMP
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(2);
+  const int threads = test_set_threads(2);
   compare_paths("rate 2304, two threads", path, large, 1);
-  omp_set_num_threads(threads);
+  test_set_threads(threads);
 #endif
   unlink(path);
 }

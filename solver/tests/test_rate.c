@@ -161,9 +161,9 @@ static void rate_power(const sph_model *m, const double *y, const double *dy, do
   }
 }
 
-/* The stress pass of the rate form names the first particle with J <= 0 on one thread and on two (41 x 41,
- * above SPH_OMP_MIN: the pass runs by thread ranges): F inverted at particles 1500 and 300, then at 1500
- * alone (the second thread's range on two) */
+/* The rate form's stress pass (sph_model_stress, shared with the referential form) names the first
+ * particle with J <= 0 on one thread and on two (41 x 41, above SPH_OMP_MIN: the pass runs by thread
+ * ranges): F inverted at particles 1500 and 300, then at 1500 alone (the second thread's range on two) */
 static void test_first_inverted(void **state)
 {
   (void)state;
