@@ -134,7 +134,8 @@ int main(int argc, char **argv)
 {
   if (argc < 2 || argv[1][0] == '-') {
     fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--budget PS] [--operator auto|general|both]\n"
-                    "                 [--threads 1|all|both] [--processes N] [--repeat N] [--set section.key=value ...]\n"
+                    "                 [--threads 1|all|both] [--processes N] [--repeat N]\n"
+                    "                 [--set section.key=value ...]\n"
                     "Runs each resolution for about PS particle-steps (default 2e7, at least 20 steps) with\n"
                     "each operator path (default both: sph.operator = auto, then general) and thread count\n"
                     "(default both: one, then all), and prints particle-steps/s and the phase split; with\n"

@@ -185,9 +185,10 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
  * particle inner (vectorised; stride 1 along a row, nx down a band column); each particle's sums still
  * run over k in order, the same sums as the particle-outer loop bit for bit. Without stress (a compile-time
  * constant) h only. */
-static SPH_ALWAYS_INLINE void force_lattice_sums(const sph_force_terms *t, const sph_stencil *st, int c0, int n, const int stride,
-                                      double *restrict f0, double *restrict f1, double *restrict h0,
-                                      double *restrict h1, const int ganz, const int stress)
+static SPH_ALWAYS_INLINE void force_lattice_sums(const sph_force_terms *t, const sph_stencil *st, int c0, int n,
+                                                const int stride, double *restrict f0, double *restrict f1,
+                                                double *restrict h0, double *restrict h1, const int ganz,
+                                                const int stress)
 {
   const int K = st->K, nb = t->nb, *off = st->off;
   const double *gT = st->gT, *P = t->T_planes, *X = t->x_planes, *hs = t->hg_half;

@@ -52,13 +52,15 @@ double sph_force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx
  * t->x_planes), the others by their rows, the scalars from t->hg_half. The same sums in the same order as
  * the hourglass force of sph_force_adjoint, so equal to it bit for bit; threads as sph_force_lattice. */
 void sph_force_hourglass_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, double *hg_force);
+
 /* The adjoint force of an operator whose row a is row a of cur->op or of the reference operator ref->op
  * (= ref->ref), the stress of each row in the T of its own operator and 0 in the other's:
  * f_c = -sum_a cur.T_a g_ac + cur.T_c S_c - sum_a ref.T_a g0_ac + ref.T_c S0_c (eq. 5 of each) plus ref's
- * hourglass force (from ref.hg_scalar, or ref.hg_force); outputs as sph_force_adjoint. ref.T = 0: sph_force_adjoint on cur (hourglass on ref's
- * lists) bit for bit up to the sign of zeros; cur.T = 0: sph_force_adjoint on ref likewise. Without ref's
- * scalars, ref's rows flagged 0 by ref.rows are not summed (their sums are exact zeros). With G, also
- * G_c = sum_a v_a (x) g_ca over the body entries of row c of cur.op, as sph_force_adjoint_gradient. */
+ * hourglass force (from ref.hg_scalar, or ref.hg_force); outputs as sph_force_adjoint. ref.T = 0:
+ * sph_force_adjoint on cur (hourglass on ref's lists) bit for bit up to the sign of zeros; cur.T = 0:
+ * sph_force_adjoint on ref likewise. Without ref's scalars, ref's rows flagged 0 by ref.rows are not
+ * summed (their sums are exact zeros). With G, also G_c = sum_a v_a (x) g_ca over the body entries of
+ * row c of cur.op, as sph_force_adjoint_gradient. */
 double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,
                                double *G);
 

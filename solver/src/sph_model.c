@@ -141,7 +141,8 @@ double sph_model_hg_residual(const sph_model *m, const double *u, int a)
 sph_stencil *sph_model_stencil_alloc(sph_model *m, int *rc)
 {
   int applies;
-  sph_stencil *st = sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, m->p.kernel_function->support * m->h, &applies);
+  sph_stencil *st =
+      sph_stencil_alloc(m->lat, m->ref, m->hourglass->stiffness, m->p.kernel_function->support * m->h, &applies);
   *rc = !st && applies ? SPH_ENOMEM : SPH_OK;
   if (st && m->p.hourglass == SPH_HG_FORCE && (*rc = sph_hourglass_use_lattice(m->hourglass, st->Kh))) {
     sph_stencil_free(st);

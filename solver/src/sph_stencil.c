@@ -280,7 +280,8 @@ static sph_stencil *stencil_band_row(const sph_stencil *s, const sph_operator *r
       if (b >= nb || b - a != ref->idx[e0 + e] - a0 || d < 1 || d > s->dmax || s->half[d - 1] < 0)
         return NULL;
       for (int c = 0; c < 2; c++) { /* bit for bit */
-        const double x = stencil_band_entry(ref, e1 + e, c, transposed), y = stencil_band_entry(ref, e0 + e, c, transposed);
+        const double x = stencil_band_entry(ref, e1 + e, c, transposed);
+        const double y = stencil_band_entry(ref, e0 + e, c, transposed);
         if (memcmp(&x, &y, sizeof x))
           return NULL;
       }
