@@ -13,6 +13,9 @@ add_test(NAME fem_material COMMAND ${FREEFEM_EXE} -nw -ns ${FEM_TESTS}/test-mate
 # assembled tangent = derivative of the residual; residual = gradient of the stored energy
 add_test(NAME fem_tangent
          COMMAND ${FEM_TESTS}/ff-test test-tangent.edp m=4 grade=2 diag=2 corners=3)
+# the same with the selective rule (isochoric part at 7 points, volumetric at 3)
+add_test(NAME fem_tangent_selective
+         COMMAND ${FEM_TESTS}/ff-test test-tangent-selective.edp m=4 grade=2 diag=2 corners=3)
 # J at the triangles' P2 nodes: equal to det(1 + grad u) there; a fold the 3-point rule does not see
 add_test(NAME fem_nodal_j
          COMMAND ${FEM_TESTS}/ff-test test-nodal-j.edp m=4 grade=2 diag=2 corners=3)
@@ -26,6 +29,7 @@ add_test(NAME fem_labels_graded
 add_test(NAME fem_energy_newmark COMMAND ${FEM_TESTS}/test-energy newmark)
 add_test(NAME fem_energy_euler COMMAND ${FEM_TESTS}/test-energy euler)
 add_test(NAME fem_energy_midpoint COMMAND ${FEM_TESTS}/test-energy midpoint)
+add_test(NAME fem_energy_midpoint_selective COMMAND ${FEM_TESTS}/test-energy midpoint s)
 # the tangent's spectrum (reference/spectrum.edp): eigenpairs equal to the FD derivative of R, positive near rest
 add_test(NAME fem_spectrum COMMAND ${FEM_TESTS}/test-spectrum)
 # Maxwell (Simo-Miehe): P = dpsi/dF and tangent = dP/dF at fixed Ci by central differences at
@@ -71,8 +75,9 @@ set_tests_properties(fem_estimate PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 # the committed gold file is complete (101 rows, error estimate keys)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 
-set(fem_unit_tests fem_material fem_tangent fem_nodal_j fem_labels_uniform fem_labels_graded
-    fem_energy_newmark fem_energy_euler fem_energy_midpoint fem_spectrum fem_runfem_errors fem_code_version fem_script_errors fem_gold_file
+set(fem_unit_tests fem_material fem_tangent fem_tangent_selective fem_nodal_j fem_labels_uniform fem_labels_graded
+    fem_energy_newmark fem_energy_euler fem_energy_midpoint fem_energy_midpoint_selective fem_spectrum fem_runfem_errors
+    fem_code_version fem_script_errors fem_gold_file
     fem_maxwell_material fem_maxwell_update fem_maxwell_swing fem_maxwell_elastic)
 # exact (manufactured) cases, the include from sphsolid export-freefem (README "Exact cases"):
 # u* in P2 with a* = 0 is reproduced at every node to 1e-9 (Newmark m = 3, Euler on a graded
@@ -117,7 +122,7 @@ foreach(ini IN LISTS FEM_CASE_FILES)
   file(STRINGS ${ini} model_line REGEX "^[ \t]*model[ \t]*=[ \t]*maxwell")
   file(STRINGS ${ini} two_level_line REGEX "^[ \t]*gold[ \t]*=[ \t]*two-level")
   file(STRINGS ${ini} levels_line REGEX "^[ \t]*gold_levels[ \t]*=[ \t]*[0-9]")
-  file(STRINGS ${ini} quad_line REGEX "^[ \t]*gold_quad[ \t]*=[ \t]*[25]")
+  file(STRINGS ${ini} quad_line REGEX "^[ \t]*gold_quad[ \t]*=[ \t]*[25s]")
   file(STRINGS ${ini} glevels_line REGEX "^[ \t]*gold_graded_levels[ \t]*=[ \t]*[0-9]")
   file(STRINGS ${ini} grading_line REGEX "^[ \t]*gold_grading[ \t]*=[ \t]*[0-9]")
   file(STRINGS ${ini} gcorners_line REGEX "^[ \t]*gold_graded_corners[ \t]*=[ \t]*[0-9]")
@@ -132,7 +137,7 @@ foreach(ini IN LISTS FEM_CASE_FILES)
     endif()
     set(quad 2)
     if(quad_line)
-      string(REGEX REPLACE "^[ \t]*gold_quad[ \t]*=[ \t]*([25]).*" "\\1" quad "${quad_line}")
+      string(REGEX REPLACE "^[ \t]*gold_quad[ \t]*=[ \t]*([25s]).*" "\\1" quad "${quad_line}")
     endif()
     set(window_sh "")
     if(window_line)
