@@ -104,7 +104,7 @@ static const case_key keys[] = {
    * with gold_graded_levels a graded ladder too (gold_grading towards the corners gold_graded_corners) */
   {"fem", "gold", K_STR, OFF(fem_gold), "study", "study|two-level", 0, 0, 0, 0},
   {"fem", "gold_levels", K_STR, OFF(fem_gold_levels), "", NULL, 0, 0, 0, 0},
-  {"fem", "gold_quad", K_STR, OFF(fem_gold_quad), "2", "2|5", 0, 0, 0, 0},
+  {"fem", "gold_quad", K_STR, OFF(fem_gold_quad), "2", "2|5|s", 0, 0, 0, 0},
   {"fem", "gold_graded_levels", K_STR, OFF(fem_gold_graded_levels), "", NULL, 0, 0, 0, 0},
   {"fem", "gold_grading", K_REAL, OFF(fem_gold_grading), "3", NULL, 1, 1000, 0, 0},
   {"fem", "gold_graded_corners", K_INT, OFF(fem_gold_graded_corners), "15", NULL, 1, 15, 0, 0},

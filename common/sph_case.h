@@ -88,7 +88,7 @@ typedef struct {
   char scheme[SPH_CASE_STR];
   char fem_gold[SPH_CASE_STR]; /* how make reference makes the gold: study | two-level */
   char fem_gold_levels[SPH_CASE_STR]; /* study: its levels "m:N m:N ..." ("": the recipe in reference/CMakeLists.txt) */
-  char fem_gold_quad[SPH_CASE_STR];   /* study: the quadrature of stress, energy and tangent, 2 or 5 */
+  char fem_gold_quad[SPH_CASE_STR];   /* study: the quadrature of stress, energy and tangent, 2, 5 or s (selective) */
   char fem_gold_graded_levels[SPH_CASE_STR]; /* study: a graded ladder's levels "m:N ..." ("": none) */
   double fem_gold_grading;             /* study: that ladder's largest/smallest cell ratio */
   int fem_gold_graded_corners;         /* study: the corners it is graded towards (run-fem --corners) */
