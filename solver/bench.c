@@ -200,6 +200,12 @@ int main(int argc, char **argv)
 #endif
   printf("# sph_bench %s, case %s, kernel %s, kernel_function %s, hourglass %s, deformation %s\n", SPH_CODE_VERSION, c.name,
          c.kernel_str, c.kernel_function, c.hourglass_str, c.deformation_str);
+  if (nset) { /* the case's settings as given, so that the figures can be made again */
+    printf("# settings:");
+    for (int k = 0; k < nset; k++)
+      printf(" --set %s", set[k]);
+    printf("\n");
+  }
   printf("%9s %-8s %7s %7s %9s %12s %14s %6s %6s %6s %6s %6s %8s %4s %12s\n", "particles", "path", "threads", "steps",
          "wall_s", "p-steps/s", "p-steps/s/core", "F%", "sigma%", "force%", "hg%", "upd%", "B/p_est", "runs", "median");
   for (int r = 0; r < nres; r++) {
