@@ -832,6 +832,21 @@ double sph_case_threshold(const sph_case *c, const char *metric, long particles)
   return generic;
 }
 
+const char *sph_case_refusal(const char *deformation, const char *force, int band, const char *hourglass)
+{
+  const int collocation = !strcmp(force, "collocation");
+  if (!strcmp(deformation, "updated") && collocation)
+    return "[sph] deformation = updated needs force = adjoint (its stress acts through the reference's operator on "
+           "V0 P F_0^T, not on V sigma)";
+  if (band && (strcmp(deformation, "rate") || collocation))
+    return "[sph] referential_band > 0 needs deformation = rate and force = adjoint (the band's rows act through the "
+           "reference operator's adjoint)";
+  if (!strcmp(hourglass, "penalty") && (strcmp(deformation, "referential") || collocation))
+    return "[sph] hourglass = penalty needs deformation = referential and force = adjoint (the penalty acts through "
+           "the referential gradient operator)";
+  return NULL;
+}
+
 int sph_case_expect_fail(const sph_case *c, const char *kernel)
 {
   const size_t len = strlen(kernel);

@@ -143,6 +143,10 @@ const char *sph_case_where(const sph_case *c, const char *section, const char *k
 double sph_case_threshold(const sph_case *c, const char *metric, long particles);
 /* 1 when kernel is listed in [thresholds] expect_fail. */
 int sph_case_expect_fail(const sph_case *c, const char *kernel);
+/* NULL if the solver takes [sph] deformation, force and hourglass (their names as in a case file) with a referential
+ * band (band: referential_band > 0) or without, else the rule they break ("[sph] ... needs ..."): sphsolid refuses
+ * what this refuses, and the harness asks for nothing else */
+const char *sph_case_refusal(const char *deformation, const char *force, int band, const char *hourglass);
 
 /* sph_case_load into a new case without overrides; free with sph_case_free. */
 int sph_case_read(const char *path, sph_case **out);

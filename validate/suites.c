@@ -527,11 +527,13 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
           const char *k = ks.v[a], *de = ds.v[b], *fo = fs.v[d];
           const size_t dl = strlen(de);
           const int band = dl > 5 && !strcmp(de + dl - 5, "-band");
-          /* the referential band and the updated form take the adjoint force only (sphsolid refuses the others) */
-          if ((band || !strncmp(de, "updated", 7)) && strcmp(fo, "adjoint"))
-            continue;
-          char id[ARGLEN], vrow[ARGLEN], fix[3 * ARGLEN], form[ARGLEN];
+          char id[ARGLEN], vrow[ARGLEN], fix[3 * ARGLEN], form[ARGLEN], deformation[ARGLEN];
           str(form, sizeof form, "%.*s", (int)(dl - (band ? 5 : 0)), de);
+          /* de = <form>-<smoothing>: the rate or updated form with that smoothing length */
+          const char *dash = strchr(form, '-'), *sm = dash ? dash + 1 : "fixed";
+          str(deformation, sizeof deformation, "%.*s", dash ? (int)(dash - form) : (int)strlen(form), form);
+          if (sph_case_refusal(deformation, fo, band, c->hourglass_str)) /* sphsolid would refuse it */
+            continue;
           str(id, sizeof id, "%s_%d_%s_%s_%s", cs, n, k, de, fo);
           str(out, sizeof out, "%s/var-%d-%s-%s-%s.csv", dir, n, k, de, fo);
           str(vrow, sizeof vrow, "%s/var-%d-%s-%s-%s.row.csv", dir, n, k, de, fo);
@@ -543,9 +545,7 @@ static int write_case(FILE *f, FILE *man, const suites_paths *P, const sph_case 
           arg(&cmd, "--breakdown-status"), arg(&cmd, "1,2"), arg(&cmd, "--breakdown-match");
           arg(&cmd, "step [0-9]+, t = "), arg(&cmd, "--"), arg(&cmd, "%s", P->solver), arg(&cmd, "run");
           arg(&cmd, "%s", ini), arg(&cmd, "--particles"), arg(&cmd, "%d", n), arg(&cmd, "--kernel"), arg(&cmd, "%s", k);
-          /* de = <form>-<smoothing>: the rate or updated form with that smoothing length */
-          const char *dash = strchr(form, '-'), *sm = dash ? dash + 1 : "fixed";
-          arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%.*s", dash ? (int)(dash - form) : (int)strlen(form), form);
+          arg(&cmd, "--set"), arg(&cmd, "sph.deformation=%s", deformation);
           arg(&cmd, "--set"), arg(&cmd, "sph.smoothing=%s", sm);
           if (band)
             arg(&cmd, "--set"), arg(&cmd, "sph.referential_band=%.17g", c->variants_band), arg(&cmd, "--set"),

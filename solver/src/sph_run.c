@@ -228,16 +228,9 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   if (!p->kernel_function)
     return sph_error(SPH_EINVAL, "%s: [sph] kernel_function = %s is not a kernel function of the solver", c->path,
                      c->kernel_function);
-  if (p->form == &sph_form_updated && p->force == SPH_FORCE_COLLOCATION)
-    return sph_error(SPH_EINVAL, "%s: [sph] deformation = updated needs force = adjoint (its stress acts through "
-                     "the reference's operator on V0 P F_0^T, not on V sigma)", c->path);
-  if (p->referential_band > 0 && (p->form == &sph_form_referential || p->form == &sph_form_updated ||
-                                  p->force == SPH_FORCE_COLLOCATION))
-    return sph_error(SPH_EINVAL, "%s: [sph] referential_band = %g needs deformation = rate and force = adjoint (the "
-                     "band's rows act through the reference operator's adjoint)", c->path, p->referential_band);
-  if (p->hourglass == SPH_HG_PENALTY && (p->form != &sph_form_referential || p->force == SPH_FORCE_COLLOCATION))
-    return sph_error(SPH_EINVAL, "%s: [sph] hourglass = penalty needs deformation = referential and force = adjoint "
-                     "(the penalty acts through the referential gradient operator)", c->path);
+  const char *refused = sph_case_refusal(c->deformation_str, c->force_str, p->referential_band > 0, c->hourglass_str);
+  if (refused)
+    return sph_error(SPH_EINVAL, "%s: %s", c->path, refused);
   return SPH_OK;
 }
 
