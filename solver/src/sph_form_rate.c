@@ -128,12 +128,12 @@ static int rate_lattice_alloc(sph_model *m, rate_data *r)
   return SPH_OK;
 }
 
-/* with the stencil and no band: the reference rows the hourglass force reads by it go
- * (sph_stencil_release); the band's F and stress read the reference rows */
+/* with the stencil: the reference rows the hourglass force reads by it go (sph_stencil_release), but those the
+ * band's F and stress read (r->band_near: the band rows and those its stress reaches) */
 static int rate_release(sph_model *m)
 {
   const rate_data *r = m->form_data;
-  return r->st && !r->band ? sph_model_stencil_release(m, r->st) : SPH_OK;
+  return r->st ? sph_model_stencil_release(m, r->st, r->band_near) : SPH_OK;
 }
 
 static int rate_alloc(sph_model *m)

@@ -69,7 +69,7 @@ static int referential_alloc(sph_model *m)
 static int referential_release(sph_model *m)
 {
   const referential_lattice *d = m->form_data;
-  return d ? sph_model_stencil_release(m, d->st) : SPH_OK;
+  return d ? sph_model_stencil_release(m, d->st, NULL) : SPH_OK;
 }
 
 /* F_a = 1 + G - u_a (x) S_a with G = sum_b V_b u_b (x) grad W~_b(X_a) (eq. 8), and x_a = X_a + u_a; with

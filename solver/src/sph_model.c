@@ -151,9 +151,9 @@ sph_stencil *sph_model_stencil_alloc(sph_model *m, int *rc)
   return st;
 }
 
-int sph_model_stencil_release(sph_model *m, sph_stencil *st)
+int sph_model_stencil_release(sph_model *m, sph_stencil *st, const unsigned char *keep)
 {
-  return sph_stencil_release(st, m->ref, &m->hourglass->stiffness);
+  return sph_stencil_release(st, m->ref, &m->hourglass->stiffness, keep);
 }
 
 int sph_model_diagnose(sph_model *m, const double *y, sph_diag *d)

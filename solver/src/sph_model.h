@@ -112,7 +112,8 @@ double sph_model_hg_residual(const sph_model *m, const double *u, int a);
  * *rc = SPH_OK where no stencil applies; NULL with *rc = SPH_ENOMEM (the message set) when out of memory. */
 sph_stencil *sph_model_stencil_alloc(sph_model *m, int *rc);
 /* The stencil force rows of the reference operator and their hourglass stiffness released
- * (sph_stencil_release), for a form whose right-hand side reads them by st only. */
-int sph_model_stencil_release(sph_model *m, sph_stencil *st);
+ * (sph_stencil_release), for a form whose right-hand side reads them by st only, but the rows with keep[a]
+ * (NULL: none), which it reads itself. */
+int sph_model_stencil_release(sph_model *m, sph_stencil *st, const unsigned char *keep);
 
 #endif

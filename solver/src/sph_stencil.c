@@ -357,7 +357,7 @@ static sph_stencil *stencil_band_pairs(const sph_stencil *s, const sph_operator 
   return r;
 }
 
-int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
+int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness, const unsigned char *keep)
 {
   if (!s->band[0] && s->nx > 0) { /* the band lines by one row each, where they are one */
     s->nline[0] = ref->rows / s->nx;
@@ -387,7 +387,7 @@ int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
   const int nb = ref->rows, nx = s->nx;
   size_t kept = 0;
   for (int a = 0; a < nb; a++)
-    if (!sph_stencil_force_row(s, a % nx, a / nx))
+    if (!sph_stencil_force_row(s, a % nx, a / nx) || (keep && keep[a]))
       kept += (size_t)(ref->start[a + 1] - ref->start[a]);
   const size_t cap = kept ? kept : 1;
   int *idx = malloc(cap * sizeof *idx);
@@ -404,7 +404,7 @@ int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness)
     const int e0 = ref->start[a], e1 = ref->start[a + 1], up = ref->upper[a];
     ref->start[a] = (int)n;
     ref->upper[a] = (int)n;
-    if (sph_stencil_force_row(s, a % nx, a / nx))
+    if (sph_stencil_force_row(s, a % nx, a / nx) && !(keep && keep[a]))
       continue;
     ref->upper[a] = (int)n + (up - e0);
     for (int e = e0; e < e1; e++, n++) {

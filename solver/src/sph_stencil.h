@@ -103,11 +103,11 @@ static inline size_t sph_stencil_pair(const sph_stencil *s, int nb, int c, int k
 }
 
 /* Releases the rows of ref that the lattice path never reads, the stencil force rows (their sums, F,
- * force and hourglass scalars, all by the stencil): their entries, and theirs in *stiffness (per
- * entry, NULL: none), go; ref->reverse goes; ref->stencil = s marks the released rows (empty); s->slot
- * is filled for the rows kept. For a run whose loads have read the operator already. SPH_OK, or
- * SPH_ENOMEM with ref unchanged. */
-int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness);
+ * force and hourglass scalars, all by the stencil) but those with keep[a] (keep NULL: none): their
+ * entries, and theirs in *stiffness (per entry, NULL: none), go; ref->reverse goes; ref->stencil = s marks
+ * the stencil force rows, empty unless kept; s->slot is filled for the rows kept. For a run whose loads
+ * have read the operator already. SPH_OK, or SPH_ENOMEM with ref unchanged. */
+int sph_stencil_release(sph_stencil *s, sph_operator *ref, double **stiffness, const unsigned char *keep);
 
 /* The box of lattice indices a sweep of kind serves by the stencil: lo[d] <= index d <= hi[d] (the stencil
  * force rows d0, d1 for the force, the stencil rows f0, f1 for F and the hourglass pairs). */

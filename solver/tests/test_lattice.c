@@ -381,7 +381,7 @@ static void test_stencil_rows(void **state)
     /* released: the stencil force rows empty; each kept entry's slot is the pair's place of
      * sph_stencil_pair (the stencil entry at its offset, seen from the row) */
     assert_null(st->slot);
-    assert_int_equal(sph_stencil_release(st, op, NULL), SPH_OK);
+    assert_int_equal(sph_stencil_release(st, op, NULL, NULL), SPH_OK);
     assert_non_null(st->slot);
     assert_true(st->nslot >= (size_t)op->start[op->rows]);
     for (int a = 0; a < op->rows; a++) {
