@@ -207,8 +207,9 @@ static void test_threads(void **state)
 }
 
 /* The rate and updated forms: the hourglass scalars and force by the stencil, the rest on the current
- * lists, against the hourglass on the reference lists; the band keeps the reference rows (not released),
- * the others release them (sph_stencil_release). Two threads above SPH_OMP_MIN split the sweeps by lattice
+ * lists, against the hourglass on the reference lists; the release (sph_stencil_release) drops the stencil
+ * rows' reference rows but those a band reads (a band of 2h stays in the edge rows, one of 0.4 of the side
+ * reaches into the stencil rows, whose kept reference rows its F and stress then read). Two threads above SPH_OMP_MIN split the sweeps by lattice
  * rows (sph_stencil_rows) and the force by particles: each side's series on two threads too. */
 static void test_current_forms(void **state)
 {
@@ -218,6 +219,8 @@ static void test_current_forms(void **state)
   const char *rate_exp[] = {"time.end=0.3", "sph.deformation=rate", "sph.rate_update=exp", NULL};
   const char *step[] = {"time.end=0.5", "sph.deformation=rate", "sph.rate_kernels=step", "sph.smoothing=volume", NULL};
   const char *band[] = {"time.end=0.5", "sph.deformation=rate", "sph.smoothing=volume", "sph.referential_band=2", NULL};
+  const char *wide[] = {"time.end=0.5", "sph.deformation=rate", "sph.smoothing=volume", "sph.referential_band=0.4",
+                        "sph.referential_band_unit=length", NULL};
   const char *colloc[] = {"time.end=0.3", "sph.deformation=rate", "sph.force=collocation", NULL};
   const char *maxwell[] = {"time.end=0.3", "sph.deformation=rate", "material.model=maxwell", "material.eta=0.2", NULL};
   const char *updated[] = {"time.end=0.5", "sph.deformation=updated", "sph.update_stretch=0.01", NULL};
@@ -226,6 +229,7 @@ static void test_current_forms(void **state)
   compare_paths("rate-exp 441", path, rate_exp, 1);
   compare_paths("rate 441, kernels once a step, volume", path, step, 1);
   compare_paths("rate 441, volume, referential band 2h", path, band, 1);
+  compare_paths("rate 441, volume, referential band 0.4 of the side", path, wide, 1);
   compare_paths("rate 441, collocation force", path, colloc, 1);
   compare_paths("rate 441, Maxwell eta = 0.2", path, maxwell, 1);
   compare_paths("updated 441, update_stretch 0.01", path, updated, 1);
