@@ -148,9 +148,13 @@ int main(int argc, char **argv)
   char *set[32];
   int nset = 0, op_lo = 0, op_hi = 1, thr_one = 1, thr_all = 1, procs = 1, repeat = 1;
   for (int i = 2; i < argc; i++) {
-    if (!strcmp(argv[i], "--set") && i + 1 < argc && nset < 30)
+    if (!strcmp(argv[i], "--set") && i + 1 < argc) {
+      if (nset == 30) {
+        fprintf(stderr, "sph_bench: more than 30 --set settings\n");
+        return 1;
+      }
       set[nset++] = argv[++i];
-    else if (!strcmp(argv[i], "--budget") && i + 1 < argc) {
+    } else if (!strcmp(argv[i], "--budget") && i + 1 < argc) {
       if (bench_number("--budget", argv[++i], 1, 1e15, &budget))
         return 1;
     } else if (!strcmp(argv[i], "--operator") && i + 1 < argc) {
