@@ -49,15 +49,14 @@ static inline void force_row(const sph_operator *op, const double *T, const doub
   sph_pair_lanes fl = sph_pair_lanes_set(f[0], f[0], f[1], f[1]), Gl = sph_pair_lanes_set(0, 0, 0, 0);
   double h0 = h[0], h1 = h[1];
   const double xc0 = ganz ? x[2 * c] : 0.0, xc1 = ganz ? x[2 * c + 1] : 0.0;
-  /* the entries by pointers that step with them (no index arithmetic per entry) */
+  /* the body entries by pointers that step with them (no index arithmetic per entry); the layers after them
+   * are at rest, without stress */
   const size_t e0 = (size_t)op->start[c];
-  const int *idx = op->idx + e0, *end = op->idx + op->start[c + 1];
+  const int *idx = op->idx + e0, *end = sph_operator_body_end(op, c, nb);
   const double *gT = op->g_transposed + 2 * e0, *g = op->g + 2 * e0;
   const double *hs = ganz ? hg + e0 : gT; /* without ganz a valid pointer that is never read */
   for (; idx < end; idx++, gT += 2, g += 2, hs += ganz) {
     const int a = *idx;
-    if (a >= nb) /* a fixed layer: at rest, no stress */
-      continue;
     fl = sph_pair_lanes_force(fl, T + 4 * (size_t)a, gT);
     if (grad)
       Gl = sph_pair_lanes_gradient(Gl, w + 2 * (size_t)a, g);
@@ -178,6 +177,22 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
   }
 }
 
+/* The hourglass sums of two stencil entries over n consecutive particles (force_lattice_sums' loop, h0 and h1
+ * with ha, xa of the first entry and hb, xb of the second; the second components nb further on), compiled
+ * apart: inlined into the sweep without the stress, gcc 12 vectorised the loop over the entries instead,
+ * by gathers (2.3x the instructions) */
+static SPH_NOINLINE void force_hourglass_pairs(int n, int nb, const double *ha, const double *hb, const double *xa,
+                                               const double *xb, const double *xc, double *restrict h0,
+                                               double *restrict h1)
+{
+  const double *ya = xa + nb, *yb = xb + nb, *yc = xc + nb;
+  for (int i = 0; i < n; i++) {
+    const double sa = ha[i], sb = hb[i];
+    h0[i] = (h0[i] + sa * (xa[i] - xc[i])) + sb * (xb[i] - xc[i]);
+    h1[i] = (h1[i] + sa * (ya[i] - yc[i])) + sb * (yb[i] - yc[i]);
+  }
+}
+
 /* The sums of the n <= SPH_STENCIL_BLOCK particles c = c0 + i stride by the stencil st (the stencil force
  * rows, a band line's): f = -sum_k T_{c + off[k]} gT[k] into f0, f1 and, with ganz, h = sum_k s
  * (x_{c + off[k]} - x_c) into h0, h1 (eq. 5 and the Ganzenmueller force; s the pair's scalar at its lower
@@ -211,12 +226,15 @@ static SPH_ALWAYS_INLINE void force_lattice_sums(const sph_force_terms *t, const
     if (ganz) {
       const double *xa = X + c0 + off[k], *ha = hs + sph_stencil_pair(st, nb, c0, k);
       const double *xb = X + c0 + off[k + 1], *hb = hs + sph_stencil_pair(st, nb, c0, k + 1);
-      for (int i = 0; i < n; i++) {
-        const int q = i * stride;
-        const double sa = ha[q], sb = hb[q];
-        h0[i] = (h0[i] + sa * (xa[q] - xc[q])) + sb * (xb[q] - xc[q]);
-        h1[i] = (h1[i] + sa * (xa[q + nb] - xc[q + nb])) + sb * (xb[q + nb] - xc[q + nb]);
-      }
+      if (stride == 1 && !stress)
+        force_hourglass_pairs(n, nb, ha, hb, xa, xb, xc, h0, h1);
+      else
+        for (int i = 0; i < n; i++) {
+          const int q = i * stride;
+          const double sa = ha[q], sb = hb[q];
+          h0[i] = (h0[i] + sa * (xa[q] - xc[q])) + sb * (xb[q] - xc[q]);
+          h1[i] = (h1[i] + sa * (xa[q + nb] - xc[q + nb])) + sb * (xb[q + nb] - xc[q + nb]);
+        }
     }
   }
   if (k < K) { /* the last entry of an odd K (a band line) */

@@ -39,6 +39,7 @@ typedef struct {
   long updates;       /* updated form: moves of the reference */
   int kernels_built;  /* rate_kernels = step: this step's first right-hand side has built the current kernels */
   unsigned char *band; /* rows of the referential band, nb; NULL: no band */
+  int *band_rows, nband; /* the band's rows in index order, their number */
   unsigned char *band_near; /* rows whose reference row holds a band row or is one (the band's stress reaches them) */
   double *Tref;       /* the band rows' V0_a P_a, 0 elsewhere, 4 per body particle */
   /* The hourglass force on the reference lattice's stencil (sph_stencil.h), NULL: on the reference lists */
@@ -61,6 +62,7 @@ static void rate_free(void *data)
   free(r->F0);
   free(r->u_F);
   free(r->band);
+  free(r->band_rows);
   free(r->band_near);
   free(r->Tref);
   sph_stencil_free(r->st);
@@ -81,10 +83,11 @@ static int rate_band_alloc(sph_model *m, rate_data *r)
   const int *cl = m->p.clamped; /* bottom, right, top, left; corner k between edge k and edge k + 1 */
   const double corner[4][2] = {{W, 0}, {W, H}, {0, H}, {0, 0}};
   r->band = calloc((size_t)nb, 1);
+  r->band_rows = malloc((size_t)nb * sizeof *r->band_rows);
   r->band_near = calloc((size_t)nb, 1);
   r->Tref = calloc(4 * (size_t)nb, sizeof *r->Tref);
   int *clamped = malloc((size_t)nb * sizeof *clamped), nc = 0; /* the clamped body particles */
-  if (!r->band || !r->band_near || !r->Tref || !clamped) {
+  if (!r->band || !r->band_rows || !r->band_near || !r->Tref || !clamped) {
     free(clamped);
     return sph_error(SPH_ENOMEM, "out of memory for the referential band");
   }
@@ -101,6 +104,8 @@ static int rate_band_alloc(sph_model *m, rate_data *r)
       d2 = fmin(d2, pow(X[2 * a] - X[2 * b], 2) + pow(X[2 * a + 1] - X[2 * b + 1], 2));
     }
     r->band[a] = d2 <= R * R;
+    if (r->band[a])
+      r->band_rows[r->nband++] = a;
   }
   free(clamped);
   const sph_operator *ref = m->ref;
@@ -169,13 +174,18 @@ static void rate_deformation(sph_model *m, const double *y)
   const double *X = m->lat->X, *Fy = y + 4 * nb;
   const sph_operator *op = m->ref;
   double *F = m->F, *x = m->x;
-#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (int a = 0; a < nb; a++) {
-    for (int q = 0; q < 4; q++)
-      F[4 * a + q] = Fy[4 * a + q];
-    x[2 * a] = X[2 * a] + y[2 * a];
-    x[2 * a + 1] = X[2 * a + 1] + y[2 * a + 1];
-    if (r->band && r->band[a]) {
+#pragma omp parallel if (nb >= SPH_OMP_MIN)
+  {
+#pragma omp for schedule(static)
+    for (int a = 0; a < nb; a++) {
+      for (int q = 0; q < 4; q++)
+        F[4 * a + q] = Fy[4 * a + q];
+      x[2 * a] = X[2 * a] + y[2 * a];
+      x[2 * a + 1] = X[2 * a + 1] + y[2 * a + 1];
+    }
+#pragma omp for schedule(static)
+    for (int i = 0; i < r->nband; i++) {
+      const int a = r->band_rows[i];
       double G[4];
       sph_operator_row_gradient(op, y, a, G);
       sph_pair_deformation(G, y[2 * a], y[2 * a + 1], op->S[2 * a], op->S[2 * a + 1], F + 4 * a);
@@ -235,19 +245,25 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
   const int rc = sph_model_stress(m, NULL, NULL);
   if (rc)
     return rc;
-#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (int a = 0; a < nb; a++) {
-    /* rate: V sigma = V0 P F^T (the Kirchhoff stress times V0); a band row: T_a = V0_a P_a through the
-     * reference operator */
-    const double *P = m->Pi + 4 * a, *F = Fs + 4 * a;
-    double *S = r->Vsigma + 4 * a;
-    const int band = r->band && r->band[a];
-    S[0] = band ? 0.0 : P[0] * F[0] + P[1] * F[1];
-    S[1] = band ? 0.0 : P[0] * F[2] + P[1] * F[3];
-    S[2] = band ? 0.0 : P[2] * F[0] + P[3] * F[1];
-    S[3] = band ? 0.0 : P[2] * F[2] + P[3] * F[3];
-    for (int q = 0; r->band && q < 4; q++)
-      r->Tref[4 * a + q] = band ? P[q] : 0.0;
+  /* rate: V sigma = V0 P F^T (the Kirchhoff stress times V0); a band row: V sigma = 0 and T_a = V0_a P_a
+   * through the reference operator (Tref stays 0 at the other rows) */
+#pragma omp parallel if (nb >= SPH_OMP_MIN)
+  {
+#pragma omp for schedule(static)
+    for (int a = 0; a < nb; a++) {
+      const double *P = m->Pi + 4 * a, *F = Fs + 4 * a;
+      double *S = r->Vsigma + 4 * a;
+      S[0] = P[0] * F[0] + P[1] * F[1];
+      S[1] = P[0] * F[2] + P[1] * F[3];
+      S[2] = P[2] * F[0] + P[3] * F[1];
+      S[3] = P[2] * F[2] + P[3] * F[3];
+    }
+#pragma omp for schedule(static)
+    for (int i = 0; i < r->nband; i++) {
+      const int a = r->band_rows[i];
+      for (int q = 0; q < 4; q++)
+        r->Vsigma[4 * a + q] = 0.0, r->Tref[4 * a + q] = m->Pi[4 * a + q];
+    }
   }
   const double t2 = sph_clock();
   m->timers.stress += t2 - t1;
@@ -292,15 +308,15 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
 static void rate_velocity_gradient(sph_model *m, rate_data *r, const sph_operator *op, const double *v, double *dydt)
 {
   const int nb = m->nb;
+  const double *restrict S = op->S, *restrict F = m->F; /* restrict: no reloads after the stores to L, dF */
+  double *restrict L = r->L, *restrict dF = dydt + 4 * (size_t)nb;
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
   for (int a = 0; a < nb; a++) {
-    const double s0 = op->S[2 * a], s1 = op->S[2 * a + 1], *Fa = m->F + 4 * a;
-    double *L = r->L + 4 * a, *dF = dydt + 4 * nb + 4 * a;
-    L[0] -= v[2 * a] * s0;
-    L[1] -= v[2 * a] * s1;
-    L[2] -= v[2 * a + 1] * s0;
-    L[3] -= v[2 * a + 1] * s1;
-    rate_product(L, Fa, dF);
+    const double s0 = S[2 * a], s1 = S[2 * a + 1], v0 = v[2 * a], v1 = v[2 * a + 1];
+    const double La[4] = {L[4 * a] - v0 * s0, L[4 * a + 1] - v0 * s1, L[4 * a + 2] - v1 * s0, L[4 * a + 3] - v1 * s1};
+    for (int q = 0; q < 4; q++)
+      L[4 * a + q] = La[q];
+    rate_product(La, F + 4 * a, dF + 4 * a);
   }
 }
 

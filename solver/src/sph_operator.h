@@ -65,6 +65,16 @@ static inline double sph_operator_transposed(const sph_operator *op, int e, int 
   return f >= 0 ? op->g[2 * f + k] : 0.0;
 }
 
+/* The end of row a's body entries in idx: a list is in index order, so its layer entries (b >= nb) are its
+ * tail (none in the reference operator) */
+static inline const int *sph_operator_body_end(const sph_operator *op, int a, int nb)
+{
+  const int *begin = op->idx + op->start[a], *end = op->idx + op->start[a + 1];
+  while (end > begin && end[-1] >= nb)
+    end--;
+  return end;
+}
+
 /* G = sum_b w_b (x) g_ab over row a of op, in the row's order (w: 2 numbers a particle); the entries by
  * pointers that step with them, the sums in registers (G may alias w for the compiler) */
 static inline void sph_operator_row_gradient(const sph_operator *op, const double *w, int a, double G[4])

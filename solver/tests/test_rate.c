@@ -239,6 +239,45 @@ static void test_power_balance(void **state)
   }
 }
 
+static void test_layers_power_balance(void **state)
+{
+  (void)state;
+  /* fixed rows outside the clamped edge (clamp_layers): they are in the current lists (the kernel sums, S_a),
+   * at rest and without stress, so the force over the body entries alone still does work -dU/dt to rounding
+   * (1e-12 relative); the clamped particles at rest, so their forces do no work. With rate_kernels = step the
+   * second right-hand side sums L in the force's pass over the same entries. With the lists in index order
+   * the layers are each list's tail. */
+  const char *cfg[][2] = {{"sph.smoothing=fixed", "sph.rate_kernels=rhs"}, {"sph.smoothing=volume", "sph.rate_kernels=step"}};
+  for (int k = 0; k < 2; k++) {
+    sph_case c;
+    const char *set[] = {"geometry.clamped=bottom", "sph.clamp_layers=2", "sph.deformation=rate", "sph.hourglass=off",
+                         "sph.particles=121", cfg[k][0], cfg[k][1], NULL};
+    assert_int_equal(test_load(&c, test_base_case, set), 0);
+    sph_model *m = test_model_alloc(&c, 11, 11);
+    assert_non_null(m);
+    const int nb = m->nb;
+    assert_int_equal(m->lat->n, nb + 2 * 11);
+    const size_t n = sph_model_state_size(m);
+    double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
+    assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
+    shifted_state(m, 0.0, y);
+    for (int a = 0; a < nb; a++)
+      if (m->lat->fixed[a])
+        y[2 * a] = y[2 * a + 1] = y[2 * nb + 2 * a] = y[2 * nb + 2 * a + 1] = 0.0;
+    for (int call = 0; call < 2; call++) {
+      assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+      double pf, du, sc;
+      rate_power(m, y, dy, &pf, &du, &sc);
+      print_message("rate form, two clamp layers, %s, %s, call %d: power %.6e, dU/dt %.6e\n", cfg[k][0], cfg[k][1],
+                    call + 1, pf, du);
+      assert_true(fabs(pf + du) < 1e-12 * sc);
+    }
+    free(y);
+    free(dy);
+    sph_model_free(m);
+  }
+}
+
 static void test_kernels_per_step(void **state)
 {
   (void)state;
@@ -785,7 +824,8 @@ int main(void)
 {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_expm),         cmocka_unit_test(test_affine_history),
-      cmocka_unit_test(test_power_balance), cmocka_unit_test(test_kernels_per_step),
+      cmocka_unit_test(test_power_balance), cmocka_unit_test(test_layers_power_balance),
+      cmocka_unit_test(test_kernels_per_step),
       cmocka_unit_test(test_first_inverted),
       cmocka_unit_test(test_swing_rate_vs_referential),
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
