@@ -193,6 +193,22 @@ static SPH_NOINLINE void force_hourglass_pairs(int n, int nb, const double *ha, 
   }
 }
 
+/* The stress sums of two stencil entries over n consecutive particles (force_lattice_sums' loop: f0 and f1 with
+ * the stress planes at Pa and the gradient (g0, g1) of the first entry, Pb and (e0, e1) of the second), compiled
+ * apart for the same reason: without the hourglass sums the sweep was vectorised by gathers */
+static SPH_NOINLINE void force_stress_pairs(int n, int nb, const double *Pa, const double *Pb, double g0, double g1,
+                                            double e0, double e1, double *restrict f0, double *restrict f1)
+{
+  for (int i = 0; i < n; i++) {
+    const double Ta[4] = {Pa[i], Pa[i + nb], Pa[i + 2 * nb], Pa[i + 3 * nb]};
+    const double Tb[4] = {Pb[i], Pb[i + nb], Pb[i + 2 * nb], Pb[i + 3 * nb]};
+    double f[2] = {f0[i], f1[i]};
+    sph_pair_force(Ta, g0, g1, f);
+    sph_pair_force(Tb, e0, e1, f);
+    f0[i] = f[0], f1[i] = f[1];
+  }
+}
+
 /* The sums of the n <= SPH_STENCIL_BLOCK particles c = c0 + i stride by the stencil st (the stencil force
  * rows, a band line's): f = -sum_k T_{c + off[k]} gT[k] into f0, f1 and, with ganz, h = sum_k s
  * (x_{c + off[k]} - x_c) into h0, h1 (eq. 5 and the Ganzenmueller force; s the pair's scalar at its lower
@@ -214,15 +230,18 @@ static SPH_ALWAYS_INLINE void force_lattice_sums(const sph_force_terms *t, const
   for (; k + 2 <= K; k += 2) { /* two entries a pass: half the accumulator traffic */
     const double g0 = gT[2 * k], g1 = gT[2 * k + 1], e0 = gT[2 * k + 2], e1 = gT[2 * k + 3];
     const double *Pa = stress ? P + c0 + off[k] : NULL, *Pb = stress ? P + c0 + off[k + 1] : NULL;
-    for (int i = 0; stress && i < n; i++) {
-      const int q = i * stride;
-      const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
-      const double Tb[4] = {Pb[q], Pb[q + nb], Pb[q + 2 * nb], Pb[q + 3 * nb]};
-      double f[2] = {f0[i], f1[i]};
-      sph_pair_force(Ta, g0, g1, f);
-      sph_pair_force(Tb, e0, e1, f);
-      f0[i] = f[0], f1[i] = f[1];
-    }
+    if (stress && stride == 1 && !ganz)
+      force_stress_pairs(n, nb, Pa, Pb, g0, g1, e0, e1, f0, f1);
+    else
+      for (int i = 0; stress && i < n; i++) {
+        const int q = i * stride;
+        const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
+        const double Tb[4] = {Pb[q], Pb[q + nb], Pb[q + 2 * nb], Pb[q + 3 * nb]};
+        double f[2] = {f0[i], f1[i]};
+        sph_pair_force(Ta, g0, g1, f);
+        sph_pair_force(Tb, e0, e1, f);
+        f0[i] = f[0], f1[i] = f[1];
+      }
     if (ganz) {
       const double *xa = X + c0 + off[k], *ha = hs + sph_stencil_pair(st, nb, c0, k);
       const double *xb = X + c0 + off[k + 1], *hb = hs + sph_stencil_pair(st, nb, c0, k + 1);
