@@ -177,36 +177,44 @@ static inline void force_lattice_rows(const sph_force_terms *t, const sph_stenci
   }
 }
 
-/* The hourglass sums of two stencil entries over n consecutive particles (force_lattice_sums' loop, h0 and h1
- * with ha, xa of the first entry and hb, xb of the second; the second components nb further on), compiled
- * apart: inlined into the sweep without the stress, gcc 12 vectorised the loop over the entries instead,
- * by gathers (2.3x the instructions) */
+/* One particle's step of force_lattice_sums over two stencil entries, at q in the planes (component k at
+ * k nb further on): f -= T_a g + T_b e with the stress planes at Pa and Pb (sph_pair_force) */
+static inline void force_pairs_stress(const double *Pa, const double *Pb, int q, int nb, double g0, double g1,
+                                      double e0, double e1, double *f0, double *f1)
+{
+  const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
+  const double Tb[4] = {Pb[q], Pb[q + nb], Pb[q + 2 * nb], Pb[q + 3 * nb]};
+  double f[2] = {*f0, *f1};
+  sph_pair_force(Ta, g0, g1, f);
+  sph_pair_force(Tb, e0, e1, f);
+  *f0 = f[0], *f1 = f[1];
+}
+
+/* ... and h += s_a (x_a - x_c) + s_b (x_b - x_c), the scalars at ha and hb, the positions' planes at xa, xb, xc */
+static inline void force_pairs_hourglass(const double *ha, const double *hb, const double *xa, const double *xb,
+                                         const double *xc, int q, int nb, double *h0, double *h1)
+{
+  const double sa = ha[q], sb = hb[q];
+  *h0 = (*h0 + sa * (xa[q] - xc[q])) + sb * (xb[q] - xc[q]);
+  *h1 = (*h1 + sa * (xa[q + nb] - xc[q + nb])) + sb * (xb[q + nb] - xc[q + nb]);
+}
+
+/* The stress sums alone and the hourglass sums alone over n consecutive particles, compiled apart: inlined into
+ * a sweep with only one of the two, gcc 12 vectorised the loop over the stencil entries instead, by gathers
+ * (2.3x the instructions of the hourglass sums, 1.3x of the sweep without them) */
+static SPH_NOINLINE void force_stress_pairs(int n, int nb, const double *Pa, const double *Pb, double g0, double g1,
+                                            double e0, double e1, double *restrict f0, double *restrict f1)
+{
+  for (int i = 0; i < n; i++)
+    force_pairs_stress(Pa, Pb, i, nb, g0, g1, e0, e1, f0 + i, f1 + i);
+}
+
 static SPH_NOINLINE void force_hourglass_pairs(int n, int nb, const double *ha, const double *hb, const double *xa,
                                                const double *xb, const double *xc, double *restrict h0,
                                                double *restrict h1)
 {
-  const double *ya = xa + nb, *yb = xb + nb, *yc = xc + nb;
-  for (int i = 0; i < n; i++) {
-    const double sa = ha[i], sb = hb[i];
-    h0[i] = (h0[i] + sa * (xa[i] - xc[i])) + sb * (xb[i] - xc[i]);
-    h1[i] = (h1[i] + sa * (ya[i] - yc[i])) + sb * (yb[i] - yc[i]);
-  }
-}
-
-/* The stress sums of two stencil entries over n consecutive particles (force_lattice_sums' loop: f0 and f1 with
- * the stress planes at Pa and the gradient (g0, g1) of the first entry, Pb and (e0, e1) of the second), compiled
- * apart for the same reason: without the hourglass sums the sweep was vectorised by gathers */
-static SPH_NOINLINE void force_stress_pairs(int n, int nb, const double *Pa, const double *Pb, double g0, double g1,
-                                            double e0, double e1, double *restrict f0, double *restrict f1)
-{
-  for (int i = 0; i < n; i++) {
-    const double Ta[4] = {Pa[i], Pa[i + nb], Pa[i + 2 * nb], Pa[i + 3 * nb]};
-    const double Tb[4] = {Pb[i], Pb[i + nb], Pb[i + 2 * nb], Pb[i + 3 * nb]};
-    double f[2] = {f0[i], f1[i]};
-    sph_pair_force(Ta, g0, g1, f);
-    sph_pair_force(Tb, e0, e1, f);
-    f0[i] = f[0], f1[i] = f[1];
-  }
+  for (int i = 0; i < n; i++)
+    force_pairs_hourglass(ha, hb, xa, xb, xc, i, nb, h0 + i, h1 + i);
 }
 
 /* The sums of the n <= SPH_STENCIL_BLOCK particles c = c0 + i stride by the stencil st (the stencil force
@@ -233,27 +241,16 @@ static SPH_ALWAYS_INLINE void force_lattice_sums(const sph_force_terms *t, const
     if (stress && stride == 1 && !ganz)
       force_stress_pairs(n, nb, Pa, Pb, g0, g1, e0, e1, f0, f1);
     else
-      for (int i = 0; stress && i < n; i++) {
-        const int q = i * stride;
-        const double Ta[4] = {Pa[q], Pa[q + nb], Pa[q + 2 * nb], Pa[q + 3 * nb]};
-        const double Tb[4] = {Pb[q], Pb[q + nb], Pb[q + 2 * nb], Pb[q + 3 * nb]};
-        double f[2] = {f0[i], f1[i]};
-        sph_pair_force(Ta, g0, g1, f);
-        sph_pair_force(Tb, e0, e1, f);
-        f0[i] = f[0], f1[i] = f[1];
-      }
+      for (int i = 0; stress && i < n; i++)
+        force_pairs_stress(Pa, Pb, i * stride, nb, g0, g1, e0, e1, f0 + i, f1 + i);
     if (ganz) {
       const double *xa = X + c0 + off[k], *ha = hs + sph_stencil_pair(st, nb, c0, k);
       const double *xb = X + c0 + off[k + 1], *hb = hs + sph_stencil_pair(st, nb, c0, k + 1);
       if (stride == 1 && !stress)
         force_hourglass_pairs(n, nb, ha, hb, xa, xb, xc, h0, h1);
       else
-        for (int i = 0; i < n; i++) {
-          const int q = i * stride;
-          const double sa = ha[q], sb = hb[q];
-          h0[i] = (h0[i] + sa * (xa[q] - xc[q])) + sb * (xb[q] - xc[q]);
-          h1[i] = (h1[i] + sa * (xa[q + nb] - xc[q + nb])) + sb * (xb[q + nb] - xc[q + nb]);
-        }
+        for (int i = 0; i < n; i++)
+          force_pairs_hourglass(ha, hb, xa, xb, xc, i * stride, nb, h0 + i, h1 + i);
     }
   }
   if (k < K) { /* the last entry of an odd K (a band line) */
