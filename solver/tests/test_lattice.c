@@ -209,8 +209,9 @@ static void test_threads(void **state)
 /* The rate and updated forms: the hourglass scalars and force by the stencil, the rest on the current
  * lists, against the hourglass on the reference lists; the release (sph_stencil_release) drops the stencil
  * rows' reference rows but those a band reads (a band of 2h stays in the edge rows, one of 0.4 of the side
- * reaches into the stencil rows, whose kept reference rows its F and stress then read). Two threads above SPH_OMP_MIN split the sweeps by lattice
- * rows (sph_stencil_rows) and the force by particles: each side's series on two threads too. */
+ * reaches into the stencil rows, whose kept reference rows its F and stress then read). Two threads above
+ * SPH_OMP_MIN split the sweeps by lattice rows (sph_stencil_rows) and the force by particles: each side's
+ * series on two threads too. */
 static void test_current_forms(void **state)
 {
   (void)state;

@@ -247,7 +247,8 @@ static void test_layers_power_balance(void **state)
    * (1e-12 relative); the clamped particles at rest, so their forces do no work. With rate_kernels = step the
    * second right-hand side sums L in the force's pass over the same entries. With the lists in index order
    * the layers are each list's tail. */
-  const char *cfg[][2] = {{"sph.smoothing=fixed", "sph.rate_kernels=rhs"}, {"sph.smoothing=volume", "sph.rate_kernels=step"}};
+  const char *cfg[][2] = {{"sph.smoothing=fixed", "sph.rate_kernels=rhs"},
+                          {"sph.smoothing=volume", "sph.rate_kernels=step"}};
   for (int k = 0; k < 2; k++) {
     sph_case c;
     const char *set[] = {"geometry.clamped=bottom", "sph.clamp_layers=2", "sph.deformation=rate", "sph.hourglass=off",
