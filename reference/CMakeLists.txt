@@ -72,6 +72,11 @@ set_tests_properties(fem_gold_fields PROPERTIES LABELS "unit;fem" TIMEOUT 60)
 # the gold's error estimate on known inputs: Richardson, the unconfirmed order below 1, the difference
 add_test(NAME fem_estimate COMMAND ${FEM_TESTS}/test-estimate)
 set_tests_properties(fem_estimate PROPERTIES LABELS "unit;fem" TIMEOUT 60)
+# femmap: the level differences' maps on three synthetic levels whose differences halve, corners marked, PNG
+# written; bad input refused with nothing written
+add_test(NAME fem_femmap COMMAND ${FEM_TESTS}/test-femmap ${SPH_CASES}/swing.ini
+         ${CMAKE_CURRENT_BINARY_DIR}/test-femmap)
+set_tests_properties(fem_femmap PROPERTIES LABELS "unit;fem" TIMEOUT 60 ENVIRONMENT "${FEM_ENV}")
 # the committed gold file is complete (101 rows, error estimate keys)
 add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/swing.csv)
 

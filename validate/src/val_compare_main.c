@@ -17,6 +17,7 @@ typedef struct {
     const char *case_path, *run, *gold, *matched, *matched_label, *paper, *paper_label, *kernel, *out, *verdicts;
     const char *series, *against, *tmax; /* the two-series mode */
     const char *fields;                  /* the two-field-files mode (with against, tmax) */
+    const char *map;                     /* the two-field-files mode: the map of the differences at this time */
     const char *period;                  /* the two-series mode: the periods of this column instead */
     const char *name;                    /* the grade mode: the graded code's name */
     int grade, strict;
@@ -42,6 +43,9 @@ static void val_compare_usage(FILE *f)
           "Two field files (SPEC section 7, Field errors), A against B on B's grid ('# fields_grid:') at B's\n"
           "times t <= T: prints eu ev es eu_max ev_max es_max as %.6e. Exit 2: an error. With --case, the\n"
           "points within [fields] corner_radius of its clamped-free corners are left out, as in its rows.\n"
+          "With --map T -o MAP.dat: also |u_A - u_B| and |sigma_A - sigma_B| at each grid point at B's time T,\n"
+          "relative to max_t of B's largest |u| and |sigma| (the scale of the *_max rows): X Y eu es counted,\n"
+          "a blank line after each grid row (gnuplot's grid format; counted 0: left out of the norms).\n"
           "A comparison whose case has [fields] nx > 0 and whose GOLD.csv has a GOLD.fields.csv reads\n"
           "RUN.fields.csv too (--grade: only when it exists): the rows eu_field ... esigma_field_max, and\n"
           "with -o ROWS.csv the norms at each time in ROWS.fields.csv.\n"
@@ -85,13 +89,14 @@ static int val_compare_parse(int argc, char **argv, val_compare_args *o)
                                     {"--verdicts", &o->verdicts}, {"-o", &o->out},
                                     {"--series", &o->series}, {"--against", &o->against}, {"--tmax", &o->tmax},
                                     {"--period", &o->period}, {"--fields", &o->fields},
-                                    {"--name", &o->name}};
+                                    {"--name", &o->name}, {"--map", &o->map}};
         if (!val_cli_options(argc, argv, "sph_compare", opts, (int)(sizeof opts / sizeof opts[0]), &o->particles,
                              val_compare_usage))
             return 0;
     }
     if (o->grade) {
-        if (o->series || o->fields || o->against || o->tmax || o->period || o->matched || o->paper || o->kernel || o->verdicts) {
+        if (o->series || o->fields || o->against || o->tmax || o->period || o->matched || o->paper || o->kernel || o->verdicts ||
+            o->map) {
             fputs("sph_compare: --grade takes --case, --run, --name, --particles, --gold and -o only\n", stderr);
             return 0;
         }
@@ -104,11 +109,11 @@ static int val_compare_parse(int argc, char **argv, val_compare_args *o)
         fputs("sph_compare: --strict and --name go with --grade\n", stderr);
         return 0;
     }
-    if (o->series || o->fields || o->against || o->tmax || o->period) {
-        if (!o->series != !o->fields && o->against && !(o->fields && o->period))
+    if (o->series || o->fields || o->against || o->tmax || o->period || o->map) {
+        if (!o->series != !o->fields && o->against && !(o->fields && o->period) && !o->map == !(o->fields && o->out))
             return 1;
         fputs("sph_compare: --series (or --fields) and --against go together (--tmax with them, --period with "
-              "--series)\n", stderr);
+              "--series, --map and -o with --fields)\n", stderr);
         return 0;
     }
     if (!o->case_path || !o->run || !o->gold || !o->kernel || o->particles <= 0) {
@@ -260,6 +265,59 @@ static int val_compare_fields_write(const char *out, const val_compare_args *o, 
     return val_cli_commit(f, path, ferror(f) ? SPH_EIO : SPH_OK);
 }
 
+/* MAP.dat of the two-field-files mode: |q_A - q_B| / max_t n_max(q) of u and sigma at B's time index k. */
+static int val_compare_map_write(const val_compare_args *o, const val_field_file *a, const val_field_file *b,
+                                 const val_field_grid *g, const val_field_norms *norms, size_t k)
+{
+    const size_t np = (size_t)g->nx * (size_t)g->ny;
+    double *buf = malloc(VAL_FQ_N * np * sizeof *buf), *err[VAL_FQ_N], scale[VAL_FQ_N] = {0.0};
+    FILE *f;
+    size_t i, p;
+    int q, rc;
+    if (!buf)
+        return sph_error(SPH_ENOMEM, "out of memory");
+    for (q = 0; q < VAL_FQ_N; q++)
+        err[q] = buf + (size_t)q * np;
+    for (i = 0; i < b->ntimes; i++)
+        for (q = 0; q < VAL_FQ_N; q++)
+            scale[q] = fmax(scale[q], norms[i].n_max[q]);
+    rc = val_field_errors_at(a, b, g, k, err);
+    if (!rc && !(scale[VAL_FQ_U] > 0.0 && scale[VAL_FQ_SIGMA] > 0.0))
+        rc = sph_error(SPH_EINVAL, "%s: u or sigma is zero at every time: no relative map", o->against);
+    f = rc ? NULL : sph_file_open(o->out);
+    if (!rc && !f)
+        rc = SPH_EIO;
+    if (!rc) {
+        fprintf(f, "# comparator: sph_compare %s\n# case_file: %s\n# fields_a: %s\n# fields_b: %s\n# t: %.10g\n"
+                   "# columns: X Y eu es counted; eu = |u_A - u_B| / %.9e, es = |sigma_A - sigma_B|_F / %.9e (max_t "
+                   "of B's largest |u| and |sigma|_F); counted 0: within corner_radius of a clamped-free corner\n",
+                SPH_CODE_VERSION, o->case_path ? o->case_path : "none", a->csv->path, b->csv->path, b->times[k],
+                scale[VAL_FQ_U], scale[VAL_FQ_SIGMA]);
+        for (p = 0; p < np; p++) {
+            const int ix = (int)(p % (size_t)g->nx), jy = (int)(p / (size_t)g->nx);
+            fprintf(f, "%.10g %.10g %.9e %.9e %d\n", ix * g->W / (g->nx - 1), jy * g->H / (g->ny - 1),
+                    err[VAL_FQ_U][p] / scale[VAL_FQ_U], err[VAL_FQ_SIGMA][p] / scale[VAL_FQ_SIGMA],
+                    val_field_point_counts(g, ix, jy));
+            if (ix == g->nx - 1)
+                fputc('\n', f);
+        }
+        rc = val_cli_commit(f, o->out, ferror(f) ? SPH_EIO : SPH_OK);
+    }
+    free(buf);
+    return rc;
+}
+
+/* --map T: a finite time >= 0 */
+static int val_compare_map_time(const char *s, double *t)
+{
+    char *end;
+    errno = 0;
+    *t = strtod(s, &end);
+    if (end == s || *end || errno == ERANGE || !isfinite(*t) || *t < 0.0)
+        return sph_error(SPH_EUSAGE, "--map %s: expected a finite time >= 0", s);
+    return SPH_OK;
+}
+
 /* The two-field-files mode: A against B on B's grid at B's times t <= --tmax. */
 static int val_compare_fields(const val_compare_args *o)
 {
@@ -293,6 +351,15 @@ static int val_compare_fields(const val_compare_args *o)
         val_field_summary(norms, b->ntimes, tmax, 1e-9 * g.t_end, &e);
         if (e.ntimes == 0)
             rc = sph_error(SPH_EINVAL, "%s: no field time t <= %g", o->against, tmax);
+    }
+    if (!rc && o->map) {
+        double tm;
+        long k = -1;
+        rc = val_compare_map_time(o->map, &tm);
+        if (!rc && (k = val_field_time_index(b, tm, 1e-9 * g.t_end)) < 0)
+            rc = sph_error(SPH_EINVAL, "--map %s: %s has no field time %g", o->map, o->against, tm);
+        if (!rc)
+            rc = val_compare_map_write(o, a, b, &g, norms, (size_t)k);
     }
     free(norms);
     val_field_free(a);

@@ -23,4 +23,19 @@ check femdiff 0 "7.500000e-01 7.071068e-01 5.000000e-01" env SPH_COMPARE="$compa
 check other_times 2 "" "$compare" --series "$work/a.csv" --against "$work/c.csv"
 check no_against 2 "" "$compare" --series "$work/a.csv"
 check bad_tmax 2 "" "$compare" --series "$work/a.csv" --against "$work/b.csv" --tmax x
+
+# femdiff --lag: u_B = (cos t, sin t) at t = 0, 0.05, ..., 1 and u_A(t) = u_B(t + 1e-3). The shift is
+# sin(s) / c with c = sin(dt) / dt (central differences on the circle), 1e-3 (1 + 4.2e-4); the residual is
+# the part of du along the acceleration, 1 - cos s = 5e-7. So every line: |shift - 1e-3| <= 1e-6 and
+# residual <= 1e-6; 19 lines (the first and last output have no central difference).
+circle() { awk -v s="$1" -v h=$h 'BEGIN { print h; for (k = 0; k <= 20; k++) { t = 0.05 * k
+  printf "%.17g,%.17g,%.17g,0,0,0,0,0,0,0,0,0\n", t, cos(t + s), sin(t + s) } }'; }
+circle 1e-3 >"$work/lag_a.csv"; circle 0 >"$work/lag_b.csv"
+got=$("$femdiff" --lag "$work/lag_a.csv" "$work/lag_b.csv" 2>&1 | awk '
+  NF != 5 { print "line " NR ": " $0; bad = 1; exit }
+  { d = $3 - 1e-3; if (d < 0) d = -d; if (d > 1e-6 || $4 > 1e-6) { print "t = " $1 ": shift " $3 ", residual " $4; bad = 1; exit } n++ }
+  END { if (!bad && n != 19) print n " lines, not 19" }')
+if [ -n "$got" ]; then echo "FAIL lag: $got"; fails=$((fails + 1)); else echo "ok lag"; fi
+check lag_other_times 1 "" "$femdiff" --lag "$work/a.csv" "$work/c.csv"
+check lag_not_series 1 "" "$femdiff" --lag "$work/lag_a.csv" /dev/null
 [ $fails -eq 0 ]
