@@ -17,6 +17,7 @@
 #include "sph_case.h"
 #include "sph_error.h"
 #include "sph_material.h"
+#include "sph_parallel.h"
 #include "sph_run.h"
 #include "sph_version.h"
 
@@ -303,7 +304,10 @@ int main(int argc, char **argv)
          "# upd%%: the integrator's vector updates; B/p_est: the run's memory estimate per particle, the\n"
          "# figure sphsolid checks against the machine's memory before allocating.\n"
          "# threads Nx1 (--processes N): N one-thread runs in N processes started together, p-steps/s their sum.\n"
+         "# threads N below %d particles (SPH_OMP_MIN): the particle loops stay on one thread, so that line is\n"
+         "# the one-thread run again, and the two differ by the machine's noise only.\n"
          "# runs (--repeat N): each configuration's repetitions, interleaved with the others'; p-steps/s, wall_s\n"
-         "# and the phases are the fastest run's (on a shared machine the least disturbed), median the median.\n");
+         "# and the phases are the fastest run's (on a shared machine the least disturbed), median the median.\n",
+         SPH_OMP_MIN);
   return 0;
 }
