@@ -56,17 +56,21 @@ check with_period 2 "" "$compare" --fields "$work/run.fields.csv" --against "$wo
 # eu = 0.5 / 2 at (1, 1), 0 elsewhere; es = sqrt(2 0.25) everywhere; every point counted (no case)
 check map 0 "1.250000e-01 0.000000e+00 7.071068e-01 2.500000e-01 0.000000e+00 7.071068e-01" \
   "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv" --map 1 -o "$work/map.dat"
-want=$(printf '0 0 0.000000000e+00 7.071067812e-01 1\n1 0 0.000000000e+00 7.071067812e-01 1\n\n0 1 0.000000000e+00 7.071067812e-01 1\n1 1 2.500000000e-01 7.071067812e-01 1\n\n')
+want=$(printf '%s\n' '0 0 0.000000000e+00 7.071067812e-01 1' '1 0 0.000000000e+00 7.071067812e-01 1' '' \
+  '0 1 0.000000000e+00 7.071067812e-01 1' '1 1 2.500000000e-01 7.071067812e-01 1' '')
 got=$(grep -v '^#' "$work/map.dat" 2>/dev/null)
-if [ "$got" != "$want" ] || [ -e "$work/map.dat.tmp" ]; then bad map_points "map.dat holds '$got'"; else ok map_points; fi
-check map_no_time 2 "" "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv" --map 0.5 -o "$work/m2.dat"
+if [ "$got" != "$want" ] || [ -e "$work/map.dat.tmp" ]; then bad map_points "map.dat holds '$got'"
+else ok map_points; fi
+ff=(--fields "$work/run.fields.csv" --against "$work/gold.fields.csv")
+check map_no_time 2 "" "$compare" "${ff[@]}" --map 0.5 -o "$work/m2.dat"
 says map_no_time_says "has no field time 0.5"
-check map_bad_time 2 "" "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv" --map nan -o "$work/m2.dat"
+check map_bad_time 2 "" "$compare" "${ff[@]}" --map nan -o "$work/m2.dat"
 says map_bad_time_says "--map nan: expected a finite time >= 0"
 [ ! -e "$work/m2.dat" ] && ok map_nothing_written || bad map_nothing_written "m2.dat written on an error"
-check map_no_out 2 "" "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv" --map 1
-check out_no_map 2 "" "$compare" --fields "$work/run.fields.csv" --against "$work/gold.fields.csv" -o "$work/m2.dat"
-check map_series 2 "" "$compare" --series "$work/run.fields.csv" --against "$work/gold.fields.csv" --map 1 -o "$work/m2.dat"
+check map_no_out 2 "" "$compare" "${ff[@]}" --map 1
+check out_no_map 2 "" "$compare" "${ff[@]}" -o "$work/m2.dat"
+check map_series 2 "" "$compare" --series "$work/run.fields.csv" --against "$work/gold.fields.csv" --map 1 \
+  -o "$work/m2.dat"
 
 # the comparison of a case with [fields] (the synthetic case of grade-test-lib.sh, judged over t <= 3): the
 # probe series equal, the field rows from the field files

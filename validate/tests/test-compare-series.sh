@@ -33,9 +33,15 @@ circle() { awk -v s="$1" -v h=$h 'BEGIN { print h; for (k = 0; k <= 20; k++) { t
 circle 1e-3 >"$work/lag_a.csv"; circle 0 >"$work/lag_b.csv"
 got=$("$femdiff" --lag "$work/lag_a.csv" "$work/lag_b.csv" 2>&1 | awk '
   NF != 5 { print "line " NR ": " $0; bad = 1; exit }
-  { d = $3 - 1e-3; if (d < 0) d = -d; if (d > 1e-6 || $4 > 1e-6) { print "t = " $1 ": shift " $3 ", residual " $4; bad = 1; exit } n++ }
+  {
+    d = $3 - 1e-3; if (d < 0) d = -d
+    if (d > 1e-6 || $4 > 1e-6) { print "t = " $1 ": shift " $3 ", residual " $4; bad = 1; exit }
+    n++
+  }
   END { if (!bad && n != 19) print n " lines, not 19" }')
 if [ -n "$got" ]; then echo "FAIL lag: $got"; fails=$((fails + 1)); else echo "ok lag"; fi
 check lag_other_times 1 "" "$femdiff" --lag "$work/a.csv" "$work/c.csv"
 check lag_not_series 1 "" "$femdiff" --lag "$work/lag_a.csv" /dev/null
+sed '5s/^\([^,]*\),[^,]*,/\1,0.9x,/' "$work/lag_b.csv" >"$work/lag_bad.csv"
+check lag_not_a_number 1 "" "$femdiff" --lag "$work/lag_a.csv" "$work/lag_bad.csv"
 [ $fails -eq 0 ]
