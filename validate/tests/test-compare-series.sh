@@ -27,15 +27,21 @@ check bad_tmax 2 "" "$compare" --series "$work/a.csv" --against "$work/b.csv" --
 # femdiff --lag: u_B = (cos t, sin t) at t = 0, 0.05, ..., 1 and u_A(t) = u_B(t + 1e-3). The shift is
 # sin(s) / c with c = sin(dt) / dt (central differences on the circle), 1e-3 (1 + 4.2e-4); the residual is
 # the part of du along the acceleration, 1 - cos s = 5e-7. So every line: |shift - 1e-3| <= 1e-6 and
-# residual <= 1e-6; 19 lines (the first and last output have no central difference).
+# residual <= 1e-6; 19 lines (the first and last output have no central difference). The stress
+# sxx = cos t shifted the same way: |dsigma| = |cos(t + s) - cos t| and after the shift 5e-7 at most (the
+# same two errors); szz = 2e-3 in A only: not a lag, |dsigma| = 2e-3 is left after the shift (both to 1e-8:
+# the 7 printed digits, 1e-9, and the shifted sxx, 6e-11 in the root).
 circle() { awk -v s="$1" -v h=$h 'BEGIN { print h; for (k = 0; k <= 20; k++) { t = 0.05 * k
-  printf "%.17g,%.17g,%.17g,0,0,0,0,0,0,0,0,0\n", t, cos(t + s), sin(t + s) } }'; }
+  printf "%.17g,%.17g,%.17g,%.17g,0,0,%s,0,0,0,0,0\n", t, cos(t + s), sin(t + s), cos(t + s), (s > 0 ? 2e-3 : 0) } }'; }
 circle 1e-3 >"$work/lag_a.csv"; circle 0 >"$work/lag_b.csv"
 got=$("$femdiff" --lag "$work/lag_a.csv" "$work/lag_b.csv" 2>&1 | awk '
-  NF != 5 { print "line " NR ": " $0; bad = 1; exit }
+  NF != 7 { print "line " NR ": " $0; bad = 1; exit }
   {
     d = $3 - 1e-3; if (d < 0) d = -d
     if (d > 1e-6 || $4 > 1e-6) { print "t = " $1 ": shift " $3 ", residual " $4; bad = 1; exit }
+    c = cos($1 + 1e-3) - cos($1); want = sqrt(c * c + 4e-6); d = $6 - want; if (d < 0) d = -d
+    r = $7 - 2e-3; if (r < 0) r = -r
+    if (d > 1e-8 || r > 1e-8) { print "t = " $1 ": |dsigma| " $6 " (want " want "), after the shift " $7; bad = 1; exit }
     n++
   }
   END { if (!bad && n != 19) print n " lines, not 19" }')
