@@ -41,7 +41,9 @@ got=$("$femdiff" --lag "$work/lag_a.csv" "$work/lag_b.csv" 2>&1 | awk '
     if (d > 1e-6 || $4 > 1e-6) { print "t = " $1 ": shift " $3 ", residual " $4; bad = 1; exit }
     c = cos($1 + 1e-3) - cos($1); want = sqrt(c * c + 4e-6); d = $6 - want; if (d < 0) d = -d
     r = $7 - 2e-3; if (r < 0) r = -r
-    if (d > 1e-8 || r > 1e-8) { print "t = " $1 ": |dsigma| " $6 " (want " want "), after the shift " $7; bad = 1; exit }
+    if (d > 1e-8 || r > 1e-8) {
+      print "t = " $1 ": |dsigma| " $6 " (want " want "), after the shift " $7; bad = 1; exit
+    }
     n++
   }
   END { if (!bad && n != 19) print n " lines, not 19" }')
