@@ -66,7 +66,7 @@ static const case_key keys[] = {
   {"sph", "clamp_layers", K_INT, OFF(clamp_layers), "0", NULL, 0, 8, 0, 0},
   {"sph", "deformation", K_STR, OFF(deformation_str), "referential", "referential|rate|updated", 0, 0, 0, 0},
   {"sph", "force", K_STR, OFF(force_str), "adjoint", "adjoint|collocation", 0, 0, 0, 0},
-  {"sph", "skin", K_REAL, OFF(skin), "0.3", NULL, 0, 2, 0, 0},
+  {"sph", "skin", K_REAL, OFF(skin), "0.1", NULL, 0, 2, 0, 0},
   /* updated form: the principal stretch of the deformation since the last reference beyond which the
    * reference moves to the current configuration */
   {"sph", "update_stretch", K_REAL, OFF(update_stretch), "0.3", NULL, 0, 1, 1, 0},

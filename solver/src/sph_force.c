@@ -55,6 +55,7 @@ static inline void force_row(const sph_operator *op, const double *T, const doub
   const int *idx = op->idx + e0, *end = sph_operator_body_end(op, c, nb);
   const double *gT = op->g_transposed + 2 * e0, *g = op->g + 2 * e0;
   const double *hs = ganz ? hg + e0 : gT; /* without ganz a valid pointer that is never read */
+  SPH_UNROLL2
   for (; idx < end; idx++, gT += 2, g += 2, hs += ganz) {
     const int a = *idx;
     fl = sph_pair_lanes_force(fl, T + 4 * (size_t)a, gT);
@@ -101,6 +102,17 @@ static inline double force_adjoint_row(const sph_force_terms *t, int c, const do
       whg -= force_adjoint_row(t, c, v, dydt, G, ganz, fused, given, grad);                                   \
     return whg;                                                                                               \
   }
+/* The same rows c0 <= c < c1 alone, on the calling thread (sph_force_adjoint_rows) */
+#define FORCE_ADJOINT_ROWS(name, ganz, given)                                                                  \
+  static double name(const sph_force_terms *t, const double *v, double *dydt, int c0, int c1, double whg)       \
+  {                                                                                                           \
+    for (int c = c0; c < c1; c++)                                                                             \
+      whg -= force_adjoint_row(t, c, v, dydt, NULL, ganz, 0, given, 0);                                        \
+    return whg;                                                                                               \
+  }
+FORCE_ADJOINT_ROWS(force_adjoint_plain_rows, 0, 0)
+FORCE_ADJOINT_ROWS(force_adjoint_reference_rows, 1, 0)
+FORCE_ADJOINT_ROWS(force_adjoint_given_rows, 0, 1)
 FORCE_ADJOINT_LOOP(force_adjoint_plain, 0, 0, 0, 0)
 FORCE_ADJOINT_LOOP(force_adjoint_fused, 1, 1, 0, 0)
 FORCE_ADJOINT_LOOP(force_adjoint_reference, 1, 0, 0, 0)
@@ -393,25 +405,45 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
   return whg;
 }
 
+/* Row c of sph_force_adjoint_mixed; returns v . f_hg */
+static inline double force_mixed_row(const sph_force_terms *cur, const sph_force_terms *ref, int c, const double *v,
+                                     double *dydt, double *G)
+{
+  const int nb = cur->nb;
+  const double *given = ref->hg_force;
+  double f[2] = {0, 0}, h[2] = {given ? given[2 * c] : 0, given ? given[2 * c + 1] : 0};
+  if (G)
+    force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, v, G + 4 * c, 1);
+  else
+    force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, NULL, NULL, 0);
+  if (ref->hg_scalar)
+    force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1, NULL, NULL, 0);
+  else if (!ref->rows || ref->rows[c]) /* elsewhere ref.T is 0 at the row and its entries: exact zeros */
+    force_row(ref->op, ref->T, NULL, ref->x, nb, c, f, h, 0, NULL, NULL, 0);
+  return force_finish(ref, c, f, h, v, dydt);
+}
+
 double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,
                                double *G)
 {
-  const int nb = cur->nb, ganz = ref->hg_scalar != NULL;
-  const double *given = ref->hg_force;
-  const unsigned char *rows = ref->rows;
+  const int nb = cur->nb;
   double whg = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : whg) if (nb >= SPH_OMP_MIN)
-  for (int c = 0; c < nb; c++) {
-    double f[2] = {0, 0}, h[2] = {given ? given[2 * c] : 0, given ? given[2 * c + 1] : 0};
-    if (G)
-      force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, v, G + 4 * c, 1);
-    else
-      force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, NULL, NULL, 0);
-    if (ganz)
-      force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1, NULL, NULL, 0);
-    else if (!rows || rows[c]) /* elsewhere ref.T is 0 at the row and its entries: exact zeros */
-      force_row(ref->op, ref->T, NULL, ref->x, nb, c, f, h, 0, NULL, NULL, 0);
-    whg -= force_finish(ref, c, f, h, v, dydt);
-  }
+  for (int c = 0; c < nb; c++)
+    whg -= force_mixed_row(cur, ref, c, v, dydt, G);
   return whg;
+}
+
+double sph_force_adjoint_rows(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,
+                              int c0, int c1, double whg)
+{
+  if (ref) {
+    for (int c = c0; c < c1; c++)
+      whg -= force_mixed_row(cur, ref, c, v, dydt, NULL);
+    return whg;
+  }
+  if (cur->hg_force)
+    return force_adjoint_given_rows(cur, v, dydt, c0, c1, whg);
+  return cur->hg_scalar ? force_adjoint_reference_rows(cur, v, dydt, c0, c1, whg)
+                        : force_adjoint_plain_rows(cur, v, dydt, c0, c1, whg);
 }

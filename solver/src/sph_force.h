@@ -64,6 +64,12 @@ void sph_force_hourglass_lattice(const sph_force_terms *t, const sph_stencil *st
 double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,
                                double *G);
 
+/* sph_force_adjoint_mixed (ref given) or sph_force_adjoint (ref NULL; cur->op not the reference lists) on the
+ * rows c0 <= c < c1 alone, on the calling thread, inside a parallel region or not: the same numbers in those
+ * rows; returns whg with their part of dW_hg/dt added in row order (so that rows taken in order from 0
+ * sum as sph_force_adjoint does on one thread). */
+double sph_force_adjoint_rows(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,
+                              int c0, int c1, double whg);
 /* f_c = V_c sum_a (T_a / V_a - T_c / V_c) g_ca over body neighbours (V_c Div at x_c), plus the
  * hourglass forces; same outputs. ratio_in_sum: the referential form's association,
  * sum_a (V_c / V_a) T_a g_ca - T_c sum_a g_ca; else the rate form's, V_c sum_a T_a g_ca / V_a - T_c sum_a g_ca. */

@@ -235,11 +235,9 @@ static void rate_hourglass_lattice(sph_model *m, rate_data *r)
   m->timers.hg_stencil_calls++;
 }
 
-/* The stress, T_a = V0_a P_a Fs_a^T, the hourglass scalars and the adjoint (or collocation) force through
- * op, after F and x are set (t1: when that part began, for the timers); with G (the adjoint force only)
- * G_a = sum_b v_b (x) g_ab in the force's pass */
-static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const double *Fs, const double *y,
-                      double *dydt, double t1, double *G)
+/* The stress, T_a = V0_a P_a Fs_a^T and the hourglass scalars, after F and x are set (t1: when that part
+ * began, for the timers) */
+static int rate_stress(sph_model *m, rate_data *r, const double *Fs, double t1)
 {
   const int nb = m->nb;
   const int rc = sph_model_stress(m, NULL, NULL);
@@ -272,35 +270,117 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
     rate_hourglass_lattice(m, r);
   else if (ganz)
     sph_hourglass_scalars(m->hourglass, m->lat, m->ref, m->F, m->x);
+  m->timers.hourglass += sph_clock() - t2;
+  return SPH_OK;
+}
+
+/* The terms of the force through op: terms; with the band, cur (the stress through op) and band (through the
+ * reference lists, with the hourglass force), for sph_force_adjoint_mixed */
+static void rate_terms(const sph_model *m, const rate_data *r, const sph_operator *op, sph_force_terms *terms,
+                       sph_force_terms *cur, sph_force_terms *band)
+{
+  const int ganz = m->p.hourglass == SPH_HG_FORCE;
+  const sph_force_terms t = {.nb = m->nb,
+                             .op = op,
+                             .T = r->Vsigma,
+                             .V = r->V,
+                             .ref = m->ref,
+                             .hg_scalar = ganz && !r->st ? m->hourglass->scalar : NULL,
+                             .hg_force = ganz && r->st ? r->hg_force : NULL,
+                             .penalty = NULL,
+                             .x = m->x,
+                             .mass = m->mass,
+                             .fixed = m->lat->fixed};
+  *terms = *cur = *band = t;
+  cur->hg_scalar = NULL;
+  cur->hg_force = NULL;
+  band->op = m->ref;
+  band->T = r->Tref;
+  band->rows = r->band_near;
+}
+
+/* rate_stress, then the adjoint (or collocation) force through op; with G (the adjoint force only)
+ * G_a = sum_b v_b (x) g_ab in the force's pass */
+static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const double *Fs, const double *y,
+                      double *dydt, double t1, double *G)
+{
+  const int nb = m->nb;
+  const int rc = rate_stress(m, r, Fs, t1);
+  if (rc)
+    return rc;
   const double t3 = sph_clock();
-  m->timers.hourglass += t3 - t2;
-  const sph_force_terms terms = {.nb = nb,
-                                 .op = op,
-                                 .T = r->Vsigma,
-                                 .V = r->V,
-                                 .ref = m->ref,
-                                 .hg_scalar = ganz && !r->st ? m->hourglass->scalar : NULL,
-                                 .hg_force = ganz && r->st ? r->hg_force : NULL,
-                                 .penalty = NULL,
-                                 .x = m->x,
-                                 .mass = m->mass,
-                                 .fixed = m->lat->fixed};
+  sph_force_terms terms, cur, band;
+  rate_terms(m, r, op, &terms, &cur, &band);
   const double *vv = y + 2 * nb;
-  if (r->band) { /* each row's stress through its own operator, the hourglass force of the reference lists */
-    sph_force_terms cur = terms, band = terms;
-    cur.hg_scalar = NULL;
-    cur.hg_force = NULL;
-    band.op = m->ref;
-    band.T = r->Tref;
-    band.rows = r->band_near;
+  if (r->band) /* each row's stress through its own operator, the hourglass force of the reference lists */
     dydt[m->whg_index] = sph_force_adjoint_mixed(&cur, &band, vv, dydt, G);
-  } else if (G)
+  else if (G)
     dydt[m->whg_index] = sph_force_adjoint_gradient(&terms, vv, dydt, G);
   else
     dydt[m->whg_index] = m->p.force == SPH_FORCE_COLLOCATION ? sph_force_collocation(&terms, 0, vv, dydt)
                                                               : sph_force_adjoint(&terms, vv, dydt);
   m->timers.force += sph_clock() - t3;
   m->timers.rhs_calls++;
+  return SPH_OK;
+}
+
+/* After sph_verlet_prepare and rate_stress: the current kernels' rows, and the adjoint force of each row as
+ * soon as the rows it reads (within sph_verlet_reach of it) are evaluated, so that its lists are read while
+ * still in cache. Each thread takes its range of rows and first evaluates those that the neighbouring
+ * threads' rows read (its first and last reach rows), then, after a barrier, the rest ahead of its forces;
+ * ranges shorter than twice the reach: all rows, a barrier, then the forces. The same numbers as the
+ * evaluation followed by sph_force_adjoint(_mixed): each row's sums are unchanged, and on one thread
+ * dW_hg/dt is summed in row order. */
+enum { RATE_BLOCK = 64 }; /* the rows of forces between two steps of the evaluation */
+
+/* The kernels' rows a0 <= a < a1; *bad: the first singular row met (-1: none yet) */
+static inline void rate_rows(sph_verlet *v, int a0, int a1, int *bad)
+{
+  const int row = sph_verlet_rows(v, a0, a1);
+  *bad = *bad < 0 ? row : *bad;
+}
+static int rate_rows_force(sph_model *m, rate_data *r, const double *v, double *dydt)
+{
+  const int nb = m->nb, reach = sph_verlet_reach(r->verlet);
+  sph_force_terms terms, cur, band;
+  rate_terms(m, r, sph_verlet_operator(r->verlet), &terms, &cur, &band);
+  const sph_force_terms *ct = r->band ? &cur : &terms, *bt = r->band ? &band : NULL;
+  double whg = 0.0;
+  int first = nb; /* the lowest singular row */
+#pragma omp parallel reduction(+ : whg) reduction(min : first) if (nb >= SPH_OMP_MIN)
+  {
+    int lo, hi;
+    const int id = sph_parallel_range(nb, &lo, &hi);
+#ifdef _OPENMP
+    const int nt = omp_get_num_threads();
+#else
+    const int nt = 1;
+#endif
+    int bad = -1;
+    if (nb / nt >= 2 * reach + 1) { /* every range: the same test on every thread */
+      const int head = id > 0 ? lo + reach : lo, tail = id < nt - 1 ? hi - reach : hi;
+      rate_rows(r->verlet, lo, head, &bad);
+      rate_rows(r->verlet, tail, hi, &bad);
+#pragma omp barrier
+      int done = head; /* rows lo .. done - 1 and tail .. hi - 1 evaluated */
+      for (int c = lo; c < hi; c += RATE_BLOCK) {
+        const int c1 = hi - c < RATE_BLOCK ? hi : c + RATE_BLOCK, need = c1 + reach < tail ? c1 + reach : tail;
+        if (need > done) {
+          rate_rows(r->verlet, done, need, &bad);
+          done = need;
+        }
+        whg = sph_force_adjoint_rows(ct, bt, v, dydt, c, c1, whg);
+      }
+    } else {
+      rate_rows(r->verlet, lo, hi, &bad);
+#pragma omp barrier
+      whg = sph_force_adjoint_rows(ct, bt, v, dydt, lo, hi, whg);
+    }
+    first = bad >= 0 && bad < first ? bad : first;
+  }
+  if (first < nb)
+    return sph_verlet_singular(r->verlet, first);
+  dydt[m->whg_index] = whg;
   return SPH_OK;
 }
 
@@ -334,6 +414,7 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
    * G_a is summed in the adjoint force's pass over the same rows (the stress depends on F, not on L) */
   const int reuse = m->p.rate_kernels_step && r->kernels_built;
   const int fuse = reuse && m->p.force == SPH_FORCE_ADJOINT;
+  const int rows = !reuse && m->p.force == SPH_FORCE_ADJOINT && sph_verlet_rows_apart(r->verlet);
   if (!reuse) {
 #pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
     for (int a = 0; a < nb; a++) {
@@ -342,7 +423,8 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
       if (r->h)
         r->h[a] = rate_smoothing(m->p.smoothing, m->h, Fs + 4 * a);
     }
-    int rc = sph_verlet_update(r->verlet, r->pos, r->V, r->h, v, r->L);
+    int rc = rows ? sph_verlet_prepare(r->verlet, r->pos, r->V, r->h, v, r->L)
+                  : sph_verlet_update(r->verlet, r->pos, r->V, r->h, v, r->L);
     m->timers.rebuilds = sph_verlet_builds(r->verlet);
     if (rc)
       return rc;
@@ -350,6 +432,19 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
   } else if (!fuse)
     sph_verlet_gradient(r->verlet, v, r->L);
   const sph_operator *op = sph_verlet_operator(r->verlet);
+  if (rows) { /* the stress first, then the kernels' rows with the force behind them */
+    const double t1 = sph_clock();
+    m->timers.F += t1 - t0;
+    int rc = rate_stress(m, r, m->F, t1);
+    const double t2 = sph_clock();
+    if (!rc)
+      rc = rate_rows_force(m, r, v, dydt);
+    if (!rc)
+      rate_velocity_gradient(m, r, op, v, dydt);
+    m->timers.F += sph_clock() - t2;
+    m->timers.rhs_calls++;
+    return rc;
+  }
   if (!fuse)
     rate_velocity_gradient(m, r, op, v, dydt);
   const double t1 = sph_clock();

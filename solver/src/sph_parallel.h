@@ -33,6 +33,14 @@
 #define SPH_SIMD
 #endif
 
+/* Before a loop that sums over a row's entries: unrolled twice, so that the loop's own instructions count
+ * half (the same operations in the same order, so the same numbers). */
+#if defined(__GNUC__)
+#define SPH_UNROLL2 _Pragma("GCC unroll 2")
+#else
+#define SPH_UNROLL2
+#endif
+
 /* The calling thread's share lo <= i < hi of n items in a parallel region (contiguous, in thread order;
  * all of them outside one); returns the thread's number. */
 static inline int sph_parallel_range(int n, int *lo, int *hi)

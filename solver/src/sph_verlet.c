@@ -34,9 +34,23 @@ struct sph_verlet {
   const unsigned char *skip; /* rows kept at zero (sph_verlet_skip), NULL: none */
   int threads;              /* buffer sets in work */
   sph_operator_buffers *work; /* one set per thread, sized to the longest list */
+  int reach;                /* the largest |b - a| over the rows' body entries b, at the last build */
+  /* The inputs of the rows' evaluation, from sph_verlet_prepare (in_w: the layers' 0 after the body's) */
+  const double *in_pos, *in_V, *in_h, *in_w;
+  double *in_G;
   int nlists;               /* entries of lists */
   verlet_lists *lists;      /* verlet_build's: one per thread of its parallel region */
+  /* The staleness test's grid (verlet_grid_set): square cells of side grid_side over every lattice point's
+   * position at the last build, grid_nx x grid_ny of them (0: none) */
+  int grid_nx, grid_ny;
+  double grid_side;
+  int *grid_cell;    /* each lattice point's cell, n */
+  double *grid_stat; /* per cell (VERLET_GRID_STATS): the box of its points' displacements */
+  size_t grid_cap;   /* the cells grid_stat has room for */
 };
+
+/* grid_stat per cell: the lowest and highest d0 and d1 */
+enum { VERLET_GRID_STATS = 4 };
 
 void sph_verlet_free(sph_verlet *v)
 {
@@ -53,6 +67,8 @@ void sph_verlet_free(sph_verlet *v)
   for (int t = 0; t < v->nlists; t++)
     free(v->lists[t].idx);
   free(v->lists);
+  free(v->grid_cell);
+  free(v->grid_stat);
   free(v);
 }
 
@@ -81,13 +97,15 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
   v->h_build = malloc(nb * sizeof *v->h_build);
   v->w_all = calloc(2 * (size_t)l->n, sizeof *v->w_all);
   v->cursor = malloc(nb * sizeof *v->cursor);
+  v->grid_cell = malloc((size_t)l->n * sizeof *v->grid_cell);
 #ifdef _OPENMP
   v->threads = omp_get_max_threads();
 #else
   v->threads = 1;
 #endif
   v->work = calloc((size_t)v->threads, sizeof *v->work);
-  if (!v->op || !v->op->start || !v->op->S || !v->x_build || !v->h_build || !v->w_all || !v->cursor || !v->work) {
+  if (!v->op || !v->op->start || !v->op->S || !v->x_build || !v->h_build || !v->w_all || !v->cursor || !v->grid_cell ||
+      !v->work) {
     sph_error(SPH_ENOMEM, "out of memory for the rate form");
     sph_verlet_free(v);
     return NULL;
@@ -143,6 +161,35 @@ static int verlet_lists_fill(const sph_verlet *v, const sph_cells *cells, const 
     l->used += kept;
   }
   return rc;
+}
+
+/* The staleness test's grid over the n lattice points at pos: cells of side D from the lower left corner of
+ * their box, each point's cell in grid_cell; none (grid_nx = 0) where there would be more cells than points */
+static int verlet_grid_set(sph_verlet *v, const double *pos, int n, double D)
+{
+  double lo0 = INFINITY, hi0 = -INFINITY, lo1 = INFINITY, hi1 = -INFINITY;
+  for (int j = 0; j < n; j++) {
+    lo0 = fmin(lo0, pos[2 * j]), hi0 = fmax(hi0, pos[2 * j]);
+    lo1 = fmin(lo1, pos[2 * j + 1]), hi1 = fmax(hi1, pos[2 * j + 1]);
+  }
+  v->grid_nx = v->grid_ny = 0;
+  const double ex = (hi0 - lo0) / D, ey = (hi1 - lo1) / D; /* NaN for NaN positions: no grid */
+  if (!(ex < n && ey < n && (floor(ex) + 1.0) * (floor(ey) + 1.0) <= n))
+    return SPH_OK;
+  const int nx = (int)ex + 1, ny = (int)ey + 1;
+  const size_t cells = (size_t)nx * (size_t)ny;
+  if (cells > v->grid_cap) {
+    double *stat = realloc(v->grid_stat, VERLET_GRID_STATS * cells * sizeof *stat);
+    if (!stat)
+      return sph_error(SPH_ENOMEM, "out of memory building the Verlet list");
+    v->grid_stat = stat, v->grid_cap = cells;
+  }
+  for (int j = 0; j < n; j++) {
+    const int i0 = (int)((pos[2 * j] - lo0) / D), i1 = (int)((pos[2 * j + 1] - lo1) / D);
+    v->grid_cell[j] = (i1 < ny ? i1 : ny - 1) * nx + (i0 < nx ? i0 : nx - 1);
+  }
+  v->grid_nx = nx, v->grid_ny = ny, v->grid_side = D;
+  return SPH_OK;
 }
 
 /* Verlet list: every lattice point b within S max(h_a, h_b) + skin of body particle a at the
@@ -214,7 +261,16 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   for (int e = 0; e < op->start[nb]; e++) /* b a layer: no transposed entry (verlet_rows writes the others) */
     if (op->reverse[e] < 0)
       op->g_transposed[2 * e] = op->g_transposed[2 * e + 1] = 0.0;
+  v->reach = 0;
+  for (int a = 0; a < nb; a++)
+    for (int e = op->start[a]; e < op->start[a + 1]; e++) {
+      const int d = op->idx[e] < nb ? abs(op->idx[e] - a) : 0;
+      v->reach = d > v->reach ? d : v->reach;
+    }
   memcpy(v->x_build, pos, 2 * (size_t)nb * sizeof *pos);
+  rc = verlet_grid_set(v, pos, n, 2.0 * R);
+  if (rc)
+    return rc;
   v->builds++;
   return SPH_OK;
 }
@@ -434,20 +490,49 @@ static int verlet_rows_kept(const unsigned char *skip, sph_operator *op, const d
   return -1;
 }
 
+/* Rows lo <= a < hi of the given kernel (corrected or standard) with the inputs of sph_verlet_prepare, by
+ * blocks of SPH_CORRECT_LANES rows on the buffers b (any blocks give the same numbers): returns the lowest
+ * singular row, or -1 */
+static int verlet_rows_range(const sph_verlet *v, sph_operator_buffers *b, int lo, int hi)
+{
+  enum { L = SPH_CORRECT_LANES };
+  const int corrected = v->kernel == SPH_KERNEL_CORRECTED;
+  const sph_kernel_type *kf = v->kf;
+  const double S = kf->support, hinv0 = 1.0 / v->h, R20 = S * S * v->h * v->h;
+  int first = -1;
+  for (int a0 = lo; a0 < hi; a0 += L) {
+    const int rows = hi - a0 < L ? hi - a0 : L;
+    const int bad = v->skip ? verlet_rows_kept(v->skip, v->op, v->in_pos, v->in_V, v->in_h, v->h, hinv0, R20, S, kf,
+                                               corrected, a0, rows, v->in_w, v->in_G, b)
+                            : verlet_rows(v->op, v->in_pos, v->in_V, v->in_h, v->h, hinv0, R20, S, kf, corrected, a0,
+                                          rows, v->in_w, v->in_G, b);
+    first = first < 0 ? bad : first;
+  }
+  return first;
+}
+
+int sph_verlet_singular(const sph_verlet *v, int a)
+{
+  const double *X = v->lat->X + 2 * a, *x = v->in_pos + 2 * a;
+  return sph_error(SPH_ESING, "singular kernel correction in the current configuration at particle %d, reference "
+                   "position (%g, %g), current (%g, %g), h = %g (too few neighbours within the support)", a, X[0], X[1],
+                   x[0], x[1], v->in_h ? v->in_h[a] : v->h);
+}
+
 /* Kernel gradients at the current x_a with the current volumes and row a's smoothing length h_a
  * (gather form): g_ab = V_b grad W~_b(x_a; h_a) and S_a. The kernel function and its gradient with
  * the selection of the neighbours within S h_a, SPH_CORRECT_LANES rows at a time (verlet_rows; eqs.
  * 1-3 then correct them); the FD mode (eq. 4) evaluates the kernel at shifted points itself. */
-static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w,
-                            double *G)
+static int verlet_gradients(sph_verlet *v)
 {
   enum { L = SPH_CORRECT_LANES };
   sph_operator *op = v->op;
   const int nb = op->rows;
-  const double fd_dh = v->fd_dh;
-  const int given = v->kernel != SPH_KERNEL_CORRECTED_FD, corrected = v->kernel == SPH_KERNEL_CORRECTED;
+  const double fd_dh = v->fd_dh, *pos = v->in_pos, *V = v->in_V, *h = v->in_h, *w = v->in_w;
+  double *G = v->in_G;
+  const int given = v->kernel != SPH_KERNEL_CORRECTED_FD;
   const sph_kernel_type *kf = v->kf;
-  const double S = kf->support, hinv0 = 1.0 / v->h, R20 = S * S * v->h * v->h;
+  const double S = kf->support;
   int rc = SPH_OK, first = nb; /* first: the lowest particle whose correction is singular */
 #pragma omp parallel reduction(max : rc) reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
@@ -459,9 +544,7 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
     if (given) {
 #pragma omp for schedule(static)
       for (int a0 = 0; a0 < nb; a0 += L) {
-        const int rows = nb - a0 < L ? nb - a0 : L;
-        const int bad = v->skip ? verlet_rows_kept(v->skip, op, pos, V, h, v->h, hinv0, R20, S, kf, corrected, a0, rows, w, G, b)
-                                : verlet_rows(op, pos, V, h, v->h, hinv0, R20, S, kf, corrected, a0, rows, w, G, b);
+        const int bad = verlet_rows_range(v, b, a0, nb - a0 < L ? nb : a0 + L);
         if (bad >= 0) {
           rc = SPH_ESING;
           first = bad < first ? bad : first;
@@ -498,12 +581,8 @@ static int verlet_gradients(sph_verlet *v, const double *pos, const double *V, c
       }
     }
   }
-  if (rc) {
-    const double *X = v->lat->X + 2 * first, *x = pos + 2 * first;
-    return sph_error(rc, "singular kernel correction in the current configuration at particle %d, reference "
-                     "position (%g, %g), current (%g, %g), h = %g (too few neighbours within the support)", first, X[0], X[1],
-                     x[0], x[1], h ? h[first] : v->h);
-  }
+  if (rc)
+    return sph_verlet_singular(v, first);
   if (given) /* verlet_rows wrote the transposed entries and G */
     return SPH_OK;
   sph_operator_fill_transposed(op);
@@ -534,25 +613,80 @@ void sph_verlet_gradient(sph_verlet *v, const double *w, double *G)
     sph_operator_row_gradient(op, w, a, G + 4 * a);
 }
 
-int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w, double *G)
+/* A bound on |d_a - d_b| over the pairs in the same or neighbouring cells of the grid: with c_k the centre of the
+ * box of the displacements of the points of cell k and rho_k half its diagonal (>= |d - c_k| in it),
+ * |d_a - d_b| <= rho_k + rho_k' + |c_k - c_k'| for a in k and b in k'; returns the largest over the cells k and
+ * k' = k or a neighbour */
+static double verlet_grid_moved(sph_verlet *v, const double *pos)
+{
+  enum { K = VERLET_GRID_STATS };
+  const int nb = v->op->rows, n = v->lat->n, nx = v->grid_nx, ny = v->grid_ny;
+  const int *cell = v->grid_cell;
+  double *st = v->grid_stat;
+  for (int k = 0; k < nx * ny; k++)
+    st[K * k] = st[K * k + 2] = INFINITY, st[K * k + 1] = st[K * k + 3] = -INFINITY;
+  for (int j = 0; j < n; j++) {
+    const double d0 = j < nb ? pos[2 * j] - v->x_build[2 * j] : 0.0; /* the layers at rest */
+    const double d1 = j < nb ? pos[2 * j + 1] - v->x_build[2 * j + 1] : 0.0;
+    double *b = st + K * cell[j];
+    b[0] = d0 < b[0] ? d0 : b[0], b[1] = d0 > b[1] ? d0 : b[1];
+    b[2] = d1 < b[2] ? d1 : b[2], b[3] = d1 > b[3] ? d1 : b[3];
+  }
+  double bound = 0.0;
+  static const int next[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}}; /* each neighbouring pair once */
+  for (int k1 = 0; k1 < ny; k1++)
+    for (int k0 = 0; k0 < nx; k0++) {
+      const double *b = st + K * (k1 * nx + k0);
+      for (int q = 0; b[0] <= b[1] && q < 5; q++) { /* b[0] > b[1]: an empty cell */
+        const int i0 = k0 + next[q][0], i1 = k1 + next[q][1];
+        if (i0 < 0 || i0 >= nx || i1 >= ny)
+          continue;
+        const double *c = st + K * (i1 * nx + i0);
+        if (!(c[0] <= c[1]))
+          continue;
+        const double rb = 0.5 * sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]));
+        const double rc = 0.5 * sqrt((c[1] - c[0]) * (c[1] - c[0]) + (c[3] - c[2]) * (c[3] - c[2]));
+        const double m0 = 0.5 * (b[0] + b[1] - c[0] - c[1]), m1 = 0.5 * (b[2] + b[3] - c[2] - c[3]);
+        const double pair = rb + rc + sqrt(m0 * m0 + m1 * m1);
+        bound = pair > bound ? pair : bound;
+      }
+    }
+  return bound;
+}
+
+int sph_verlet_prepare(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w, double *G)
 {
   const int nb = v->op->rows;
-  /* the list of a holds every point within S h_a^build + skin at the build (at least); two points
-   * have come closer by at most 2 moved since, so it holds every point within S h_a now while
-   * 2 moved + S (h_a - h_a^build) <= skin */
-  double moved2 = 0, grown = 0; /* the largest squared displacement, then one square root */
-  const int built = v->builds > 0;
-#pragma omp parallel for schedule(static) reduction(max : moved2, grown) if (built && nb >= SPH_OMP_MIN)
+  /* A point b not in the list of a was at least S max(h_a, h_b)^build + skin from it at the build, and the
+   * two have come closer since by at most |d_a - d_b| (d: the displacements since the build), so the list
+   * holds every point within S max(h_a, h_b) now while |d_a - d_b| + S grown <= skin over such pairs
+   * (grown: the largest growth of h_a). |d_a - d_b| <= 2 moved, moved = max |d - c| for any c: half the
+   * diagonal of the d's box with c its centre (the layers' d = 0 in it). Where that bound fails: the pairs at
+   * least grid_side apart at the build need 2 moved + S h_max <= grid_side, the others lie in the same or
+   * neighbouring cells of the grid, whose bound (verlet_grid_moved) then takes the place of 2 moved. */
+  double lo0 = 0, hi0 = 0, lo1 = 0, hi1 = 0, grown = 0, hmax = 0; /* the box of the d's */
+  const int built = v->builds > 0, layers = v->lat->n > nb;
+  if (built && !layers) {
+    lo0 = hi0 = pos[0] - v->x_build[0];
+    lo1 = hi1 = pos[1] - v->x_build[1];
+  }
+#pragma omp parallel for schedule(static) reduction(min : lo0, lo1) reduction(max : hi0, hi1, grown, hmax) \
+  if (built && nb >= SPH_OMP_MIN)
   for (int a = 0; a < (built ? nb : 0); a++) {
     const double d0 = pos[2 * a] - v->x_build[2 * a], d1 = pos[2 * a + 1] - v->x_build[2 * a + 1];
-    const double d2 = d0 * d0 + d1 * d1;
-    moved2 = d2 > moved2 ? d2 : moved2;
+    lo0 = d0 < lo0 ? d0 : lo0, hi0 = d0 > hi0 ? d0 : hi0;
+    lo1 = d1 < lo1 ? d1 : lo1, hi1 = d1 > hi1 ? d1 : hi1;
     if (h) {
       const double g = h[a] - v->h_build[a];
       grown = g > grown ? g : grown;
+      hmax = h[a] > hmax ? h[a] : hmax;
     }
   }
-  const int stale = v->builds == 0 || 2.0 * sqrt(moved2) + v->kf->support * grown > v->skin;
+  const double S = v->kf->support, moved = 0.5 * sqrt((hi0 - lo0) * (hi0 - lo0) + (hi1 - lo1) * (hi1 - lo1));
+  int stale = !built;
+  if (built && 2.0 * moved + S * grown > v->skin)
+    stale = !v->grid_nx || !(2.0 * moved + S * (h ? hmax : v->h) <= v->grid_side) ||
+            !(verlet_grid_moved(v, pos) + S * grown <= v->skin);
   int rc = stale ? verlet_build(v, pos, h) : SPH_OK;
 #ifdef _OPENMP
   if (!rc && omp_get_max_threads() > v->threads) { /* more threads than at the build: more buffer sets */
@@ -575,5 +709,25 @@ int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const d
     memcpy(v->w_all, w, 2 * (size_t)nb * sizeof *w);
     w = v->w_all;
   }
-  return verlet_gradients(v, pos, V, h, w, G);
+  v->in_pos = pos, v->in_V = V, v->in_h = h, v->in_w = w, v->in_G = G;
+  return SPH_OK;
+}
+
+int sph_verlet_update(sph_verlet *v, const double *pos, const double *V, const double *h, const double *w, double *G)
+{
+  const int rc = sph_verlet_prepare(v, pos, V, h, w, G);
+  return rc ? rc : verlet_gradients(v);
+}
+
+int sph_verlet_rows_apart(const sph_verlet *v) { return v->kernel != SPH_KERNEL_CORRECTED_FD; }
+int sph_verlet_reach(const sph_verlet *v) { return v->reach; }
+
+int sph_verlet_rows(sph_verlet *v, int lo, int hi)
+{
+#ifdef _OPENMP
+  sph_operator_buffers *b = &v->work[omp_get_thread_num()];
+#else
+  sph_operator_buffers *b = &v->work[0];
+#endif
+  return verlet_rows_range(v, b, lo, hi);
 }

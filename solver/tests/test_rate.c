@@ -751,6 +751,138 @@ static void test_verlet_threads(void **state)
   sph_lattice_free(l);
 }
 
+/* The number of rows of op missing a point within S max(h_a, h_b) of pos (h_b = h_a for a layer point): 0 while
+ * the list is up to date */
+static int verlet_missing(const sph_lattice *l, const sph_operator *op, const double *pos, const double *hs, double h0)
+{
+  const int nb = l->n_body, n = l->n;
+  const double S = sph_kernel_cubic.support;
+  int missing = 0;
+  for (int a = 0; a < nb; a++) {
+    int e = op->start[a], all = 1;
+    for (int j = 0; j < n; j++) {
+      const double ha = hs ? hs[a] : h0, r = S * (j < nb && hs ? fmax(ha, hs[j]) : ha);
+      const double d0 = pos[2 * j] - pos[2 * a], d1 = pos[2 * j + 1] - pos[2 * a + 1];
+      while (e < op->start[a + 1] && op->idx[e] < j)
+        e++;
+      if (d0 * d0 + d1 * d1 < r * r && !(e < op->start[a + 1] && op->idx[e] == j))
+        all = 0;
+    }
+    missing += !all;
+  }
+  return missing;
+}
+
+static void test_verlet_stale(void **state)
+{
+  (void)state;
+  /* The staleness test of a 41 x 41 lattice with two layers at rest below it: after every one of 100 small
+   * updates of a motion the lists hold every point within S max(h_a, h_b) (by all pairs), and they are
+   * rebuilt no more often than the bound of each motion says.
+   * - A translation of the body by 5 skins over the layers: the layers' d = 0, so the body's rows next to them
+   *   see it whole, and the lists must be rebuilt at least once a skin: 5 <= builds - 1.
+   * - A vertical compression d = (0, -g Y), g to 0.1: the pairs one list radius R apart approach by g R, the
+   *   case a looser bound would miss first.
+   * - A shear d = (g Y, 0), g to 0.2: in neighbouring cells of side D = 2 R, |d_a - d_b| <= rho_k + rho_k' +
+   *   |c_k - c_k'| <= 2 g' D (g' since the build), so at most 1 + 0.2 (2 D) / skin + 1 builds, 8 here, where
+   *   2 max |d - c| (g' H, H = 1) would rebuild every 0.3 h / H in g, 20 times, and 2 max |d| 41 times.
+   * - A slip along the grid's line Y = y0 + 3 D (y0 the lowest lattice point, D = 2 R with h fixed): the body
+   *   above it moves by s, s to 3 skins: the cells on either side move rigidly (rho = 0), and only the centres'
+   *   distance |c_k - c_k'| bounds |d_a - d_b| = s across; h fixed (the line moves with h_max).
+   * Each with h fixed and with h_a per row (growing by 1 % of h over the motion). */
+  const int clamp[4] = {1, 0, 0, 0};
+  sph_lattice *l = sph_lattice_alloc(1, 1, 41, 41, clamp, 2);
+  const int nb = l->n_body, n = l->n;
+  const double h0 = 1.3 * l->dx, skin = 0.3 * h0, S = sph_kernel_cubic.support, D = 2.0 * (S * h0 + skin);
+  double *pos = malloc(2 * (size_t)n * sizeof *pos), *hs = malloc((size_t)nb * sizeof *hs);
+  double y0 = HUGE_VAL;
+  for (int a = 0; a < n; a++)
+    y0 = fmin(y0, l->X[2 * a + 1]);
+  for (int motion = 0; motion < 4; motion++)
+    for (int adaptive = 0; adaptive < 2 - (motion == 3); adaptive++) {
+      sph_verlet *v = sph_verlet_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h0, 0, skin);
+      int missing = 0;
+      for (int t = 0; t <= 100; t++) {
+        const double s = t / 100.0;
+        for (int a = 0; a < n; a++) {
+          const double X = l->X[2 * a], Y = l->X[2 * a + 1], q = a < nb ? 1.0 : 0.0;
+          const double slip = Y > y0 + 3.0 * D ? 3.0 * skin * s : 0.0;
+          const double d0 = motion == 0 ? 5.0 * skin * s : motion == 2 ? 0.2 * s * Y : motion == 3 ? slip : 0.0;
+          const double d1 = motion == 1 ? -0.1 * s * Y : 0.0;
+          pos[2 * a] = X + q * d0, pos[2 * a + 1] = Y + q * d1;
+        }
+        for (int a = 0; a < nb; a++)
+          hs[a] = h0 * (1.0 + 0.01 * s * l->X[2 * a]);
+        assert_int_equal(sph_verlet_update(v, pos, l->V, adaptive ? hs : NULL, NULL, NULL), 0);
+        missing += verlet_missing(l, sph_verlet_operator(v), pos, adaptive ? hs : NULL, h0);
+      }
+      const long builds = sph_verlet_builds(v);
+      print_message("motion %d, h %s: %ld builds, %d rows short\n", motion, adaptive ? "per row" : "fixed", builds,
+                    missing);
+      assert_int_equal(missing, 0);
+      if (motion == 0)
+        assert_true(builds >= 6);
+      if (motion == 2)
+        assert_true(builds <= 1 + (long)(0.2 * 2.0 * D / skin) + 1 && builds >= 2);
+      if (motion == 3)
+        assert_true(builds >= 3);
+      sph_verlet_free(v);
+    }
+  free(pos);
+  free(hs);
+  sph_lattice_free(l);
+}
+
+static void test_rows_pipeline(void **state)
+{
+  (void)state;
+  /* A right-hand side that builds the kernels evaluates each row's force as soon as the rows it reads are
+   * evaluated, each thread its range (rate_rows_force). A 41 x 41 body (above SPH_OMP_MIN) on 1, 2 and 3
+   * threads (the ranges pipelined; the middle one on 3 has neighbours on both sides) and on 10 (ranges
+   * shorter than twice the reach of 84 rows: all rows first, then the forces): du/dt, dv/dt and dF/dt the
+   * same to the last bit at the second of two states (a force read before its rows would see the first
+   * state's), dW_hg/dt to rounding (1e-12 of sum |v . f_hg|, the threads' partial sums), with the band
+   * (the mixed force), the hourglass force by the stencil, by the reference lists, and none. */
+  const char *cfg[][3] = {{"sph.referential_band=0.13", "sph.referential_band_unit=length", "sph.hourglass=force"},
+                          {"sph.referential_band=0", "sph.operator=auto", "sph.hourglass=force"},
+                          {"sph.referential_band=0", "sph.operator=general", "sph.hourglass=force"},
+                          {"sph.referential_band=0", "sph.operator=auto", "sph.hourglass=off"}};
+  const int threads[] = {1, 2, 3, 10}, before = test_set_threads(1);
+  for (int k = 0; k < 4; k++) {
+    double *d1 = NULL;
+    size_t n = 0, iw = 0;
+    for (int t = 0; t < 4; t++) {
+      test_set_threads(threads[t]);
+      sph_case c;
+      const char *set[] = {"sph.deformation=rate", "sph.smoothing=volume", "sph.particles=1681", cfg[k][0], cfg[k][1],
+                           cfg[k][2], NULL};
+      assert_int_equal(test_load(&c, test_base_case, set), 0);
+      sph_model *m = test_model_alloc(&c, 41, 41);
+      n = sph_model_state_size(m), iw = m->whg_index;
+      double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
+      shifted_state(m, 0.0, y);
+      assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+      shifted_state(m, 0.02, y);
+      assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+      double scale = 0;
+      for (int a = 0; a < m->nb; a++)
+        scale += fabs(y[2 * m->nb + 2 * a]) + fabs(y[2 * m->nb + 2 * a + 1]);
+      if (!d1)
+        d1 = dy;
+      else {
+        print_message("%s, %d threads: dW_hg/dt %.17g against %.17g\n", cfg[k][2], threads[t], dy[iw], d1[iw]);
+        assert_memory_equal(dy, d1, iw * sizeof *dy);
+        assert_true(fabs(dy[iw] - d1[iw]) <= 1e-12 * scale * (1.0 + fabs(d1[iw])));
+        free(dy);
+      }
+      free(y);
+      sph_model_free(m);
+    }
+    free(d1);
+  }
+  test_set_threads(before);
+}
+
 static void test_verlet_rows(void **state)
 {
   (void)state;
@@ -831,7 +963,8 @@ int main(void)
       cmocka_unit_test(test_swing_rate_vs_referential),
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
-      cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_verlet_threads),  cmocka_unit_test(test_band_power_balance),
+      cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_verlet_threads),  cmocka_unit_test(test_verlet_stale),
+      cmocka_unit_test(test_rows_pipeline),  cmocka_unit_test(test_band_power_balance),
       cmocka_unit_test(test_band_limits),    cmocka_unit_test(test_band_unit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
