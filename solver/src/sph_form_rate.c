@@ -324,13 +324,6 @@ static int rate_force(sph_model *m, rate_data *r, const sph_operator *op, const 
   return SPH_OK;
 }
 
-/* After sph_verlet_prepare and rate_stress: the current kernels' rows, and the adjoint force of each row as
- * soon as the rows it reads (within sph_verlet_reach of it) are evaluated, so that its lists are read while
- * still in cache. Each thread takes its range of rows and first evaluates those that the neighbouring
- * threads' rows read (its first and last reach rows), then, after a barrier, the rest ahead of its forces;
- * ranges shorter than twice the reach: all rows, a barrier, then the forces. The same numbers as the
- * evaluation followed by sph_force_adjoint(_mixed): each row's sums are unchanged, and on one thread
- * dW_hg/dt is summed in row order. */
 enum { RATE_BLOCK = 64 }; /* the rows of forces between two steps of the evaluation */
 
 /* The kernels' rows a0 <= a < a1; *bad: the first singular row met (-1: none yet) */
@@ -339,6 +332,14 @@ static inline void rate_rows(sph_verlet *v, int a0, int a1, int *bad)
   const int row = sph_verlet_rows(v, a0, a1);
   *bad = *bad < 0 ? row : *bad;
 }
+
+/* After sph_verlet_prepare and rate_stress: the current kernels' rows, and the adjoint force of each row as
+ * soon as the rows it reads (within sph_verlet_reach of it) are evaluated, so that its lists are read while
+ * still in cache. Each thread takes its range of rows and first evaluates those that the neighbouring
+ * threads' rows read (its first and last reach rows), then, after a barrier, the rest ahead of its forces;
+ * ranges shorter than twice the reach: all rows, a barrier, then the forces. The same numbers as the
+ * evaluation followed by sph_force_adjoint(_mixed): each row's sums are unchanged, and on one thread
+ * dW_hg/dt is summed in row order. */
 static int rate_rows_force(sph_model *m, rate_data *r, const double *v, double *dydt)
 {
   const int nb = m->nb, reach = sph_verlet_reach(r->verlet);
