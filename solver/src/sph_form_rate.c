@@ -335,11 +335,12 @@ static inline void rate_rows(sph_verlet *v, int a0, int a1, int *bad)
 
 /* After sph_verlet_prepare and rate_stress: the current kernels' rows, and the adjoint force of each row as
  * soon as the rows it reads (within sph_verlet_reach of it) are evaluated, so that its lists are read while
- * still in cache. Each thread takes its range of rows and first evaluates those that the neighbouring
- * threads' rows read (its first and last reach rows), then, after a barrier, the rest ahead of its forces;
+ * still in cache. Each thread takes its range of rows (those of the static schedule) and first evaluates those
+ * that the neighbouring threads' rows read (its first and last reach rows), then, after a barrier, the rest
+ * ahead of its forces;
  * ranges shorter than twice the reach: all rows, a barrier, then the forces. The same numbers as the
- * evaluation followed by sph_force_adjoint(_mixed): each row's sums are unchanged, and on one thread
- * dW_hg/dt is summed in row order. */
+ * evaluation followed by sph_force_adjoint(_mixed): each row's sums are unchanged, and each thread sums its
+ * part of dW_hg/dt over the same rows in the same order. */
 static int rate_rows_force(sph_model *m, rate_data *r, const double *v, double *dydt)
 {
   const int nb = m->nb, reach = sph_verlet_reach(r->verlet);
@@ -350,16 +351,19 @@ static int rate_rows_force(sph_model *m, rate_data *r, const double *v, double *
   int first = nb; /* the lowest singular row */
 #pragma omp parallel reduction(+ : whg) reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
-    int lo, hi;
-    const int id = sph_parallel_range(nb, &lo, &hi);
+    int lo = nb, hi = 0; /* the thread's rows in the rows loops' static schedule, so that its part of dW_hg/dt */
+#pragma omp for schedule(static) nowait
+    for (int c = 0; c < nb; c++) /* sums the rows that sph_force_adjoint's thread sums */
+      lo = c < lo ? c : lo, hi = c + 1;
+    lo = lo < hi ? lo : hi;
 #ifdef _OPENMP
     const int nt = omp_get_num_threads();
 #else
     const int nt = 1;
 #endif
     int bad = -1;
-    if (nb / nt >= 2 * reach + 1) { /* every range: the same test on every thread */
-      const int head = id > 0 ? lo + reach : lo, tail = id < nt - 1 ? hi - reach : hi;
+    if (nb / nt >= 2 * reach + 1) { /* every range at least nb / nt long: the same test on every thread */
+      const int head = lo > 0 ? lo + reach : lo, tail = hi < nb ? hi - reach : hi;
       rate_rows(r->verlet, lo, head, &bad);
       rate_rows(r->verlet, tail, hi, &bad);
 #pragma omp barrier
@@ -437,9 +441,12 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
     const double t1 = sph_clock();
     m->timers.F += t1 - t0;
     int rc = rate_stress(m, r, m->F, t1);
+    if (rc) { /* a singular kernel row is the error, as when the kernels came before the stress */
+      const int bad = sph_verlet_rows(r->verlet, 0, nb);
+      return bad >= 0 ? sph_verlet_singular(r->verlet, bad) : rc;
+    }
     const double t2 = sph_clock();
-    if (!rc)
-      rc = rate_rows_force(m, r, v, dydt);
+    rc = rate_rows_force(m, r, v, dydt);
     if (!rc)
       rate_velocity_gradient(m, r, op, v, dydt);
     m->timers.F += sph_clock() - t2;
