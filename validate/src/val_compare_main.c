@@ -167,17 +167,22 @@ static int val_compare_write(const char *path, const val_compare_args *o, const 
     return val_cli_commit(f, path, val_csv_write_records(f, &val_rows_record, rows, n));
 }
 
+/* The time S of option OPT, read in full: positive (+inf allowed), or with finite a finite time >= 0 */
+static int val_compare_time(const char *opt, const char *s, int finite, double *t)
+{
+    char *end;
+    errno = 0;
+    *t = strtod(s, &end);
+    if (end == s || *end || (finite ? errno == ERANGE || !isfinite(*t) || *t < 0.0 : !(*t > 0)))
+        return sph_error(SPH_EUSAGE, "%s %s: expected %s", opt, s, finite ? "a finite time >= 0" : "a positive time");
+    return SPH_OK;
+}
+
 /* --tmax T (INFINITY without it) */
 static int val_compare_tmax(const val_compare_args *o, double *tmax)
 {
-    char *end;
     *tmax = INFINITY;
-    if (!o->tmax)
-        return SPH_OK;
-    *tmax = strtod(o->tmax, &end);
-    if (end == o->tmax || *end || !(*tmax > 0))
-        return sph_error(SPH_EUSAGE, "--tmax %s: expected a positive time", o->tmax);
-    return SPH_OK;
+    return o->tmax ? val_compare_time("--tmax", o->tmax, 0, tmax) : SPH_OK;
 }
 
 /* The field files of a comparison: GOLD.fields.csv when the case has [fields] nx > 0 and the file exists,
@@ -307,17 +312,6 @@ static int val_compare_map_write(const val_compare_args *o, const val_field_file
     return rc;
 }
 
-/* --map T: a finite time >= 0 */
-static int val_compare_map_time(const char *s, double *t)
-{
-    char *end;
-    errno = 0;
-    *t = strtod(s, &end);
-    if (end == s || *end || errno == ERANGE || !isfinite(*t) || *t < 0.0)
-        return sph_error(SPH_EUSAGE, "--map %s: expected a finite time >= 0", s);
-    return SPH_OK;
-}
-
 /* The two-field-files mode: A against B on B's grid at B's times t <= --tmax. */
 static int val_compare_fields(const val_compare_args *o)
 {
@@ -355,7 +349,7 @@ static int val_compare_fields(const val_compare_args *o)
     if (!rc && o->map) {
         double tm;
         long k = -1;
-        rc = val_compare_map_time(o->map, &tm);
+        rc = val_compare_time("--map", o->map, 1, &tm);
         if (!rc && (k = val_field_time_index(b, tm, 1e-9 * g.t_end)) < 0)
             rc = sph_error(SPH_EINVAL, "--map %s: %s has no field time %g", o->map, o->against, tm);
         if (!rc)
