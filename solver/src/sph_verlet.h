@@ -5,9 +5,9 @@
  * plus S (the largest growth of h_a) exceeds the skin, the bound 2 max |d - c| over all points (c the
  * centre of the d's box) or, where that fails, over the pairs in neighbouring cells of side 2 (S h_max +
  * skin) at the build rho_k + rho_k' + |c_k - c_k'| (each cell's box of d: its centre c_k, half its
- * diagonal rho_k); the corrected kernel's gradients at the current positions and volumes with each row's
- * own smoothing length h_a (gather form), and the workspace of their evaluation, allocated with the
- * list. */
+ * diagonal rho_k), the pairs farther apart then needing 2 max |d - c| + S h_max <= the cells' side; the
+ * corrected kernel's gradients at the current positions and volumes with each row's own smoothing length
+ * h_a (gather form), and the workspace of their evaluation, allocated with the list. */
 #ifndef SPH_VERLET_H
 #define SPH_VERLET_H
 

@@ -785,7 +785,8 @@ static void test_verlet_stale(void **state)
    *   case a looser bound would miss first.
    * - A shear d = (g Y, 0), g to 0.2: in neighbouring cells of side D = 2 R, |d_a - d_b| <= rho_k + rho_k' +
    *   |c_k - c_k'| <= 2 g' D (g' since the build), so at most 1 + 0.2 (2 D) / skin + 1 builds, 8 here, where
-   *   2 max |d - c| (g' H, H = 1) would rebuild every 0.3 h / H in g, 20 times, and 2 max |d| 41 times.
+   *   2 max |d - c| (g' H, H = 1) would rebuild every 0.3 h / H in g, 20 times by that formula, and 2 max |d|
+   *   41 times.
    * - A slip along the grid's line Y = y0 + 3 D (y0 the lowest lattice point, D = 2 R with h fixed): the body
    *   above it moves by s, s to 3 skins: the cells on either side move rigidly (rho = 0), and only the centres'
    *   distance |c_k - c_k'| bounds |d_a - d_b| = s across; h fixed (the line moves with h_max).
@@ -841,7 +842,8 @@ static void test_rows_pipeline(void **state)
    * threads (the ranges pipelined; the middle one on 3 has neighbours on both sides) and on 10 (ranges
    * shorter than twice the reach of 84 rows: all rows first, then the forces): du/dt, dv/dt and dF/dt the
    * same to the last bit at the second of two states (a force read before its rows would see the first
-   * state's), dW_hg/dt to rounding (1e-12 of sum |v . f_hg|, the threads' partial sums), with the band
+   * state's), dW_hg/dt to rounding: the threads' partial sums regroup the same nb terms, nb eps = 2e-13 of
+   * their absolute sum, asserted 1e-12 of the value (measured 1.4e-15 of it), with the band
    * (the mixed force), the hourglass force by the stencil, by the reference lists, and none. */
   const char *cfg[][3] = {{"sph.referential_band=0.13", "sph.referential_band_unit=length", "sph.hourglass=force"},
                           {"sph.referential_band=0", "sph.operator=auto", "sph.hourglass=force"},
@@ -864,15 +866,12 @@ static void test_rows_pipeline(void **state)
       assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
       shifted_state(m, 0.02, y);
       assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
-      double scale = 0;
-      for (int a = 0; a < m->nb; a++)
-        scale += fabs(y[2 * m->nb + 2 * a]) + fabs(y[2 * m->nb + 2 * a + 1]);
       if (!d1)
         d1 = dy;
       else {
         print_message("%s, %d threads: dW_hg/dt %.17g against %.17g\n", cfg[k][2], threads[t], dy[iw], d1[iw]);
         assert_memory_equal(dy, d1, iw * sizeof *dy);
-        assert_true(fabs(dy[iw] - d1[iw]) <= 1e-12 * scale * (1.0 + fabs(d1[iw])));
+        assert_true(fabs(dy[iw] - d1[iw]) <= 1e-12 * fabs(d1[iw]));
         free(dy);
       }
       free(y);

@@ -95,8 +95,8 @@ static int val_compare_parse(int argc, char **argv, val_compare_args *o)
             return 0;
     }
     if (o->grade) {
-        if (o->series || o->fields || o->against || o->tmax || o->period || o->matched || o->paper || o->kernel || o->verdicts ||
-            o->map) {
+        if (o->series || o->fields || o->against || o->tmax || o->period || o->matched || o->paper || o->kernel ||
+            o->verdicts || o->map) {
             fputs("sph_compare: --grade takes --case, --run, --name, --particles, --gold and -o only\n", stderr);
             return 0;
         }
