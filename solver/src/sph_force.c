@@ -315,7 +315,7 @@ static SPH_NOINLINE void force_lattice_stencil(const sph_force_terms *t, const s
   }
 }
 
-/* The rows of this thread (those of a schedule(static) loop, sph_stencil_rows: dW_hg/dt summed as in
+/* The rows of this thread (those of a schedule(static) loop, sph_parallel_static: dW_hg/dt summed as in
  * sph_force_adjoint), SPH_STENCIL_ROWS at a time: the band columns' sums down each column into cs, then
  * each row by its spans, the band columns' particles finished from cs in the row's order. */
 static inline double force_lattice(const sph_force_terms *t, const sph_stencil *st, int nx, int ny, const double *v,
@@ -323,7 +323,7 @@ static inline double force_lattice(const sph_force_terms *t, const sph_stencil *
 {
   double whg = 0.0, cs[4][SPH_STENCIL_SIDES][SPH_STENCIL_ROWS];
   int j0, j1;
-  sph_stencil_rows(ny, &j0, &j1);
+  sph_parallel_static(ny, &j0, &j1);
   for (int jb = j0, je, r0, r1; jb < j1; jb = je) {
     je = sph_stencil_block(st, SPH_STENCIL_FORCE, jb, j1, &r0, &r1);
     for (int c = 0; r0 < r1 && c < st->ncolumn[SPH_STENCIL_FORCE]; c++) {

@@ -351,11 +351,8 @@ static int rate_rows_force(sph_model *m, rate_data *r, const double *v, double *
   int first = nb; /* the lowest singular row */
 #pragma omp parallel reduction(+ : whg) reduction(min : first) if (nb >= SPH_OMP_MIN)
   {
-    int lo = nb, hi = 0; /* the thread's rows in the rows loops' static schedule, so that its part of dW_hg/dt */
-#pragma omp for schedule(static) nowait
-    for (int c = 0; c < nb; c++) /* sums the rows that sph_force_adjoint's thread sums */
-      lo = c < lo ? c : lo, hi = c + 1;
-    lo = lo < hi ? lo : hi;
+    int lo, hi; /* the rows of sph_force_adjoint's thread, so that its part of dW_hg/dt sums the same rows */
+    sph_parallel_static(nb, &lo, &hi);
 #ifdef _OPENMP
     const int nt = omp_get_num_threads();
 #else

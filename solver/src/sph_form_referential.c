@@ -195,7 +195,7 @@ static void referential_deformation(sph_model *m, const double *u)
 #pragma omp parallel if (nb >= SPH_OMP_MIN)
     {
       int j0, j1;
-      sph_stencil_rows(m->lat->ny, &j0, &j1);
+      sph_parallel_static(m->lat->ny, &j0, &j1);
       for (int jb = j0; jb < j1;)
         jb = referential_rows(m, d->st, u, jb, j1, d->P);
     }
@@ -224,7 +224,7 @@ static int referential_rhs_team(sph_model *m, referential_lattice *d, const doub
   const double *u = y, *v = y + 2 * nb;
   double t0 = sph_clock();
   int bad = INT_MAX, j0, j1;
-  sph_stencil_rows(ny, &j0, &j1);
+  sph_parallel_static(ny, &j0, &j1);
   for (int jb = j0, je; jb < j1; jb = je) {
     je = referential_rows(m, st, u, jb, j1, d->P);
     for (int j = jb; j < je; j++) {

@@ -144,7 +144,7 @@ void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, con
   const double *k = hg->stiffness;
   int j0, j1; /* this thread's rows, SPH_STENCIL_ROWS at a time: the band columns' pairs down each column,
                * then each row by its spans (sph_stencil_spans) */
-  sph_stencil_rows(ny, &j0, &j1);
+  sph_parallel_static(ny, &j0, &j1);
   for (int jb = j0, je, r0, r1; jb < j1; jb = je) {
     je = sph_stencil_block(st, SPH_STENCIL_PAIRS, jb, j1, &r0, &r1);
     for (int c = 0; r0 < r1 && c < st->ncolumn[SPH_STENCIL_PAIRS]; c++) {

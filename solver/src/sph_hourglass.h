@@ -34,7 +34,7 @@ int sph_hourglass_use_lattice(sph_hourglass *hg, int Kh);
  * (F and x read from P, 6 planes of nb: F, then x, component q of particle a at q nb + a), the others
  * by their reference rows; the same numbers as sph_hourglass_scalars. Called by every thread of a
  * parallel region (or outside one): each thread the lattice rows of a schedule(static) loop
- * (sph_stencil_rows), a barrier at the end. */
+ * (sph_parallel_static), a barrier at the end. */
 void sph_hourglass_scalars_lattice(sph_hourglass *hg, const sph_stencil *st, const sph_lattice *l,
                                    const sph_operator *ref, const double *F, const double *x, const double *P);
 /* The penalty U_hg = 1/2 sum_pairs k |e_ab|^2: adds dU_hg/dF_a to Pi_a, sets penalty_force and energy. */

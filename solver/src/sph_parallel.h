@@ -54,6 +54,22 @@ static inline int sph_parallel_range(int n, int *lo, int *hi)
   return id;
 }
 
+/* The calling thread's share lo <= i < hi of n items in a parallel region, as an orphaned schedule(static)
+ * loop without a barrier gives it (contiguous; none: lo = hi = n; all of them outside a parallel region).
+ * OpenMP gives every static loop of the team of equal length the same split, so a sweep by these items
+ * runs on each thread the items of such a loop, and sums its part of a reduction over the same items. */
+static inline void sph_parallel_static(int n, int *lo, int *hi)
+{
+  int first = n, last = n;
+#pragma omp for schedule(static) nowait
+  for (int i = 0; i < n; i++) {
+    first = i < first ? i : first;
+    last = i + 1;
+  }
+  *lo = first;
+  *hi = last;
+}
+
 /* A function the compiler is not to inline: a sweep whose loops vectorise better compiled on their own
  * than inlined into a larger caller. */
 #if defined(__GNUC__)

@@ -148,21 +148,6 @@ static inline int sph_stencil_block(const sph_stencil *s, int kind, int jb, int 
  * columns keep their rows). */
 #define SPH_STENCIL_SIDES 24
 
-/* The lattice rows [*j0, *j1) this thread takes in an orphaned schedule(static) loop over ny rows (all
- * of them outside a parallel region): OpenMP gives every static loop of the team of equal length the
- * same split, so a sweep by these rows runs on each thread the rows of such a loop. */
-static inline void sph_stencil_rows(int ny, int *j0, int *j1)
-{
-  int lo = ny, hi = ny;
-#pragma omp for schedule(static) nowait
-  for (int j = 0; j < ny; j++) {
-    lo = j < lo ? j : lo;
-    hi = j + 1;
-  }
-  *j0 = lo;
-  *j1 = hi;
-}
-
 /* The particles the band lines of direction d serve (sph_stencil.band), n[kind] per kind; 0 before
  * sph_stencil_release. */
 void sph_stencil_band_count(const sph_stencil *s, int d, int n[3]);

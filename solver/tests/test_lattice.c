@@ -210,7 +210,7 @@ static void test_threads(void **state)
  * lists, against the hourglass on the reference lists; the release (sph_stencil_release) drops the stencil
  * rows' reference rows but those a band reads (a band of 2h stays in the edge rows, one of 0.4 of the side
  * reaches into the stencil rows, whose kept reference rows its F and stress then read). Two threads above
- * SPH_OMP_MIN split the sweeps by lattice rows (sph_stencil_rows) and the force by particles: each side's
+ * SPH_OMP_MIN split the sweeps by lattice rows (sph_parallel_static) and the force by particles: each side's
  * series on two threads too. */
 static void test_current_forms(void **state)
 {
