@@ -790,6 +790,11 @@ static void test_verlet_stale(void **state)
    * - A slip along the grid's line Y = y0 + 3 D (y0 the lowest lattice point, D = 2 R with h fixed): the body
    *   above it moves by s, s to 3 skins: the cells on either side move rigidly (rho = 0), and only the centres'
    *   distance |c_k - c_k'| bounds |d_a - d_b| = s across; h fixed (the line moves with h_max).
+   * - A contact: the body's upper half, lifted at the start so that its lowest row lies just inside the second
+   *   cell row above the lower half's highest (the two halves' nearest points between D and 2 D apart, in cells
+   *   that do not neighbour), comes down rigidly until it closes. Each half moves rigidly (rho = 0, equal
+   *   centres), so only the far pairs' bound 2 max |d - c| + S h_max <= D can call for a build before the
+   *   halves come within S h: at least 2 builds; without that bound, or with 2 D in its place, rows fall short.
    * Each with h fixed and with h_a per row (growing by 1 % of h over the motion). */
   const int clamp[4] = {1, 0, 0, 0};
   sph_lattice *l = sph_lattice_alloc(1, 1, 41, 41, clamp, 2);
@@ -799,7 +804,8 @@ static void test_verlet_stale(void **state)
   double y0 = HUGE_VAL;
   for (int a = 0; a < n; a++)
     y0 = fmin(y0, l->X[2 * a + 1]);
-  for (int motion = 0; motion < 4; motion++)
+  const double top = 0.5, gap = y0 + (floor((top - y0) / D) + 2.0) * D + 0.01 * l->dx - (top + l->dx);
+  for (int motion = 0; motion < 5; motion++)
     for (int adaptive = 0; adaptive < 2 - (motion == 3); adaptive++) {
       sph_verlet *v = sph_verlet_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h0, 0, skin);
       int missing = 0;
@@ -809,7 +815,8 @@ static void test_verlet_stale(void **state)
           const double X = l->X[2 * a], Y = l->X[2 * a + 1], q = a < nb ? 1.0 : 0.0;
           const double slip = Y > y0 + 3.0 * D ? 3.0 * skin * s : 0.0;
           const double d0 = motion == 0 ? 5.0 * skin * s : motion == 2 ? 0.2 * s * Y : motion == 3 ? slip : 0.0;
-          const double d1 = motion == 1 ? -0.1 * s * Y : 0.0;
+          const double lift = Y > top + 0.5 * l->dx ? gap * (1.0 - s) : 0.0;
+          const double d1 = motion == 1 ? -0.1 * s * Y : motion == 4 ? lift : 0.0;
           pos[2 * a] = X + q * d0, pos[2 * a + 1] = Y + q * d1;
         }
         for (int a = 0; a < nb; a++)
@@ -827,6 +834,8 @@ static void test_verlet_stale(void **state)
         assert_true(builds <= 1 + (long)(0.2 * 2.0 * D / skin) + 1 && builds >= 2);
       if (motion == 3)
         assert_true(builds >= 3);
+      if (motion == 4)
+        assert_true(builds >= 2);
       sph_verlet_free(v);
     }
   free(pos);
