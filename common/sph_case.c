@@ -636,8 +636,12 @@ static int check_case(parse_ctx *ctx)
   if (c->fem_gold_graded_levels[0] && !c->fem_gold_levels[0])
     return sph_error(SPH_EINVAL, "%s: [fem] gold_graded_levels needs gold_levels (the uniform ladder)",
                      key_where(ctx, "fem", "gold_graded_levels"));
-  if (strpbrk(c->name, ", \t/"))
-    return sph_error(SPH_EINVAL, "%s: [case] name = '%s': a case name is one word (no spaces, commas or slashes)",
+  /* the name enters file names, CSV keys and gnuplot's quoted strings: one word of letters, digits, . _ + - */
+  if (!c->name[0] || c->name[strspn(c->name, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._+-")] ||
+      c->name[0] == '.' || c->name[0] == '-')
+    return sph_error(SPH_EINVAL,
+                     "%s: [case] name = '%s': a case name is one word of letters, digits and . _ + -, not beginning "
+                     "with . or -",
                      key_where(ctx, "case", "name"), c->name);
   const double *pr[2] = {c->probe_u, c->probe_s};
   const char *pk[2] = {"displacement", "stress"};

@@ -171,8 +171,12 @@ static void test_harness_keys(void **state)
     snprintf(text, sizeof text, "%s%s", test_base_case, bad[i][0]);
     expect_error(text, NULL, bad[i][1]);
   }
-  const char *badname[] = {"case.name=two words", NULL};
-  expect_error(test_base_case, badname, "a case name is one word");
+  const char *badnames[] = {"case.name=two words", "case.name=it's", "case.name=a,b", "case.name=a/b",
+                            "case.name=a\"b", "case.name=-a", "case.name=..", "case.name=a;b"};
+  for (size_t i = 0; i < sizeof badnames / sizeof badnames[0]; i++) {
+    const char *set[] = {badnames[i], NULL};
+    expect_error(test_base_case, set, "a case name is one word of letters, digits and . _ + -");
+  }
 }
 
 /* Input that libmatheval, inih or strtod would take silently for something else is rejected. */
