@@ -49,13 +49,36 @@ int val_report_has_rows(const val_report *rep, const val_manifest_entry *m)
     return 0;
 }
 
+/* name='s' into buf at *len (cap bytes): a gnuplot string in single quotes, each ' of s doubled; *len past cap
+   when it does not fit (the caller's test) */
+static void val_report_gp_assign(char *buf, size_t cap, size_t *len, const char *name, const char *s)
+{
+    if (*len < cap)
+        *len += (size_t)snprintf(buf + *len, cap - *len, "%s='", name);
+    for (; *s && *len < cap; s++) {
+        if (*s == '\'' && *len + 1 < cap)
+            buf[(*len)++] = '\'';
+        buf[(*len)++] = *s;
+    }
+    if (*len < cap)
+        *len += (size_t)snprintf(buf + *len, cap - *len, "'");
+    if (*len < cap)
+        buf[*len] = '\0';
+}
+
 void val_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat,
                                  const char *title, int nblocks, const char *extra)
 {
-    fprintf(list, "%s\t%s\t", script, stem);
-    if (dat)
-        fprintf(list, "datafile='%s'; ", dat);
-    fprintf(list, "plottitle='%s'; nblocks=%d%s\n", title, nblocks, extra);
+    char vars[2048];
+    size_t len = 0;
+    if (dat) {
+        val_report_gp_assign(vars, sizeof vars, &len, "datafile", dat);
+        len += len < sizeof vars ? (size_t)snprintf(vars + len, sizeof vars - len, "; ") : 0;
+    }
+    val_report_gp_assign(vars, sizeof vars, &len, "plottitle", title);
+    if (len >= sizeof vars) /* paths and titles of a few hundred characters at most: not met */
+        snprintf(vars, sizeof vars, "plottitle='(title too long)'");
+    fprintf(list, "%s\t%s\t%s; nblocks=%d%s\n", script, stem, vars, nblocks, extra);
 }
 
 /* The corner and stress plots read the run CSVs themselves (columns by name): plots.list names them as
@@ -75,7 +98,7 @@ static int val_report_series_plots(const val_report *rep, const sph_case *c, FIL
         for (i = 0; i < rep->ne; i++) {
             const val_manifest_entry *m = &rep->e[i];
             const char *kind = pass == 0 ? "sph" : pass == 1 ? "graded" : pass == 2 ? "fem" : "gold";
-            char title[160];
+            char title[160], file_var[24], title_var[24];
             val_series *s;
             int ok;
             if (strcmp(m->kind, kind) || strcmp(m->case_name, c->name))
@@ -90,8 +113,10 @@ static int val_report_series_plots(const val_report *rep, const sph_case *c, FIL
                 continue;
             }
             val_report_title(m, title, sizeof title);
-            len += (size_t)snprintf(vars + len, sizeof vars - len, "; file%d='%s'; title%d='%s'", nb + 1, m->path,
-                                    nb + 1, title);
+            snprintf(file_var, sizeof file_var, "; file%d", nb + 1);
+            snprintf(title_var, sizeof title_var, "; title%d", nb + 1);
+            val_report_gp_assign(vars, sizeof vars, &len, file_var, m->path);
+            val_report_gp_assign(vars, sizeof vars, &len, title_var, title);
             if (len >= sizeof vars)
                 return sph_error(SPH_ENOMEM, "%s: too many runs for one plot", c->name);
             nb++;

@@ -500,6 +500,24 @@ static void test_field_maps(void **state)
     free(fr.rows);
 }
 
+/* gnuplot's strings are in single quotes: a quote of a path or a title is doubled in plots.list, and a line
+   whose strings would not fit says so instead of a cut string */
+static void test_plot_line_quotes(void **state)
+{
+    char big[3000];
+    FILE *f = fopen(path_of("quotes.list"), "w");
+    (void)state;
+    assert_non_null(f);
+    val_report_plot_line(f, "energy.gp", "stem", "it's/a'b.dat", "O'Brien's code", 1, "; file1='x'");
+    memset(big, '\'', sizeof big - 1);
+    big[sizeof big - 1] = '\0';
+    val_report_plot_line(f, "energy.gp", "stem2", NULL, big, 1, "");
+    fclose(f);
+    assert_int_equal(count_prefix("quotes.list", "energy.gp\tstem\tdatafile='it''s/a''b.dat'; "
+                                                 "plottitle='O''Brien''s code'; nblocks=1; file1='x'\n"), 1);
+    assert_int_equal(count_prefix("quotes.list", "energy.gp\tstem2\tplottitle='(title too long)'; nblocks=1\n"), 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -511,6 +529,7 @@ int main(void)
         cmocka_unit_test(test_decay_plot),
         cmocka_unit_test(test_headline),
         cmocka_unit_test(test_field_maps),
+        cmocka_unit_test(test_plot_line_quotes),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests_name("sph_report", tests, setup, teardown);
