@@ -41,7 +41,7 @@ bench: build
 	@echo "# the rate form with the current kernels of each step's first right-hand side serving its others"
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --set sph.rate_kernels=step --repeat $(BENCH_REPEAT)
 	@echo "# the same with the variants table's corner band (0.13 of the side, h following J), robust to T = 5"
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate \
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 25921 --budget 4e6 --set sph.deformation=rate \
 	  --set sph.rate_kernels=step --set sph.smoothing=volume --set sph.referential_band=0.13 \
 	  --set sph.referential_band_unit=length --repeat $(BENCH_REPEAT)
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=updated --repeat $(BENCH_REPEAT)
