@@ -69,14 +69,14 @@ static void val_report_gp_assign(char *buf, size_t cap, size_t *len, const char 
 void val_report_plot_line(FILE *list, const char *script, const char *stem, const char *dat,
                                  const char *title, int nblocks, const char *extra)
 {
-    char vars[2048];
+    char vars[16384]; /* a path of PATH_MAX (4096) with every character a quote, and a title */
     size_t len = 0;
     if (dat) {
         val_report_gp_assign(vars, sizeof vars, &len, "datafile", dat);
         len += len < sizeof vars ? (size_t)snprintf(vars + len, sizeof vars - len, "; ") : 0;
     }
     val_report_gp_assign(vars, sizeof vars, &len, "plottitle", title);
-    if (len >= sizeof vars) /* paths and titles of a few hundred characters at most: not met */
+    if (len >= sizeof vars) /* not for a path that can be opened */
         snprintf(vars, sizeof vars, "plottitle='(title too long)'");
     fprintf(list, "%s\t%s\t%s; nblocks=%d%s\n", script, stem, vars, nblocks, extra);
 }

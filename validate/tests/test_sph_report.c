@@ -504,7 +504,7 @@ static void test_field_maps(void **state)
    whose strings would not fit says so instead of a cut string */
 static void test_plot_line_quotes(void **state)
 {
-    char big[3000];
+    char big[9000];
     FILE *f = fopen(path_of("quotes.list"), "w");
     (void)state;
     assert_non_null(f);
