@@ -163,8 +163,9 @@ static int verlet_lists_fill(const sph_verlet *v, const sph_cells *cells, const 
   return rc;
 }
 
-/* The staleness test's grid over the n lattice points at pos: cells of side D from the lower left corner of
- * their box, each point's cell in grid_cell; none (grid_nx = 0) where there would be more cells than points */
+/* The staleness test's grid over the n lattice points at pos (finite: verlet_build): cells of side D from the
+ * lower left corner of their box, each point's cell in grid_cell; none (grid_nx = 0) where there would be more
+ * cells than points */
 static int verlet_grid_set(sph_verlet *v, const double *pos, int n, double D)
 {
   double lo0 = INFINITY, hi0 = -INFINITY, lo1 = INFINITY, hi1 = -INFINITY;
@@ -173,7 +174,7 @@ static int verlet_grid_set(sph_verlet *v, const double *pos, int n, double D)
     lo1 = fmin(lo1, pos[2 * j + 1]), hi1 = fmax(hi1, pos[2 * j + 1]);
   }
   v->grid_nx = v->grid_ny = 0;
-  const double ex = (hi0 - lo0) / D, ey = (hi1 - lo1) / D; /* NaN for NaN positions: no grid */
+  const double ex = (hi0 - lo0) / D, ey = (hi1 - lo1) / D;
   if (!(ex < n && ey < n && (floor(ex) + 1.0) * (floor(ey) + 1.0) <= n))
     return SPH_OK;
   const int nx = (int)ex + 1, ny = (int)ey + 1;
@@ -219,6 +220,10 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
     memset(l + v->nlists, 0, (size_t)(nt_max - v->nlists) * sizeof *l);
     v->lists = l, v->nlists = nt_max;
   }
+  for (int j = 0; j < n; j++) /* the cells and the staleness grid take every position as a number */
+    if (!isfinite(pos[2 * j]) || !isfinite(pos[2 * j + 1]))
+      return sph_error(SPH_ENAN, "NaN/Inf in the current position of particle %d (reference (%g, %g)) at a build of "
+                       "the Verlet list", j, v->lat->X[2 * j], v->lat->X[2 * j + 1]);
   const double R = v->kf->support * hmax + v->skin;
   sph_cells *cells = sph_cells_alloc((size_t)n, pos, R);
   if (!cells)
@@ -637,14 +642,16 @@ static double verlet_grid_moved(sph_verlet *v, const double *pos)
   for (int k1 = 0; k1 < ny; k1++)
     for (int k0 = 0; k0 < nx; k0++) {
       const double *b = st + K * (k1 * nx + k0);
-      for (int q = 0; b[0] <= b[1] && q < 5; q++) { /* b[0] > b[1]: an empty cell */
+      if (!(b[0] <= b[1])) /* an empty cell */
+        continue;
+      const double rb = 0.5 * sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]));
+      for (int q = 0; q < 5; q++) {
         const int i0 = k0 + next[q][0], i1 = k1 + next[q][1];
         if (i0 < 0 || i0 >= nx || i1 >= ny)
           continue;
         const double *c = st + K * (i1 * nx + i0);
         if (!(c[0] <= c[1]))
           continue;
-        const double rb = 0.5 * sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]));
         const double rc = 0.5 * sqrt((c[1] - c[0]) * (c[1] - c[0]) + (c[3] - c[2]) * (c[3] - c[2]));
         const double m0 = 0.5 * (b[0] + b[1] - c[0] - c[1]), m1 = 0.5 * (b[2] + b[3] - c[2] - c[3]);
         const double pair = rb + rc + sqrt(m0 * m0 + m1 * m1);

@@ -843,6 +843,40 @@ static void test_verlet_stale(void **state)
   sph_lattice_free(l);
 }
 
+static void test_verlet_nan(void **state)
+{
+  (void)state;
+  /* A NaN position reaches a build of the list in a row the kernels skip (a band row's own row is not
+   * evaluated, and its neighbours take r = NaN as beyond the support): the build says so, SPH_ENAN naming the
+   * particle, first at the list's first build and then at a rebuild, instead of placing the point in no cell of
+   * the staleness grid. */
+  const int clamp[4] = {1, 0, 0, 0};
+  sph_lattice *l = sph_lattice_alloc(1, 1, 11, 11, clamp, 2);
+  const int nb = l->n_body, n = l->n, k = nb / 2;
+  double *pos = malloc(2 * (size_t)n * sizeof *pos);
+  unsigned char *skip = calloc((size_t)nb, 1);
+  skip[k] = 1;
+  for (int rebuild = 0; rebuild < 2; rebuild++) {
+    sph_verlet *v = sph_verlet_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, 1.3 * l->dx, 0, 0.1 * l->dx);
+    sph_verlet_skip(v, skip);
+    memcpy(pos, l->X, 2 * (size_t)n * sizeof *pos);
+    if (rebuild) { /* a first build, then the body moved by 2 skins (a rebuild) with the NaN */
+      assert_int_equal(sph_verlet_update(v, pos, l->V, NULL, NULL, NULL), 0);
+      for (int a = 0; a < nb; a++)
+        pos[2 * a] += 0.2 * l->dx;
+    }
+    pos[2 * k + 1] = NAN;
+    assert_int_equal(sph_verlet_update(v, pos, l->V, NULL, NULL, NULL), SPH_ENAN);
+    char want[64];
+    snprintf(want, sizeof want, "current position of particle %d", k);
+    assert_non_null(strstr(sph_error_message(), want));
+    sph_verlet_free(v);
+  }
+  free(skip);
+  free(pos);
+  sph_lattice_free(l);
+}
+
 static void test_rows_pipeline(void **state)
 {
   (void)state;
@@ -972,7 +1006,7 @@ int main(void)
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
       cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_verlet_threads),  cmocka_unit_test(test_verlet_stale),
-      cmocka_unit_test(test_rows_pipeline),  cmocka_unit_test(test_band_power_balance),
+      cmocka_unit_test(test_verlet_nan),    cmocka_unit_test(test_rows_pipeline),  cmocka_unit_test(test_band_power_balance),
       cmocka_unit_test(test_band_limits),    cmocka_unit_test(test_band_unit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
