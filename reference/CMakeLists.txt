@@ -49,6 +49,9 @@ add_test(NAME fem_maxwell_swing COMMAND ${FEM_TESTS}/test-maxwell-swing dissipat
 add_test(NAME fem_maxwell_elastic COMMAND ${FEM_TESTS}/test-maxwell-swing elastic)
 # run-fem failure paths: non-zero exit, message, no output file
 add_test(NAME fem_runfem_errors COMMAND ${FEM_TESTS}/test-runfem-errors)
+# corner.geo: edges of h / f next to the refined corners, of h (within [0.5, 1.5]) farther than R + h,
+# the sides' labels, more triangles with larger f
+add_test(NAME fem_corner_mesh COMMAND ${FEM_TESTS}/test-corner-mesh)
 # code_version: the commit at the start, -dirty for changed code, not for rewritten golds
 add_test(NAME fem_code_version COMMAND ${FEM_TESTS}/test-code-version)
 set_tests_properties(fem_code_version PROPERTIES SKIP_RETURN_CODE 77)
@@ -82,6 +85,7 @@ add_test(NAME fem_gold_file COMMAND ${FEM_TESTS}/test-gold-file ${FEM_DIR}/gold/
 
 set(fem_unit_tests fem_material fem_tangent fem_tangent_selective fem_nodal_j fem_labels_uniform fem_labels_graded
     fem_energy_newmark fem_energy_euler fem_energy_midpoint fem_energy_midpoint_selective fem_spectrum fem_runfem_errors
+    fem_corner_mesh
     fem_code_version fem_script_errors fem_gold_file
     fem_maxwell_material fem_maxwell_update fem_maxwell_swing fem_maxwell_elastic)
 # exact (manufactured) cases, the include from sphsolid export-freefem (README "Exact cases"):
