@@ -52,11 +52,24 @@ int sph_rk3_split_set(sph_rk3_workspace *w, const sph_rk3_split *s)
   return SPH_OK;
 }
 
-/* out[i] = a y[i] + b z[i] (out may be y or z) on the entries of thread id of nt: the units
- * schedule(static) gives it (libgomp: one contiguous range, the first units % nt threads one unit more)
- * in every segment, the scalars after the segments on thread `last` */
+/* out[i] = a y[i] + b z[i] on [i0, i1) (out may be y or z); with k, z[i] replaced by the Euler substep
+ * z[i] + dt k[i] without storing it (the same operations, so the numbers of the substep stored first) */
+static inline void rk3_combine_range(long i0, long i1, double a, const double *y, double b, const double *z,
+                                     double dt, const double *k, double *out)
+{
+  if (k)
+    for (long i = i0; i < i1; i++)
+      out[i] = a * y[i] + b * (z[i] + dt * k[i]);
+  else
+    for (long i = i0; i < i1; i++)
+      out[i] = a * y[i] + b * z[i];
+}
+
+/* rk3_combine_range on the entries of thread id of nt: the units schedule(static) gives it (libgomp: one
+ * contiguous range, the first units % nt threads one unit more) in every segment, the scalars after the
+ * segments on thread `last` */
 static void rk3_combine_part(const sph_rk3_workspace *w, long nt, long id, long last, double a, const double *y,
-                             double b, const double *z, double *out)
+                             double b, const double *z, double dt, const double *k, double *out)
 {
   const sph_rk3_split *s = &w->split;
   const long n = (long)w->n;
@@ -65,17 +78,16 @@ static void rk3_combine_part(const sph_rk3_workspace *w, long nt, long id, long 
   long base = 0;
   for (int g = 0; g < s->nseg; g++) {
     const long per = (long)s->width[g] * s->per_unit, end = base + per * s->units;
-    for (long i = base + per * u0; i < base + per * u1; i++)
-      out[i] = a * y[i] + b * z[i];
+    rk3_combine_range(base + per * u0, base + per * u1, a, y, b, z, dt, k, out);
     base = end;
   }
   if (id == last)
-    for (long i = base; i < n; i++)
-      out[i] = a * y[i] + b * z[i];
+    rk3_combine_range(base, n, a, y, b, z, dt, k, out);
 }
 
 /* the same over all entries, the threads of a parallel region of its own; the scalars on the last thread */
-static void rk3_combine(const sph_rk3_workspace *w, double a, const double *y, double b, const double *z, double *out)
+static void rk3_combine(const sph_rk3_workspace *w, double a, const double *y, double b, const double *z, double dt,
+                        const double *k, double *out)
 {
 #pragma omp parallel if ((long)w->n >= SPH_OMP_MIN_VECTOR)
   {
@@ -84,7 +96,7 @@ static void rk3_combine(const sph_rk3_workspace *w, double a, const double *y, d
 #else
     const long nt = 1, id = 0;
 #endif
-    rk3_combine_part(w, nt, id, nt - 1, a, y, b, z, out);
+    rk3_combine_part(w, nt, id, nt - 1, a, y, b, z, dt, k, out);
   }
 }
 
@@ -94,7 +106,19 @@ static void rk3_euler(const sph_rk3_workspace *w, sph_euler_fn euler, void *para
   if (euler)
     euler(dt, y, k, out, params);
   else /* y + dt k: 1 y is y exactly */
-    rk3_combine(w, 1.0, y, dt, k, out);
+    rk3_combine(w, 1.0, y, dt, k, 0.0, NULL, out);
+}
+
+/* out = a y + b E(z), E the forward-Euler substep (k = f(z)); without euler in one pass, E(z) not stored */
+static void rk3_substep_combine(sph_rk3_workspace *w, sph_euler_fn euler, void *params, double dt, double a,
+                                const double *y, double b, const double *z, const double *k, double *out)
+{
+  if (!euler) {
+    rk3_combine(w, a, y, b, z, dt, k, out);
+    return;
+  }
+  euler(dt, z, k, w->e, params);
+  rk3_combine(w, a, y, b, w->e, 0.0, NULL, out);
 }
 
 /* The step of sph_rk3_step in one parallel region (split.team): every thread calls f and updates the
@@ -102,7 +126,7 @@ static void rk3_euler(const sph_rk3_workspace *w, sph_euler_fn euler, void *para
  * which reads its neighbours' entries. The same element-wise operations: the same numbers. */
 static int rk3_step_team(sph_rk3_workspace *w, sph_rhs_fn f, void *params, double t, double dt, double *y)
 {
-  double *k = w->k, *y1 = w->y1, *e = w->e;
+  double *k = w->k, *y1 = w->y1;
   int status = 0;
 #pragma omp parallel
   {
@@ -113,20 +137,17 @@ static int rk3_step_team(sph_rk3_workspace *w, sph_rhs_fn f, void *params, doubl
 #endif
     int rc = f(t, y, k, params);
     if (!rc) {
-      rk3_combine_part(w, nt, id, 0, 1.0, y, dt, k, y1);
+      rk3_combine_part(w, nt, id, 0, 1.0, y, dt, k, 0.0, NULL, y1);
 #pragma omp barrier
       rc = f(t + dt, y1, k, params);
     }
     if (!rc) {
-      rk3_combine_part(w, nt, id, 0, 1.0, y1, dt, k, e);
-      rk3_combine_part(w, nt, id, 0, 0.75, y, 0.25, e, y1);
+      rk3_combine_part(w, nt, id, 0, 0.75, y, 0.25, y1, dt, k, y1);
 #pragma omp barrier
       rc = f(t + 0.5 * dt, y1, k, params);
     }
-    if (!rc) {
-      rk3_combine_part(w, nt, id, 0, 1.0, y1, dt, k, e);
-      rk3_combine_part(w, nt, id, 0, 1.0 / 3.0, y, 2.0 / 3.0, e, y);
-    }
+    if (!rc)
+      rk3_combine_part(w, nt, id, 0, 1.0 / 3.0, y, 2.0 / 3.0, y1, dt, k, y);
     if (id == 0) /* f returns the same code on every thread */
       status = rc;
   }
@@ -138,7 +159,7 @@ int sph_rk3_step(sph_rk3_workspace *w, sph_rhs_fn f, sph_euler_fn euler, void *p
 {
   if (w->split.team && !euler)
     return rk3_step_team(w, f, params, t, dt, y);
-  double *k = w->k, *y1 = w->y1, *e = w->e;
+  double *k = w->k, *y1 = w->y1;
   int rc = f(t, y, k, params);
   if (rc)
     return rc;
@@ -146,12 +167,10 @@ int sph_rk3_step(sph_rk3_workspace *w, sph_rhs_fn f, sph_euler_fn euler, void *p
   rc = f(t + dt, y1, k, params);
   if (rc)
     return rc;
-  rk3_euler(w, euler, params, dt, y1, k, e);
-  rk3_combine(w, 0.75, y, 0.25, e, y1);
+  rk3_substep_combine(w, euler, params, dt, 0.75, y, 0.25, y1, k, y1);
   rc = f(t + 0.5 * dt, y1, k, params);
   if (rc)
     return rc;
-  rk3_euler(w, euler, params, dt, y1, k, e);
-  rk3_combine(w, 1.0 / 3.0, y, 2.0 / 3.0, e, y);
+  rk3_substep_combine(w, euler, params, dt, 1.0 / 3.0, y, 2.0 / 3.0, y1, k, y);
   return 0;
 }

@@ -1,5 +1,5 @@
 # Unit tests (cmocka, label unit) and short runs (label short) of the solver.
-foreach(t kernel correct material pair case model fields)
+foreach(t kernel correct material pair case model fields rk3)
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE sph PkgConfig::CMOCKA)
   add_test(NAME solver.${t} COMMAND test_${t})
