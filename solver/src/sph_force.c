@@ -1,5 +1,8 @@
 #include "sph_force.h"
 
+#include <stdlib.h>
+
+#include "sph_error.h"
 #include "sph_pair.h"
 #include "sph_parallel.h"
 
@@ -406,21 +409,132 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
 }
 
 /* Row c of sph_force_adjoint_mixed; returns v . f_hg */
+/* Row c after its stress sum f over cur->op: with ref, ref's stress sum and hourglass force (sph_force_adjoint_mixed),
+ * else cur's hourglass force; then the accelerations. Returns v . f_hg */
+static inline double force_row_rest(const sph_force_terms *cur, const sph_force_terms *ref, int c, double f[2],
+                                    const double *v, double *dydt)
+{
+  const int nb = cur->nb;
+  const sph_force_terms *t = ref ? ref : cur;
+  const double *given = t->hg_force;
+  double h[2] = {given ? given[2 * c] : 0, given ? given[2 * c + 1] : 0};
+  if (ref && ref->hg_scalar)
+    force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1, NULL, NULL, 0);
+  else if (ref && (!ref->rows || ref->rows[c])) /* elsewhere ref.T is 0 at the row and its entries: exact zeros */
+    force_row(ref->op, ref->T, NULL, ref->x, nb, c, f, h, 0, NULL, NULL, 0);
+  else if (!ref && cur->hg_scalar)
+    force_hourglass(cur, c, h);
+  return force_finish(t, c, f, h, v, dydt);
+}
+
 static inline double force_mixed_row(const sph_force_terms *cur, const sph_force_terms *ref, int c, const double *v,
                                      double *dydt, double *G)
 {
   const int nb = cur->nb;
-  const double *given = ref->hg_force;
-  double f[2] = {0, 0}, h[2] = {given ? given[2 * c] : 0, given ? given[2 * c + 1] : 0};
+  double f[2] = {0, 0}, h[2] = {0, 0}; /* h: force_row's, not read without ganz */
   if (G)
     force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, v, G + 4 * c, 1);
   else
     force_row(cur->op, cur->T, NULL, cur->x, nb, c, f, h, 0, NULL, NULL, 0);
-  if (ref->hg_scalar)
-    force_row(ref->op, ref->T, ref->hg_scalar, ref->x, nb, c, f, h, 1, NULL, NULL, 0);
-  else if (!ref->rows || ref->rows[c]) /* elsewhere ref.T is 0 at the row and its entries: exact zeros */
-    force_row(ref->op, ref->T, NULL, ref->x, nb, c, f, h, 0, NULL, NULL, 0);
-  return force_finish(ref, c, f, h, v, dydt);
+  return force_row_rest(cur, ref, c, f, v, dydt);
+}
+
+int sph_force_aside_reserve(sph_force_aside *s, size_t cap)
+{
+  s->n = 0;
+  if (cap <= s->cap && s->c)
+    return SPH_OK;
+  free(s->c);
+  free(s->term);
+  s->cap = cap ? cap : 1;
+  s->c = malloc(s->cap * sizeof *s->c);
+  s->term = malloc(2 * s->cap * sizeof *s->term);
+  if (!s->c || !s->term) {
+    s->cap = 0;
+    return SPH_ENOMEM;
+  }
+  return SPH_OK;
+}
+
+void sph_force_aside_free(sph_force_aside *s)
+{
+  free(s->c);
+  free(s->term);
+  s->c = NULL, s->term = NULL, s->n = s->cap = 0;
+}
+
+/* The term t to target c of s (counted, not stored, beyond its room) */
+static inline void aside_put(sph_force_aside *s, int c, sph_pair_lanes t)
+{
+  if (s->n < s->cap) {
+    s->c[s->n] = c;
+    s->term[2 * s->n] = sph_pair_lanes_get(t, 0);
+    s->term[2 * s->n + 1] = sph_pair_lanes_get(t, 2);
+  }
+  s->n++;
+}
+
+/* acc_c -= T_a g_ac over the body entries c of row a with lo <= c < hi (force_row's terms of row c, as lanes),
+ * idx .. end, the others into below (c < lo) or above (c >= hi); grad: also G_a = sum_c w_c (x) g_ac over all of
+ * them (force_row's G); inside: every entry is within lo .. hi - 1, so none is tested. grad and inside
+ * compile-time constants at each call */
+static inline void scatter_row(const sph_operator *op, const double *T, const int *idx, const int *end, int a,
+                               int lo, int hi, double *restrict acc, const double *w, double *G,
+                               sph_force_aside *below, sph_force_aside *above, const int grad, const int inside)
+{
+  sph_pair_lanes Gl = sph_pair_lanes_set(0, 0, 0, 0);
+  const double *g = op->g + 2 * (size_t)op->start[a], *Ta = T + 4 * (size_t)a;
+  SPH_UNROLL2
+  for (; idx < end; idx++, g += 2) {
+    const int c = *idx;
+    if (grad)
+      Gl = sph_pair_lanes_gradient(Gl, w + 2 * (size_t)c, g);
+    if (inside || (c >= lo && c < hi)) {
+      double *ac = acc + 4 * (size_t)c;
+      sph_pair_lanes_store(ac, sph_pair_lanes_force(sph_pair_lanes_load(ac), Ta, g));
+    } else
+      aside_put(c < lo ? below : above, c, sph_pair_lanes_term(Ta, g));
+  }
+  if (grad)
+    for (int k = 0; k < 4; k++)
+      G[4 * a + k] = sph_pair_lanes_get(Gl, k);
+}
+
+void sph_force_scatter_rows(const sph_operator *op, const double *T, int nb, int a0, int a1, int lo, int hi,
+                            double *acc, const double *w, double *G, sph_force_aside *below, sph_force_aside *above)
+{
+  for (int a = a0; a < a1; a++) {
+    const int *idx = op->idx + op->start[a], *end = sph_operator_body_end(op, a, nb);
+    const int inside = idx == end || (idx[0] >= lo && end[-1] < hi); /* a list is in index order */
+    if (G && inside)
+      scatter_row(op, T, idx, end, a, lo, hi, acc, w, G, below, above, 1, 1);
+    else if (G)
+      scatter_row(op, T, idx, end, a, lo, hi, acc, w, G, below, above, 1, 0);
+    else if (inside)
+      scatter_row(op, T, idx, end, a, lo, hi, acc, NULL, NULL, below, above, 0, 1);
+    else
+      scatter_row(op, T, idx, end, a, lo, hi, acc, NULL, NULL, below, above, 0, 0);
+  }
+}
+
+void sph_force_scatter_replay(const sph_force_aside *s, double *acc)
+{
+  for (size_t i = 0; i < s->n; i++) {
+    double *ac = acc + 4 * (size_t)s->c[i];
+    const double t0 = s->term[2 * i], t1 = s->term[2 * i + 1];
+    sph_pair_lanes_store(ac, sph_pair_lanes_sub(sph_pair_lanes_load(ac), sph_pair_lanes_set(t0, t0, t1, t1)));
+  }
+}
+
+void sph_force_scatter_finish(const sph_force_terms *cur, const sph_force_terms *ref, const double *acc,
+                              const double *v, double *dydt, int c0, int c1, double *vhg)
+{
+  for (int c = c0; c < c1; c++) {
+    double s[2];
+    sph_pair_apply(cur->T + 4 * c, cur->op->S[2 * c], cur->op->S[2 * c + 1], s);
+    double f[2] = {acc[4 * (size_t)c] + s[0], acc[4 * (size_t)c + 2] + s[1]}; /* force_row's f from its lanes */
+    vhg[c] = force_row_rest(cur, ref, c, f, v, dydt);
+  }
 }
 
 double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,

@@ -70,6 +70,34 @@ double sph_force_adjoint_mixed(const sph_force_terms *cur, const sph_force_terms
  * sum as sph_force_adjoint does on one thread). */
 double sph_force_adjoint_rows(const sph_force_terms *cur, const sph_force_terms *ref, const double *v, double *dydt,
                               int c0, int c1, double whg);
+/* Terms of sph_force_scatter_rows set aside: term i to target c[i], its components term[2 i], term[2 i + 1]
+ * (T_a g_ac), in the order met; n counts them all, those beyond the room cap unstored */
+typedef struct {
+  int *c;
+  double *term;
+  size_t n, cap;
+} sph_force_aside;
+/* Room for cap terms, none held; SPH_ENOMEM (no message set) */
+int sph_force_aside_reserve(sph_force_aside *s, size_t cap);
+void sph_force_aside_free(sph_force_aside *s);
+
+/* The adjoint force's stress sums by the rows that hold the terms, so that g_transposed is not read: for the rows
+ * a0 <= a < a1 of op and their body entries c with lo <= c < hi, acc_c -= T_a g_ac (4 lanes per body particle,
+ * {f0, f0, f1, f1}: sph_pair_lanes); the terms to c < lo appended to below, to c >= hi to above (NULL: no such
+ * target may occur). The rows of a term's target c taken in index order from acc_c = 0 give
+ * sph_force_adjoint's sum over row c term by term in its order (the lists are symmetric and in index order),
+ * so the same numbers bit for bit; a term set aside and replayed (sph_force_scatter_replay) in that order
+ * likewise. With G (w: 2 per body particle), also G_a = sum_c w_c (x) g_ac over each row's body entries, as
+ * sph_force_adjoint_gradient. On the calling thread. */
+void sph_force_scatter_rows(const sph_operator *op, const double *T, int nb, int a0, int a1, int lo, int hi,
+                            double *acc, const double *w, double *G, sph_force_aside *below, sph_force_aside *above);
+/* acc_c -= each term of s in its order (s->n <= s->cap) */
+void sph_force_scatter_replay(const sph_force_aside *s, double *acc);
+/* Rows c0 <= c < c1 from their complete sums acc (sph_force_scatter_rows): f_c = acc_c + cur.T_c S_c, then, as
+ * sph_force_adjoint_mixed, ref's part (mixed, ref given) or cur's hourglass force, and the accelerations into
+ * dydt; v . f_hg of row c into vhg[c] (dW_hg/dt = -sum_c vhg[c]). The numbers of sph_force_adjoint(_mixed) at those rows. */
+void sph_force_scatter_finish(const sph_force_terms *cur, const sph_force_terms *ref, const double *acc,
+                              const double *v, double *dydt, int c0, int c1, double *vhg);
 /* f_c = V_c sum_a (T_a / V_a - T_c / V_c) g_ca over body neighbours (V_c Div at x_c), plus the
  * hourglass forces; same outputs. ratio_in_sum: the referential form's association,
  * sum_a (V_c / V_a) T_a g_ca - T_c sum_a g_ca; else the rate form's, V_c sum_a T_a g_ca / V_a - T_c sum_a g_ca. */

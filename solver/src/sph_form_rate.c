@@ -26,6 +26,12 @@
 #include "sph_stencil.h"
 #include "sph_verlet.h"
 
+/* A thread's terms set aside, a cache line apart from the next thread's (their counts change at every term) */
+struct rate_asides {
+  sph_force_aside below, above;
+  char apart[64];
+};
+
 typedef struct {
   sph_verlet *verlet; /* the current operator (updated form: the operator at the reference) */
   double *pos;        /* positions of all lattice points, 2 n (layers at rest); updated: the reference */
@@ -46,6 +52,14 @@ typedef struct {
   sph_stencil *st;
   double *planes;     /* 6 planes of nb: F (4), x (2), component q of particle a at q nb + a */
   double *hg_force;   /* the Ganzenmueller force, 2 per body particle */
+  /* The adjoint force by the rows that hold its terms (sph_force_scatter_rows), so the kernels' rows store no
+   * g_transposed: the rate form with the adjoint force, a kernel evaluated by rows (not corrected-fd) and at
+   * least rate_scatter_min body particles */
+  int scatter;
+  double *acc;        /* the stress sums, 4 lanes per body particle */
+  double *vhg;        /* v . f_hg per body particle */
+  struct rate_asides *aside; /* per thread, the terms to the rows below its range and above it */
+  int nasides;        /* the threads aside has room for */
 } rate_data;
 
 static void rate_free(void *data)
@@ -68,6 +82,11 @@ static void rate_free(void *data)
   sph_stencil_free(r->st);
   free(r->planes);
   free(r->hg_force);
+  free(r->acc);
+  free(r->vhg);
+  for (int t = 0; t < r->nasides; t++)
+    sph_force_aside_free(&r->aside[t].below), sph_force_aside_free(&r->aside[t].above);
+  free(r->aside);
   free(r);
 }
 
@@ -163,6 +182,24 @@ static int rate_alloc(sph_model *m)
   memcpy(r->pos + 2 * nb, m->lat->X + 2 * nb, 2 * (n - nb) * sizeof *r->pos);
   const int rc = rate_lattice_alloc(m, r);
   return rc || m->p.referential_band <= 0 ? rc : rate_band_alloc(m, r);
+}
+
+/* The rate form proper (not the updated form): the force by rows where it applies */
+static int rate_form_alloc(sph_model *m)
+{
+  const int rc = rate_alloc(m);
+  if (rc)
+    return rc;
+  rate_data *r = m->form_data;
+  r->scatter = m->p.force == SPH_FORCE_ADJOINT && sph_verlet_rows_apart(r->verlet) && m->nb >= m->p.rate_scatter_min;
+  if (!r->scatter)
+    return SPH_OK;
+  r->acc = malloc(4 * (size_t)m->nb * sizeof *r->acc);
+  r->vhg = malloc((size_t)m->nb * sizeof *r->vhg);
+  if (!r->acc || !r->vhg)
+    return sph_error(SPH_ENOMEM, "out of memory for the rate form");
+  sph_verlet_transposed(r->verlet, 0);
+  return SPH_OK;
 }
 
 /* F from the state, x = X + u; the band rows' F_a = 1 + sum_b V0_b u_b (x) grad0 W~_b(X_a) - u_a (x) S0_a
@@ -386,20 +423,125 @@ static int rate_rows_force(sph_model *m, rate_data *r, const double *v, double *
   return SPH_OK;
 }
 
-/* L_a = G_a - v_a (x) S_a from G_a in r->L, and dF/dt = L F (eq. 9) into dydt */
-static void rate_velocity_gradient(sph_model *m, rate_data *r, const sph_operator *op, const double *v, double *dydt)
+/* L_a = G_a - v_a (x) S_a from G_a in r->L, and dF/dt = L F (eq. 9) into dydt, at the rows a0 <= a < a1 */
+static void rate_velocity_rows(const sph_model *m, rate_data *r, const sph_operator *op, const double *v,
+                               double *dydt, int a0, int a1)
 {
-  const int nb = m->nb;
   const double *restrict S = op->S, *restrict F = m->F; /* restrict: no reloads after the stores to L, dF */
-  double *restrict L = r->L, *restrict dF = dydt + 4 * (size_t)nb;
-#pragma omp parallel for schedule(static) if (nb >= SPH_OMP_MIN)
-  for (int a = 0; a < nb; a++) {
+  double *restrict L = r->L, *restrict dF = dydt + 4 * (size_t)m->nb;
+  for (int a = a0; a < a1; a++) {
     const double s0 = S[2 * a], s1 = S[2 * a + 1], v0 = v[2 * a], v1 = v[2 * a + 1];
     const double La[4] = {L[4 * a] - v0 * s0, L[4 * a + 1] - v0 * s1, L[4 * a + 2] - v1 * s0, L[4 * a + 3] - v1 * s1};
     for (int q = 0; q < 4; q++)
       L[4 * a + q] = La[q];
     rate_product(La, F + 4 * a, dF + 4 * a);
   }
+}
+
+/* rate_velocity_rows at every row */
+static void rate_velocity_gradient(sph_model *m, rate_data *r, const sph_operator *op, const double *v, double *dydt)
+{
+  const int nb = m->nb;
+#pragma omp parallel if (nb >= SPH_OMP_MIN)
+  {
+    int lo, hi;
+    sph_parallel_static(nb, &lo, &hi);
+    rate_velocity_rows(m, r, op, v, dydt, lo, hi);
+  }
+}
+
+/* After rate_stress: the adjoint force through the current kernels by the rows that hold its terms
+ * (sph_force_scatter_rows), and L and dF/dt of each row with its force (rate_velocity_rows); build: after
+ * sph_verlet_prepare, each block of rows evaluated just ahead of its terms (G_a with them), else
+ * G_a = sum_b v_b (x) g_ab of the built kernels into r->L beside the terms. Each thread takes its range of rows
+ * (those of the static schedule) in index order and finishes each row once the rows it takes terms from are
+ * done; the terms to the rows within the reach of another thread's range it sets aside, and after a barrier
+ * those rows take them, the lower range's first. So every row sums the terms of sph_force_adjoint(_mixed) in
+ * its order, on any number of threads; ranges shorter than twice the reach: the rows evaluated by the
+ * threads, then the terms on one. dW_hg/dt: each thread sums its range's part in row order, as
+ * sph_force_adjoint. */
+static int rate_scatter_force(sph_model *m, rate_data *r, const double *v, double *dydt, int build)
+{
+  const int nb = m->nb, reach = sph_verlet_reach(r->verlet);
+  sph_force_terms terms, cur, band;
+  rate_terms(m, r, sph_verlet_operator(r->verlet), &terms, &cur, &band);
+  const sph_force_terms *ct = r->band ? &cur : &terms, *bt = r->band ? &band : NULL;
+  const int *start = ct->op->start;
+  double *acc = r->acc, *vhg = r->vhg, *G = build ? NULL : r->L;
+  const int nt_max = sph_parallel_threads(nb);
+  if (nt_max > r->nasides) {
+    struct rate_asides *s = realloc(r->aside, (size_t)nt_max * sizeof *s);
+    if (!s)
+      return sph_error(SPH_ENOMEM, "out of memory for the rate form's force");
+    memset(s + r->nasides, 0, (size_t)(nt_max - r->nasides) * sizeof *s);
+    r->aside = s, r->nasides = nt_max;
+  }
+  double whg = 0.0;
+  int first = nb, short_room = 0; /* first: the lowest singular row */
+#pragma omp parallel reduction(+ : whg) reduction(min : first) reduction(max : short_room) if (nb >= SPH_OMP_MIN)
+  {
+    int lo, hi;
+    sph_parallel_static(nb, &lo, &hi);
+#ifdef _OPENMP
+    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+#else
+    const int nt = 1, id = 0;
+#endif
+    sph_force_aside *below = &r->aside[id].below, *above = &r->aside[id].above;
+    int bad = -1;
+    const int split = nb / nt >= 2 * reach + 1; /* every range at least nb / nt long: the same test on every thread */
+    if (split) {
+      const int head = lo > 0 ? lo + reach : lo, tail = hi < nb ? hi - reach : hi; /* the rows of this thread alone */
+      /* room for the terms of the rows within twice the reach of each end */
+      const size_t room_below = lo > 0 ? (size_t)(start[lo + 2 * reach] - start[lo]) : 0;
+      const size_t room_above = hi < nb ? (size_t)(start[hi] - start[hi - 2 * reach]) : 0;
+      short_room = sph_force_aside_reserve(below, room_below) || sph_force_aside_reserve(above, room_above);
+      memset(acc + 4 * (size_t)head, 0, 4 * (size_t)(tail - head) * sizeof *acc);
+      int done = head; /* rows head .. done - 1 finished */
+      for (int c = lo; c < hi; c += RATE_BLOCK) {
+        const int c1 = hi - c < RATE_BLOCK ? hi : c + RATE_BLOCK, ready = c1 == hi || c1 - reach > tail ? tail : c1 - reach;
+        if (build)
+          rate_rows(r->verlet, c, c1, &bad);
+        sph_force_scatter_rows(ct->op, ct->T, nb, c, c1, head, tail, acc, v, G, below, above);
+        if (ready > done) {
+          sph_force_scatter_finish(ct, bt, acc, v, dydt, done, ready, vhg);
+          rate_velocity_rows(m, r, ct->op, v, dydt, done, ready);
+          done = ready;
+        }
+      }
+      short_room = short_room || below->n > below->cap || above->n > above->cap;
+    } else if (build)
+      rate_rows(r->verlet, lo, hi, &bad);
+#pragma omp barrier
+    const sph_force_aside *prev = id > 0 ? &r->aside[id - 1].above : NULL; /* the lower range's terms above it */
+    if (split && lo > 0 && prev->n <= prev->cap && below->n <= below->cap) { /* the rows within the reach of lo */
+      const int z0 = lo - reach, z1 = lo + reach;
+      memset(acc + 4 * (size_t)z0, 0, 4 * (size_t)(z1 - z0) * sizeof *acc);
+      sph_force_scatter_replay(prev, acc);
+      sph_force_scatter_replay(below, acc);
+      sph_force_scatter_finish(ct, bt, acc, v, dydt, z0, z1, vhg);
+      rate_velocity_rows(m, r, ct->op, v, dydt, z0, z1);
+    }
+    if (!split) {
+#pragma omp master
+      {
+        memset(acc, 0, 4 * (size_t)nb * sizeof *acc);
+        sph_force_scatter_rows(ct->op, ct->T, nb, 0, nb, 0, nb, acc, v, G, NULL, NULL);
+        sph_force_scatter_finish(ct, bt, acc, v, dydt, 0, nb, vhg);
+        rate_velocity_rows(m, r, ct->op, v, dydt, 0, nb);
+      }
+    }
+#pragma omp barrier
+    for (int c = lo; c < hi; c++)
+      whg -= vhg[c];
+    first = bad >= 0 && bad < first ? bad : first;
+  }
+  if (short_room)
+    return sph_error(SPH_ENOMEM, "out of memory for the rate form's force");
+  if (first < nb)
+    return sph_verlet_singular(r->verlet, first);
+  dydt[m->whg_index] = whg;
+  return SPH_OK;
 }
 
 static int rate_rhs(sph_model *m, const double *y, double *dydt)
@@ -443,8 +585,8 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
       return bad >= 0 ? sph_verlet_singular(r->verlet, bad) : rc;
     }
     const double t2 = sph_clock();
-    rc = rate_rows_force(m, r, v, dydt);
-    if (!rc)
+    rc = r->scatter ? rate_scatter_force(m, r, v, dydt, 1) : rate_rows_force(m, r, v, dydt);
+    if (!rc && !r->scatter)
       rate_velocity_gradient(m, r, op, v, dydt);
     m->timers.F += sph_clock() - t2;
     m->timers.rhs_calls++;
@@ -454,8 +596,16 @@ static int rate_rhs(sph_model *m, const double *y, double *dydt)
     rate_velocity_gradient(m, r, op, v, dydt);
   const double t1 = sph_clock();
   m->timers.F += t1 - t0;
-  const int rc = rate_force(m, r, op, m->F, y, dydt, t1, fuse ? r->L : NULL);
-  if (!rc && fuse) {
+  int rc;
+  if (fuse && r->scatter) {
+    rc = rate_stress(m, r, m->F, t1);
+    const double t3 = sph_clock();
+    rc = rc ? rc : rate_scatter_force(m, r, v, dydt, 0);
+    m->timers.force += sph_clock() - t3;
+    m->timers.rhs_calls++;
+  } else
+    rc = rate_force(m, r, op, m->F, y, dydt, t1, fuse ? r->L : NULL);
+  if (!rc && fuse && !r->scatter) {
     const double t2 = sph_clock();
     rate_velocity_gradient(m, r, op, v, dydt);
     m->timers.F += sph_clock() - t2;
@@ -494,7 +644,7 @@ static void rate_euler_exp(sph_model *m, double dt, const double *y, const doubl
 
 const sph_form_type sph_form_rate = {.name = "rate",
                                      .nF = 4,
-                                     .alloc = rate_alloc,
+                                     .alloc = rate_form_alloc,
                                      .free = rate_free,
                                      .deformation = rate_deformation,
                                      .rhs = rate_rhs,
@@ -504,7 +654,7 @@ const sph_form_type sph_form_rate = {.name = "rate",
 
 const sph_form_type sph_form_rate_exp = {.name = "rate-exp",
                                          .nF = 4,
-                                         .alloc = rate_alloc,
+                                         .alloc = rate_form_alloc,
                                          .free = rate_free,
                                          .deformation = rate_deformation,
                                          .rhs = rate_rhs,

@@ -32,12 +32,23 @@ typedef struct {
   double skin;      /* rate and updated forms: Verlet skin as a fraction of h */
   double update_stretch; /* updated form: the stretch since the reference that moves it */
   int rate_kernels_step; /* rate form: 1 the current kernels of a step's first right-hand side serve its others */
+  int rate_scatter_min; /* rate form: from this many body particles the adjoint force by the rows that hold its
+                         * terms (SPH_RATE_SCATTER_MIN; the same numbers either way, so not a case key) */
   int operator_general; /* referential form: 1 forces the general CSR path (no lattice stencil) */
   int smoothing;    /* rate and updated forms: enum sph_smoothing (sph_case.h) */
   double referential_band; /* rate form: rows this near the set (h or length) keep the reference kernels */
   int referential_band_corners; /* 1: the set is the clamped-free corners, 0: the clamped particles */
   int referential_band_length;  /* 1: referential_band is a reference length, 0: in units of h */
 } sph_physics;
+
+/* The rate form's adjoint force by the rows that hold its terms (no transposed entries to write at the build
+ * or to read after it: 20 bytes a list entry instead of 36) from this many body particles, the force
+ * gathered by rows below it: the same numbers bit for bit. Measured (README, "The rate form", "Speed"): with
+ * the lists out of the caches (25921 particles) the scattered force is up to 1.17x faster (band `step`,
+ * one thread), with them in (1681, 6561) it is 0-5 % slower on one thread and 5-8 % on two. */
+#ifndef SPH_RATE_SCATTER_MIN /* -DSPH_RATE_SCATTER_MIN=N: another threshold, for measuring it */
+#define SPH_RATE_SCATTER_MIN 16384
+#endif
 
 typedef struct {
   double F, stress, force, hourglass; /* seconds spent per phase of the right-hand side */

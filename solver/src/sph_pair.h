@@ -60,11 +60,22 @@ static inline double sph_pair_lanes_get(sph_pair_lanes s, int k)
   return out[k];
 }
 
-/* f -= T_a g_ac on {f0, f0, f1, f1} (sph_pair_force): {T0 g0, T1 g1, T2 g0, T3 g1}, then pairwise sums */
-static inline sph_pair_lanes sph_pair_lanes_force(sph_pair_lanes f, const double Ta[4], const double g[2])
+static inline sph_pair_lanes sph_pair_lanes_load(const double s[4]) { return _mm256_loadu_pd(s); }
+static inline void sph_pair_lanes_store(double s[4], sph_pair_lanes l) { _mm256_storeu_pd(s, l); }
+
+/* T_a g_ac as {r0, r0, r1, r1} (sph_pair_apply): {T0 g0, T1 g1, T2 g0, T3 g1}, then pairwise sums */
+static inline sph_pair_lanes sph_pair_lanes_term(const double Ta[4], const double g[2])
 {
   const __m256d p = _mm256_mul_pd(_mm256_loadu_pd(Ta), _mm256_broadcast_pd((const __m128d *)g));
-  return _mm256_sub_pd(f, _mm256_hadd_pd(p, p));
+  return _mm256_hadd_pd(p, p);
+}
+
+static inline sph_pair_lanes sph_pair_lanes_sub(sph_pair_lanes f, sph_pair_lanes t) { return _mm256_sub_pd(f, t); }
+
+/* f -= T_a g_ac on {f0, f0, f1, f1} (sph_pair_force) */
+static inline sph_pair_lanes sph_pair_lanes_force(sph_pair_lanes f, const double Ta[4], const double g[2])
+{
+  return sph_pair_lanes_sub(f, sph_pair_lanes_term(Ta, g));
 }
 
 /* G += w_b (x) g_ab (sph_pair_gradient): {w0, w0, w1, w1} times {g0, g1, g0, g1} */
@@ -89,11 +100,28 @@ static inline double sph_pair_lanes_get(sph_pair_lanes s, int k)
   return s.v[k];
 }
 
+static inline sph_pair_lanes sph_pair_lanes_load(const double s[4]) { return sph_pair_lanes_set(s[0], s[1], s[2], s[3]); }
+static inline void sph_pair_lanes_store(double s[4], sph_pair_lanes l)
+{
+  for (int k = 0; k < 4; k++)
+    s[k] = l.v[k];
+}
+
+static inline sph_pair_lanes sph_pair_lanes_term(const double Ta[4], const double g[2])
+{
+  double r[2];
+  sph_pair_apply(Ta, g[0], g[1], r);
+  return sph_pair_lanes_set(r[0], r[0], r[1], r[1]);
+}
+
+static inline sph_pair_lanes sph_pair_lanes_sub(sph_pair_lanes f, sph_pair_lanes t)
+{
+  return sph_pair_lanes_set(f.v[0] - t.v[0], f.v[1] - t.v[1], f.v[2] - t.v[2], f.v[3] - t.v[3]);
+}
+
 static inline sph_pair_lanes sph_pair_lanes_force(sph_pair_lanes f, const double Ta[4], const double g[2])
 {
-  double r[2] = {f.v[0], f.v[2]};
-  sph_pair_force(Ta, g[0], g[1], r);
-  return sph_pair_lanes_set(r[0], r[0], r[1], r[1]);
+  return sph_pair_lanes_sub(f, sph_pair_lanes_term(Ta, g));
 }
 
 static inline sph_pair_lanes sph_pair_lanes_gradient(sph_pair_lanes G, const double w[2], const double g[2])

@@ -41,6 +41,17 @@
 #define SPH_UNROLL2
 #endif
 
+/* The threads of a parallel region over n particles (`if (n >= SPH_OMP_MIN)`) outside any other, at most */
+static inline int sph_parallel_threads(int n)
+{
+#ifdef _OPENMP
+  return n >= SPH_OMP_MIN ? omp_get_max_threads() : 1;
+#else
+  (void)n;
+  return 1;
+#endif
+}
+
 /* The calling thread's share lo <= i < hi of n items in a parallel region (contiguous, in thread order;
  * all of them outside one); returns the thread's number. */
 static inline int sph_parallel_range(int n, int *lo, int *hi)

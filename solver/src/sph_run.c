@@ -218,6 +218,7 @@ int sph_run_physics(const sph_case *c, sph_physics *p)
   p->skin = c->skin;
   p->update_stretch = c->update_stretch;
   p->rate_kernels_step = c->rate_kernels_step;
+  p->rate_scatter_min = SPH_RATE_SCATTER_MIN;
   p->operator_general = c->operator_general;
   p->smoothing = c->smoothing;
   p->referential_band = c->referential_band;

@@ -32,6 +32,7 @@ struct sph_verlet {
   int *cursor;           /* verlet_build's workspace, nb */
   long builds;
   const unsigned char *skip; /* rows kept at zero (sph_verlet_skip), NULL: none */
+  int transposed;           /* the rows' evaluation stores g_transposed (sph_verlet_transposed) */
   int threads;              /* buffer sets in work */
   sph_operator_buffers *work; /* one set per thread, sized to the longest list */
   int reach;                /* the largest |b - a| over the rows' body entries b, at the last build */
@@ -87,6 +88,7 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
   v->h = h;
   v->fd_dh = fd_dh;
   v->skin = skin;
+  v->transposed = 1;
   v->op = calloc(1, sizeof *v->op);
   if (v->op) {
     v->op->rows = l->n_body;
@@ -114,6 +116,7 @@ sph_verlet *sph_verlet_alloc(const sph_lattice *l, enum sph_kernel_mode kernel, 
 }
 
 void sph_verlet_skip(sph_verlet *v, const unsigned char *skip) { v->skip = skip; }
+void sph_verlet_transposed(sph_verlet *v, int store) { v->transposed = store != 0; }
 const sph_operator *sph_verlet_operator(const sph_verlet *v) { return v->op; }
 long sph_verlet_builds(const sph_verlet *v) { return v->builds; }
 
@@ -208,11 +211,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
     v->h_build[a] = h ? h[a] : v->h;
     hmax = fmax(hmax, v->h_build[a]);
   }
-#ifdef _OPENMP
-  const int nt_max = nb >= SPH_OMP_MIN ? omp_get_max_threads() : 1;
-#else
-  const int nt_max = 1;
-#endif
+  const int nt_max = sph_parallel_threads(nb);
   if (nt_max > v->nlists) {
     verlet_lists *l = realloc(v->lists, (size_t)nt_max * sizeof *l);
     if (!l)
@@ -263,7 +262,7 @@ static int verlet_build(sph_verlet *v, const double *pos, const double *h)
   rc = sph_operator_reverse(op, nb, v->cursor);
   if (rc)
     return rc;
-  for (int e = 0; e < op->start[nb]; e++) /* b a layer: no transposed entry (verlet_rows writes the others) */
+  for (int e = 0; v->transposed && e < op->start[nb]; e++) /* b a layer: no transposed entry (verlet_rows writes the others) */
     if (op->reverse[e] < 0)
       op->g_transposed[2 * e] = op->g_transposed[2 * e + 1] = 0.0;
   v->reach = 0;
@@ -375,7 +374,7 @@ static inline int verlet_gather(const int *idx, size_t n, int a, int l, const do
  * first singular row, or -1. */
 static int verlet_rows(sph_operator *op, const double *pos, const double *V, const double *h, double h0,
                        double hinv0, double R20, double S, const sph_kernel_type *kf, int corrected, int a0, int rows, const double *w,
-                       double *G, sph_operator_buffers *b)
+                       double *G, int transposed, sph_operator_buffers *b)
 {
   enum { L = SPH_CORRECT_LANES };
   const size_t C = b->cap / 2; /* entries of the lanes: the buffers hold twice that */
@@ -441,9 +440,15 @@ SPH_SIMD
   }
   double *gT = op->g_transposed, *g = op->g;
   const int *reverse = op->reverse;
-  for (int l = 0; l < rows; l++) { /* the row's entries, and each as the transposed entry of its reverse */
+  for (int l = 0; l < rows; l++) { /* the row's entries, and with transposed each as the transposed entry of its reverse */
     const int a = a0 + l, e0 = op->start[a], n = op->start[a + 1] - e0;
-    for (int i = 0; i < n; i++) {
+    if (!transposed)
+      for (int i = 0; i < n; i++) {
+        const size_t m = L * (size_t)i + (size_t)l;
+        g[2 * (e0 + i)] = g0[m];
+        g[2 * (e0 + i) + 1] = g1[m];
+      }
+    for (int i = 0; transposed && i < n; i++) {
       const size_t m = L * (size_t)i + (size_t)l;
       const int e = e0 + i, f = reverse[e];
       const double ga0 = g0[m], ga1 = g1[m]; /* loaded once: the stores below may alias them for the compiler */
@@ -458,11 +463,11 @@ SPH_SIMD
   return -1;
 }
 
-/* A skipped row a: g_ab = 0, the transposed entries g_ab = 0 in the rows b, S_a = 0, G_a = 0 */
-static void verlet_zero_row(sph_operator *op, int a, double *G)
+/* A skipped row a: g_ab = 0, with transposed the transposed entries g_ab = 0 in the rows b, S_a = 0, G_a = 0 */
+static void verlet_zero_row(sph_operator *op, int a, double *G, int transposed)
 {
   for (int e = op->start[a]; e < op->start[a + 1]; e++) {
-    const int f = op->reverse[e];
+    const int f = transposed ? op->reverse[e] : -1;
     op->g[2 * e] = op->g[2 * e + 1] = 0.0;
     if (f >= 0)
       op->g_transposed[2 * f] = op->g_transposed[2 * f + 1] = 0.0;
@@ -477,17 +482,18 @@ static void verlet_zero_row(sph_operator *op, int a, double *G)
  * rows zeroed. Returns the first singular row, or -1. */
 static int verlet_rows_kept(const unsigned char *skip, sph_operator *op, const double *pos, const double *V,
                             const double *h, double h0, double hinv0, double R20, double S, const sph_kernel_type *kf,
-                            int corrected, int a0, int rows, const double *w, double *G, sph_operator_buffers *b)
+                            int corrected, int a0, int rows, const double *w, double *G, int transposed,
+                            sph_operator_buffers *b)
 {
   for (int a = a0; a < a0 + rows;) {
     if (skip[a]) {
-      verlet_zero_row(op, a++, G);
+      verlet_zero_row(op, a++, G, transposed);
       continue;
     }
     int n = 1;
     while (a + n < a0 + rows && !skip[a + n])
       n++;
-    const int bad = verlet_rows(op, pos, V, h, h0, hinv0, R20, S, kf, corrected, a, n, w, G, b);
+    const int bad = verlet_rows(op, pos, V, h, h0, hinv0, R20, S, kf, corrected, a, n, w, G, transposed, b);
     if (bad >= 0)
       return bad;
     a += n;
@@ -508,9 +514,9 @@ static int verlet_rows_range(const sph_verlet *v, sph_operator_buffers *b, int l
   for (int a0 = lo; a0 < hi; a0 += L) {
     const int rows = hi - a0 < L ? hi - a0 : L;
     const int bad = v->skip ? verlet_rows_kept(v->skip, v->op, v->in_pos, v->in_V, v->in_h, v->h, hinv0, R20, S, kf,
-                                               corrected, a0, rows, v->in_w, v->in_G, b)
+                                               corrected, a0, rows, v->in_w, v->in_G, v->transposed, b)
                             : verlet_rows(v->op, v->in_pos, v->in_V, v->in_h, v->h, hinv0, R20, S, kf, corrected, a0,
-                                          rows, v->in_w, v->in_G, b);
+                                          rows, v->in_w, v->in_G, v->transposed, b);
     first = first < 0 ? bad : first;
   }
   return first;
@@ -561,7 +567,7 @@ static int verlet_gradients(sph_verlet *v)
 #pragma omp for schedule(static)
       for (int a = 0; a < nb; a++) {
         if (v->skip && v->skip[a]) {
-          verlet_zero_row(op, a, NULL);
+          verlet_zero_row(op, a, NULL, 1);
           continue;
         }
         const double ha = h ? h[a] : v->h;

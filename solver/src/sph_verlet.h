@@ -46,6 +46,9 @@ void sph_verlet_gradient(sph_verlet *v, const double *w, double *G);
 /* Rows a with skip[a] != 0 (nb flags, kept by the caller; NULL: none) are not evaluated by the next updates:
  * their g, S and G and their transposed entries are 0. */
 void sph_verlet_skip(sph_verlet *v, const unsigned char *skip);
+/* store 0: the rows' evaluation by lanes (sph_verlet_rows, and sph_verlet_update but with corrected-fd) leaves
+ * g_transposed as it is, for a caller that never reads it (sph_force_scatter_rows); 1, the default: stored */
+void sph_verlet_transposed(sph_verlet *v, int store);
 const sph_operator *sph_verlet_operator(const sph_verlet *v);
 long sph_verlet_builds(const sph_verlet *v);
 

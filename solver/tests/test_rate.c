@@ -4,11 +4,13 @@
 
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_matrix.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "sph_expm.h"
+#include "sph_force.h"
 #include "sph_model.h"
 #include "sph_pair.h"
 #include "sph_rk3.h"
@@ -880,46 +882,59 @@ static void test_verlet_nan(void **state)
 static void test_rows_pipeline(void **state)
 {
   (void)state;
-  /* A right-hand side that builds the kernels evaluates each row's force as soon as the rows it reads are
-   * evaluated, each thread its range (rate_rows_force). A 41 x 41 body (above SPH_OMP_MIN) on 1, 2 and 3
-   * threads (the ranges pipelined; the middle one on 3 has neighbours on both sides) and on 10 (ranges
-   * shorter than twice the reach of 84 rows: all rows first, then the forces): du/dt, dv/dt and dF/dt the
-   * same to the last bit at the second of two states (a force read before its rows would see the first
-   * state's), dW_hg/dt to rounding: the threads' partial sums regroup the same nb terms, nb eps = 2e-13 of
-   * their absolute sum, asserted 1e-12 of the value (measured 1.4e-15 of it), with the band
+  /* The rate form's adjoint force two ways: gathered by rows, a right-hand side that builds the kernels
+   * evaluating each row's force as soon as the rows it reads are evaluated (rate_rows_force), and by the rows
+   * that hold its terms (rate_scatter_force: each thread its range in index order, the terms to the rows near
+   * another range set aside and taken after a barrier; rate_scatter_min 0 forces it). A 41 x 41 body (above
+   * SPH_OMP_MIN) on 1, 2 and 3 threads (the middle one on 3 has neighbours on both sides) and on 10 (ranges
+   * shorter than twice the reach of 84 rows: all rows first, then the forces, or the terms on one thread),
+   * with rate_kernels = rhs (every right-hand side builds) and step (the second right-hand side on the
+   * first's kernels): du/dt, dv/dt and dF/dt the same to the last bit as the gathered force's on one thread
+   * at the second of two states (a force read before its rows would see the first state's), dW_hg/dt to
+   * rounding: the threads' partial sums regroup the same nb terms, nb eps = 2e-13 of their absolute sum,
+   * asserted 1e-12 of the value (measured 1.4e-15 of it; on one thread the same bit for bit), with the band
    * (the mixed force), the hourglass force by the stencil, by the reference lists, and none. */
   const char *cfg[][3] = {{"sph.referential_band=0.13", "sph.referential_band_unit=length", "sph.hourglass=force"},
                           {"sph.referential_band=0", "sph.operator=auto", "sph.hourglass=force"},
                           {"sph.referential_band=0", "sph.operator=general", "sph.hourglass=force"},
                           {"sph.referential_band=0", "sph.operator=auto", "sph.hourglass=off"}};
+  const char *kernels[] = {"sph.rate_kernels=rhs", "sph.rate_kernels=step"};
   const int threads[] = {1, 2, 3, 10}, before = test_set_threads(1);
-  for (int k = 0; k < 4; k++) {
+  for (int k = 0; k < 8; k++) {
     double *d1 = NULL;
     size_t n = 0, iw = 0;
-    for (int t = 0; t < 4; t++) {
-      test_set_threads(threads[t]);
-      sph_case c;
-      const char *set[] = {"sph.deformation=rate", "sph.smoothing=volume", "sph.particles=1681", cfg[k][0], cfg[k][1],
-                           cfg[k][2], NULL};
-      assert_int_equal(test_load(&c, test_base_case, set), 0);
-      sph_model *m = test_model_alloc(&c, 41, 41);
-      n = sph_model_state_size(m), iw = m->whg_index;
-      double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
-      shifted_state(m, 0.0, y);
-      assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
-      shifted_state(m, 0.02, y);
-      assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
-      if (!d1)
-        d1 = dy;
-      else {
-        print_message("%s, %d threads: dW_hg/dt %.17g against %.17g\n", cfg[k][2], threads[t], dy[iw], d1[iw]);
-        assert_memory_equal(dy, d1, iw * sizeof *dy);
-        assert_true(fabs(dy[iw] - d1[iw]) <= 1e-12 * fabs(d1[iw]));
-        free(dy);
+    for (int scatter = 0; scatter < 2; scatter++)
+      for (int t = 0; t < 4; t++) {
+        test_set_threads(threads[t]);
+        sph_case c;
+        const char *set[] = {"sph.deformation=rate", "sph.smoothing=volume", "sph.particles=1681", cfg[k / 2][0],
+                             cfg[k / 2][1], cfg[k / 2][2], kernels[k % 2], NULL};
+        assert_int_equal(test_load(&c, test_base_case, set), 0);
+        sph_physics p;
+        assert_int_equal(sph_run_physics(&c, &p), 0);
+        p.rate_scatter_min = scatter ? 0 : INT_MAX;
+        sph_model *m = sph_model_alloc(&p, 41, 41);
+        assert_non_null(m);
+        n = sph_model_state_size(m), iw = m->whg_index;
+        double *y = calloc(n, sizeof *y), *dy = calloc(n, sizeof *dy);
+        shifted_state(m, 0.0, y);
+        assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+        shifted_state(m, 0.02, y);
+        assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
+        if (!d1)
+          d1 = dy;
+        else {
+          print_message("%s, %s, %s, %d threads: dW_hg/dt %.17g against %.17g\n", cfg[k / 2][2], kernels[k % 2],
+                        scatter ? "scattered" : "gathered", threads[t], dy[iw], d1[iw]);
+          assert_memory_equal(dy, d1, iw * sizeof *dy);
+          assert_true(fabs(dy[iw] - d1[iw]) <= 1e-12 * fabs(d1[iw]));
+          if (threads[t] == 1)
+            assert_true(dy[iw] == d1[iw]);
+          free(dy);
+        }
+        free(y);
+        sph_model_free(m);
       }
-      free(y);
-      sph_model_free(m);
-    }
     free(d1);
   }
   test_set_threads(before);
@@ -995,6 +1010,79 @@ static void test_verlet_rows(void **state)
   sph_lattice_free(l);
 }
 
+/* The adjoint force by the rows that hold its terms (sph_force_scatter_rows, sph_force_scatter_finish) against
+ * the force gathered over each row with g_transposed (sph_force_adjoint_gradient, sph_force_adjoint_mixed), on a
+ * moved 13 x 11 lattice with two layers, h per row and three rows skipped (the band's zeros): du/dt, dv/dt, G
+ * and each row's v . f_hg the same to the last bit (the same terms in the same order), with the hourglass
+ * force given, with the reference lists' stress (mixed) beside it, and with the terms to the rows below 70
+ * set aside and replayed after the others (sph_force_aside, as rate_scatter_force does at the ranges' ends). dW_hg/dt: the
+ * gather's sum of the rows in order, the same bit for bit. */
+static void test_scatter_force(void **state)
+{
+  (void)state;
+  const int clamp[4] = {1, 0, 0, 0};
+  sph_lattice *l = sph_lattice_alloc(1, 1, 13, 11, clamp, 2);
+  const int nb = l->n_body, n = l->n, split = 70;
+  const double h0 = 1.3 * l->dx;
+  sph_operator *ref = sph_operator_reference_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h0, 0, 1);
+  assert_non_null(ref);
+  double *pos = malloc(2 * (size_t)n * sizeof *pos), *V = malloc((size_t)n * sizeof *V);
+  double *hs = malloc((size_t)nb * sizeof *hs), *w = malloc(2 * (size_t)nb * sizeof *w);
+  double *T = malloc(4 * (size_t)nb * sizeof *T), *Tref = malloc(4 * (size_t)nb * sizeof *Tref);
+  double *hg = malloc(2 * (size_t)nb * sizeof *hg), *mass = malloc((size_t)nb * sizeof *mass);
+  double *G1 = malloc(4 * (size_t)nb * sizeof *G1), *G2 = malloc(4 * (size_t)nb * sizeof *G2);
+  double *acc = malloc(4 * (size_t)nb * sizeof *acc), *vhg = malloc((size_t)nb * sizeof *vhg);
+  double *dy1 = calloc(4 * (size_t)nb + 1, sizeof *dy1), *dy2 = calloc(4 * (size_t)nb + 1, sizeof *dy2);
+  unsigned char *skip = calloc((size_t)nb, 1);
+  skip[5] = skip[6] = skip[40] = 1;
+  for (int a = 0; a < n; a++) {
+    const double X = l->X[2 * a], Y = l->X[2 * a + 1], q = a < nb ? 1.0 : 0.0;
+    pos[2 * a] = X + q * 0.05 * Y * Y, pos[2 * a + 1] = Y + q * 0.02 * sin(3 * X);
+    V[a] = l->V[a] * (1.0 + q * 0.1 * X);
+  }
+  for (int a = 0; a < nb; a++) {
+    hs[a] = h0 * (1.0 + 0.1 * l->X[2 * a]), w[2 * a] = cos(a), w[2 * a + 1] = sin(2.0 * a);
+    hg[2 * a] = 0.01 * cos(3.0 * a), hg[2 * a + 1] = 0.01 * sin(5.0 * a), mass[a] = 1.0 + 0.01 * a;
+    for (int q = 0; q < 4; q++)
+      T[4 * a + q] = skip[a] ? 0.0 : sin(1.0 + a + 7.0 * q), Tref[4 * a + q] = skip[a] ? cos(a + 3.0 * q) : 0.0;
+  }
+  sph_verlet *v = sph_verlet_alloc(l, SPH_KERNEL_CORRECTED, &sph_kernel_cubic, h0, 0, 0.3 * h0);
+  sph_verlet_skip(v, skip);
+  assert_int_equal(sph_verlet_update(v, pos, V, hs, NULL, NULL), 0);
+  const sph_operator *op = sph_verlet_operator(v);
+  const sph_force_terms cur = {.nb = nb, .op = op, .T = T, .V = V, .ref = ref, .hg_force = hg, .x = pos,
+                               .mass = mass, .fixed = l->fixed};
+  sph_force_terms band = cur;
+  band.op = ref, band.T = Tref;
+  sph_force_aside below = {0};
+  for (int mixed = 0; mixed < 2; mixed++)
+    for (int passes = 1; passes <= 2; passes++) {
+      const double whg = mixed ? sph_force_adjoint_mixed(&cur, &band, w, dy1, G1) : sph_force_adjoint_gradient(&cur, w, dy1, G1);
+      memset(acc, 0, 4 * (size_t)nb * sizeof *acc);
+      if (passes == 1)
+        sph_force_scatter_rows(op, T, nb, 0, nb, 0, nb, acc, w, G2, NULL, NULL);
+      else { /* the terms to rows below split set aside, then replayed */
+        assert_int_equal(sph_force_aside_reserve(&below, (size_t)op->start[nb]), 0);
+        sph_force_scatter_rows(op, T, nb, 0, nb, split, nb, acc, w, G2, &below, NULL);
+        assert_true(below.n > 0 && below.n <= below.cap);
+        sph_force_scatter_replay(&below, acc);
+      }
+      sph_force_scatter_finish(&cur, mixed ? &band : NULL, acc, w, dy2, 0, nb, vhg);
+      double whg2 = 0.0;
+      for (int c = 0; c < nb; c++)
+        whg2 -= vhg[c];
+      assert_memory_equal(dy1, dy2, 4 * (size_t)nb * sizeof *dy1);
+      assert_memory_equal(G1, G2, 4 * (size_t)nb * sizeof *G1);
+      assert_true(whg2 == whg);
+    }
+  sph_force_aside_free(&below);
+  sph_verlet_free(v);
+  sph_operator_free(ref);
+  free(pos), free(V), free(hs), free(w), free(T), free(Tref), free(hg), free(mass), free(G1), free(G2), free(acc);
+  free(vhg), free(dy1), free(dy2), free(skip);
+  sph_lattice_free(l);
+}
+
 int main(void)
 {
   const struct CMUnitTest tests[] = {
@@ -1005,7 +1093,7 @@ int main(void)
       cmocka_unit_test(test_swing_rate_vs_referential),
       cmocka_unit_test(test_rebuilds),      cmocka_unit_test(test_updated_power_balance),
       cmocka_unit_test(test_updated_move),  cmocka_unit_test(test_updated_without_moves),
-      cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_verlet_threads),  cmocka_unit_test(test_verlet_stale),
+      cmocka_unit_test(test_verlet_rows),  cmocka_unit_test(test_scatter_force), cmocka_unit_test(test_verlet_threads),  cmocka_unit_test(test_verlet_stale),
       cmocka_unit_test(test_verlet_nan),    cmocka_unit_test(test_rows_pipeline),  cmocka_unit_test(test_band_power_balance),
       cmocka_unit_test(test_band_limits),    cmocka_unit_test(test_band_unit),
   };
