@@ -408,7 +408,6 @@ double sph_force_collocation(const sph_force_terms *t, int ratio_in_sum, const d
   return whg;
 }
 
-/* Row c of sph_force_adjoint_mixed; returns v . f_hg */
 /* Row c after its stress sum f over cur->op: with ref, ref's stress sum and hourglass force (sph_force_adjoint_mixed),
  * else cur's hourglass force; then the accelerations. Returns v . f_hg */
 static inline double force_row_rest(const sph_force_terms *cur, const sph_force_terms *ref, int c, double f[2],
@@ -427,6 +426,7 @@ static inline double force_row_rest(const sph_force_terms *cur, const sph_force_
   return force_finish(t, c, f, h, v, dydt);
 }
 
+/* Row c of sph_force_adjoint_mixed; returns v . f_hg */
 static inline double force_mixed_row(const sph_force_terms *cur, const sph_force_terms *ref, int c, const double *v,
                                      double *dydt, double *G)
 {
