@@ -1014,8 +1014,9 @@ static void test_verlet_rows(void **state)
  * the force gathered over each row with g_transposed (sph_force_adjoint_gradient, sph_force_adjoint_mixed), on a
  * moved 13 x 11 lattice with two layers, h per row and three rows skipped (the band's zeros): du/dt, dv/dt, G
  * and each row's v . f_hg the same to the last bit (the same terms in the same order), with the hourglass
- * force given, with the reference lists' stress (mixed) beside it, and with the terms to the rows below 70
- * set aside and replayed after the others (sph_force_aside, as rate_scatter_force does at the ranges' ends). dW_hg/dt: the
+ * force given, with the reference lists' stress (mixed) beside it, and with the terms to the rows below 70, or
+ * to those from 70 on, set aside (exactly those: their count) and replayed after the others (sph_force_aside,
+ * as rate_scatter_force does at the ranges' ends). dW_hg/dt: the
  * gather's sum of the rows in order, the same bit for bit. */
 static void test_scatter_force(void **state)
 {
@@ -1054,18 +1055,25 @@ static void test_scatter_force(void **state)
                                .mass = mass, .fixed = l->fixed};
   sph_force_terms band = cur;
   band.op = ref, band.T = Tref;
-  sph_force_aside below = {0};
+  sph_force_aside aside = {0};
+  size_t n_below = 0, n_above = 0; /* the body entries of all rows whose target is below split, and the others */
+  for (int a = 0; a < nb; a++)
+    for (const int *e = op->idx + op->start[a], *end = sph_operator_body_end(op, a, nb); e < end; e++)
+      *e < split ? n_below++ : n_above++;
   for (int mixed = 0; mixed < 2; mixed++)
-    for (int passes = 1; passes <= 2; passes++) {
+    for (int passes = 1; passes <= 3; passes++) {
       const double whg = mixed ? sph_force_adjoint_mixed(&cur, &band, w, dy1, G1) : sph_force_adjoint_gradient(&cur, w, dy1, G1);
       memset(acc, 0, 4 * (size_t)nb * sizeof *acc);
       if (passes == 1)
         sph_force_scatter_rows(op, T, nb, 0, nb, 0, nb, acc, w, G2, NULL, NULL);
-      else { /* the terms to rows below split set aside, then replayed */
-        assert_int_equal(sph_force_aside_reserve(&below, (size_t)op->start[nb]), 0);
-        sph_force_scatter_rows(op, T, nb, 0, nb, split, nb, acc, w, G2, &below, NULL);
-        assert_true(below.n > 0 && below.n <= below.cap);
-        sph_force_scatter_replay(&below, acc);
+      else { /* the terms to the rows below split (2) or from split on (3) set aside, exactly those, then replayed */
+        assert_int_equal(sph_force_aside_reserve(&aside, (size_t)op->start[nb]), 0);
+        if (passes == 2)
+          sph_force_scatter_rows(op, T, nb, 0, nb, split, nb, acc, w, G2, &aside, NULL);
+        else
+          sph_force_scatter_rows(op, T, nb, 0, nb, 0, split, acc, w, G2, NULL, &aside);
+        assert_int_equal(aside.n, passes == 2 ? n_below : n_above);
+        sph_force_scatter_replay(&aside, acc);
       }
       sph_force_scatter_finish(&cur, mixed ? &band : NULL, acc, w, dy2, 0, nb, vhg);
       double whg2 = 0.0;
@@ -1075,7 +1083,7 @@ static void test_scatter_force(void **state)
       assert_memory_equal(G1, G2, 4 * (size_t)nb * sizeof *G1);
       assert_true(whg2 == whg);
     }
-  sph_force_aside_free(&below);
+  sph_force_aside_free(&aside);
   sph_verlet_free(v);
   sph_operator_free(ref);
   free(pos), free(V), free(hs), free(w), free(T), free(Tref), free(hg), free(mass), free(G1), free(G2), free(acc);
