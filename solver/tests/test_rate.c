@@ -163,14 +163,13 @@ static void rate_power(const sph_model *m, const double *y, const double *dy, do
   }
 }
 
-/* The rate form's stress pass (sph_model_stress, shared with the referential form) names the first
- * particle with J <= 0 on one thread and on two (41 x 41, above SPH_OMP_MIN: the pass runs by thread
- * ranges): F inverted at particles 1500 and 300, then at 1500 alone (the second thread's range on two) */
-static void test_first_inverted(void **state)
+/* The rate form's stress pass names the first particle with J <= 0 on one thread and on two (41 x 41, above
+ * SPH_OMP_MIN: the pass runs by thread ranges): F inverted at particles 1500 and 300, then at 1500 alone
+ * (the second thread's range on two); reuse: at a right-hand side on the kernels of the one before
+ * (rate_kernels = step: a path of its own through the right-hand side) */
+static void check_first_inverted(const char *const *set, int reuse)
 {
-  (void)state;
   sph_case c;
-  const char *set[] = {"sph.deformation=rate", NULL};
   assert_int_equal(test_load(&c, test_base_case, set), 0);
   sph_model *m = test_model_alloc(&c, 41, 41);
   assert_non_null(m);
@@ -185,6 +184,8 @@ static void test_first_inverted(void **state)
     test_set_threads(nt);
     for (int k = 0; k < 2; k++) {
       assert_int_equal(sph_run_initial_state(&c, m, NULL, y), 0);
+      if (reuse) /* the kernels built at the initial state */
+        assert_int_equal(sph_model_rhs(0, y, dy, m), 0);
       const int inverted[2] = {1500, 300};
       for (int i = 0; i < 2 - k; i++) { /* F = diag(-1, 1): J = -1 */
         double *F = y + 4 * nb + 4 * inverted[i];
@@ -200,6 +201,15 @@ static void test_first_inverted(void **state)
   free(y);
   free(dy);
   sph_model_free(m);
+}
+
+static void test_first_inverted(void **state)
+{
+  (void)state;
+  const char *every[] = {"sph.deformation=rate", NULL};
+  const char *step[] = {"sph.deformation=rate", "sph.rate_kernels=step", NULL};
+  check_first_inverted(every, 0);
+  check_first_inverted(step, 1);
 }
 
 static void test_power_balance(void **state)
