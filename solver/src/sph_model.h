@@ -47,7 +47,7 @@ typedef struct {
  * the lists out of the caches (25921 particles) the scattered force is up to 1.17x faster (band `step`,
  * one thread), with them in (1681, 6561) it is 0-5 % slower on one thread and 5-8 % on two. */
 #ifndef SPH_RATE_SCATTER_MIN /* -DSPH_RATE_SCATTER_MIN=N: another threshold, for measuring it */
-#define SPH_RATE_SCATTER_MIN 16384
+#define SPH_RATE_SCATTER_MIN 14000
 #endif
 
 typedef struct {
