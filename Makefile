@@ -37,14 +37,14 @@ bench: build
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 1681 6561 25921 --operator auto --threads 1 --processes 2 --repeat $(BENCH_REPEAT)
 	@echo "# one million particles, the lattice path, one thread: the memory figure"
 	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 1002001 --budget 2e7 --operator auto --threads 1
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --repeat $(BENCH_REPEAT)
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --ratio --repeat $(BENCH_REPEAT)
 	@echo "# the rate form with the current kernels of each step's first right-hand side serving its others"
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --set sph.rate_kernels=step --repeat $(BENCH_REPEAT)
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=rate --ratio --set sph.rate_kernels=step --repeat $(BENCH_REPEAT)
 	@echo "# the same with the variants table's corner band (0.13 of the side, h following J), robust to T = 5"
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 25921 --budget 4e6 --set sph.deformation=rate \
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 25921 --budget 4e6 --set sph.deformation=rate --ratio \
 	  --set sph.rate_kernels=step --set sph.smoothing=volume --set sph.referential_band=0.13 \
 	  --set sph.referential_band_unit=length --repeat $(BENCH_REPEAT)
-	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=updated --repeat $(BENCH_REPEAT)
+	@$(BUILD)/solver/sph_bench $(BENCH_CASE) 441 1681 6561 --budget 4e6 --set sph.deformation=updated --ratio --repeat $(BENCH_REPEAT)
 	@cd $(BUILD) && t0=$$(date +%s.%N) && ctest -L quick -j $(JOBS) >suite-bench.log 2>&1; rc=$$?; \
 	  t1=$$(date +%s.%N); echo "default suite (ctest -L quick, FEM cache as it is): $$(awk -v a=$$t0 -v b=$$t1 "BEGIN{printf \"%.1f\", b - a}") s wall, exit $$rc"
 

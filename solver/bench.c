@@ -1,7 +1,8 @@
 /* sph_bench: particle-steps per second of the SPH right-hand side on a case, per resolution, operator
  * path (the lattice path and the general CSR path side by side) and thread count, with the time split
- * by phase; with --repeat N each configuration N times, interleaved, the best and the median. Prints
- * figures; never fails on speed. */
+ * by phase; with --repeat N each configuration N times, interleaved, the best and the median; with --ratio
+ * the case as given (without the --set settings) in the same rounds, and each configuration as a fraction
+ * of it. Prints figures; never fails on speed. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -59,6 +60,7 @@ enum { BENCH_REPEAT_MAX = 20 };
  * particle-steps/s, the best one's timers and path, and the best sum of the --processes runs. */
 typedef struct {
   int op, threads, runs;
+  int given; /* the case as given (--ratio), beside the configuration before it */
   long steps;
   double rate[BENCH_REPEAT_MAX];
   sph_timers best; /* the timers of the fastest repetition */
@@ -135,19 +137,21 @@ int main(int argc, char **argv)
 {
   if (argc < 2 || argv[1][0] == '-') {
     fprintf(stderr, "usage: sph_bench CASE.ini [PARTICLES ...] [--budget PS] [--operator auto|general|both]\n"
-                    "                 [--threads 1|all|both] [--processes N] [--repeat N]\n"
+                    "                 [--threads 1|all|both] [--processes N] [--repeat N] [--ratio]\n"
                     "                 [--set section.key=value ...]\n"
                     "Runs each resolution for about PS particle-steps (default 2e7, at least 20 steps) with\n"
                     "each operator path (default both: sph.operator = auto, then general) and thread count\n"
                     "(default both: one, then all), and prints particle-steps/s and the phase split; with\n"
                     "--processes N (2-64) also N one-thread runs in N processes at once, their sum; with\n"
-                    "--repeat N (1-20) each configuration N times, interleaved: the best run and the median.\n");
+                    "--repeat N (1-20) each configuration N times, interleaved: the best run and the median;\n"
+                    "with --ratio also the case as given (no --set settings) in the same rounds, and each\n"
+                    "configuration's particle-steps/s as a fraction of its (per round, and their median).\n");
     return 1;
   }
   int res[16], nres = 0;
   double budget = 2e7;
   char *set[32];
-  int nset = 0, op_lo = 0, op_hi = 1, thr_one = 1, thr_all = 1, procs = 1, repeat = 1;
+  int nset = 0, op_lo = 0, op_hi = 1, thr_one = 1, thr_all = 1, procs = 1, repeat = 1, ratio = 0;
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--set") && i + 1 < argc) {
       if (nset == 30) {
@@ -180,6 +184,8 @@ int main(int argc, char **argv)
     } else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) {
       if (bench_integer("--repeat", argv[++i], 1, BENCH_REPEAT_MAX, &repeat))
         return 1;
+    } else if (!strcmp(argv[i], "--ratio")) {
+      ratio = 1;
     } else if (nres < 16 && argv[i][0] != '-') {
       if (bench_integer("particle count", argv[i], 4, 1e9, &res[nres]))
         return 1;
@@ -194,8 +200,8 @@ int main(int argc, char **argv)
     memcpy(res, d, sizeof d);
     nres = 4;
   }
-  sph_case c;
-  if (sph_case_load(&c, argv[1], nset, set)) {
+  sph_case c, given; /* given: the case without the settings (--ratio) */
+  if (sph_case_load(&c, argv[1], nset, set) || (ratio && sph_case_load(&given, argv[1], 0, NULL))) {
     fprintf(stderr, "sph_bench: %s\n", sph_error_message());
     return 1;
   }
@@ -220,12 +226,12 @@ int main(int argc, char **argv)
       return 1;
     }
     const int threads[2] = {thr_one ? 1 : maxt, thr_all ? maxt : 1};
-    bench_config cfg[4];
+    bench_config cfg[8];
     int ncfg = 0;
     for (int op = op_lo; op <= op_hi; op++)
       for (int ti = 0; ti < 2; ti++)
-        if (ti == 0 || threads[1] != threads[0])
-          cfg[ncfg++] = (bench_config){.op = op, .threads = threads[ti]};
+        for (int gi = 0; gi <= ratio && (ti == 0 || threads[1] != threads[0]); gi++)
+          cfg[ncfg++] = (bench_config){.op = op, .threads = threads[ti], .given = gi};
     /* the repetitions interleaved (every configuration once, then again), so that a disturbance of the
      * machine falls on all of them alike */
     for (int rep = 0; rep < repeat; rep++)
@@ -235,7 +241,7 @@ int main(int argc, char **argv)
         omp_set_num_threads(g->threads);
 #endif
         /* a short run of about budget particle-steps from the case's initial state */
-        sph_case cc = c;
+        sph_case cc = g->given ? given : c;
         cc.operator_general = g->op;
         /* the CFL step at rest, dt = CFL h / c (SPEC section 4), only to size the run */
         const sph_material mat = {&sph_material_neohooke, c.mu, c.k, c.eta};
@@ -263,7 +269,7 @@ int main(int argc, char **argv)
         if (rate > g->best_rate)
           g->best_rate = rate, g->best = *tm;
         sph_series_free(&s);
-        if (procs > 1 && g->threads == 1) { /* the same run in procs processes at once */
+        if (procs > 1 && g->threads == 1 && !g->given) { /* the same run in procs processes at once */
           double sum, lo, hi;
           if (bench_processes(procs, &cc, nx, ny, res[r], &sum, &lo, &hi))
             return 2;
@@ -274,6 +280,11 @@ int main(int argc, char **argv)
       }
     for (int k = 0; k < ncfg; k++) {
       bench_config *g = &cfg[k];
+      if (g->given)
+        continue;
+      double part[BENCH_REPEAT_MAX]; /* --ratio: this configuration's rate over the case's, round by round */
+      for (int i = 0; ratio && i < g->runs; i++)
+        part[i] = g->rate[i] / g[1].rate[i];
       const sph_timers *tm = &g->best;
       const double rhs = tm->F + tm->stress + tm->force + tm->hourglass, upd = tm->step - rhs;
       const double best = g->best_rate, median = bench_median(g->rate, g->runs);
@@ -286,6 +297,17 @@ int main(int argc, char **argv)
         printf("%9d %-8s %5dx1 %7ld %9s %12.4g %14.4g  (each %.4g-%.4g; one alone above: %.4g; best of %d)\n", res[r],
                g->path, procs, g->steps, "-", g->procs_sum, g->procs_sum / procs, g->procs_lo, g->procs_hi, best,
                g->procs_runs);
+      if (ratio) {
+        const bench_config *h = &g[1];
+        double given_rate[BENCH_REPEAT_MAX];
+        memcpy(given_rate, h->rate, (size_t)h->runs * sizeof *given_rate);
+        printf("# %d, %d thread%s: %s at 1/%.2f of the case as given (%s %.4g, median %.4g; the best runs); by round:",
+               res[r], t, t > 1 ? "s" : "", g->path, h->best_rate / best, h->path, h->best_rate,
+               bench_median(given_rate, h->runs));
+        for (int i = 0; i < g->runs; i++)
+          printf(" 1/%.2f", 1.0 / part[i]);
+        printf(", median 1/%.2f\n", 1.0 / bench_median(part, g->runs));
+      }
       fflush(stdout);
     }
   }
@@ -308,7 +330,9 @@ int main(int argc, char **argv)
          "# threads N below %d particles (SPH_OMP_MIN): the particle loops stay on one thread, so that line is\n"
          "# the one-thread run again, and the two differ by the machine's noise only.\n"
          "# runs (--repeat N): each configuration's repetitions, interleaved with the others'; p-steps/s, wall_s\n"
-         "# and the phases are the fastest run's (on a shared machine the least disturbed), median the median.\n",
+         "# and the phases are the fastest run's (on a shared machine the least disturbed), median the median.\n"
+         "# --ratio: each configuration's run followed by the case as given (no --set settings, the same path\n"
+         "# and threads) in every round; their fastest runs' ratio, and the median of the rounds' ratios.\n",
          SPH_OMP_MIN);
   return 0;
 }
