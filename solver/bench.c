@@ -301,8 +301,8 @@ int main(int argc, char **argv)
         const bench_config *h = &g[1];
         double given_rate[BENCH_REPEAT_MAX];
         memcpy(given_rate, h->rate, (size_t)h->runs * sizeof *given_rate);
-        printf("# %d, %d thread%s: %s at 1/%.2f of the case as given (%s %.4g, median %.4g; the best runs); by round:",
-               res[r], t, t > 1 ? "s" : "", g->path, h->best_rate / best, h->path, h->best_rate,
+        printf("# %d, %d thread%s: %s at 1/%.2f of the case as given, fastest over fastest (%s %.4g, median "
+               "%.4g); by round:", res[r], t, t > 1 ? "s" : "", g->path, h->best_rate / best, h->path, h->best_rate,
                bench_median(given_rate, h->runs));
         for (int i = 0; i < g->runs; i++)
           printf(" 1/%.2f", 1.0 / part[i]);
