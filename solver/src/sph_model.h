@@ -43,9 +43,9 @@ typedef struct {
 
 /* The rate form's adjoint force by the rows that hold its terms (no transposed entries to write at the build
  * or to read after it: 20 bytes a list entry instead of 36) from this many body particles, the force
- * gathered by rows below it: the same numbers bit for bit. Measured (README, "The rate form", "Speed"): with
- * the lists out of the caches (25921 particles) the scattered force is up to 1.17x faster (band `step`,
- * one thread), with them in (1681, 6561) it is 0-5 % slower on one thread and 5-8 % on two. */
+ * gathered by rows below it: the same numbers bit for bit. Measured (README, "The rate form", "Speed"), band
+ * `step`, scattered over gathered: one thread 0.985 at 9801, 1.006 at 12321, 1.10 at 14641, 1.11 at 25921;
+ * two threads 0.971 at 12321, 0.984 at 14641, 1.09 at 25921; 0-8 % slower at 1681 and 6561. */
 #ifndef SPH_RATE_SCATTER_MIN /* -DSPH_RATE_SCATTER_MIN=N: another threshold, for measuring it */
 #define SPH_RATE_SCATTER_MIN 14000
 #endif
